@@ -1,0 +1,1 @@
+# radio_models: filled in by its issue

@@ -1,0 +1,28 @@
+#include "sim/core/status.h"
+
+#include <gtest/gtest.h>
+
+namespace autocast {
+namespace {
+
+Expected<int> parse_positive(int v) {
+  if (v <= 0) return Error{"value " + std::to_string(v) + ": expected > 0"};
+  return v;
+}
+
+TEST(Expected, ValueAndError) {
+  auto good = parse_positive(3);
+  ASSERT_TRUE(good.ok());
+  EXPECT_EQ(*good, 3);
+  auto bad = parse_positive(-1);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message, "value -1: expected > 0");
+}
+
+TEST(ExpectedDeathTest, ValueOfErrorAborts) {
+  auto bad = parse_positive(0);
+  EXPECT_DEATH((void)bad.value(), "expected > 0");
+}
+
+}  // namespace
+}  // namespace autocast
