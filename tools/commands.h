@@ -1,0 +1,15 @@
+// One registration function per `autocast` subcommand; each lives in its own tools/cmd_*.cc.
+// A command's callback returns the process exit code via CLI::RuntimeError (0 ok, 1 failure,
+// 2 bad input), so errors print one line and exit with the right code.
+#pragma once
+
+namespace CLI { class App; }
+
+namespace autocast::tools {
+
+void add_scenario_commands(CLI::App& app);   // scenarios, run, runs          (issue 2)
+void add_lidar_command(CLI::App& app);       // lidar                         (issue 3)
+void add_channel_commands(CLI::App& app);    // channel pathloss, channel-study (issue 4)
+void add_bench_scheduler_command(CLI::App& app);  // bench-scheduler          (issue 5)
+
+}  // namespace autocast::tools
