@@ -1,1 +1,3 @@
-# scheduler: filled in by its issue
+# Placeholder until this module lands: an empty target so tools/ links.
+add_library(autocast_scheduler INTERFACE)
+target_link_libraries(autocast_scheduler INTERFACE autocast_core)

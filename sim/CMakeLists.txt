@@ -1,1 +1,3 @@
-# sim: filled in by its issue
+# Placeholder until this module lands: an empty target so tools/ links.
+add_library(autocast_sim INTERFACE)
+target_link_libraries(autocast_sim INTERFACE autocast_core)

@@ -1,1 +1,25 @@
-# tools: filled in by its issue
+# The `autocast` CLI: one cmd_*.cc per subcommand group, registered in main.cc.
+add_executable(autocast
+  main.cc
+  cmd_scenarios.cc
+  cmd_lidar.cc
+  cmd_channel.cc
+  cmd_bench_scheduler.cc)
+target_link_libraries(autocast PRIVATE
+  autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
+  autocast_scheduler autocast_results autocast_core
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(autocast PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}"
+  AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Benchmarks: every tools/bench/*.cc becomes build/tools/bench/<name> (Google Benchmark or a plain main).
+file(GLOB AUTOCAST_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
+foreach(src ${AUTOCAST_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  set_target_properties(bench_${name} PROPERTIES OUTPUT_NAME ${name} RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+  target_link_libraries(bench_${name} PRIVATE
+    autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
+    autocast_scheduler autocast_results autocast_core benchmark::benchmark nlohmann_json::nlohmann_json)
+  target_compile_definitions(bench_${name} PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
