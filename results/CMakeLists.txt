@@ -1,3 +1,19 @@
-# Placeholder until this module lands: an empty target so tools/ links.
-add_library(autocast_results INTERFACE)
-target_link_libraries(autocast_results INTERFACE autocast_core)
+# Results: metrics and outcome classification, the SQLite store, reports and regression compare.
+add_library(autocast_results
+  outcome.cc
+  params.cc
+  metrics.cc
+  store.cc
+  report.cc
+  regress.cc)
+target_link_libraries(autocast_results
+  PUBLIC autocast_core
+  PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
+# The report draws its PNGs with this matplotlib script (overridable at run time, see report.h).
+target_compile_definitions(autocast_results PRIVATE
+  AUTOCAST_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/results/plots/report.py")
+
+autocast_test(autocast_results_tests
+  SOURCES test/outcome_test.cc test/metrics_test.cc test/store_test.cc test/report_test.cc test/regress_test.cc
+  LIBS autocast_results SQLite::SQLite3
+  LABELS unit)

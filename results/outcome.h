@@ -1,0 +1,55 @@
+// The outcome of one run: crash / near-miss / deadlock / safe passage (chapter 4, Fig. 4.9) and the
+// figures the later stages add (reaction time, awareness, reward ratio, ...). Plain values that the
+// store writes and the report and regression read.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "sim/core/status.h"
+
+namespace autocast::results {
+
+// Declared in severity order: a larger value is a worse outcome (regression compares with <).
+enum class Outcome { kSafe = 0, kNearMiss = 1, kDeadlock = 2, kCrash = 3 };
+
+const char* outcome_name(Outcome o);                         // "safe", "near_miss", "deadlock", "crash"
+Expected<Outcome> parse_outcome(std::string_view name);      // inverse of outcome_name
+inline int severity(Outcome o) { return static_cast<int>(o); }
+
+// Where the ego first learned of the collider: its own LiDAR or an object shared over V2X.
+enum class AwarenessSource { kOwn, kShared };
+const char* awareness_source_name(AwarenessSource s);        // "own", "shared"
+Expected<AwarenessSource> parse_awareness_source(std::string_view name);
+
+struct RunResult {
+  Outcome outcome = Outcome::kSafe;
+  // Smallest box-to-box distance ego<->collider over the run; +inf when the two never coexisted.
+  double closest_distance_m = std::numeric_limits<double>::infinity();
+  std::optional<double> crash_time_s;           // first contact that counts as a crash
+
+  // Filled by later stages (planner, control/data plane); empty when the mode has no such figure.
+  std::optional<double> reaction_time_s;        // awareness of the collider to the last moment to brake
+  std::optional<double> aware_own_s;            // first time the ego's own sensors saw the collider
+  std::optional<double> aware_shared_s;         // first time a shared object of the collider arrived
+  std::optional<AwarenessSource> awareness_source;  // which of the two came first
+  std::optional<double> reward_ratio;           // scheduled reward / reward of everything requested
+  std::optional<double> object_loss_rate;       // scheduled object transmissions lost by the channel
+  std::optional<double> scheduled_latency_ms;   // mean decision-to-delivery time of delivered objects
+  std::optional<double> staleness_ms;           // mean age of shared objects when fused
+
+  bool operator==(const RunResult&) const = default;
+};
+
+// The outcome rule of chapter 4 (Sec. "Results"), worst first: any crash; else a deadlock (both
+// stopped without progress); else a near miss (closest distance strictly below near_miss_m, 2 m
+// in the chapter); else safe passage.
+struct ClassifyParams {
+  double near_miss_m = 2.0;  // chapter 4: "within 2m of each other"
+  bool operator==(const ClassifyParams&) const = default;
+};
+Outcome classify(bool crashed, bool deadlocked, double closest_distance_m, const ClassifyParams& params = {});
+
+}  // namespace autocast::results

@@ -1,0 +1,180 @@
+#!/usr/bin/env python3
+"""Draws the report figures of an autocast results store from the CSVs `autocast report --out DIR`
+writes: outcome fractions per scenario x mode (chapter 4, Fig. 4.9), reaction time and closest
+distance by collider speed (Fig. 4.10), and channel-study curves (crash / near-miss rate and reward
+ratio against each radio parameter that varies). Headless: matplotlib's Agg backend."""
+
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+OUTCOMES = ["crash", "deadlock", "near_miss", "safe"]
+COLOURS = {"crash": "#c0392b", "deadlock": "#8e44ad", "near_miss": "#f39c12", "safe": "#27ae60"}
+MODE_ORDER = ["none", "single", "autocast", "oracle"]
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(s):
+    try:
+        v = float(s)
+        return v if math.isfinite(v) else None
+    except (TypeError, ValueError):
+        return None
+
+
+def mode_key(m):
+    return (MODE_ORDER.index(m) if m in MODE_ORDER else len(MODE_ORDER), m)
+
+
+def plot_outcomes(rows, out):
+    """Fig. 4.9: one stacked bar per mode, grouped by scenario."""
+    if not rows:
+        return None
+    scenarios = sorted({r["scenario"] for r in rows})
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(3.2 * len(scenarios) + 1, 3.6), squeeze=False, sharey=True)
+    for ax, sc in zip(axes[0], scenarios):
+        mine = sorted((r for r in rows if r["scenario"] == sc), key=lambda r: mode_key(r["mode"]))
+        labels = [r["mode"] for r in mine]
+        bottom = [0.0] * len(mine)
+        for o in OUTCOMES:
+            vals = [100.0 * float(r[o + "_frac"]) for r in mine]
+            ax.bar(labels, vals, bottom=bottom, color=COLOURS[o], label=o.replace("_", "-"))
+            bottom = [b + v for b, v in zip(bottom, vals)]
+        for i, r in enumerate(mine):
+            ax.text(i, 101, "n=%s" % r["runs"], ha="center", va="bottom", fontsize=7)
+        ax.set_title(sc)
+        ax.set_ylim(0, 110)
+    axes[0][0].set_ylabel("configurations (%)")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="center right", fontsize=8)
+    fig.tight_layout(rect=(0, 0, 0.86, 1))
+    path = os.path.join(out, "outcomes.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_by_speed(runs, out):
+    """Fig. 4.10: per scenario, box plots of reaction time and closest distance by collider speed,
+    one box per mode side by side."""
+    key = "param.collider_speed_kmh"
+    runs = [r for r in runs if num(r.get(key)) is not None]
+    if not runs:
+        return None
+    scenarios = sorted({r["scenario"] for r in runs})
+    fig, axes = plt.subplots(len(scenarios), 2, figsize=(9, 2.8 * len(scenarios)), squeeze=False)
+    for row, sc in enumerate(scenarios):
+        mine = [r for r in runs if r["scenario"] == sc]
+        speeds = sorted({num(r[key]) for r in mine})
+        modes = sorted({r["mode"] for r in mine}, key=mode_key)
+        width = 0.8 / max(1, len(modes))
+        for col, (field, label) in enumerate([("reaction_time_s", "reaction time (s)"),
+                                              ("closest_distance_m", "closest distance (m)")]):
+            ax = axes[row][col]
+            for k, mode in enumerate(modes):
+                data, pos = [], []
+                for i, sp in enumerate(speeds):
+                    vals = [num(r[field]) for r in mine if r["mode"] == mode and num(r[key]) == sp]
+                    vals = [v for v in vals if v is not None]
+                    if vals:
+                        data.append(vals)
+                        pos.append(i + (k - (len(modes) - 1) / 2) * width)
+                if data:
+                    bp = ax.boxplot(data, positions=pos, widths=width * 0.9, patch_artist=True, manage_ticks=False)
+                    colour = "C%d" % k
+                    for patch in bp["boxes"]:
+                        patch.set_facecolor(colour)
+                        patch.set_alpha(0.6)
+                    ax.plot([], [], color=colour, linewidth=6, alpha=0.6, label=mode)
+            if field == "closest_distance_m":
+                ax.axhline(2.0, color="grey", linestyle="--", linewidth=0.8)  # near-miss threshold
+            ax.set_xticks(range(len(speeds)))
+            ax.set_xticklabels(["%g" % s for s in speeds])
+            ax.set_xlabel("collider speed (km/h)")
+            ax.set_ylabel(label)
+            ax.set_title(sc, fontsize=9)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = os.path.join(out, "reaction_closest_by_speed.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_channel(rows, out):
+    """Channel studies: crash / near-miss rate and reward ratio against each varying radio parameter."""
+    paths = []
+    for param in sorted({r["param"] for r in rows}):
+        mine = [r for r in rows if r["param"] == param]
+        numeric = all(num(r["numeric"]) is not None for r in mine)
+        values = sorted({r["value"] for r in mine}, key=(lambda v: float(v)) if numeric else None)
+        xs = {v: (float(v) if numeric else i) for i, v in enumerate(values)}
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.6))
+        groups = sorted({(r["scenario"], r["mode"]) for r in mine}, key=lambda g: (g[0], mode_key(g[1])))
+        for k, (sc, mode) in enumerate(groups):
+            g = sorted((r for r in mine if r["scenario"] == sc and r["mode"] == mode), key=lambda r: xs[r["value"]])
+            x = [xs[r["value"]] for r in g]
+            colour = "C%d" % k
+            a1.plot(x, [100 * float(r["crash_rate"]) for r in g], "-o", color=colour, label="%s/%s crash" % (sc, mode))
+            a1.plot(x, [100 * float(r["near_miss_rate"]) for r in g], "--s", color=colour,
+                    label="%s/%s near-miss" % (sc, mode))
+            rr = [(xi, num(r["reward_ratio_mean"])) for xi, r in zip(x, g) if num(r["reward_ratio_mean"]) is not None]
+            if rr:
+                a2.plot([p[0] for p in rr], [p[1] for p in rr], "-o", color=colour, label="%s/%s" % (sc, mode))
+        for ax in (a1, a2):
+            ax.set_xlabel(param)
+            if not numeric:
+                ax.set_xticks(range(len(values)))
+                ax.set_xticklabels(values)
+        a1.set_ylabel("runs (%)")
+        a1.set_title("crash / near-miss rate", fontsize=9)
+        a2.set_ylabel("reward ratio")
+        a2.set_title("mean reward ratio", fontsize=9)
+        a1.legend(fontsize=6)
+        if a2.get_legend_handles_labels()[0]:
+            a2.legend(fontsize=6)
+        fig.tight_layout()
+        path = os.path.join(out, "channel_%s.png" % param.replace(".", "_").replace("/", "_"))
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--csv-dir", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--list", help="write the PNG paths here, one a line")
+    args = ap.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    written = [
+        plot_outcomes(read_csv(os.path.join(args.csv_dir, "outcomes.csv")), args.out),
+        plot_by_speed(read_csv(os.path.join(args.csv_dir, "runs.csv")), args.out),
+    ]
+    written += plot_channel(read_csv(os.path.join(args.csv_dir, "channel.csv")), args.out)
+    written = [p for p in written if p]
+    if args.list:
+        with open(args.list, "w") as f:
+            f.write("".join(p + "\n" for p in written))
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,130 @@
+#include "results/regress.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "results/params.h"
+
+namespace autocast::results {
+namespace {
+
+struct Entry {
+  const RunRecord* run = nullptr;
+  const RunResult* result = nullptr;  // null for a failed run
+  std::string key;                    // configuration key without the program version
+  bool used = false;
+};
+
+std::string num(double v, const char* unit) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %s", v, unit);
+  return buf;
+}
+
+Expected<std::vector<Entry>> index(const StoreContents& c, const char* which) {
+  std::map<std::string, const RunResult*> results;
+  for (const auto& o : c.outcomes) results[o.run.run_id] = &o.result;
+  std::vector<Entry> out;
+  for (const auto& r : c.runs) {
+    auto params = canonical_params(r.params_json, {"program_version"});
+    if (!params.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + params.error().message};
+    Entry e;
+    e.run = &r;
+    const auto it = results.find(r.run_id);
+    e.result = it == results.end() ? nullptr : it->second;
+    e.key = r.scenario + " " + r.mode + " seed=" + std::to_string(r.seed) + " " + *params;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::vector<std::string> compare_one(const Entry& b, const Entry& c, const RegressOptions& opt) {
+  std::vector<std::string> why;
+  if (!b.result) return why;  // a baseline without an outcome cannot get worse
+  if (!c.result) {
+    why.push_back("candidate run failed: " + (c.run->error.empty() ? std::string("no outcome") : c.run->error));
+    return why;
+  }
+  const RunResult& rb = *b.result;
+  const RunResult& rc = *c.result;
+  if (severity(rc.outcome) > severity(rb.outcome))
+    why.push_back(std::string("outcome ") + outcome_name(rb.outcome) + " -> " + outcome_name(rc.outcome));
+  if (std::isfinite(rb.closest_distance_m) && rb.closest_distance_m - rc.closest_distance_m > opt.tol_distance_m)
+    why.push_back("closest distance " + num(rb.closest_distance_m, "m") + " -> " + num(rc.closest_distance_m, "m"));
+  if (rb.reaction_time_s) {
+    if (!rc.reaction_time_s) {
+      why.push_back("reaction time " + num(*rb.reaction_time_s, "s") + " -> none");
+    } else if (*rb.reaction_time_s - *rc.reaction_time_s > opt.tol_reaction_s) {
+      why.push_back("reaction time " + num(*rb.reaction_time_s, "s") + " -> " + num(*rc.reaction_time_s, "s"));
+    }
+  }
+  return why;
+}
+
+}  // namespace
+
+Expected<RegressReport> compare_stores(const StoreContents& baseline, const StoreContents& candidate,
+                                       const RegressOptions& options) {
+  auto base = index(baseline, "baseline");
+  if (!base.ok()) return base.error();
+  auto cand = index(candidate, "candidate");
+  if (!cand.ok()) return cand.error();
+  std::map<std::string, std::size_t> by_id, by_key;
+  for (std::size_t i = 0; i < cand->size(); ++i) {
+    by_id[(*cand)[i].run->run_id] = i;
+    by_key[(*cand)[i].key] = i;  // the latest run of a config wins (runs are in insertion order)
+  }
+  RegressReport rep;
+  for (const Entry& b : *base) {
+    std::optional<std::size_t> hit;
+    if (auto it = by_id.find(b.run->run_id); it != by_id.end() && !(*cand)[it->second].used) hit = it->second;
+    if (!hit)
+      if (auto it = by_key.find(b.key); it != by_key.end() && !(*cand)[it->second].used) hit = it->second;
+    if (!hit) {
+      rep.baseline_only.push_back(b.key);
+      continue;
+    }
+    Entry& c = (*cand)[*hit];
+    c.used = true;
+    ++rep.matched;
+    auto why = compare_one(b, c, options);
+    if (!why.empty()) rep.worse.push_back({b.key, b.run->run_id, c.run->run_id, std::move(why)});
+  }
+  for (const Entry& c : *cand)
+    if (!c.used) rep.candidate_only.push_back(c.key);
+  return rep;
+}
+
+Expected<RegressReport> regress_files(const std::string& baseline_path, const std::string& candidate_path,
+                                      const RegressOptions& options) {
+  auto b = Store::open(baseline_path, Store::Mode::kExisting);
+  if (!b.ok()) return Error{"baseline: " + b.error().message};
+  auto c = Store::open(candidate_path, Store::Mode::kExisting);
+  if (!c.ok()) return Error{"candidate: " + c.error().message};
+  auto bc = load_contents(*b);
+  if (!bc.ok()) return bc.error();
+  auto cc = load_contents(*c);
+  if (!cc.ok()) return cc.error();
+  return compare_stores(*bc, *cc, options);
+}
+
+std::string format_regress_text(const RegressReport& rep) {
+  std::ostringstream os;
+  for (const auto& f : rep.worse) {
+    os << "WORSE " << f.config << " [" << f.baseline_run_id;
+    if (f.candidate_run_id != f.baseline_run_id) os << " -> " << f.candidate_run_id;
+    os << "]:";
+    for (std::size_t i = 0; i < f.reasons.size(); ++i) os << (i ? ";" : "") << " " << f.reasons[i];
+    os << "\n";
+  }
+  for (const auto& k : rep.baseline_only) os << "missing in candidate: " << k << "\n";
+  for (const auto& k : rep.candidate_only) os << "new in candidate: " << k << "\n";
+  os << rep.matched << " matched, " << rep.worse.size() << " worse, " << rep.baseline_only.size()
+     << " missing in candidate, " << rep.candidate_only.size() << " new in candidate\n";
+  return os.str();
+}
+
+}  // namespace autocast::results

@@ -1,0 +1,49 @@
+// Regression compare of two results stores: match runs by configuration and list every one whose
+// outcome got worse (safe < near_miss < deadlock < crash), whose closest distance fell or whose
+// reaction time fell by more than a tolerance. The CLI exits 1 when any is worse, 0 otherwise.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "results/report.h"
+#include "results/store.h"
+#include "sim/core/status.h"
+
+namespace autocast::results {
+
+struct RegressOptions {
+  double tol_distance_m = 0.5;  // closest distance may fall by this much before it counts as worse
+  double tol_reaction_s = 0.5;  // same for the reaction time
+  bool operator==(const RegressOptions&) const = default;
+};
+
+struct RegressFinding {
+  std::string config;            // "scenario mode seed=N {params}"
+  std::string baseline_run_id;
+  std::string candidate_run_id;
+  std::vector<std::string> reasons;  // e.g. "outcome safe -> crash", "closest distance 4.20 m -> 2.10 m"
+  bool operator==(const RegressFinding&) const = default;
+};
+
+struct RegressReport {
+  int matched = 0;                         // baseline runs with a candidate of the same config
+  std::vector<std::string> baseline_only;  // configs the candidate did not run (listed, not failures)
+  std::vector<std::string> candidate_only;
+  std::vector<RegressFinding> worse;
+  bool any_worse() const { return !worse.empty(); }
+  bool operator==(const RegressReport&) const = default;
+};
+
+// Matches a baseline run to a candidate run with the same run_id, else with the same scenario,
+// mode, seed and params_json (canonicalised, without a program_version key): a new program version
+// that changes run ids still lines up. A candidate run that failed where the baseline succeeded is
+// worse; a reaction time that disappeared (the ego never became aware) is worse.
+Expected<RegressReport> compare_stores(const StoreContents& baseline, const StoreContents& candidate,
+                                       const RegressOptions& options = {});
+// Opens both files (kExisting: a missing file is an Error naming it) and compares them.
+Expected<RegressReport> regress_files(const std::string& baseline_path, const std::string& candidate_path,
+                                      const RegressOptions& options = {});
+std::string format_regress_text(const RegressReport& report);
+
+}  // namespace autocast::results

@@ -1,0 +1,332 @@
+#include "results/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "results/params.h"
+
+namespace autocast::results {
+namespace {
+
+// Modes in the order the chapter presents them; unknown modes sort after, alphabetically.
+int mode_rank(const std::string& m) {
+  static const char* const kOrder[] = {"none", "single", "autocast", "oracle"};
+  for (int i = 0; i < 4; ++i)
+    if (m == kOrder[i]) return i;
+  return 4;
+}
+
+std::string fmt(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+std::string fmt(const std::optional<double>& v, int digits) { return v ? fmt(*v, digits) : std::string(); }
+std::string pct(double f) { return fmt(100.0 * f, 1) + "%"; }
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string pad(const std::string& s, std::size_t w, bool left = true) {
+  if (s.size() >= w) return s;
+  return left ? s + std::string(w - s.size(), ' ') : std::string(w - s.size(), ' ') + s;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct Acc {
+  int n = 0;
+  double sum = 0.0;
+  std::optional<double> min, max;
+  void add(double v) {
+    ++n;
+    sum += v;
+    min = min ? std::min(*min, v) : v;
+    max = max ? std::max(*max, v) : v;
+  }
+  std::optional<double> mean() const { return n ? std::optional<double>(sum / n) : std::nullopt; }
+};
+
+}  // namespace
+
+Expected<StoreContents> load_contents(const Store& store) {
+  auto runs = store.list_runs();
+  if (!runs.ok()) return runs.error();
+  auto outcomes = store.load_outcomes();
+  if (!outcomes.ok()) return outcomes.error();
+  return StoreContents{std::move(runs).value(), std::move(outcomes).value()};
+}
+
+double OutcomeCounts::fraction(Outcome o) const {
+  if (runs == 0) return 0.0;
+  const int k = o == Outcome::kCrash ? crash : o == Outcome::kNearMiss ? near_miss : o == Outcome::kDeadlock ? deadlock : safe;
+  return static_cast<double>(k) / runs;
+}
+
+Expected<Report> build_report(const StoreContents& contents) {
+  Report rep;
+  rep.runs_total = static_cast<int>(contents.runs.size());
+  for (const auto& r : contents.runs)
+    if (r.status == RunStatus::kFailed) ++rep.runs_failed;
+
+  using Key = std::tuple<std::string, int, std::string>;  // scenario, mode rank, mode
+  auto key_of = [](const RunRecord& r) { return Key{r.scenario, mode_rank(r.mode), r.mode}; };
+
+  std::map<Key, OutcomeCounts> counts;
+  std::map<std::pair<Key, double>, std::pair<Acc, Acc>> speed;  // reaction, closest
+  std::vector<std::map<std::string, ParamValue>> params;
+  params.reserve(contents.outcomes.size());
+  for (const auto& row : contents.outcomes) {
+    auto p = flatten_params(row.run.params_json);
+    if (!p.ok()) return Error{"run '" + row.run.run_id + "': " + p.error().message};
+    params.push_back(std::move(p).value());
+
+    auto& c = counts[key_of(row.run)];
+    c.scenario = row.run.scenario;
+    c.mode = row.run.mode;
+    ++c.runs;
+    switch (row.result.outcome) {
+      case Outcome::kCrash: ++c.crash; break;
+      case Outcome::kNearMiss: ++c.near_miss; break;
+      case Outcome::kDeadlock: ++c.deadlock; break;
+      case Outcome::kSafe: ++c.safe; break;
+    }
+    const auto it = params.back().find("collider_speed_kmh");
+    if (it != params.back().end() && it->second.number) {
+      auto& acc = speed[{key_of(row.run), *it->second.number}];
+      if (row.result.reaction_time_s) acc.first.add(*row.result.reaction_time_s);
+      if (std::isfinite(row.result.closest_distance_m)) acc.second.add(row.result.closest_distance_m);
+    }
+  }
+  for (auto& [k, c] : counts) rep.outcomes.push_back(c);
+
+  // Runs per speed group (every run, even those without reaction time or coexistence).
+  std::map<std::pair<Key, double>, int> speed_runs;
+  for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+    const auto it = params[i].find("collider_speed_kmh");
+    if (it != params[i].end() && it->second.number) ++speed_runs[{key_of(contents.outcomes[i].run), *it->second.number}];
+  }
+  for (const auto& [k, acc] : speed) {
+    SpeedStats s;
+    s.scenario = std::get<0>(k.first);
+    s.mode = std::get<2>(k.first);
+    s.collider_speed_kmh = k.second;
+    s.runs = speed_runs[k];
+    s.with_reaction = acc.first.n;
+    s.reaction_mean_s = acc.first.mean();
+    s.reaction_min_s = acc.first.min;
+    s.reaction_max_s = acc.first.max;
+    s.with_closest = acc.second.n;
+    s.closest_mean_m = acc.second.mean();
+    s.closest_min_m = acc.second.min;
+    rep.by_speed.push_back(s);
+  }
+
+  // Channel studies: radio.* parameters that take more than one value across the store.
+  std::map<std::string, std::set<std::string>> radio_values;
+  for (const auto& p : params)
+    for (const auto& [name, v] : p)
+      if (name.rfind("radio.", 0) == 0) radio_values[name].insert(v.text);
+  for (const auto& [name, values] : radio_values) {
+    if (values.size() < 2) continue;
+    rep.radio_params.push_back(name);
+    struct Group {
+      ChannelPoint point;
+      int crash = 0, near = 0;
+      Acc reward;
+    };
+    // Sort numerically when the value is a number: 2 < 10, not "10" < "2".
+    using CKey = std::tuple<int, double, std::string, Key>;
+    std::map<CKey, Group> groups;
+    for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+      const auto it = params[i].find(name);
+      if (it == params[i].end()) continue;
+      const auto& row = contents.outcomes[i];
+      const ParamValue& v = it->second;
+      auto& g = groups[{v.number ? 0 : 1, v.number.value_or(0.0), v.text, key_of(row.run)}];
+      g.point.param = name;
+      g.point.value = v.text;
+      g.point.numeric = v.number;
+      g.point.scenario = row.run.scenario;
+      g.point.mode = row.run.mode;
+      ++g.point.runs;
+      if (row.result.outcome == Outcome::kCrash) ++g.crash;
+      if (row.result.outcome == Outcome::kNearMiss) ++g.near;
+      if (row.result.reward_ratio) g.reward.add(*row.result.reward_ratio);
+    }
+    for (auto& [k, g] : groups) {
+      g.point.crash_rate = static_cast<double>(g.crash) / g.point.runs;
+      g.point.near_miss_rate = static_cast<double>(g.near) / g.point.runs;
+      g.point.reward_ratio_mean = g.reward.mean();
+      rep.channel.push_back(g.point);
+    }
+  }
+  return rep;
+}
+
+std::string format_report_text(const Report& rep) {
+  std::ostringstream os;
+  os << "runs: " << rep.runs_total << " (" << rep.runs_failed << " failed)\n\n";
+  os << "Outcomes per scenario x mode (fraction of runs, as chapter 4 Fig. 4.9)\n";
+  os << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false) << pad("crash", 9, false)
+     << pad("near_miss", 11, false) << pad("deadlock", 10, false) << pad("safe", 9, false) << "\n";
+  for (const auto& c : rep.outcomes) {
+    os << pad(c.scenario, 22) << pad(c.mode, 10) << pad(std::to_string(c.runs), 6, false)
+       << pad(pct(c.fraction(Outcome::kCrash)), 9, false) << pad(pct(c.fraction(Outcome::kNearMiss)), 11, false)
+       << pad(pct(c.fraction(Outcome::kDeadlock)), 10, false) << pad(pct(c.fraction(Outcome::kSafe)), 9, false) << "\n";
+  }
+  if (!rep.by_speed.empty()) {
+    os << "\nReaction time and closest distance by collider speed (as Fig. 4.10)\n";
+    os << pad("scenario", 22) << pad("mode", 10) << pad("km/h", 6, false) << pad("runs", 6, false)
+       << pad("react_n", 9, false) << pad("react_mean_s", 14, false) << pad("react_min_s", 13, false)
+       << pad("react_max_s", 13, false) << pad("closest_mean_m", 16, false) << pad("closest_min_m", 15, false) << "\n";
+    for (const auto& s : rep.by_speed) {
+      auto opt = [](const std::optional<double>& v, int d) { return v ? fmt(*v, d) : std::string("-"); };
+      os << pad(s.scenario, 22) << pad(s.mode, 10) << pad(fmt(s.collider_speed_kmh, 0), 6, false)
+         << pad(std::to_string(s.runs), 6, false) << pad(std::to_string(s.with_reaction), 9, false)
+         << pad(opt(s.reaction_mean_s, 2), 14, false) << pad(opt(s.reaction_min_s, 2), 13, false)
+         << pad(opt(s.reaction_max_s, 2), 13, false) << pad(opt(s.closest_mean_m, 2), 16, false)
+         << pad(opt(s.closest_min_m, 2), 15, false) << "\n";
+    }
+  }
+  for (const auto& param : rep.radio_params) {
+    os << "\nChannel study: " << param << "\n";
+    os << pad("value", 12) << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false)
+       << pad("crash", 9, false) << pad("near_miss", 11, false) << pad("reward_ratio", 14, false) << "\n";
+    for (const auto& p : rep.channel) {
+      if (p.param != param) continue;
+      os << pad(p.value, 12) << pad(p.scenario, 22) << pad(p.mode, 10) << pad(std::to_string(p.runs), 6, false)
+         << pad(pct(p.crash_rate), 9, false) << pad(pct(p.near_miss_rate), 11, false)
+         << pad(p.reward_ratio_mean ? fmt(*p.reward_ratio_mean, 3) : "-", 14, false) << "\n";
+    }
+  }
+  return os.str();
+}
+
+Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents& contents, const std::string& out_dir,
+                                         const ReportOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir)) return Error{"report output directory '" + out_dir + "' cannot be created: " + ec.message()};
+  ReportFiles files;
+  auto write = [&](const std::string& name, const std::string& text) -> Status {
+    const std::string path = (fs::path(out_dir) / name).string();
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) return Error{"cannot write report file '" + path + "'"};
+    files.csvs.push_back(path);
+    return ok_status();
+  };
+
+  std::ostringstream oc;
+  oc << "scenario,mode,runs,crash,near_miss,deadlock,safe,crash_frac,near_miss_frac,deadlock_frac,safe_frac\n";
+  for (const auto& c : rep.outcomes)
+    oc << csv_field(c.scenario) << ',' << csv_field(c.mode) << ',' << c.runs << ',' << c.crash << ',' << c.near_miss
+       << ',' << c.deadlock << ',' << c.safe << ',' << fmt(c.fraction(Outcome::kCrash), 6) << ','
+       << fmt(c.fraction(Outcome::kNearMiss), 6) << ',' << fmt(c.fraction(Outcome::kDeadlock), 6) << ','
+       << fmt(c.fraction(Outcome::kSafe), 6) << '\n';
+  if (auto s = write("outcomes.csv", oc.str()); !s.ok()) return s.error();
+
+  std::ostringstream os;
+  os << "scenario,mode,collider_speed_kmh,runs,with_reaction,reaction_mean_s,reaction_min_s,reaction_max_s,"
+        "with_closest,closest_mean_m,closest_min_m\n";
+  for (const auto& s : rep.by_speed)
+    os << csv_field(s.scenario) << ',' << csv_field(s.mode) << ',' << fmt(s.collider_speed_kmh, 3) << ',' << s.runs
+       << ',' << s.with_reaction << ',' << fmt(s.reaction_mean_s, 6) << ',' << fmt(s.reaction_min_s, 6) << ','
+       << fmt(s.reaction_max_s, 6) << ',' << s.with_closest << ',' << fmt(s.closest_mean_m, 6) << ','
+       << fmt(s.closest_min_m, 6) << '\n';
+  if (auto s = write("by_speed.csv", os.str()); !s.ok()) return s.error();
+
+  std::ostringstream ch;
+  ch << "param,value,numeric,scenario,mode,runs,crash_rate,near_miss_rate,reward_ratio_mean\n";
+  for (const auto& p : rep.channel)
+    ch << csv_field(p.param) << ',' << csv_field(p.value) << ',' << fmt(p.numeric, 6) << ',' << csv_field(p.scenario)
+       << ',' << csv_field(p.mode) << ',' << p.runs << ',' << fmt(p.crash_rate, 6) << ',' << fmt(p.near_miss_rate, 6)
+       << ',' << fmt(p.reward_ratio_mean, 6) << '\n';
+  if (auto s = write("channel.csv", ch.str()); !s.ok()) return s.error();
+
+  // One row per run with every parameter as a param.<key> column: what the box plots and pandas read.
+  std::vector<std::map<std::string, ParamValue>> params;
+  std::set<std::string> keys;
+  for (const auto& row : contents.outcomes) {
+    auto p = flatten_params(row.run.params_json);
+    if (!p.ok()) return Error{"run '" + row.run.run_id + "': " + p.error().message};
+    for (const auto& [k, v] : *p) keys.insert(k);
+    params.push_back(std::move(p).value());
+  }
+  std::ostringstream orun;
+  orun << "run_id,scenario,mode,seed,outcome,closest_distance_m,crash_time_s,reaction_time_s,aware_own_s,"
+          "aware_shared_s,awareness_source,reward_ratio,object_loss_rate,scheduled_latency_ms,staleness_ms,wall_s,sim_s";
+  for (const auto& k : keys) orun << ',' << csv_field("param." + k);
+  orun << '\n';
+  for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+    const auto& run = contents.outcomes[i].run;
+    const auto& r = contents.outcomes[i].result;
+    orun << csv_field(run.run_id) << ',' << csv_field(run.scenario) << ',' << csv_field(run.mode) << ',' << run.seed
+         << ',' << outcome_name(r.outcome) << ','
+         << (std::isfinite(r.closest_distance_m) ? fmt(r.closest_distance_m, 6) : std::string()) << ','
+         << fmt(r.crash_time_s, 6) << ',' << fmt(r.reaction_time_s, 6) << ',' << fmt(r.aware_own_s, 6) << ','
+         << fmt(r.aware_shared_s, 6) << ',' << (r.awareness_source ? awareness_source_name(*r.awareness_source) : "")
+         << ',' << fmt(r.reward_ratio, 6) << ',' << fmt(r.object_loss_rate, 6) << ',' << fmt(r.scheduled_latency_ms, 6)
+         << ',' << fmt(r.staleness_ms, 6) << ',' << fmt(run.wall_s, 6) << ',' << fmt(run.sim_s, 6);
+    for (const auto& k : keys) {
+      const auto it = params[i].find(k);
+      orun << ',' << (it == params[i].end() ? std::string() : csv_field(it->second.text));
+    }
+    orun << '\n';
+  }
+  if (auto s = write("runs.csv", orun.str()); !s.ok()) return s.error();
+
+  if (!options.plots) {
+    files.plot_note = "plots not requested";
+    return files;
+  }
+  std::string script = options.plot_script;
+  if (script.empty()) {
+    const char* env = std::getenv("AUTOCAST_REPORT_SCRIPT");
+    script = env && *env ? env : AUTOCAST_REPORT_SCRIPT;
+  }
+  if (!fs::exists(script)) {
+    files.plot_note = "plot script '" + script + "' not found (set AUTOCAST_REPORT_SCRIPT): wrote the CSVs only";
+    return files;
+  }
+  const std::string probe = shell_quote(options.python) + " -c 'import matplotlib' >/dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0) {
+    files.plot_note = "'" + options.python + "' with matplotlib not available (install python3-matplotlib): wrote the CSVs only";
+    return files;
+  }
+  const std::string listing = (fs::path(out_dir) / ".plots.txt").string();
+  const std::string cmd = shell_quote(options.python) + " " + shell_quote(script) + " --csv-dir " + shell_quote(out_dir) +
+                          " --out " + shell_quote(out_dir) + " --list " + shell_quote(listing);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) return Error{"plot script '" + script + "' failed (exit status " + std::to_string(rc) + "): " + cmd};
+  std::ifstream in(listing);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) files.pngs.push_back(line);
+  in.close();
+  fs::remove(listing, ec);
+  return files;
+}
+
+}  // namespace autocast::results

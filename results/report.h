@@ -1,0 +1,98 @@
+// Reports over a results store: the outcome table per scenario x mode (chapter 4, Fig. 4.9),
+// reaction time and closest distance by collider speed (Fig. 4.10), and for channel studies the
+// crash / near-miss rate and reward ratio against each radio parameter that varies. As text,
+// CSV, and PNG plots drawn by results/plots/report.py (python3 + matplotlib, Agg backend).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "results/store.h"
+#include "sim/core/status.h"
+
+namespace autocast::results {
+
+// Every run of a store with its outcome where it has one (the input of reports and regression).
+struct StoreContents {
+  std::vector<RunRecord> runs;       // all runs, failed ones too, in insertion order
+  std::vector<OutcomeRow> outcomes;  // runs with an outcome
+  bool operator==(const StoreContents&) const = default;
+};
+Expected<StoreContents> load_contents(const Store& store);
+
+struct OutcomeCounts {
+  std::string scenario;
+  std::string mode;
+  int runs = 0;        // runs with an outcome
+  int crash = 0;
+  int near_miss = 0;
+  int deadlock = 0;
+  int safe = 0;
+  double fraction(Outcome o) const;  // 0 when runs == 0
+  bool operator==(const OutcomeCounts&) const = default;
+};
+
+// Fig. 4.10: one row per scenario x mode x collider speed (params key collider_speed_kmh).
+struct SpeedStats {
+  std::string scenario;
+  std::string mode;
+  double collider_speed_kmh = 0.0;
+  int runs = 0;
+  int with_reaction = 0;                  // runs that have a reaction time
+  std::optional<double> reaction_mean_s;  // over runs with a reaction time
+  std::optional<double> reaction_min_s;
+  std::optional<double> reaction_max_s;
+  int with_closest = 0;                   // runs where ego and collider coexisted
+  std::optional<double> closest_mean_m;
+  std::optional<double> closest_min_m;
+  bool operator==(const SpeedStats&) const = default;
+};
+
+// Channel studies: one row per varying radio.* parameter x value x scenario x mode.
+struct ChannelPoint {
+  std::string param;                 // e.g. radio.bandwidth_mbps
+  std::string value;                 // as written
+  std::optional<double> numeric;     // when the value is a number
+  std::string scenario;
+  std::string mode;
+  int runs = 0;
+  double crash_rate = 0.0;
+  double near_miss_rate = 0.0;
+  std::optional<double> reward_ratio_mean;
+  bool operator==(const ChannelPoint&) const = default;
+};
+
+struct Report {
+  int runs_total = 0;
+  int runs_failed = 0;
+  std::vector<OutcomeCounts> outcomes;   // sorted by scenario, then mode (none, single, autocast, oracle, others)
+  std::vector<SpeedStats> by_speed;      // sorted by scenario, mode, speed
+  std::vector<std::string> radio_params; // radio.* keys taking more than one value
+  std::vector<ChannelPoint> channel;     // sorted by param, value (numeric order when numeric), scenario, mode
+  bool operator==(const Report&) const = default;
+};
+
+// Error when a run's params_json cannot be read (names the run id).
+Expected<Report> build_report(const StoreContents& contents);
+std::string format_report_text(const Report& report);
+
+struct ReportOptions {
+  std::string python = "python3";
+  // Empty: $AUTOCAST_REPORT_SCRIPT if set, else results/plots/report.py of the source tree.
+  std::string plot_script;
+  bool plots = true;  // false: CSVs only
+};
+
+struct ReportFiles {
+  std::vector<std::string> csvs;   // outcomes.csv, by_speed.csv, channel.csv, runs.csv
+  std::vector<std::string> pngs;   // what the plot script wrote
+  std::string plot_note;           // why plots were skipped ("" when drawn)
+};
+
+// Writes the CSVs into out_dir (created if missing) and, when python3 with matplotlib is there,
+// the PNGs. Missing python/matplotlib is not an error (plot_note says so); a failing script is.
+Expected<ReportFiles> write_report_files(const Report& report, const StoreContents& contents,
+                                         const std::string& out_dir, const ReportOptions& options = {});
+
+}  // namespace autocast::results

@@ -1,0 +1,619 @@
+#include "results/store.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+namespace autocast::results {
+namespace {
+
+// Ordered migrations; migration k brings a store from version k-1 to k. Never edit a shipped
+// migration: add a new one.
+struct Migration {
+  int version;
+  const char* description;
+  const char* sql;
+};
+
+constexpr Migration kMigrations[] = {
+    {1, "runs, outcomes, series, schedules, deliveries", R"sql(
+CREATE TABLE runs (
+  run_id TEXT PRIMARY KEY NOT NULL,
+  scenario TEXT NOT NULL,
+  mode TEXT NOT NULL,
+  params_json TEXT NOT NULL CHECK (json_valid(params_json)),
+  seed INTEGER NOT NULL,
+  program_version TEXT NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('ok', 'failed')),
+  error TEXT NOT NULL,
+  wall_s REAL NOT NULL,
+  sim_s REAL NOT NULL,
+  created INTEGER NOT NULL
+);
+CREATE TABLE outcomes (
+  run_id TEXT PRIMARY KEY NOT NULL,
+  outcome TEXT NOT NULL CHECK (outcome IN ('safe', 'near_miss', 'deadlock', 'crash')),
+  closest_distance_m REAL,
+  crash_time_s REAL,
+  reaction_time_s REAL,
+  aware_own_s REAL,
+  aware_shared_s REAL,
+  awareness_source TEXT CHECK (awareness_source IS NULL OR awareness_source IN ('own', 'shared')),
+  reward_ratio REAL,
+  object_loss_rate REAL,
+  scheduled_latency_ms REAL,
+  staleness_ms REAL
+);
+CREATE TABLE series (
+  run_id TEXT NOT NULL,
+  t_s REAL NOT NULL,
+  actor TEXT NOT NULL,
+  x_m REAL NOT NULL,
+  y_m REAL NOT NULL,
+  heading_rad REAL NOT NULL,
+  speed_mps REAL NOT NULL
+);
+CREATE TABLE schedules (
+  run_id TEXT NOT NULL,
+  t_s REAL NOT NULL,
+  frame INTEGER NOT NULL,
+  sender TEXT NOT NULL,
+  object INTEGER NOT NULL,
+  receivers TEXT NOT NULL CHECK (json_valid(receivers)),
+  reward REAL NOT NULL
+);
+CREATE TABLE deliveries (
+  run_id TEXT NOT NULL,
+  t_s REAL NOT NULL,
+  sender TEXT NOT NULL,
+  receiver TEXT NOT NULL,
+  object INTEGER NOT NULL,
+  bytes INTEGER NOT NULL,
+  delivered INTEGER NOT NULL CHECK (delivered IN (0, 1)),
+  latency_ms REAL
+);
+)sql"},
+    {2, "per-run indexes on the child tables", R"sql(
+CREATE INDEX series_run ON series (run_id);
+CREATE INDEX schedules_run ON schedules (run_id);
+CREATE INDEX deliveries_run ON deliveries (run_id);
+CREATE INDEX runs_created ON runs (created);
+)sql"},
+};
+
+Error sql_error(const std::string& path, sqlite3* db, const std::string& what) {
+  return Error{"results database '" + path + "': " + what + ": " + (db ? sqlite3_errmsg(db) : "out of memory")};
+}
+
+// A prepared statement; finalized on scope exit.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const char* sql) : db_(db) { rc_ = sqlite3_prepare_v2(db, sql, -1, &s_, nullptr); }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+
+  bool ok() const { return rc_ == SQLITE_OK || rc_ == SQLITE_ROW || rc_ == SQLITE_DONE; }
+  void bind(int i, const std::string& v) {
+    if (ok()) rc_ = sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  }
+  void bind(int i, std::int64_t v) { if (ok()) rc_ = sqlite3_bind_int64(s_, i, v); }
+  // NaN binds as NULL in SQLite, which a NOT NULL column then rejects: bad numbers never get in.
+  void bind(int i, double v) { if (ok()) rc_ = sqlite3_bind_double(s_, i, v); }
+  void bind(int i, const std::optional<double>& v) {
+    if (!ok()) return;
+    rc_ = v ? sqlite3_bind_double(s_, i, *v) : sqlite3_bind_null(s_, i);
+  }
+  void bind_null(int i) { if (ok()) rc_ = sqlite3_bind_null(s_, i); }
+  // Returns true while rows come; check ok() afterwards.
+  bool step() {
+    if (!ok()) return false;
+    rc_ = sqlite3_step(s_);
+    return rc_ == SQLITE_ROW;
+  }
+  void reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+    rc_ = SQLITE_OK;
+  }
+  std::string text(int c) const {
+    const auto* p = sqlite3_column_text(s_, c);
+    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(s_, c)))
+             : std::string();
+  }
+  std::int64_t int64(int c) const { return sqlite3_column_int64(s_, c); }
+  double real(int c) const { return sqlite3_column_double(s_, c); }
+  bool is_null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
+  std::optional<double> opt_real(int c) const { return is_null(c) ? std::nullopt : std::optional<double>(real(c)); }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+  int rc_ = SQLITE_OK;
+};
+
+Status exec(const std::string& path, sqlite3* db, const char* sql, const std::string& what) {
+  char* msg = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &msg) != SQLITE_OK) {
+    Error e{"results database '" + path + "': " + what + ": " + (msg ? msg : sqlite3_errmsg(db))};
+    sqlite3_free(msg);
+    return e;
+  }
+  return ok_status();
+}
+
+// Rolls back unless commit() succeeded: every early return of a writer leaves the file untouched.
+class Transaction {
+ public:
+  Transaction(const std::string& path, sqlite3* db) : path_(path), db_(db) {}
+  ~Transaction() {
+    if (open_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  Status begin() {
+    auto s = exec(path_, db_, "BEGIN IMMEDIATE", "cannot start a transaction");
+    open_ = s.ok();
+    return s;
+  }
+  Status commit() {
+    auto s = exec(path_, db_, "COMMIT", "cannot commit");
+    if (s.ok()) open_ = false;
+    return s;
+  }
+
+ private:
+  const std::string& path_;
+  sqlite3* db_;
+  bool open_ = false;
+};
+
+Expected<bool> table_exists(const std::string& path, sqlite3* db, const char* table) {
+  Stmt s(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1");
+  s.bind(1, std::string(table));
+  const bool found = s.step();
+  if (!s.ok()) return sql_error(path, db, "cannot read the schema");
+  return found;
+}
+
+Expected<int> read_version(const std::string& path, sqlite3* db) {
+  Stmt s(db, "SELECT COALESCE(MAX(version), 0) FROM schema_version");
+  if (!s.step()) return sql_error(path, db, "cannot read schema_version");
+  return static_cast<int>(s.int64(0));
+}
+
+Status migrate(const std::string& path, sqlite3* db) {
+  Transaction tx(path, db);
+  if (auto s = tx.begin(); !s.ok()) return s;
+  if (auto s = exec(path, db,
+                    "CREATE TABLE IF NOT EXISTS schema_version (version INTEGER PRIMARY KEY NOT NULL, "
+                    "description TEXT NOT NULL)",
+                    "cannot create schema_version");
+      !s.ok())
+    return s;
+  auto current = read_version(path, db);
+  if (!current.ok()) return current.error();
+  if (*current > Store::latest_schema_version())
+    return Error{"results database '" + path + "' has schema version " + std::to_string(*current) +
+                 ", newer than this program's " + std::to_string(Store::latest_schema_version()) +
+                 ": use a newer autocast"};
+  for (const Migration& m : kMigrations) {
+    if (m.version <= *current) continue;
+    if (auto s = exec(path, db, m.sql, "migration " + std::to_string(m.version) + " failed"); !s.ok()) return s;
+    Stmt ins(db, "INSERT INTO schema_version (version, description) VALUES (?1, ?2)");
+    ins.bind(1, static_cast<std::int64_t>(m.version));
+    ins.bind(2, std::string(m.description));
+    ins.step();
+    if (!ins.ok()) return sql_error(path, db, "cannot record migration " + std::to_string(m.version));
+  }
+  return tx.commit();
+}
+
+std::optional<double> finite_or_null(double v) {
+  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+}
+
+constexpr const char* kRunColumns =
+    "r.run_id, r.scenario, r.mode, r.params_json, r.seed, r.program_version, r.status, r.error, "
+    "r.wall_s, r.sim_s, r.created";
+
+Expected<RunRecord> read_run(const std::string& path, const Stmt& s, sqlite3* db) {
+  RunRecord r;
+  r.run_id = s.text(0);
+  r.scenario = s.text(1);
+  r.mode = s.text(2);
+  r.params_json = s.text(3);
+  r.seed = static_cast<std::uint64_t>(s.int64(4));
+  r.program_version = s.text(5);
+  const std::string status = s.text(6);
+  if (status == "ok") {
+    r.status = RunStatus::kOk;
+  } else if (status == "failed") {
+    r.status = RunStatus::kFailed;
+  } else {
+    return sql_error(path, db, "run '" + r.run_id + "' has status '" + status + "', expected ok or failed");
+  }
+  r.error = s.text(7);
+  r.wall_s = s.real(8);
+  r.sim_s = s.real(9);
+  r.created = s.int64(10);
+  return r;
+}
+
+}  // namespace
+
+const char* run_status_name(RunStatus s) { return s == RunStatus::kOk ? "ok" : "failed"; }
+
+int Store::latest_schema_version() { return kMigrations[std::size(kMigrations) - 1].version; }
+
+Store::Store(std::string path, sqlite3* db) : path_(std::move(path)), db_(db) {}
+Store::Store(Store&& o) noexcept : path_(std::move(o.path_)), db_(std::exchange(o.db_, nullptr)) {}
+Store& Store::operator=(Store&& o) noexcept {
+  if (this != &o) {
+    close();
+    path_ = std::move(o.path_);
+    db_ = std::exchange(o.db_, nullptr);
+  }
+  return *this;
+}
+Store::~Store() { close(); }
+void Store::close() {
+  if (db_) sqlite3_close(db_);
+  db_ = nullptr;
+}
+
+Expected<Store> Store::open(const std::string& path, Mode mode) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool exists = fs::exists(path, ec);
+  if (mode == Mode::kExisting && !exists)
+    return Error{"results database '" + path + "' does not exist"};
+  if (exists && !fs::is_regular_file(path, ec))
+    return Error{"results database '" + path + "' is not a regular file"};
+
+  int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
+  if (mode == Mode::kCreate) flags |= SQLITE_OPEN_CREATE;
+  sqlite3* raw = nullptr;
+  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  bool read_only = false;
+  if (rc != SQLITE_OK && mode == Mode::kExisting) {
+    // A store we may only read (e.g. a committed baseline on a read-only mount).
+    sqlite3_close(raw);
+    raw = nullptr;
+    rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr);
+    read_only = true;
+  }
+  Store store(path, raw);  // closes raw on every return below
+  if (rc != SQLITE_OK) return sql_error(path, raw, "cannot open");
+  // Sweep workers are separate processes writing the same file: wait for the lock, do not fail.
+  sqlite3_busy_timeout(raw, 30000);
+
+  if (mode == Mode::kExisting) {
+    auto has = table_exists(path, raw, "schema_version");
+    if (!has.ok()) return has.error();
+    if (!*has) return Error{"results database '" + path + "' is not an autocast results store (no schema_version table)"};
+  }
+  if (!read_only) {
+    {
+      Stmt wal(raw, "PRAGMA journal_mode = WAL");
+      if (!wal.step()) return sql_error(path, raw, "cannot switch to WAL mode");
+    }
+    // WAL + NORMAL survives a killed process (only power loss may drop the last commit).
+    if (auto s = exec(path, raw, "PRAGMA synchronous = NORMAL", "cannot set synchronous"); !s.ok()) return s.error();
+    if (auto s = migrate(path, raw); !s.ok()) return s.error();
+  } else {
+    auto v = read_version(path, raw);
+    if (!v.ok()) return v.error();
+    if (*v != latest_schema_version())
+      return Error{"results database '" + path + "' is read-only with schema version " + std::to_string(*v) +
+                   ", expected " + std::to_string(latest_schema_version())};
+  }
+  return store;
+}
+
+Expected<int> Store::schema_version() const { return read_version(path_, db_); }
+
+Expected<std::string> Store::journal_mode() const {
+  Stmt s(db_, "PRAGMA journal_mode");
+  if (!s.step()) return sql_error(path_, db_, "cannot read journal_mode");
+  return s.text(0);
+}
+
+Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& result,
+                        const std::vector<SeriesRow>& series, const std::vector<ScheduleRow>& schedules,
+                        const std::vector<DeliveryRow>& deliveries) {
+  if (run.run_id.empty()) return Error{"results database '" + path_ + "': a run needs a non-empty run_id"};
+  Transaction tx(path_, db_);
+  if (auto s = tx.begin(); !s.ok()) return s;
+  const std::string where = "run '" + run.run_id + "'";
+
+  for (const char* sql : {"DELETE FROM outcomes WHERE run_id = ?1", "DELETE FROM series WHERE run_id = ?1",
+                          "DELETE FROM schedules WHERE run_id = ?1", "DELETE FROM deliveries WHERE run_id = ?1"}) {
+    Stmt del(db_, sql);
+    del.bind(1, run.run_id);
+    del.step();
+    if (!del.ok()) return sql_error(path_, db_, "cannot replace " + where);
+  }
+  {
+    Stmt s(db_,
+           "INSERT OR REPLACE INTO runs (run_id, scenario, mode, params_json, seed, program_version, status, "
+           "error, wall_s, sim_s, created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+           "(SELECT COALESCE(MAX(created), 0) + 1 FROM runs))");
+    s.bind(1, run.run_id);
+    s.bind(2, run.scenario);
+    s.bind(3, run.mode);
+    s.bind(4, run.params_json);
+    s.bind(5, static_cast<std::int64_t>(run.seed));
+    s.bind(6, run.program_version);
+    s.bind(7, std::string(run_status_name(run.status)));
+    s.bind(8, run.error);
+    s.bind(9, run.wall_s);
+    s.bind(10, run.sim_s);
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write " + where + " to table runs");
+  }
+  if (result) {
+    Stmt s(db_,
+           "INSERT INTO outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
+           "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
+           "scheduled_latency_ms, staleness_ms) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+    s.bind(1, run.run_id);
+    s.bind(2, std::string(outcome_name(result->outcome)));
+    s.bind(3, finite_or_null(result->closest_distance_m));
+    s.bind(4, result->crash_time_s);
+    s.bind(5, result->reaction_time_s);
+    s.bind(6, result->aware_own_s);
+    s.bind(7, result->aware_shared_s);
+    if (result->awareness_source) {
+      s.bind(8, std::string(awareness_source_name(*result->awareness_source)));
+    } else {
+      s.bind_null(8);
+    }
+    s.bind(9, result->reward_ratio);
+    s.bind(10, result->object_loss_rate);
+    s.bind(11, result->scheduled_latency_ms);
+    s.bind(12, result->staleness_ms);
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the outcome of " + where);
+  }
+  {
+    Stmt s(db_, "INSERT INTO series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const SeriesRow& r = series[k];
+      s.reset();
+      s.bind(1, run.run_id);
+      s.bind(2, r.t_s);
+      s.bind(3, r.actor);
+      s.bind(4, r.x_m);
+      s.bind(5, r.y_m);
+      s.bind(6, r.heading_rad);
+      s.bind(7, r.speed_mps);
+      s.step();
+      if (!s.ok())
+        return sql_error(path_, db_, "cannot write series row " + std::to_string(k) + " (actor '" + r.actor +
+                                         "', t=" + std::to_string(r.t_s) + " s) of " + where);
+    }
+  }
+  {
+    Stmt s(db_, "INSERT INTO schedules (run_id, t_s, frame, sender, object, receivers, reward) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    for (std::size_t k = 0; k < schedules.size(); ++k) {
+      const ScheduleRow& r = schedules[k];
+      s.reset();
+      s.bind(1, run.run_id);
+      s.bind(2, r.t_s);
+      s.bind(3, static_cast<std::int64_t>(r.frame));
+      s.bind(4, r.sender);
+      s.bind(5, r.object);
+      s.bind(6, nlohmann::json(r.receivers).dump());
+      s.bind(7, r.reward);
+      s.step();
+      if (!s.ok()) return sql_error(path_, db_, "cannot write schedule row " + std::to_string(k) + " of " + where);
+    }
+  }
+  {
+    Stmt s(db_, "INSERT INTO deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+    for (std::size_t k = 0; k < deliveries.size(); ++k) {
+      const DeliveryRow& r = deliveries[k];
+      s.reset();
+      s.bind(1, run.run_id);
+      s.bind(2, r.t_s);
+      s.bind(3, r.sender);
+      s.bind(4, r.receiver);
+      s.bind(5, r.object);
+      s.bind(6, r.bytes);
+      s.bind(7, static_cast<std::int64_t>(r.delivered ? 1 : 0));
+      s.bind(8, r.latency_ms);
+      s.step();
+      if (!s.ok()) return sql_error(path_, db_, "cannot write delivery row " + std::to_string(k) + " of " + where);
+    }
+  }
+  return tx.commit();
+}
+
+Expected<bool> Store::has_run(const std::string& run_id) const {
+  Stmt s(db_, "SELECT 1 FROM runs WHERE run_id = ?1");
+  s.bind(1, run_id);
+  const bool found = s.step();
+  if (!s.ok()) return sql_error(path_, db_, "cannot look up run '" + run_id + "'");
+  return found;
+}
+
+Expected<RunRecord> Store::load_run(const std::string& run_id) const {
+  Stmt s(db_, (std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.run_id = ?1").c_str());
+  s.bind(1, run_id);
+  if (!s.step()) {
+    if (!s.ok()) return sql_error(path_, db_, "cannot read run '" + run_id + "'");
+    return Error{"run id '" + run_id + "' is not in results database '" + path_ + "'"};
+  }
+  return read_run(path_, s, db_);
+}
+
+Expected<std::vector<RunRecord>> Store::list_runs() const {
+  Stmt s(db_, (std::string("SELECT ") + kRunColumns + " FROM runs r ORDER BY r.created, r.run_id").c_str());
+  std::vector<RunRecord> out;
+  while (s.step()) {
+    auto r = read_run(path_, s, db_);
+    if (!r.ok()) return r.error();
+    out.push_back(std::move(r).value());
+  }
+  if (!s.ok()) return sql_error(path_, db_, "cannot list runs");
+  return out;
+}
+
+Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
+  Stmt s(db_, (std::string("SELECT ") + kRunColumns +
+               ", o.outcome, o.closest_distance_m, o.crash_time_s, o.reaction_time_s, o.aware_own_s, "
+               "o.aware_shared_s, o.awareness_source, o.reward_ratio, o.object_loss_rate, "
+               "o.scheduled_latency_ms, o.staleness_ms FROM runs r JOIN outcomes o ON o.run_id = r.run_id "
+               "ORDER BY r.created, r.run_id")
+                  .c_str());
+  std::vector<OutcomeRow> out;
+  while (s.step()) {
+    auto run = read_run(path_, s, db_);
+    if (!run.ok()) return run.error();
+    OutcomeRow row{std::move(run).value(), {}};
+    auto outcome = parse_outcome(s.text(11));
+    if (!outcome.ok()) return Error{"results database '" + path_ + "', run '" + row.run.run_id + "': " + outcome.error().message};
+    RunResult& r = row.result;
+    r.outcome = *outcome;
+    r.closest_distance_m = s.is_null(12) ? std::numeric_limits<double>::infinity() : s.real(12);
+    r.crash_time_s = s.opt_real(13);
+    r.reaction_time_s = s.opt_real(14);
+    r.aware_own_s = s.opt_real(15);
+    r.aware_shared_s = s.opt_real(16);
+    if (!s.is_null(17)) {
+      auto src = parse_awareness_source(s.text(17));
+      if (!src.ok()) return Error{"results database '" + path_ + "', run '" + row.run.run_id + "': " + src.error().message};
+      r.awareness_source = *src;
+    }
+    r.reward_ratio = s.opt_real(18);
+    r.object_loss_rate = s.opt_real(19);
+    r.scheduled_latency_ms = s.opt_real(20);
+    r.staleness_ms = s.opt_real(21);
+    out.push_back(std::move(row));
+  }
+  if (!s.ok()) return sql_error(path_, db_, "cannot read outcomes");
+  return out;
+}
+
+Expected<std::vector<SeriesRow>> Store::load_series(const std::string& run_id) const {
+  if (auto has = has_run(run_id); !has.ok() || !*has)
+    return has.ok() ? Error{"run id '" + run_id + "' is not in results database '" + path_ + "'"} : has.error();
+  Stmt s(db_, "SELECT t_s, actor, x_m, y_m, heading_rad, speed_mps FROM series WHERE run_id = ?1 ORDER BY rowid");
+  s.bind(1, run_id);
+  std::vector<SeriesRow> out;
+  while (s.step()) out.push_back({s.real(0), s.text(1), s.real(2), s.real(3), s.real(4), s.real(5)});
+  if (!s.ok()) return sql_error(path_, db_, "cannot read the series of run '" + run_id + "'");
+  return out;
+}
+
+Expected<std::vector<ScheduleRow>> Store::load_schedules(const std::string& run_id) const {
+  if (auto has = has_run(run_id); !has.ok() || !*has)
+    return has.ok() ? Error{"run id '" + run_id + "' is not in results database '" + path_ + "'"} : has.error();
+  Stmt s(db_, "SELECT t_s, frame, sender, object, receivers, reward FROM schedules WHERE run_id = ?1 ORDER BY rowid");
+  s.bind(1, run_id);
+  std::vector<ScheduleRow> out;
+  while (s.step()) {
+    ScheduleRow r{s.real(0), static_cast<int>(s.int64(1)), s.text(2), s.int64(3), {}, s.real(5)};
+    const auto j = nlohmann::json::parse(s.text(4), nullptr, /*allow_exceptions=*/false);
+    if (!j.is_array()) return Error{"results database '" + path_ + "': receivers of run '" + run_id + "' is not a JSON array"};
+    for (const auto& e : j) {
+      if (!e.is_string()) return Error{"results database '" + path_ + "': receivers of run '" + run_id + "' holds a non-string"};
+      r.receivers.push_back(e.get<std::string>());
+    }
+    out.push_back(std::move(r));
+  }
+  if (!s.ok()) return sql_error(path_, db_, "cannot read the schedules of run '" + run_id + "'");
+  return out;
+}
+
+Expected<std::vector<DeliveryRow>> Store::load_deliveries(const std::string& run_id) const {
+  if (auto has = has_run(run_id); !has.ok() || !*has)
+    return has.ok() ? Error{"run id '" + run_id + "' is not in results database '" + path_ + "'"} : has.error();
+  Stmt s(db_, "SELECT t_s, sender, receiver, object, bytes, delivered, latency_ms FROM deliveries "
+              "WHERE run_id = ?1 ORDER BY rowid");
+  s.bind(1, run_id);
+  std::vector<DeliveryRow> out;
+  while (s.step())
+    out.push_back({s.real(0), s.text(1), s.text(2), s.int64(3), s.int64(4), s.int64(5) != 0, s.opt_real(6)});
+  if (!s.ok()) return sql_error(path_, db_, "cannot read the deliveries of run '" + run_id + "'");
+  return out;
+}
+
+Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  if (inputs.empty()) return Error{"merge needs at least one input database"};
+  // Validate every input before touching the output, so a typo writes nothing.
+  for (const auto& in : inputs) {
+    std::error_code ec;
+    if (fs::exists(out_path, ec) && fs::exists(in, ec) && fs::equivalent(out_path, in, ec))
+      return Error{"merge input '" + in + "' is the output database itself"};
+    auto probe = open(in, Mode::kExisting);
+    if (!probe.ok()) return probe.error();
+    auto v = probe->schema_version();
+    if (!v.ok()) return v.error();
+  }
+  auto out = open(out_path, Mode::kCreate);
+  if (!out.ok()) return out.error();
+  sqlite3* db = out->db_;
+  MergeStats stats;
+  for (const auto& in : inputs) {
+    {
+      Stmt attach(db, "ATTACH DATABASE ?1 AS src");
+      attach.bind(1, in);
+      attach.step();
+      if (!attach.ok()) return sql_error(out_path, db, "cannot attach '" + in + "'");
+    }
+    Status st = [&]() -> Status {
+      Transaction tx(out_path, db);
+      if (auto s = tx.begin(); !s.ok()) return s;
+      {
+        Stmt n(db, "SELECT COUNT(*) FROM src.runs");
+        if (!n.step()) return sql_error(out_path, db, "cannot count the runs of '" + in + "'");
+        stats.runs_read += static_cast<int>(n.int64(0));
+      }
+      static constexpr const char* kSteps[] = {
+          "DELETE FROM main.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.series WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.schedules WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.deliveries WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
+          "status, error, wall_s, sim_s, created) SELECT run_id, scenario, mode, params_json, seed, "
+          "program_version, status, error, wall_s, sim_s, "
+          "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs ORDER BY created",
+          "INSERT INTO main.outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
+          "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, "
+          "staleness_ms) SELECT run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, aware_own_s, "
+          "aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, staleness_ms "
+          "FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "INSERT INTO main.series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) SELECT run_id, t_s, "
+          "actor, x_m, y_m, heading_rad, speed_mps FROM src.series WHERE run_id IN (SELECT run_id FROM src.runs) "
+          "ORDER BY rowid",
+          "INSERT INTO main.schedules (run_id, t_s, frame, sender, object, receivers, reward) SELECT run_id, t_s, "
+          "frame, sender, object, receivers, reward FROM src.schedules WHERE run_id IN (SELECT run_id FROM "
+          "src.runs) ORDER BY rowid",
+          "INSERT INTO main.deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms) "
+          "SELECT run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms FROM src.deliveries "
+          "WHERE run_id IN (SELECT run_id FROM src.runs) ORDER BY rowid",
+      };
+      for (const char* sql : kSteps)
+        if (auto s = exec(out_path, db, sql, "cannot merge '" + in + "'"); !s.ok()) return s;
+      return tx.commit();
+    }();
+    (void)exec(out_path, db, "DETACH DATABASE src", "cannot detach");
+    if (!st.ok()) return st.error();
+    ++stats.inputs;
+  }
+  Stmt n(db, "SELECT COUNT(*) FROM runs");
+  if (!n.step()) return sql_error(out_path, db, "cannot count runs");
+  stats.runs_written = static_cast<int>(n.int64(0));
+  return stats;
+}
+
+}  // namespace autocast::results

@@ -1,0 +1,123 @@
+// The results store: one SQLite file per sweep (WAL mode), a schema_version table and ordered
+// migrations, and one transaction per run so a killed process never leaves half a run behind.
+// Reports, plots and regression read only from here. sqlite3.h stays inside store.cc.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "results/metrics.h"
+#include "results/outcome.h"
+#include "sim/core/status.h"
+
+struct sqlite3;
+
+namespace autocast::results {
+
+enum class RunStatus { kOk, kFailed };
+const char* run_status_name(RunStatus s);  // "ok", "failed"
+
+// One row of `runs`: what was run and how it went.
+struct RunRecord {
+  std::string run_id;            // hash of the resolved configuration (the resume key)
+  std::string scenario;
+  std::string mode;              // none | single | autocast | oracle
+  std::string params_json = "{}";  // resolved parameters, a JSON object (flat "radio.x" keys or nested)
+  std::uint64_t seed = 0;        // stored as the int64 with the same bits
+  std::string program_version;
+  RunStatus status = RunStatus::kOk;
+  std::string error;             // why a failed run failed; "" when ok
+  double wall_s = 0.0;           // wall-clock duration of the run
+  double sim_s = 0.0;            // simulated duration
+  std::int64_t created = 0;      // insertion order, set by the store (ignored by write_run)
+  bool operator==(const RunRecord&) const = default;
+};
+
+// One scheduled (sender, object) of one frame (table `schedules`).
+struct ScheduleRow {
+  double t_s = 0.0;
+  int frame = 0;
+  std::string sender;
+  std::int64_t object = 0;
+  std::vector<std::string> receivers;  // stored as a JSON array
+  double reward = 0.0;
+  bool operator==(const ScheduleRow&) const = default;
+};
+
+// One per-receiver delivery decision of a transmitted object (table `deliveries`).
+struct DeliveryRow {
+  double t_s = 0.0;
+  std::string sender;
+  std::string receiver;
+  std::int64_t object = 0;
+  std::int64_t bytes = 0;
+  bool delivered = false;
+  std::optional<double> latency_ms;    // empty when not delivered
+  bool operator==(const DeliveryRow&) const = default;
+};
+
+// A run with its outcome (runs JOIN outcomes).
+struct OutcomeRow {
+  RunRecord run;
+  RunResult result;
+  bool operator==(const OutcomeRow&) const = default;
+};
+
+struct MergeStats {
+  int inputs = 0;
+  int runs_read = 0;        // rows of `runs` in all inputs
+  int runs_written = 0;     // distinct run ids in the output after the merge
+  bool operator==(const MergeStats&) const = default;
+};
+
+class Store {
+ public:
+  enum class Mode {
+    kCreate,         // create the file if missing (run, sweep, merge output)
+    kExisting,       // the file must exist and be an autocast store; never created (runs, report, regress)
+  };
+
+  // Opens (and in kCreate mode creates) the store, switches to WAL and applies pending migrations.
+  static Expected<Store> open(const std::string& path, Mode mode = Mode::kCreate);
+  static int latest_schema_version();
+
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+  ~Store();
+
+  const std::string& path() const { return path_; }
+  Expected<int> schema_version() const;
+  Expected<std::string> journal_mode() const;  // "wal" once open
+
+  // Writes a run and everything about it in one transaction, replacing any earlier run with the
+  // same run_id (a resumed sweep never duplicates). result is empty for a failed run.
+  Status write_run(const RunRecord& run, const std::optional<RunResult>& result,
+                   const std::vector<SeriesRow>& series = {},
+                   const std::vector<ScheduleRow>& schedules = {},
+                   const std::vector<DeliveryRow>& deliveries = {});
+
+  Expected<bool> has_run(const std::string& run_id) const;
+  Expected<RunRecord> load_run(const std::string& run_id) const;     // Error names the id and file
+  Expected<std::vector<RunRecord>> list_runs() const;                // in insertion order
+  Expected<std::vector<OutcomeRow>> load_outcomes() const;           // runs that have an outcome
+  Expected<std::vector<SeriesRow>> load_series(const std::string& run_id) const;  // by t_s, actor
+  Expected<std::vector<ScheduleRow>> load_schedules(const std::string& run_id) const;
+  Expected<std::vector<DeliveryRow>> load_deliveries(const std::string& run_id) const;
+
+  // Copies every run of the inputs into the store at out_path (created if missing); a run id seen
+  // twice keeps the last input's copy, so shards and re-merges never duplicate. Each input is one
+  // transaction. Inputs must exist and have this program's schema version.
+  static Expected<MergeStats> merge_into(const std::string& out_path, const std::vector<std::string>& inputs);
+
+ private:
+  Store(std::string path, sqlite3* db);
+  void close();
+
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace autocast::results

@@ -1,0 +1,164 @@
+// Regression compare: a worsened candidate is caught, an identical one passes, configs match
+// across program versions, a missing baseline is an error naming the file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "results/regress.h"
+#include "results/test/test_util.h"
+
+namespace autocast::results {
+namespace {
+
+using testing_util::sample_result;
+using testing_util::sample_run;
+using testing_util::temp_path;
+
+StoreContents baseline() {
+  StoreContents c;
+  const std::pair<const char*, RunResult> rows[] = {
+      {"r1", sample_result(Outcome::kSafe, 6.0)},
+      {"r2", sample_result(Outcome::kNearMiss, 1.5)},
+      {"r3", sample_result(Outcome::kSafe, 8.0)},
+  };
+  int k = 0;
+  for (const auto& [id, res] : rows) {
+    RunRecord run = sample_run(id, "left_turn", "autocast", R"({"delta_s": )" + std::to_string(k++) + "}");
+    RunResult r = res;
+    r.reaction_time_s = 5.0;
+    c.runs.push_back(run);
+    c.outcomes.push_back({run, r});
+  }
+  return c;
+}
+
+TEST(Regress, IdenticalCandidatePasses) {
+  auto rep = compare_stores(baseline(), baseline());
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_FALSE(rep->any_worse());
+  EXPECT_EQ(rep->matched, 3);
+  EXPECT_TRUE(rep->baseline_only.empty());
+  EXPECT_TRUE(rep->candidate_only.empty());
+}
+
+struct WorseCase {
+  const char* name;
+  void (*mutate)(RunResult&);
+  bool worse;
+  const char* reason;  // substring of the reported reason
+};
+
+TEST(Regress, CatchesEachKindOfWorse) {
+  const WorseCase cases[] = {
+      {"safe to crash", [](RunResult& r) { r.outcome = Outcome::kCrash; r.closest_distance_m = 0.0; }, true, "outcome safe -> crash"},
+      {"safe to deadlock", [](RunResult& r) { r.outcome = Outcome::kDeadlock; }, true, "outcome safe -> deadlock"},
+      {"closest fell 1 m", [](RunResult& r) { r.closest_distance_m = 5.0; }, true, "closest distance 6.00 m -> 5.00 m"},
+      {"closest fell 0.4 m (within tolerance)", [](RunResult& r) { r.closest_distance_m = 5.6; }, false, ""},
+      {"reaction fell 1 s", [](RunResult& r) { r.reaction_time_s = 4.0; }, true, "reaction time 5.00 s -> 4.00 s"},
+      {"reaction vanished", [](RunResult& r) { r.reaction_time_s.reset(); }, true, "reaction time 5.00 s -> none"},
+      {"reaction rose", [](RunResult& r) { r.reaction_time_s = 9.0; }, false, ""},
+      {"closest rose", [](RunResult& r) { r.closest_distance_m = 20.0; }, false, ""},
+  };
+  for (const auto& c : cases) {
+    StoreContents cand = baseline();
+    c.mutate(cand.outcomes[0].result);
+    auto rep = compare_stores(baseline(), cand, RegressOptions{0.5, 0.5});
+    ASSERT_TRUE(rep.ok());
+    ASSERT_EQ(rep->any_worse(), c.worse) << c.name << "\n" << format_regress_text(*rep);
+    if (!c.worse) continue;
+    ASSERT_EQ(rep->worse.size(), 1u) << c.name;
+    EXPECT_EQ(rep->worse[0].baseline_run_id, "r1");
+    bool found = false;
+    for (const auto& r : rep->worse[0].reasons) found = found || r.find(c.reason) != std::string::npos;
+    EXPECT_TRUE(found) << c.name << ": " << format_regress_text(*rep);
+  }
+}
+
+TEST(Regress, BetterOutcomeIsNotWorse) {
+  StoreContents cand = baseline();
+  cand.outcomes[1].result.outcome = Outcome::kSafe;  // near miss -> safe
+  cand.outcomes[1].result.closest_distance_m = 3.0;
+  auto rep = compare_stores(baseline(), cand);
+  ASSERT_TRUE(rep.ok());
+  EXPECT_FALSE(rep->any_worse()) << format_regress_text(*rep);
+}
+
+TEST(Regress, FailedCandidateRunIsWorse) {
+  StoreContents cand = baseline();
+  cand.runs[2].status = RunStatus::kFailed;
+  cand.runs[2].error = "SUMO: net file missing";
+  cand.outcomes.pop_back();
+  auto rep = compare_stores(baseline(), cand);
+  ASSERT_TRUE(rep.ok());
+  ASSERT_EQ(rep->worse.size(), 1u);
+  EXPECT_NE(rep->worse[0].reasons[0].find("SUMO: net file missing"), std::string::npos);
+}
+
+TEST(Regress, MatchesByConfigWhenRunIdsDiffer) {
+  // A new program version: new run ids, a program_version key in params, keys in another order.
+  StoreContents cand;
+  for (const auto& o : baseline().outcomes) {
+    RunRecord run = o.run;
+    run.run_id = "v2-" + run.run_id;
+    run.program_version = "0.2.0";
+    run.params_json = R"({"program_version": "0.2.0", )" + run.params_json.substr(1);
+    cand.runs.push_back(run);
+    cand.outcomes.push_back({run, o.result});
+  }
+  cand.outcomes[2].result.outcome = Outcome::kCrash;
+  // And one config the baseline never ran.
+  RunRecord extra = sample_run("new", "left_turn", "autocast", R"({"delta_s": 9})");
+  cand.runs.push_back(extra);
+  auto rep = compare_stores(baseline(), cand);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->matched, 3);
+  ASSERT_EQ(rep->worse.size(), 1u);
+  EXPECT_EQ(rep->worse[0].baseline_run_id, "r3");
+  EXPECT_EQ(rep->worse[0].candidate_run_id, "v2-r3");
+  EXPECT_EQ(rep->candidate_only.size(), 1u);
+
+  // Different seed: not the same configuration.
+  StoreContents other = baseline();
+  for (auto& r : other.runs) { r.seed = 8; r.run_id += "s8"; }
+  for (auto& o : other.outcomes) { o.run.seed = 8; o.run.run_id += "s8"; }
+  auto rep2 = compare_stores(baseline(), other);
+  ASSERT_TRUE(rep2.ok());
+  EXPECT_EQ(rep2->matched, 0);
+  EXPECT_EQ(rep2->baseline_only.size(), 3u);
+}
+
+TEST(Regress, FilesRoundTripAndMissingBaseline) {
+  const std::string a = temp_path("base.sqlite");
+  const std::string b = temp_path("cand.sqlite");
+  {
+    auto sa = Store::open(a);
+    auto sb = Store::open(b);
+    ASSERT_TRUE(sa.ok() && sb.ok());
+    for (const auto& o : baseline().outcomes) {
+      ASSERT_TRUE(sa->write_run(o.run, o.result).ok());
+      RunResult worse = o.result;
+      if (o.run.run_id == "r2") worse.outcome = Outcome::kCrash;
+      ASSERT_TRUE(sb->write_run(o.run, worse).ok());
+    }
+  }
+  auto same = regress_files(a, a);
+  ASSERT_TRUE(same.ok()) << same.error().message;
+  EXPECT_FALSE(same->any_worse());
+  auto rep = regress_files(a, b);
+  ASSERT_TRUE(rep.ok());
+  ASSERT_EQ(rep->worse.size(), 1u);
+  EXPECT_NE(format_regress_text(*rep).find("outcome near_miss -> crash"), std::string::npos);
+
+  const std::string missing = temp_path("nope.sqlite");
+  auto err = regress_files(missing, b);
+  ASSERT_FALSE(err.ok());
+  EXPECT_NE(err.error().message.find("baseline"), std::string::npos);
+  EXPECT_NE(err.error().message.find(missing), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(missing));
+  auto err2 = regress_files(a, missing);
+  ASSERT_FALSE(err2.ok());
+  EXPECT_NE(err2.error().message.find("candidate"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace autocast::results

@@ -1,0 +1,175 @@
+// Reports: outcome fractions, speed statistics, channel-study grouping, CSV files and plots.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "results/params.h"
+#include "results/report.h"
+#include "results/test/test_util.h"
+
+namespace autocast::results {
+namespace {
+
+using testing_util::sample_result;
+using testing_util::sample_run;
+using testing_util::temp_path;
+
+constexpr double kTol = 1e-12;
+
+void add(StoreContents& c, const std::string& id, const std::string& scenario, const std::string& mode,
+         const std::string& params, Outcome o, double closest, std::optional<double> reaction = std::nullopt,
+         std::optional<double> reward = std::nullopt) {
+  RunRecord run = sample_run(id, scenario, mode, params);
+  RunResult res = sample_result(o, closest);
+  res.reaction_time_s = reaction;
+  res.reward_ratio = reward;
+  c.runs.push_back(run);
+  c.outcomes.push_back({run, res});
+}
+
+StoreContents chapter_like() {
+  StoreContents c;
+  add(c, "s1", "red_light", "single", R"({"collider_speed_kmh": 20})", Outcome::kCrash, 0.0, 0.1);
+  add(c, "s2", "red_light", "single", R"({"collider_speed_kmh": 20})", Outcome::kNearMiss, 1.5, 0.3);
+  add(c, "s3", "red_light", "single", R"({"collider_speed_kmh": 40})", Outcome::kCrash, 0.0);
+  add(c, "s4", "red_light", "single", R"({"collider_speed_kmh": 40})", Outcome::kCrash, 0.0);
+  add(c, "a1", "red_light", "autocast", R"({"collider_speed_kmh": 20})", Outcome::kSafe, 6.0, 9.0);
+  add(c, "a2", "red_light", "autocast", R"({"collider_speed_kmh": 40})", Outcome::kSafe, 4.0, 7.0);
+  add(c, "o1", "overtaking", "single", R"({"collider_speed_kmh": 20})", Outcome::kDeadlock, 3.0);
+  RunRecord failed = sample_run("x1");
+  failed.status = RunStatus::kFailed;
+  c.runs.push_back(failed);
+  return c;
+}
+
+TEST(Report, OutcomeFractionsPerScenarioAndMode) {
+  auto rep = build_report(chapter_like());
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->runs_total, 8);
+  EXPECT_EQ(rep->runs_failed, 1);
+  ASSERT_EQ(rep->outcomes.size(), 3u);
+  // Sorted by scenario, then mode in the chapter's order (single before autocast).
+  EXPECT_EQ(rep->outcomes[0].scenario, "overtaking");
+  EXPECT_EQ(rep->outcomes[1].mode, "single");
+  EXPECT_EQ(rep->outcomes[2].mode, "autocast");
+  const OutcomeCounts& single = rep->outcomes[1];
+  EXPECT_EQ(single.runs, 4);
+  EXPECT_NEAR(single.fraction(Outcome::kCrash), 0.75, kTol);
+  EXPECT_NEAR(single.fraction(Outcome::kNearMiss), 0.25, kTol);
+  EXPECT_NEAR(single.fraction(Outcome::kSafe), 0.0, kTol);
+  EXPECT_NEAR(rep->outcomes[2].fraction(Outcome::kSafe), 1.0, kTol);
+  EXPECT_NEAR(rep->outcomes[0].fraction(Outcome::kDeadlock), 1.0, kTol);
+  EXPECT_TRUE(rep->radio_params.empty());
+
+  const std::string text = format_report_text(*rep);
+  EXPECT_NE(text.find("75.0%"), std::string::npos) << text;
+  EXPECT_NE(text.find("red_light"), std::string::npos);
+}
+
+TEST(Report, ReactionAndClosestBySpeed) {
+  auto rep = build_report(chapter_like());
+  ASSERT_TRUE(rep.ok());
+  // overtaking/single/20, red_light/single/20, red_light/single/40, red_light/autocast/20, /40
+  ASSERT_EQ(rep->by_speed.size(), 5u);
+  const SpeedStats& s20 = rep->by_speed[1];
+  EXPECT_EQ(s20.scenario, "red_light");
+  EXPECT_EQ(s20.mode, "single");
+  EXPECT_EQ(s20.collider_speed_kmh, 20.0);
+  EXPECT_EQ(s20.runs, 2);
+  EXPECT_EQ(s20.with_reaction, 2);
+  EXPECT_NEAR(*s20.reaction_mean_s, 0.2, kTol);
+  EXPECT_NEAR(*s20.reaction_min_s, 0.1, kTol);
+  EXPECT_NEAR(*s20.reaction_max_s, 0.3, kTol);
+  EXPECT_NEAR(*s20.closest_mean_m, 0.75, kTol);
+  EXPECT_NEAR(*s20.closest_min_m, 0.0, kTol);
+  const SpeedStats& s40 = rep->by_speed[2];
+  EXPECT_EQ(s40.collider_speed_kmh, 40.0);
+  EXPECT_EQ(s40.runs, 2);
+  EXPECT_EQ(s40.with_reaction, 0);
+  EXPECT_FALSE(s40.reaction_mean_s.has_value());
+}
+
+TEST(Report, ChannelStudyAgainstEachVaryingRadioParameter) {
+  StoreContents c;
+  // Nested and dotted keys are the same parameter; radio.mac is constant and not a study axis.
+  add(c, "b10a", "left_turn", "autocast", R"({"radio": {"bandwidth_mbps": 10, "mac": "tdma"}})", Outcome::kSafe, 5, {}, 1.0);
+  add(c, "b10b", "left_turn", "autocast", R"({"radio.bandwidth_mbps": 10, "radio.mac": "tdma"})", Outcome::kSafe, 5, {}, 0.9);
+  add(c, "b2a", "left_turn", "autocast", R"({"radio.bandwidth_mbps": 2, "radio.mac": "tdma"})", Outcome::kCrash, 0, {}, 0.4);
+  add(c, "b2b", "left_turn", "autocast", R"({"radio.bandwidth_mbps": 2, "radio.mac": "tdma"})", Outcome::kNearMiss, 1, {}, 0.6);
+  auto rep = build_report(c);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  ASSERT_EQ(rep->radio_params, std::vector<std::string>{"radio.bandwidth_mbps"});
+  ASSERT_EQ(rep->channel.size(), 2u);
+  EXPECT_EQ(rep->channel[0].value, "2");  // numeric order: 2 before 10
+  EXPECT_NEAR(rep->channel[0].crash_rate, 0.5, kTol);
+  EXPECT_NEAR(rep->channel[0].near_miss_rate, 0.5, kTol);
+  EXPECT_NEAR(*rep->channel[0].reward_ratio_mean, 0.5, kTol);
+  EXPECT_EQ(rep->channel[1].value, "10");
+  EXPECT_NEAR(rep->channel[1].crash_rate, 0.0, kTol);
+  EXPECT_NEAR(*rep->channel[1].reward_ratio_mean, 0.95, kTol);
+  EXPECT_NE(format_report_text(*rep).find("Channel study: radio.bandwidth_mbps"), std::string::npos);
+}
+
+TEST(Report, BadParamsNameTheRun) {
+  StoreContents c;
+  add(c, "broken", "left_turn", "single", "[1, 2]", Outcome::kSafe, 5);
+  auto rep = build_report(c);
+  ASSERT_FALSE(rep.ok());
+  EXPECT_NE(rep.error().message.find("'broken'"), std::string::npos) << rep.error().message;
+}
+
+TEST(Report, CanonicalParamsIgnoreOrderNestingAndDroppedKeys) {
+  auto a = canonical_params(R"({"b": 1, "radio": {"mcs": 3}, "program_version": "1"})", {"program_version"});
+  auto b = canonical_params(R"({"radio.mcs": 3, "b": 1})", {"program_version"});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(*a, *b);
+  EXPECT_NE(*a, *canonical_params(R"({"radio.mcs": 4, "b": 1})"));
+  EXPECT_FALSE(canonical_params("3").ok());
+}
+
+std::string read(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(Report, WritesCsvsAndPlots) {
+  const std::string dir = std::filesystem::path(temp_path("x")).parent_path() / "report";
+  std::filesystem::remove_all(dir);
+  const StoreContents c = chapter_like();
+  auto rep = build_report(c);
+  ASSERT_TRUE(rep.ok());
+  ReportOptions opt;
+  opt.plots = false;
+  auto files = write_report_files(*rep, c, dir, opt);
+  ASSERT_TRUE(files.ok()) << files.error().message;
+  EXPECT_EQ(files->csvs.size(), 4u);
+  const std::string outcomes = read(dir + "/outcomes.csv");
+  EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000"), std::string::npos) << outcomes;
+  const std::string runs = read(dir + "/runs.csv");
+  EXPECT_NE(runs.find("param.collider_speed_kmh"), std::string::npos);
+  EXPECT_NE(runs.find("s2,red_light,single,7,near_miss,1.500000"), std::string::npos) << runs;
+
+  // With python3 + matplotlib present (tools/setup installs it) the script must draw the figures.
+  if (std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+    auto again = write_report_files(*rep, c, dir);
+    ASSERT_TRUE(again.ok());
+    EXPECT_FALSE(again->plot_note.empty());
+    return;
+  }
+  auto drawn = write_report_files(*rep, c, dir);
+  ASSERT_TRUE(drawn.ok()) << drawn.error().message;
+  EXPECT_TRUE(drawn->plot_note.empty()) << drawn->plot_note;
+  ASSERT_GE(drawn->pngs.size(), 2u);
+  for (const auto& png : drawn->pngs) {
+    EXPECT_TRUE(std::filesystem::exists(png)) << png;
+    EXPECT_GT(std::filesystem::file_size(png), 1000u) << png;
+  }
+}
+
+}  // namespace
+}  // namespace autocast::results

@@ -1,0 +1,250 @@
+// The SQLite store: round trip, WAL, migrations applied once, atomic runs, merge, error messages.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "results/store.h"
+#include "results/test/test_util.h"
+
+namespace autocast::results {
+namespace {
+
+using testing_util::sample_result;
+using testing_util::sample_run;
+using testing_util::temp_path;
+
+// Counts rows with plain sqlite3, bypassing the Store, so the test sees exactly what is on disk.
+long long count_rows(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  long long n = -1;
+  if (sqlite3_step(s) == SQLITE_ROW) n = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return n;
+}
+
+std::vector<SeriesRow> sample_series(double x0) {
+  return {{0.0, "ego", x0, 1.0, 0.1, 10.0}, {0.0, "collider", 50.0, -1.0, kPi, 11.0}, {0.1, "ego", x0 + 1.0, 1.0, 0.1, 10.0}};
+}
+
+TEST(Store, RoundTrip) {
+  const std::string path = temp_path("rt.sqlite");
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok()) << store.error().message;
+  EXPECT_EQ(*store->journal_mode(), "wal");
+
+  RunRecord run = sample_run("abc123");
+  run.seed = 0xFFFFFFFFFFFFFFF0ull;  // above INT64_MAX: stored by bit pattern
+  RunResult res = sample_result(Outcome::kNearMiss, 1.74);
+  res.reaction_time_s = 7.2;
+  res.aware_own_s = 12.5;
+  res.aware_shared_s = 3.0;
+  res.awareness_source = AwarenessSource::kShared;
+  res.reward_ratio = 0.97;
+  res.object_loss_rate = 0.05;
+  res.scheduled_latency_ms = 42.0;
+  res.staleness_ms = 80.0;
+  const auto series = sample_series(0.0);
+  const std::vector<ScheduleRow> schedules = {{0.1, 0, "truck", 3, {"ego", "rsu"}, 0.8}, {0.1, 1, "bg7", 1, {}, 0.0}};
+  const std::vector<DeliveryRow> deliveries = {{0.12, "truck", "ego", 3, 4800, true, 20.0},
+                                               {0.12, "truck", "rsu", 3, 4800, false, std::nullopt}};
+  ASSERT_TRUE(store->write_run(run, res, series, schedules, deliveries).ok());
+
+  RunRecord safe = sample_run("never-met");
+  ASSERT_TRUE(store->write_run(safe, sample_result(Outcome::kSafe, std::numeric_limits<double>::infinity())).ok());
+
+  auto runs = store->list_runs();
+  ASSERT_TRUE(runs.ok());
+  ASSERT_EQ(runs->size(), 2u);
+  run.created = 1;
+  EXPECT_EQ((*runs)[0], run);
+  EXPECT_EQ((*runs)[1].created, 2);
+
+  auto outcomes = store->load_outcomes();
+  ASSERT_TRUE(outcomes.ok());
+  ASSERT_EQ(outcomes->size(), 2u);
+  EXPECT_EQ((*outcomes)[0].result, res);
+  EXPECT_TRUE(std::isinf((*outcomes)[1].result.closest_distance_m));
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM outcomes WHERE closest_distance_m IS NULL"), 1);
+
+  EXPECT_EQ(*store->load_series("abc123"), series);
+  EXPECT_EQ(*store->load_schedules("abc123"), schedules);
+  EXPECT_EQ(*store->load_deliveries("abc123"), deliveries);
+  EXPECT_TRUE(*store->has_run("abc123"));
+  EXPECT_FALSE(*store->has_run("nope"));
+  EXPECT_EQ(*store->load_run("abc123"), run);
+}
+
+TEST(Store, RewritingARunReplacesIt) {
+  const std::string path = temp_path("replace.sqlite");
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok());
+  ASSERT_TRUE(store->write_run(sample_run("r1"), sample_result(Outcome::kCrash, 0.0), sample_series(0.0)).ok());
+  ASSERT_TRUE(store->write_run(sample_run("r1"), sample_result(Outcome::kSafe, 9.0), sample_series(5.0)).ok());
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM runs"), 1);
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM outcomes"), 1);
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM series"), 3);
+  EXPECT_EQ(store->load_outcomes()->at(0).result.outcome, Outcome::kSafe);
+  EXPECT_EQ(*store->load_series("r1"), sample_series(5.0));
+}
+
+TEST(Store, FailedRunHasNoOutcome) {
+  const std::string path = temp_path("failed.sqlite");
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok());
+  RunRecord bad = sample_run("f1");
+  bad.status = RunStatus::kFailed;
+  bad.error = "scenario 'x': unknown key 'foo'";
+  ASSERT_TRUE(store->write_run(bad, std::nullopt).ok());
+  ASSERT_EQ(store->list_runs()->size(), 1u);
+  EXPECT_EQ(store->list_runs()->at(0).status, RunStatus::kFailed);
+  EXPECT_EQ(store->list_runs()->at(0).error, bad.error);
+  EXPECT_TRUE(store->load_outcomes()->empty());
+}
+
+TEST(Store, MigrationsAreAppliedOnce) {
+  const std::string path = temp_path("migrate.sqlite");
+  {
+    auto store = Store::open(path);
+    ASSERT_TRUE(store.ok());
+    EXPECT_EQ(*store->schema_version(), Store::latest_schema_version());
+    ASSERT_TRUE(store->write_run(sample_run("keep"), sample_result()).ok());
+  }
+  for (int k = 0; k < 2; ++k) {
+    auto again = Store::open(path);
+    ASSERT_TRUE(again.ok()) << again.error().message;
+    EXPECT_EQ(*again->schema_version(), Store::latest_schema_version());
+    EXPECT_TRUE(*again->has_run("keep"));
+  }
+  auto existing = Store::open(path, Store::Mode::kExisting);
+  ASSERT_TRUE(existing.ok()) << existing.error().message;
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM schema_version"), Store::latest_schema_version());
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'runs'"), 1);
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name = 'series_run'"), 1);
+}
+
+TEST(Store, AFailureMidwayLeavesNoRow) {
+  const std::string path = temp_path("atomic.sqlite");
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok());
+  ASSERT_TRUE(store->write_run(sample_run("good"), sample_result(Outcome::kSafe, 4.0), sample_series(0.0)).ok());
+
+  // The third series row carries NaN: runs and outcomes rows are already inserted when it fails.
+  auto series = sample_series(0.0);
+  series.push_back({0.2, "ego", std::nan(""), 1.0, 0.0, 10.0});
+  auto st = store->write_run(sample_run("bad"), sample_result(Outcome::kCrash, 0.0), series);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find(path), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("series row 3"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("NOT NULL"), std::string::npos) << st.error().message;
+  EXPECT_FALSE(*store->has_run("bad"));
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM outcomes WHERE run_id = 'bad'"), 0);
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM series WHERE run_id = 'bad'"), 0);
+
+  // A failing rewrite of an existing run keeps the old copy whole.
+  ASSERT_FALSE(store->write_run(sample_run("good"), sample_result(Outcome::kCrash, 0.0), series).ok());
+  EXPECT_EQ(store->load_outcomes()->at(0).result.outcome, Outcome::kSafe);
+  EXPECT_EQ(*store->load_series("good"), sample_series(0.0));
+
+  // Bad params_json is rejected by the schema, with the file named.
+  RunRecord bad_json = sample_run("json");
+  bad_json.params_json = "{not json";
+  auto st2 = store->write_run(bad_json, sample_result());
+  ASSERT_FALSE(st2.ok());
+  EXPECT_NE(st2.error().message.find(path), std::string::npos);
+  EXPECT_FALSE(*store->has_run("json"));
+  // The store still works afterwards.
+  ASSERT_TRUE(store->write_run(sample_run("after"), sample_result()).ok());
+  EXPECT_EQ(store->list_runs()->size(), 2u);
+}
+
+TEST(Store, MergeHasNoDuplicates) {
+  const std::string a = temp_path("shard_a.sqlite");
+  const std::string b = temp_path("shard_b.sqlite");
+  const std::string out = temp_path("merged.sqlite");
+  {
+    auto sa = Store::open(a);
+    ASSERT_TRUE(sa.ok());
+    ASSERT_TRUE(sa->write_run(sample_run("A"), sample_result(), sample_series(0.0)).ok());
+    ASSERT_TRUE(sa->write_run(sample_run("B"), sample_result(Outcome::kCrash, 0.0), sample_series(1.0)).ok());
+    auto sb = Store::open(b);
+    ASSERT_TRUE(sb.ok());
+    ASSERT_TRUE(sb->write_run(sample_run("B"), sample_result(Outcome::kNearMiss, 1.0), sample_series(2.0),
+                              {{0.1, 0, "truck", 1, {"ego"}, 1.0}}, {{0.1, "truck", "ego", 1, 240, true, 5.0}}).ok());
+    ASSERT_TRUE(sb->write_run(sample_run("C"), sample_result(), sample_series(3.0)).ok());
+  }
+  for (int round = 0; round < 2; ++round) {  // merging the same shards twice changes nothing
+    auto stats = Store::merge_into(out, {a, b});
+    ASSERT_TRUE(stats.ok()) << stats.error().message;
+    EXPECT_EQ(stats->inputs, 2);
+    EXPECT_EQ(stats->runs_read, 4);
+    EXPECT_EQ(stats->runs_written, 3);
+    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM runs"), 3);
+    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM outcomes"), 3);
+    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM series"), 9);
+    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM schedules"), 1);
+    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM deliveries"), 1);
+  }
+  auto merged = Store::open(out, Store::Mode::kExisting);
+  ASSERT_TRUE(merged.ok());
+  EXPECT_EQ(*merged->load_series("B"), sample_series(2.0));  // the later shard's copy
+  auto outcomes = merged->load_outcomes();
+  ASSERT_TRUE(outcomes.ok());
+  ASSERT_EQ(outcomes->size(), 3u);
+  std::vector<std::string> ids;
+  for (const auto& o : *outcomes) ids.push_back(o.run.run_id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"A", "B", "C"}));  // insertion order kept
+  EXPECT_EQ(outcomes->at(1).result.outcome, Outcome::kNearMiss);
+}
+
+TEST(Store, MissingAndForeignFilesGiveErrorsNamingThem) {
+  const std::string missing = temp_path("missing.sqlite");
+  auto r = Store::open(missing, Store::Mode::kExisting);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find(missing), std::string::npos);
+  EXPECT_NE(r.error().message.find("does not exist"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(missing));  // reading never creates
+
+  const std::string out = temp_path("out.sqlite");
+  auto m = Store::merge_into(out, {missing});
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().message.find(missing), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out));  // nothing written
+
+  const std::string text = temp_path("notes.sqlite");
+  std::ofstream(text) << "these are not the results you are looking for, not a database at all, no\n";
+  auto t = Store::open(text, Store::Mode::kExisting);
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.error().message.find(text), std::string::npos) << t.error().message;
+
+  const std::string foreign = temp_path("foreign.sqlite");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(foreign.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE t (x)", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  auto f = Store::open(foreign, Store::Mode::kExisting);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().message.find("not an autocast results store"), std::string::npos) << f.error().message;
+
+  auto ok = Store::open(temp_path("s.sqlite"));
+  ASSERT_TRUE(ok.ok());
+  auto series = ok->load_series("deadbeef");
+  ASSERT_FALSE(series.ok());
+  EXPECT_NE(series.error().message.find("'deadbeef'"), std::string::npos);
+  EXPECT_NE(series.error().message.find(ok->path()), std::string::npos);
+  auto run = ok->load_run("deadbeef");
+  ASSERT_FALSE(run.ok());
+  EXPECT_NE(run.error().message.find("'deadbeef'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace autocast::results

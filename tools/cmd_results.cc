@@ -1,0 +1,148 @@
+// `autocast runs | report | regress | merge`: read, compare and combine results stores.
+// Errors print one line on stderr and exit 2; `regress` exits 1 when any configuration got worse.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "results/regress.h"
+#include "results/report.h"
+#include "results/store.h"
+#include "tools/commands.h"
+
+namespace autocast::tools {
+namespace {
+
+[[noreturn]] void fail(const std::string& message, int code = 2) {
+  std::cerr << "autocast: " << message << "\n";
+  throw CLI::RuntimeError(code);
+}
+
+template <class T>
+T take(Expected<T> e) {
+  if (!e.ok()) fail(e.error().message);
+  return std::move(e).value();
+}
+
+nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+void cmd_runs(const std::string& db, bool json) {
+  auto store = take(results::Store::open(db, results::Store::Mode::kExisting));
+  const auto contents = take(results::load_contents(store));
+  std::map<std::string, const results::RunResult*> by_id;
+  for (const auto& o : contents.outcomes) by_id[o.run.run_id] = &o.result;
+  if (json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& r : contents.runs) {
+      nlohmann::json j = {{"run_id", r.run_id}, {"scenario", r.scenario}, {"mode", r.mode}, {"seed", r.seed},
+                          {"program_version", r.program_version}, {"status", results::run_status_name(r.status)},
+                          {"error", r.error}, {"wall_s", r.wall_s}, {"sim_s", r.sim_s}};
+      const auto params = nlohmann::json::parse(r.params_json, nullptr, false);
+      j["params"] = params.is_discarded() ? nlohmann::json(r.params_json) : params;
+      const auto it = by_id.find(r.run_id);
+      if (it != by_id.end()) {
+        const results::RunResult& res = *it->second;
+        j["outcome"] = results::outcome_name(res.outcome);
+        j["closest_distance_m"] = std::isfinite(res.closest_distance_m) ? nlohmann::json(res.closest_distance_m)
+                                                                         : nlohmann::json(nullptr);
+        j["crash_time_s"] = opt_json(res.crash_time_s);
+        j["reaction_time_s"] = opt_json(res.reaction_time_s);
+        j["reward_ratio"] = opt_json(res.reward_ratio);
+      } else {
+        j["outcome"] = nullptr;
+      }
+      out.push_back(std::move(j));
+    }
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %s\n", "run_id", "scenario", "mode", "status", "outcome",
+              "closest_m", "react_s", "wall_s", "params");
+  for (const auto& r : contents.runs) {
+    const auto it = by_id.find(r.run_id);
+    std::string outcome = "-", closest = "-", react = "-";
+    if (it != by_id.end()) {
+      outcome = results::outcome_name(it->second->outcome);
+      if (std::isfinite(it->second->closest_distance_m)) closest = std::to_string(it->second->closest_distance_m).substr(0, 6);
+      if (it->second->reaction_time_s) react = std::to_string(*it->second->reaction_time_s).substr(0, 5);
+    }
+    std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8.2f  %s%s\n", r.run_id.c_str(), r.scenario.c_str(),
+                r.mode.c_str(), results::run_status_name(r.status), outcome.c_str(), closest.c_str(), react.c_str(),
+                r.wall_s, r.params_json.c_str(), r.error.empty() ? "" : ("  error: " + r.error).c_str());
+  }
+  std::printf("%zu runs\n", contents.runs.size());
+}
+
+void cmd_report(const std::string& db, const std::string& out_dir) {
+  auto store = take(results::Store::open(db, results::Store::Mode::kExisting));
+  const auto contents = take(results::load_contents(store));
+  const auto report = take(results::build_report(contents));
+  std::cout << results::format_report_text(report);
+  if (out_dir.empty()) return;
+  const auto files = take(results::write_report_files(report, contents, out_dir));
+  std::cout << "\nwrote";
+  for (const auto& f : files.csvs) std::cout << " " << f;
+  for (const auto& f : files.pngs) std::cout << " " << f;
+  std::cout << "\n";
+  if (!files.plot_note.empty()) std::cerr << "autocast: " << files.plot_note << "\n";
+}
+
+void cmd_regress(const std::string& baseline, const std::string& candidate, const results::RegressOptions& opt) {
+  const auto rep = take(results::regress_files(baseline, candidate, opt));
+  std::cout << results::format_regress_text(rep);
+  if (rep.any_worse()) throw CLI::RuntimeError(1);
+}
+
+void cmd_merge(const std::string& out, const std::vector<std::string>& inputs) {
+  const auto stats = take(results::Store::merge_into(out, inputs));
+  std::cout << "merged " << stats.inputs << " databases (" << stats.runs_read << " runs read) into " << out << ": "
+            << stats.runs_written << " runs\n";
+}
+
+}  // namespace
+
+void add_results_commands(CLI::App& app) {
+  struct Options {
+    std::string db, out_dir, baseline, candidate, merge_out;
+    std::vector<std::string> merge_in;
+    bool json = false;
+    results::RegressOptions regress;
+  };
+  auto o = std::make_shared<Options>();  // shared: CLI11 callbacks outlive this function
+
+  auto* runs = app.add_subcommand("runs", "List the runs stored in a results database");
+  runs->add_option("--db", o->db, "results database (SQLite)")->required();
+  runs->add_flag("--json", o->json, "print a JSON array instead of a table");
+  runs->callback([o] { cmd_runs(o->db, o->json); });
+
+  auto* report = app.add_subcommand("report", "Outcome table (Fig. 4.9), reaction time and closest distance by "
+                                              "collider speed (Fig. 4.10), channel studies; CSV and PNG with --out");
+  report->add_option("--db", o->db, "results database (SQLite)")->required();
+  report->add_option("--out", o->out_dir, "directory for CSVs and PNG plots");
+  report->callback([o] { cmd_report(o->db, o->out_dir); });
+
+  auto* regress = app.add_subcommand("regress", "Compare a candidate results database with a baseline; exit 1 if "
+                                                "any configuration got worse");
+  regress->add_option("--baseline", o->baseline, "baseline results database")->required();
+  regress->add_option("--candidate", o->candidate, "candidate results database")->required();
+  regress->add_option("--tol-distance-m", o->regress.tol_distance_m, "allowed fall of the closest distance (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  regress->add_option("--tol-reaction-s", o->regress.tol_reaction_s, "allowed fall of the reaction time (s)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress); });
+
+  auto* merge = app.add_subcommand("merge", "Combine shard databases into one, without duplicate runs");
+  merge->add_option("out", o->merge_out, "output database (created if missing)")->required();
+  merge->add_option("inputs", o->merge_in, "input databases")->required();
+  merge->callback([o] { cmd_merge(o->merge_out, o->merge_in); });
+}
+
+}  // namespace autocast::tools
