@@ -59,7 +59,7 @@ std::pair<double, double> project(const std::array<Eigen::Vector2d, 4>& c, const
 bool boxes_intersect(const OrientedBox2& a, const OrientedBox2& b) {
   const auto ca = a.corners(), cb = b.corners();
   for (double h : {a.heading_rad, b.heading_rad}) {
-    for (const Eigen::Vector2d axis : {Eigen::Vector2d(std::cos(h), std::sin(h)), Eigen::Vector2d(-std::sin(h), std::cos(h))}) {
+    for (const auto& axis : {Eigen::Vector2d(std::cos(h), std::sin(h)), Eigen::Vector2d(-std::sin(h), std::cos(h))}) {
       const auto [alo, ahi] = project(ca, axis);
       const auto [blo, bhi] = project(cb, axis);
       if (ahi < blo || bhi < alo) return false;

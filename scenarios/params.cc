@@ -1,0 +1,202 @@
+#include "scenarios/params.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "sim/core/check.h"
+
+namespace autocast::scenarios {
+namespace {
+
+ParamSpec dbl(std::string key, double def, double lo, double hi, std::string help, bool lo_excl = false) {
+  return ParamSpec{std::move(key), ParamType::kDouble, def, lo, hi, lo_excl, {}, std::move(help)};
+}
+ParamSpec integer(std::string key, std::int64_t def, double lo, double hi, std::string help, bool lo_excl = false) {
+  return ParamSpec{std::move(key), ParamType::kInt, def, lo, hi, lo_excl, {}, std::move(help)};
+}
+ParamSpec boolean(std::string key, bool def, std::string help) {
+  return ParamSpec{std::move(key), ParamType::kBool, def, 0, 1, false, {}, std::move(help)};
+}
+ParamSpec choice(std::string key, std::string def, std::vector<std::string> choices, std::string help) {
+  return ParamSpec{std::move(key), ParamType::kString, std::move(def), 0, 0, false, std::move(choices), std::move(help)};
+}
+
+const char* type_name(ParamType t) {
+  switch (t) {
+    case ParamType::kBool: return "a boolean (true/false)";
+    case ParamType::kInt: return "an integer";
+    case ParamType::kDouble: return "a number";
+    case ParamType::kString: return "a string";
+  }
+  return "?";
+}
+
+std::string range_text(const ParamSpec& s) {
+  std::ostringstream os;
+  os << (s.min_exclusive ? "> " : ">= ") << s.min;
+  if (s.max < 1e299) os << " and <= " << s.max;
+  return os.str();
+}
+
+}  // namespace
+
+const std::vector<ParamSpec>& param_schema() {
+  static const std::vector<ParamSpec> schema = {
+      choice("mode", "none", {"none", "single", "autocast", "oracle"},
+             "none = scripted actors never react (calibration); single = own sensors; autocast = shared objects; oracle = every relevant object delivered instantly"),
+      choice("scheduler", "greedy", {"greedy", "fptas", "optimal", "agnostic"}, "AutoCast scheduler at the RSU (mode=autocast)"),
+      integer("seed", 1, 0, 9.0e18, "run seed: SUMO --seed and every random stream"),
+      dbl("timeout_s", 40.0, 0.0, 3600.0, "simulated time limit", true),
+      integer("step_ms", 20, 0, 100, "traffic step; must divide the 100 ms decision interval", true),
+      dbl("collider_speed_kmh", 30.0, 0.0, 200.0, "collider's base speed", true),
+      dbl("ego_speed_kmh", 20.0, 0.0, 200.0, "ego's target speed", true),
+      dbl("delta_s", 0.0, -30.0, 30.0, "collider reaches the conflict point delta s after the ego would (negative: before)"),
+      dbl("ego_lead_s", 8.0, 0.0, 120.0, "time the unreacting ego needs to reach the conflict point from its start", true),
+      dbl("near_miss_m", 2.0, 0.0, 100.0, "closest ego-collider distance below which a run without contact is a near miss", true),
+      dbl("deadlock_s", 5.0, 0.0, 600.0, "ego and collider both stopped this long without progress = deadlock", true),
+      boolean("background", false, "add the scenario's background stream"),
+      dbl("background_veh_per_h", 600.0, 0.0, 20000.0, "background stream flow"),
+  };
+  return schema;
+}
+
+const ParamSpec* find_param(const std::string& key) {
+  for (const auto& s : param_schema())
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+std::string param_to_string(const ParamValue& v) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
+  if (const double* d = std::get_if<double>(&v)) {
+    char buf[32];  // shortest text that round-trips, so 0.1 prints as 0.1
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, *d);
+    return std::string(buf, ec == std::errc() ? end : buf);
+  }
+  return std::get<std::string>(v);
+}
+
+Status check_param(const ParamSpec& spec, const ParamValue& value, const std::string& where) {
+  auto fail = [&](const std::string& what) {
+    return Status(Error{where + ": " + spec.key + " = " + param_to_string(value) + ": expected " + what});
+  };
+  switch (spec.type) {
+    case ParamType::kBool:
+      if (!std::holds_alternative<bool>(value)) return fail(type_name(spec.type));
+      return ok_status();
+    case ParamType::kString: {
+      const auto* s = std::get_if<std::string>(&value);
+      if (!s) return fail(type_name(spec.type));
+      if (spec.choices.empty()) return ok_status();
+      for (const auto& c : spec.choices)
+        if (c == *s) return ok_status();
+      std::string list;
+      for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+      return fail("one of " + list);
+    }
+    case ParamType::kInt:
+    case ParamType::kDouble: {
+      double x;
+      if (const auto* i = std::get_if<std::int64_t>(&value)) {
+        x = static_cast<double>(*i);
+      } else if (const double* d = std::get_if<double>(&value); d && spec.type == ParamType::kDouble) {
+        x = *d;
+      } else {
+        return fail(type_name(spec.type));
+      }
+      if (!std::isfinite(x) || x < spec.min || (spec.min_exclusive && x == spec.min) || x > spec.max)
+        return fail(std::string(type_name(spec.type)) + " " + range_text(spec));
+      return ok_status();
+    }
+  }
+  return ok_status();
+}
+
+Expected<ParamValue> parse_param(const ParamSpec& spec, const std::string& text, const std::string& where) {
+  auto fail = [&](const std::string& what) {
+    return Expected<ParamValue>(Error{where + ": " + spec.key + " = '" + text + "': expected " + what});
+  };
+  ParamValue v;
+  switch (spec.type) {
+    case ParamType::kBool:
+      if (text == "true" || text == "1") v = true;
+      else if (text == "false" || text == "0") v = false;
+      else return fail(type_name(spec.type));
+      break;
+    case ParamType::kInt: {
+      std::int64_t i{};
+      auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), i);
+      if (ec != std::errc() || p != text.data() + text.size()) return fail(type_name(spec.type));
+      v = i;
+      break;
+    }
+    case ParamType::kDouble: {
+      double d{};  // from_chars: locale-independent, whole string must parse
+      auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), d);
+      if (ec != std::errc() || p != text.data() + text.size()) return fail(type_name(spec.type));
+      v = d;
+      break;
+    }
+    case ParamType::kString:
+      v = text;
+      break;
+  }
+  if (auto st = check_param(spec, v, where); !st) return st.error();
+  return v;
+}
+
+Params::Params() {
+  for (const auto& s : param_schema()) values_[s.key] = s.default_value;
+}
+
+Status Params::set(const std::string& key, const ParamValue& value, const std::string& where) {
+  const ParamSpec* spec = find_param(key);
+  if (!spec) return Error{where + ": unknown parameter '" + key + "' (autocast scenarios lists them)"};
+  ParamValue v = value;
+  if (spec->type == ParamType::kDouble)
+    if (const auto* i = std::get_if<std::int64_t>(&value)) v = static_cast<double>(*i);
+  if (auto st = check_param(*spec, v, where); !st) return st;
+  values_[key] = v;
+  return ok_status();
+}
+
+Status Params::set_text(const std::string& key, const std::string& text, const std::string& where) {
+  const ParamSpec* spec = find_param(key);
+  if (!spec) return Error{where + ": unknown parameter '" + key + "' (autocast scenarios lists them)"};
+  auto v = parse_param(*spec, text, where);
+  if (!v) return v.error();
+  values_[key] = *v;
+  return ok_status();
+}
+
+Status Params::apply_assignment(const std::string& assignment, const std::string& where) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    return Error{where + ": '" + assignment + "': expected key=value"};
+  return set_text(assignment.substr(0, eq), assignment.substr(eq + 1), where);
+}
+
+double Params::get_double(const std::string& key) const {
+  const auto& v = values_.at(key);
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  return std::get<double>(v);
+}
+std::int64_t Params::get_int(const std::string& key) const { return std::get<std::int64_t>(values_.at(key)); }
+bool Params::get_bool(const std::string& key) const { return std::get<bool>(values_.at(key)); }
+const std::string& Params::get_string(const std::string& key) const { return std::get<std::string>(values_.at(key)); }
+
+std::string Params::to_json() const {
+  std::string out = "{";
+  for (const auto& [k, v] : values_) {
+    if (out.size() > 1) out += ",";
+    out += "\"" + k + "\":";
+    if (std::holds_alternative<std::string>(v)) out += "\"" + std::get<std::string>(v) + "\"";
+    else out += param_to_string(v);
+  }
+  return out + "}";
+}
+
+}  // namespace autocast::scenarios

@@ -1,0 +1,88 @@
+// Scenario files: a TOML file per scenario (actors, vTypes, parameters) next to committed SUMO plain
+// XML, loaded into a typed, validated value. The start positions of moving actors are not in the file:
+// the run derives them from the timing parameters (ego_lead_s, delta_s, speeds) and the network.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scenarios/params.h"
+#include "sim/core/status.h"
+#include "sim/core/world.h"
+
+namespace autocast::scenarios {
+
+struct VTypeSpec {
+  std::string id;
+  std::string sumo_vclass = "passenger";
+  double length_m = 4.6;
+  double width_m = 1.9;
+  double height_m = 1.5;
+  bool operator==(const VTypeSpec&) const = default;
+};
+
+// How an actor's start follows from the timing.
+enum class Placement {
+  kEgo,       // reaches the conflict point ego_lead_s after the start
+  kCollider,  // reaches the conflict point delta_s after the ego
+  kStatic,    // parked at position_m along its first lane
+};
+
+struct ActorSpec {
+  std::string id;               // "ego", "collider", "occluder", "occluder_2", ...
+  Role role = Role::kBackground;
+  std::string vtype;
+  std::vector<std::string> lanes;  // SUMO lane ids in driving order; junction lanes are found by the run
+  Placement placement = Placement::kStatic;
+  std::string speed_param;      // parameter holding the speed in km/h (moving actors)
+  double position_m = 0.0;      // static: front bumper along the first lane; negative = from its end
+  std::string overtake;         // id of an actor to pass through the lane to the left
+  bool avoid = true;            // whether the actor reacts to what it perceives (modes single/autocast)
+  bool operator==(const ActorSpec&) const = default;
+};
+
+enum class ConflictKind {
+  kCrossing,   // where the ego's and the collider's paths cross
+  kLaneEntry,  // where the ego's body first enters the collider's lane (overtaking)
+};
+
+struct BackgroundSpec {
+  std::vector<std::string> edges;  // route of the stream
+  std::string vtype;
+  bool operator==(const BackgroundSpec&) const = default;
+};
+
+struct Scenario {
+  std::string name;
+  int nhtsa_number = 0;
+  std::string description;
+  std::filesystem::path file;            // the scenario TOML
+  std::filesystem::path network_prefix;  // plain XML prefix (nod/edg/con/tll), or empty for a sumocfg run
+  std::filesystem::path sumocfg;         // a user's .sumocfg (background traffic only)
+  ConflictKind conflict = ConflictKind::kCrossing;
+  std::vector<VTypeSpec> vtypes;
+  std::vector<ActorSpec> actors;         // occluder rows already expanded
+  BackgroundSpec background;
+  Params params;                         // resolved: schema defaults < file [params] < --set
+
+  const VTypeSpec* find_vtype(const std::string& id) const;
+  const ActorSpec* find_actor(const std::string& id) const;
+};
+
+// Directory holding the built-in scenarios (AUTOCAST_SCENARIO_DIR overrides the compiled-in default).
+std::filesystem::path scenario_dir();
+// Names of the built-in scenarios (sub-directories with a scenario.toml), sorted.
+std::vector<std::string> builtin_scenarios();
+
+// Loads a built-in scenario by name, or a scenario TOML by path, and applies `--set key=value`
+// assignments. Errors name the file, key and value.
+Expected<Scenario> load_scenario(const std::string& name_or_path, const std::vector<std::string>& assignments = {});
+// A scenario from a user's .sumocfg: background traffic only, no actors.
+Expected<Scenario> sumocfg_scenario(const std::filesystem::path& sumocfg, const std::vector<std::string>& assignments = {});
+
+// Runs netconvert on the plain XML (cached by content hash under the cache dir) and returns the
+// .net.xml path. Safe against concurrent workers (write to a temp file, then rename).
+Expected<std::filesystem::path> build_network(const std::filesystem::path& plain_xml_prefix);
+
+}  // namespace autocast::scenarios

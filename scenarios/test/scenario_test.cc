@@ -1,0 +1,104 @@
+#include "scenarios/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace autocast::scenarios {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path write_temp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "autocast_scenario_test";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(Scenario, BuiltinsLoad) {
+  const auto names = builtin_scenarios();
+  ASSERT_EQ(names, (std::vector<std::string>{"left_turn", "overtaking", "red_light"}));
+  for (const auto& n : names) {
+    auto sc = load_scenario(n);
+    ASSERT_TRUE(sc.ok()) << sc.error().message;
+    EXPECT_EQ(sc->name, n);
+    EXPECT_TRUE(sc->find_actor("ego"));
+    EXPECT_TRUE(sc->find_actor("collider"));
+    EXPECT_TRUE(sc->find_actor("occluder"));
+  }
+}
+
+TEST(Scenario, RedLightExpandsTheTruckRow) {
+  auto sc = load_scenario("red_light");
+  ASSERT_TRUE(sc.ok());
+  const ActorSpec* second = sc->find_actor("occluder_2");
+  ASSERT_TRUE(second);
+  // One truck length (10 m) plus the 6 m gap behind the first.
+  EXPECT_DOUBLE_EQ(second->position_m, sc->find_actor("occluder")->position_m - 16.0);
+}
+
+TEST(Scenario, SetOverridesFileParams) {
+  auto sc = load_scenario("left_turn", {"collider_speed_kmh=40", "delta_s=2"});
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  EXPECT_DOUBLE_EQ(sc->params.get_double("collider_speed_kmh"), 40.0);
+  EXPECT_DOUBLE_EQ(sc->params.get_double("delta_s"), 2.0);
+  EXPECT_DOUBLE_EQ(sc->params.get_double("timeout_s"), 30.0);  // from the file
+}
+
+TEST(Scenario, UnknownScenarioListsTheBuiltins) {
+  auto sc = load_scenario("roundabout");
+  ASSERT_FALSE(sc.ok());
+  EXPECT_NE(sc.error().message.find("unknown scenario 'roundabout'"), std::string::npos);
+  EXPECT_NE(sc.error().message.find("left_turn, overtaking, red_light"), std::string::npos);
+}
+
+TEST(Scenario, StepMustDivideTheDecisionInterval) {
+  auto sc = load_scenario("overtaking", {"step_ms=30"});
+  ASSERT_FALSE(sc.ok());
+  EXPECT_NE(sc.error().message.find("divisor of 100"), std::string::npos);
+}
+
+TEST(Scenario, MalformedTomlReportsLineAndColumn) {
+  const auto p = write_temp("bad.toml", "name = \"x\"\nnetwork = \n");
+  auto sc = load_scenario(p.string());
+  ASSERT_FALSE(sc.ok());
+  EXPECT_NE(sc.error().message.find("bad.toml:2:"), std::string::npos) << sc.error().message;
+  EXPECT_NE(sc.error().message.find("TOML parse error"), std::string::npos);
+}
+
+TEST(Scenario, MissingSumoFileIsNamed) {
+  const auto p = write_temp("nonet.toml", "name = \"x\"\nnetwork = \"nowhere/road\"\n[[actors]]\n");
+  auto sc = load_scenario(p.string());
+  ASSERT_FALSE(sc.ok());
+  EXPECT_NE(sc.error().message.find("missing SUMO file"), std::string::npos) << sc.error().message;
+  EXPECT_NE(sc.error().message.find("nowhere/road.nod.xml"), std::string::npos);
+}
+
+TEST(Scenario, UnknownKeyInFileIsRejected) {
+  const fs::path src = scenario_dir() / "overtaking" / "scenario.toml";
+  std::ifstream in(src);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("seed = 1"), 8, "sed = 1");
+  const fs::path p = scenario_dir() / "overtaking" / "typo_test.toml";  // beside the net, for the relative path
+  std::ofstream(p) << text;
+  auto sc = load_scenario(p.string());
+  fs::remove(p);
+  ASSERT_FALSE(sc.ok());
+  EXPECT_NE(sc.error().message.find("unknown parameter 'sed'"), std::string::npos) << sc.error().message;
+  EXPECT_NE(sc.error().message.find("typo_test.toml:"), std::string::npos);
+}
+
+TEST(Network, NetconvertBuildsAndCaches) {
+  auto sc = load_scenario("overtaking");
+  ASSERT_TRUE(sc.ok());
+  auto net = build_network(sc->network_prefix);
+  ASSERT_TRUE(net.ok()) << net.error().message;
+  EXPECT_TRUE(fs::exists(*net));
+  auto again = build_network(sc->network_prefix);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*net, *again);
+}
+
+}  // namespace
+}  // namespace autocast::scenarios
