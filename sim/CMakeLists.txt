@@ -1,3 +1,8 @@
-# Placeholder until this module lands: an empty target so tools/ links.
-add_library(autocast_sim INTERFACE)
-target_link_libraries(autocast_sim INTERFACE autocast_core)
+add_library(autocast_sim actor_plan.cc path.cc run.cc sumo_traffic.cc)
+target_link_libraries(autocast_sim
+  PUBLIC autocast_core autocast_scenarios autocast_results
+  PRIVATE ${SUMOCPP_LIBRARY})
+target_compile_definitions(autocast_sim PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}")
+
+autocast_test(autocast_sim_path_tests SOURCES test/path_test.cc LIBS autocast_sim LABELS unit)
+autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test.cc LIBS autocast_sim LABELS sumo)

@@ -1,6 +1,114 @@
-// Placeholder until its issue lands: registers no subcommand.
+// `autocast scenarios` and `autocast run`: list the built-in scenarios, run one scenario (or a
+// user's .sumocfg) and store it.
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "results/store.h"
+#include "scenarios/scenario.h"
+#include "sim/run.h"
+#include "tools/cli_util.h"
 #include "tools/commands.h"
 
 namespace autocast::tools {
-void add_scenario_commands(CLI::App&) {}
+namespace {
+
+void list_scenarios(bool as_json) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& name : scenarios::builtin_scenarios()) {
+    auto sc = scenarios::load_scenario(name);
+    if (!sc) fail(sc.error());
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& spec : scenarios::param_schema())
+      params[spec.key] = {{"default", scenarios::param_to_string(sc->params.values().at(spec.key))}, {"help", spec.help}};
+    all.push_back({{"name", sc->name}, {"nhtsa", sc->nhtsa_number}, {"description", sc->description}, {"params", params}});
+  }
+  if (as_json) {
+    std::cout << all.dump(2) << "\n";
+    return;
+  }
+  for (const auto& s : all) {
+    std::printf("%-12s NHTSA #%-3d %s\n", s["name"].get<std::string>().c_str(), s["nhtsa"].get<int>(),
+                s["description"].get<std::string>().c_str());
+  }
+  std::printf("\nparameters (--set key=value), defaults of the first scenario where they differ per scenario:\n");
+  for (const auto& spec : scenarios::param_schema()) {
+    std::string defaults;
+    for (const auto& s : all) {
+      const std::string d = s["params"][spec.key]["default"].get<std::string>();
+      if (defaults.find(d) == std::string::npos) defaults += (defaults.empty() ? "" : " / ") + d;
+    }
+    std::printf("  %-22s %-14s %s\n", spec.key.c_str(), defaults.c_str(), spec.help.c_str());
+  }
+}
+
+struct RunArgs {
+  std::string scenario;
+  std::string sumocfg;
+  std::vector<std::string> sets;
+  std::string db;
+  bool json = false;
+};
+
+void run_command(const RunArgs& a) {
+  if (a.scenario.empty() == a.sumocfg.empty()) fail(Error{"run: give exactly one of --scenario NAME or --sumocfg FILE"});
+  auto sc = a.sumocfg.empty() ? scenarios::load_scenario(a.scenario, a.sets) : scenarios::sumocfg_scenario(a.sumocfg, a.sets);
+  if (!sc) fail(sc.error());
+  // Open the store first: a bad --db path must not cost a whole run.
+  std::optional<results::Store> store;
+  if (!a.db.empty()) {
+    auto s = results::Store::open(a.db);
+    if (!s) fail(s.error());
+    store.emplace(std::move(*s));
+  }
+  auto out = sim::run_scenario(*sc);
+  if (!out) fail(out.error(), 1);  // a failed simulation is not bad input
+  if (store)
+    if (auto st = store->write_run(out->record, out->result, out->series, out->schedules, out->deliveries); !st) fail(st.error(), 1);
+  const auto& r = out->result;
+  if (a.json) {
+    nlohmann::json j = {{"run_id", out->record.run_id}, {"scenario", out->record.scenario}, {"mode", out->record.mode},
+                        {"outcome", results::outcome_name(r.outcome)},
+                        {"closest_distance_m", std::isfinite(r.closest_distance_m) ? nlohmann::json(r.closest_distance_m) : nlohmann::json()},
+                        {"wall_s", out->record.wall_s}, {"sim_s", out->record.sim_s}, {"traffic_steps", out->traffic_steps}};
+    if (r.crash_time_s) j["crash_time_s"] = *r.crash_time_s;
+    if (r.reaction_time_s) j["reaction_time_s"] = *r.reaction_time_s;
+    if (!sc->sumocfg.empty()) {
+      j["max_vehicles"] = out->max_vehicles;
+      j["departed"] = out->departed;
+    }
+    std::cout << j.dump() << "\n";
+  } else if (!sc->sumocfg.empty()) {
+    std::printf("%s  %s  vehicles departed %d, at most %d at once, %d steps, sim %.1f s, wall %.2f s\n",
+                out->record.run_id.c_str(), out->record.scenario.c_str(), out->departed, out->max_vehicles,
+                out->traffic_steps, out->record.sim_s, out->record.wall_s);
+  } else {
+    std::printf("%s  %-10s mode=%-8s outcome=%-9s closest=%.2f m  sim %.1f s  wall %.2f s\n", out->record.run_id.c_str(),
+                out->record.scenario.c_str(), out->record.mode.c_str(), results::outcome_name(r.outcome),
+                r.closest_distance_m, out->record.sim_s, out->record.wall_s);
+  }
+}
+
+}  // namespace
+
+void add_scenario_commands(CLI::App& app) {
+  auto* list = app.add_subcommand("scenarios", "List the built-in scenarios and their parameters with defaults");
+  static bool scenarios_json = false;  // CLI11 binds options to storage that outlives parse()
+  list->add_flag("--json", scenarios_json, "print JSON");
+  list->callback([] { list_scenarios(scenarios_json); });
+
+  static RunArgs args;
+  auto* run = app.add_subcommand("run", "Run one scenario (or a user's .sumocfg) and store the result");
+  run->add_option("--scenario", args.scenario, "built-in scenario name or a scenario .toml");
+  run->add_option("--sumocfg", args.sumocfg, "run a SUMO configuration of your own (background traffic only)");
+  run->add_option("--set", args.sets, "override a parameter: key=value (repeatable)");
+  run->add_option("--db", args.db, "SQLite results file");
+  run->add_flag("--json", args.json, "print one JSON object");
+  run->callback([] { run_command(args); });
+}
+
 }  // namespace autocast::tools

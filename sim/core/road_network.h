@@ -10,6 +10,13 @@
 
 namespace autocast {
 
+// A connection from a lane to a lane of the next edge, through an internal junction lane.
+struct LaneLink {
+  std::string to_lane;
+  std::string via_lane;  // first internal lane ("" without internal links)
+  bool operator==(const LaneLink&) const = default;
+};
+
 struct Lane {
   std::string id;                       // SUMO lane id, e.g. "E0_0"
   std::string edge;                     // SUMO edge id
@@ -19,6 +26,7 @@ struct Lane {
   double speed_limit_mps = 13.89;
   bool internal = false;                // inside a junction (SUMO ":..." lanes)
   bool allows_cars = true;
+  std::vector<LaneLink> links;          // successors (internal lanes link on to their single successor)
   bool operator==(const Lane&) const = default;
 };
 

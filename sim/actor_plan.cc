@@ -1,0 +1,135 @@
+#include "sim/actor_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace autocast::sim {
+namespace {
+
+constexpr double kKmh = 1.0 / 3.6;
+
+std::vector<std::string> edges_of(const RoadNetwork& net, const std::vector<std::string>& lanes) {
+  std::vector<std::string> edges;
+  for (const auto& id : lanes)
+    if (const Lane* l = net.find_lane(id); l && (edges.empty() || edges.back() != l->edge)) edges.push_back(l->edge);
+  return edges;
+}
+
+// Distance from the lane centre at q to the nearest centre line of another (non-junction) lane: the
+// sideways shift that puts a passing vehicle in the neighbouring lane.
+double neighbour_lane_offset(const RoadNetwork& net, const std::string& own_lane, const Eigen::Vector2d& q) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& l : net.lanes) {
+    if (l.internal || l.id == own_lane) continue;
+    std::vector<Eigen::Vector2d> pts;
+    for (const auto& p : l.shape) pts.emplace_back(p.x(), p.y());
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) best = std::min(best, point_segment_distance(q, pts[i], pts[i + 1]));
+  }
+  return best;
+}
+
+}  // namespace
+
+const ActorPlan* ScenarioPlan::find(const std::string& id) const {
+  for (const auto& a : actors)
+    if (a.id == id) return &a;
+  return nullptr;
+}
+
+Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNetwork& net) {
+  ScenarioPlan plan;
+  const std::string file = sc.file.string();
+  // Pass 1: paths, parked actors.
+  for (const auto& spec : sc.actors) {
+    ActorPlan a;
+    a.id = spec.id;
+    a.role = spec.role;
+    a.vtype = spec.vtype;
+    a.avoid = spec.avoid;
+    a.edges = edges_of(net, spec.lanes);
+    auto path = lane_chain_path(net, spec.lanes);
+    if (!path) return Error{file + ": actor " + spec.id + ": " + path.error().message};
+    a.path = *path;
+    const double length = sc.find_vtype(spec.vtype)->length_m;
+    if (spec.placement == scenarios::Placement::kStatic) {
+      const double front = spec.position_m >= 0 ? spec.position_m : a.path.length_m() + spec.position_m;
+      a.start_s_m = front - length / 2;
+      if (a.start_s_m < 0 || front > a.path.length_m())
+        return Error{file + ": actor " + spec.id + ": position_m = " + std::to_string(spec.position_m) +
+                     " puts it off its lane (length " + std::to_string(a.path.length_m()) + " m)"};
+    } else {
+      a.speed_mps = sc.params.get_double(spec.speed_param) * kKmh;
+    }
+    plan.actors.push_back(std::move(a));
+  }
+  // Pass 2: overtaking shifts the path around the parked actor.
+  for (std::size_t k = 0; k < sc.actors.size(); ++k) {
+    const auto& spec = sc.actors[k];
+    if (spec.overtake.empty()) continue;
+    ActorPlan& a = plan.actors[k];
+    const ActorPlan* obstacle = plan.find(spec.overtake);
+    const double obstacle_len = sc.find_vtype(obstacle->vtype)->length_m;
+    const double own_len = sc.find_vtype(a.vtype)->length_m;
+    const Eigen::Vector2d centre = obstacle->path.point_at(obstacle->start_s_m);
+    const double s_obstacle = a.path.project(centre);
+    PassManoeuvre m;
+    m.ramp_m = std::max(12.0, 1.2 * a.speed_mps);  // ~1.2 s per lane change, at least 12 m
+    const double clearance = 2.0;
+    m.s_start_m = s_obstacle - obstacle_len / 2 - own_len / 2 - clearance - m.ramp_m;
+    m.s_end_m = s_obstacle + obstacle_len / 2 + own_len / 2 + clearance + m.ramp_m;
+    m.offset_m = neighbour_lane_offset(net, spec.lanes.front(), a.path.point_at(s_obstacle));
+    if (m.s_start_m < 0 || !std::isfinite(m.offset_m))
+      return Error{file + ": actor " + spec.id + ": no room to overtake " + spec.overtake};
+    a.path = shifted_path(a.path, m);
+  }
+
+  // Conflict point between ego and collider.
+  ActorPlan* ego = nullptr;
+  ActorPlan* collider = nullptr;
+  for (auto& a : plan.actors) {
+    if (a.id == "ego") ego = &a;
+    if (a.id == "collider") collider = &a;
+  }
+  if (sc.conflict == scenarios::ConflictKind::kCrossing) {
+    if (!ego->path.first_crossing(collider->path, ego->conflict_s_m, collider->conflict_s_m))
+      return Error{file + ": the ego's and the collider's paths never cross (conflict = \"crossing\")"};
+  } else {
+    // Where the ego's body first enters the collider's lane: its left edge crosses the lane boundary,
+    // halfway between the two lane centres.
+    const double width = sc.find_vtype(ego->vtype)->width_m;
+    const double lane_gap = neighbour_lane_offset(net, sc.find_actor("ego")->lanes.front(), ego->path.point_at(0));
+    const double enter_offset = (lane_gap - width) / 2;
+    const Path& p = ego->path;
+    bool found = false;
+    for (double s = 0; s < p.length_m(); s += 0.1) {
+      const Eigen::Vector2d q = p.point_at(s);
+      const double d_collider_lane = (collider->path.point_at(collider->path.project(q)) - q).norm();
+      if (lane_gap - d_collider_lane >= enter_offset) {
+        ego->conflict_s_m = s;
+        collider->conflict_s_m = collider->path.project(q);
+        found = true;
+        break;
+      }
+    }
+    if (!found) return Error{file + ": the ego never enters the collider's lane (conflict = \"lane_entry\")"};
+  }
+  plan.conflict_point = ego->path.point_at(ego->conflict_s_m);
+
+  // Timing: start positions follow from speeds, ego_lead_s and delta_s.
+  const double lead = sc.params.get_double("ego_lead_s");
+  const double delta = sc.params.get_double("delta_s");
+  plan.ego_conflict_time_s = lead;
+  plan.collider_conflict_time_s = lead + delta;
+  for (ActorPlan* a : {ego, collider}) {
+    const double t = a == ego ? lead : lead + delta;
+    a->start_s_m = a->conflict_s_m - a->speed_mps * t;
+    if (a->start_s_m < 0)
+      return Error{file + ": " + a->id + " would start " + std::to_string(-a->start_s_m) +
+                   " m before the start of its first lane (reduce ego_lead_s, the speeds or |delta_s|)"};
+    if (t < 0) return Error{file + ": delta_s = " + std::to_string(delta) + ": the collider would reach the conflict point before the run starts"};
+  }
+  return plan;
+}
+
+}  // namespace autocast::sim

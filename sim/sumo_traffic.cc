@@ -1,0 +1,258 @@
+#include "sim/sumo_traffic.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include <libsumo/libsumo.h>
+
+#include "sim/core/check.h"
+
+namespace autocast::sim {
+namespace {
+
+bool g_running = false;  // libsumo is a process-wide singleton: at most one simulation per process
+
+// SUMO angle: degrees clockwise from north. Ours: radians counter-clockwise from east.
+double heading_from_sumo(double angle_deg) { return wrap_angle((90.0 - angle_deg) * kPi / 180.0); }
+double sumo_angle(double heading_rad) {
+  double a = 90.0 - heading_rad * 180.0 / kPi;
+  a = std::fmod(a, 360.0);
+  return a < 0 ? a + 360.0 : a;
+}
+
+template <class F>
+Status guarded(const std::string& what, F&& f) {
+  try {
+    f();
+  } catch (const libsumo::TraCIException& e) {
+    return Error{"SUMO: " + what + ": " + e.what()};
+  } catch (const std::exception& e) {
+    return Error{"SUMO: " + what + ": " + e.what()};
+  }
+  return ok_status();
+}
+
+const std::vector<int> kVehicleVars = {libsumo::VAR_POSITION3D, libsumo::VAR_ANGLE, libsumo::VAR_SPEED,
+                                       libsumo::VAR_LANE_ID, libsumo::VAR_TYPE};
+
+}  // namespace
+
+Expected<std::unique_ptr<SumoTraffic>> SumoTraffic::start(const SumoOptions& o) {
+  if (g_running) return Error{"SUMO: a simulation is already running in this process (libsumo allows one)"};
+  if (o.step.ns <= 0) return Error{"SUMO: step must be > 0"};
+  if (!std::getenv("SUMO_HOME")) setenv("SUMO_HOME", "/usr/share/sumo", 0);  // silences SUMO's warning
+  std::vector<std::string> args = {"sumo"};
+  if (!o.sumocfg.empty()) {
+    if (!std::filesystem::exists(o.sumocfg)) return Error{o.sumocfg.string() + ": SUMO configuration not found"};
+    args.insert(args.end(), {"-c", o.sumocfg.string()});
+  } else {
+    if (!std::filesystem::exists(o.net_file)) return Error{o.net_file.string() + ": SUMO network not found"};
+    args.insert(args.end(), {"-n", o.net_file.string()});
+  }
+  args.insert(args.end(), {"--step-length", std::to_string(o.step.seconds()), "--seed", std::to_string(o.seed),
+                           "--collision.action", "none", "--no-step-log", "true", "--no-warnings", "true",
+                           "--duration-log.disable", "true", "--begin", "0"});
+  args.insert(args.end(), o.extra_args.begin(), o.extra_args.end());
+  std::unique_ptr<SumoTraffic> t(new SumoTraffic());
+  t->step_ = o.step;
+  if (auto st = guarded("start", [&] { libsumo::Simulation::start(args); }); !st) return st.error();
+  g_running = true;
+  return t;
+}
+
+SumoTraffic::~SumoTraffic() {
+  if (!g_running) return;
+  try {
+    libsumo::Simulation::close();
+  } catch (...) {
+  }
+  g_running = false;
+}
+
+Expected<RoadNetwork> SumoTraffic::read_network() const {
+  RoadNetwork net;
+  Status st = guarded("reading the network", [&] {
+    for (const auto& id : libsumo::Lane::getIDList()) {
+      Lane l;
+      l.id = id;
+      l.edge = libsumo::Lane::getEdgeID(id);
+      l.internal = !id.empty() && id[0] == ':';
+      const auto us = id.rfind('_');
+      l.index = us == std::string::npos ? 0 : std::atoi(id.c_str() + us + 1);
+      for (const auto& p : libsumo::Lane::getShape(id).value)
+        l.shape.emplace_back(p.x, p.y, p.z == libsumo::INVALID_DOUBLE_VALUE ? 0.0 : p.z);
+      l.width_m = libsumo::Lane::getWidth(id);
+      l.speed_limit_mps = libsumo::Lane::getMaxSpeed(id);
+      const auto allowed = libsumo::Lane::getAllowed(id);
+      l.allows_cars = allowed.empty() || std::find(allowed.begin(), allowed.end(), "passenger") != allowed.end();
+      for (const auto& c : libsumo::Lane::getLinks(id)) l.links.push_back({c.approachedLane, c.approachedInternal});
+      net.lanes.push_back(std::move(l));
+    }
+    for (const auto& id : libsumo::Junction::getIDList()) {
+      Junction j;
+      j.id = id;
+      const auto pos = libsumo::Junction::getPosition(id);
+      j.center = {pos.x, pos.y};
+      for (const auto& p : libsumo::Junction::getShape(id).value) j.outline.emplace_back(p.x, p.y);
+      net.junctions.push_back(std::move(j));
+    }
+    for (const auto& id : libsumo::Polygon::getIDList()) {
+      if (!libsumo::Polygon::getFilled(id)) continue;
+      Building b;
+      b.id = id;
+      for (const auto& p : libsumo::Polygon::getShape(id).value) b.footprint.emplace_back(p.x, p.y);
+      if (b.footprint.size() > 1 && (b.footprint.front() - b.footprint.back()).norm() < 1e-9) b.footprint.pop_back();
+      const std::string h = libsumo::Polygon::getParameter(id, "height");
+      if (!h.empty()) b.height_m = std::atof(h.c_str());
+      if (b.footprint.size() >= 3) net.buildings.push_back(std::move(b));
+    }
+    const auto bounds = libsumo::Simulation::getNetBoundary().value;
+    if (bounds.size() == 2) {
+      net.min_xy = {bounds[0].x, bounds[0].y};
+      net.max_xy = {bounds[1].x, bounds[1].y};
+    }
+  });
+  if (!st) return st.error();
+  std::sort(net.lanes.begin(), net.lanes.end(), [](const Lane& a, const Lane& b) { return a.id < b.id; });
+  return net;
+}
+
+Status SumoTraffic::add_vtype(const std::string& id, const VTypeDims& d) {
+  vtypes_[id] = d;
+  return guarded("adding vType " + id, [&] {
+    libsumo::VehicleType::copy("DEFAULT_VEHTYPE", id);
+    libsumo::VehicleType::setVehicleClass(id, d.sumo_vclass);
+    libsumo::VehicleType::setLength(id, d.length_m);
+    libsumo::VehicleType::setWidth(id, d.width_m);
+    libsumo::VehicleType::setHeight(id, d.height_m);
+    libsumo::VehicleType::setMinGap(id, 2.0);
+  });
+}
+
+VehicleId SumoTraffic::id_for(const std::string& name) {
+  auto [it, inserted] = ids_.try_emplace(name, VehicleId{next_id_});
+  if (inserted) ++next_id_;
+  return it->second;
+}
+
+Status SumoTraffic::add_actor(const std::string& name, Role role, const std::string& vtype,
+                              const std::vector<std::string>& edges) {
+  if (!vtypes_.contains(vtype)) return Error{"actor " + name + ": unknown vType " + vtype};
+  const std::string route = "route_" + std::to_string(route_counter_++);
+  Status st = guarded("adding actor " + name, [&] {
+    libsumo::Route::add(route, edges);
+    libsumo::Vehicle::add(name, route, vtype, "now", "best", "base", "0");
+    libsumo::Vehicle::setSpeedMode(name, 0);        // no safety checks: we decide its motion
+    libsumo::Vehicle::setLaneChangeMode(name, 0);
+  });
+  if (!st) return st;
+  actors_[name] = Actor{id_for(name), role, vtype, {}, 0.0, false, false};
+  return ok_status();
+}
+
+Status SumoTraffic::add_background(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges) {
+  if (!vtypes_.contains(vtype)) return Error{"background " + name + ": unknown vType " + vtype};
+  const std::string route = "route_" + std::to_string(route_counter_++);
+  return guarded("adding background vehicle " + name, [&] {
+    libsumo::Route::add(route, edges);
+    libsumo::Vehicle::add(name, route, vtype, "now", "best", "base", "max");
+  });
+}
+
+void SumoTraffic::place_actor(const std::string& name, const Pose2& center, double speed_mps) {
+  auto it = actors_.find(name);
+  AC_CHECK_MSG(it != actors_.end(), "unknown actor " + name);
+  it->second.pose = center;
+  it->second.speed_mps = speed_mps;
+  it->second.placed = true;
+}
+
+Status SumoTraffic::remove_actor(const std::string& name) {
+  auto it = actors_.find(name);
+  if (it == actors_.end() || it->second.removed) return ok_status();
+  it->second.removed = true;
+  return guarded("removing " + name, [&] { libsumo::Vehicle::unsubscribe(name);
+    libsumo::Vehicle::remove(name, libsumo::REMOVE_ARRIVED);
+  });
+}
+
+Status SumoTraffic::step() {
+  // Actors first: SUMO's position is the front bumper, ours the body centre.
+  for (auto& [name, a] : actors_) {
+    if (a.removed || !a.placed) continue;
+    const double half = vtypes_[a.vtype].length_m / 2.0;
+    const Eigen::Vector2d front = a.pose.position() + half * a.pose.forward();
+    Status st = guarded("moving " + name + " at t=" + std::to_string(world_.time.seconds()), [&] {
+      libsumo::Vehicle::moveToXY(name, "", -1, front.x(), front.y(), sumo_angle(a.pose.heading_rad), 2);
+      libsumo::Vehicle::setSpeed(name, a.speed_mps);
+    });
+    if (!st) return st;
+  }
+  Status st = guarded("step at t=" + std::to_string(world_.time.seconds()), [&] { libsumo::Simulation::step(); });
+  if (!st) return st;
+  return read_world();
+}
+
+Status SumoTraffic::read_world() {
+  return guarded("reading vehicles", [&] {
+    for (const auto& id : libsumo::Simulation::getDepartedIDList()) libsumo::Vehicle::subscribe(id, kVehicleVars);
+    const auto results = libsumo::Vehicle::getAllSubscriptionResults();
+    world_.time = world_.time + step_;
+    world_.vehicles.clear();
+    for (const auto& [name, vars] : results) {
+      if (actors_.contains(name)) continue;  // actors are where we put them (below), not where SUMO maps them
+      VehicleState v;
+      v.name = name;
+      v.id = id_for(name);
+      auto type_it = vars.find(libsumo::VAR_TYPE);
+      v.vtype = type_it != vars.end() ? type_it->second->getString() : "";
+      auto dims_it = vtypes_.find(v.vtype);
+      if (dims_it == vtypes_.end()) {
+        // A vType of the user's own files: read its dimensions once.
+        VTypeDims d;
+        d.sumo_vclass = libsumo::VehicleType::getVehicleClass(v.vtype);
+        d.length_m = libsumo::VehicleType::getLength(v.vtype);
+        d.width_m = libsumo::VehicleType::getWidth(v.vtype);
+        d.height_m = libsumo::VehicleType::getHeight(v.vtype);
+        dims_it = vtypes_.emplace(v.vtype, d).first;
+      }
+      const VTypeDims& d = dims_it->second;
+      v.vclass = vehicle_class_from_sumo(d.sumo_vclass);
+      v.length_m = d.length_m;
+      v.width_m = d.width_m;
+      v.height_m = d.height_m;
+      const auto* pos = dynamic_cast<const libsumo::TraCIPosition*>(vars.at(libsumo::VAR_POSITION3D).get());
+      const auto* ang = dynamic_cast<const libsumo::TraCIDouble*>(vars.at(libsumo::VAR_ANGLE).get());
+      const auto* spd = dynamic_cast<const libsumo::TraCIDouble*>(vars.at(libsumo::VAR_SPEED).get());
+      v.lane = vars.at(libsumo::VAR_LANE_ID)->getString();
+      const double h = heading_from_sumo(ang ? ang->value : 0.0);
+      v.pose = {pos->x - std::cos(h) * d.length_m / 2, pos->y - std::sin(h) * d.length_m / 2, h};
+      v.z_m = pos->z;
+      v.speed_mps = spd ? spd->value : 0.0;
+      world_.vehicles.push_back(std::move(v));
+    }
+    for (const auto& [name, a] : actors_) {
+      if (!a.placed || a.removed) continue;
+      const VTypeDims& d = vtypes_.at(a.vtype);
+      VehicleState v;
+      v.id = a.id;
+      v.name = name;
+      v.role = a.role;
+      v.vtype = a.vtype;
+      v.vclass = vehicle_class_from_sumo(d.sumo_vclass);
+      v.length_m = d.length_m;
+      v.width_m = d.width_m;
+      v.height_m = d.height_m;
+      v.pose = a.pose;
+      v.speed_mps = a.speed_mps;
+      auto r = results.find(name);
+      if (r != results.end()) v.lane = r->second.at(libsumo::VAR_LANE_ID)->getString();
+      world_.vehicles.push_back(std::move(v));
+    }
+    std::sort(world_.vehicles.begin(), world_.vehicles.end(),
+              [](const VehicleState& a, const VehicleState& b) { return a.id < b.id; });
+  });
+}
+
+}  // namespace autocast::sim

@@ -1,0 +1,87 @@
+// The SUMO bridge: libsumo in-process (no sockets). libsumo is a process-wide singleton, so there is
+// ONE simulation per process: start() refuses a second while one is open, and parallel sweeps use
+// worker processes, never threads. SUMO errors come back as Error values with SUMO's message.
+//
+// Background traffic is SUMO's own; scenario actors are placed by us every step with moveToXY and
+// SUMO's safety checks off for them, so SUMO's omniscient car-following never hides an occlusion.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/core/road_network.h"
+#include "sim/core/status.h"
+#include "sim/core/time.h"
+#include "sim/core/world.h"
+
+namespace autocast::sim {
+
+struct SumoOptions {
+  std::filesystem::path net_file;   // a .net.xml (scenario runs), or
+  std::filesystem::path sumocfg;    // a user's .sumocfg (background traffic only)
+  Time step = Time::from_ms(20);    // traffic step
+  std::uint64_t seed = 1;           // SUMO --seed
+  std::vector<std::string> extra_args;
+};
+
+struct VTypeDims {
+  std::string sumo_vclass = "passenger";
+  double length_m = 4.6;
+  double width_m = 1.9;
+  double height_m = 1.5;
+};
+
+class SumoTraffic {
+ public:
+  static Expected<std::unique_ptr<SumoTraffic>> start(const SumoOptions& options);
+  ~SumoTraffic();
+  SumoTraffic(const SumoTraffic&) = delete;
+  SumoTraffic& operator=(const SumoTraffic&) = delete;
+
+  // Lanes (with links), junctions and polygons of the loaded network.
+  Expected<RoadNetwork> read_network() const;
+
+  Status add_vtype(const std::string& id, const VTypeDims& dims);
+  // Registers an actor: a SUMO vehicle on `edges` that we place every step (safety checks off).
+  // Actors get the lowest VehicleIds, in the order they are added.
+  Status add_actor(const std::string& name, Role role, const std::string& vtype, const std::vector<std::string>& edges);
+  // Adds a background vehicle that SUMO drives (departs now on the first lane of its route).
+  Status add_background(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges);
+  // Sets where an actor is (centre of its body) and how fast it goes, applied on the next step().
+  void place_actor(const std::string& name, const Pose2& center, double speed_mps);
+  // Takes an actor out of the simulation (it reached the end of its path).
+  Status remove_actor(const std::string& name);
+
+  // Advances one step and reads every vehicle (subscriptions) into the world snapshot.
+  Status step();
+  const WorldSnapshot& world() const { return world_; }
+  Time now() const { return world_.time; }
+  int vehicle_count() const { return static_cast<int>(world_.vehicles.size()); }
+
+ private:
+  SumoTraffic() = default;
+  struct Actor {
+    VehicleId id;
+    Role role;
+    std::string vtype;
+    Pose2 pose;
+    double speed_mps = 0.0;
+    bool placed = false;
+    bool removed = false;
+  };
+  VehicleId id_for(const std::string& name);
+  Status read_world();
+
+  Time step_{};
+  std::map<std::string, VTypeDims> vtypes_;
+  std::map<std::string, Actor> actors_;
+  std::map<std::string, VehicleId> ids_;
+  int next_id_ = 0;
+  int route_counter_ = 0;
+  WorldSnapshot world_;
+};
+
+}  // namespace autocast::sim
