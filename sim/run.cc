@@ -57,20 +57,27 @@ Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
 
 }  // namespace
 
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  RunOutput out;
+namespace {
+double wall_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+ScenarioRun::~ScenarioRun() = default;
+
+const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
+
+Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc) {
+  std::unique_ptr<ScenarioRun> r(new ScenarioRun());
+  r->wall_start_s_ = wall_now_s();
+  r->sc_ = sc;
+  RunOutput& out = r->out_;
   out.record.run_id = run_id(sc);
   out.record.scenario = sc.name;
   out.record.mode = sc.params.get_string("mode");
   out.record.params_json = sc.params.to_json();
   out.record.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
   out.record.program_version = program_version();
-  auto finish = [&](Expected<RunOutput> r) {
-    if (r) r->record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    return r;
-  };
-  if (!sc.sumocfg.empty()) return finish(run_sumocfg(sc, std::move(out)));
 
   auto net_file = scenarios::build_network(sc.network_prefix);
   if (!net_file) return net_file.error();
@@ -80,69 +87,113 @@ Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
   opt.seed = out.record.seed;
   auto started = SumoTraffic::start(opt);
   if (!started) return started.error();
-  SumoTraffic& traffic = **started;
+  r->traffic_ = std::move(*started);
+  SumoTraffic& traffic = *r->traffic_;
   auto net = traffic.read_network();
   if (!net) return net.error();
-  auto plan = plan_scenario(sc, *net);
+  r->network_ = std::move(*net);
+  auto plan = plan_scenario(sc, r->network_);
   if (!plan) return plan.error();
+  r->plan_ = std::move(*plan);
 
   for (const auto& vt : sc.vtypes)
     if (auto st = traffic.add_vtype(vt.id, {vt.sumo_vclass, vt.length_m, vt.width_m, vt.height_m}); !st) return st.error();
-  for (const auto& a : plan->actors) {
+  for (const auto& a : r->plan_.actors) {
     if (auto st = traffic.add_actor(a.id, a.role, a.vtype, a.edges); !st) return st.error();
     traffic.place_actor(a.id, a.path.pose_at(a.start_s_m), a.speed_mps);
   }
-
   // Background stream: Poisson arrivals from our own stream (SUMO's flows would draw from SUMO's RNG).
-  const bool background = sc.params.get_bool("background") && !sc.background.edges.empty();
-  RngStream bg_rng(out.record.seed, "background");
-  const double bg_rate = sc.params.get_double("background_veh_per_h") / 3600.0;
-  double next_bg_s = background && bg_rate > 0 ? bg_rng.exponential(bg_rate) : 1e300;
-  int bg_count = 0;
-
+  if (sc.params.get_bool("background") && !sc.background.edges.empty()) {
+    r->background_rng_.emplace(out.record.seed, "background");
+    r->background_rate_per_s_ = sc.params.get_double("background_veh_per_h") / 3600.0;
+    if (r->background_rate_per_s_ > 0) r->next_background_s_ = r->background_rng_->exponential(r->background_rate_per_s_);
+  }
   results::MetricsParams mp;
   mp.near_miss_m = sc.params.get_double("near_miss_m");
   mp.deadlock_after_s = sc.params.get_double("deadlock_s");
-  results::Metrics metrics(mp);
-  const Time step = opt.step;
-  const Time end = Time::from_seconds(sc.params.get_double("timeout_s"));
-  std::vector<bool> done(plan->actors.size(), false);
-  std::optional<Time> stop_at;
-  for (Time t{}; t < end; t += step) {
-    const double next_s = (t + step).seconds();
-    while (next_bg_s <= next_s) {
-      const std::string name = "bg_" + std::to_string(bg_count++);
-      if (auto st = traffic.add_background(name, sc.background.vtype, sc.background.edges); !st) return st.error();
-      next_bg_s += bg_rng.exponential(bg_rate);
-    }
-    // Mode none: every actor follows its scripted path at its scripted speed and never reacts.
-    bool moving_left = false;
-    bool both_clear = true;  // ego and collider both 20 m past the conflict point: nothing more can happen
-    for (std::size_t k = 0; k < plan->actors.size(); ++k) {
-      const ActorPlan& a = plan->actors[k];
-      if (done[k]) continue;
-      const double s = a.start_s_m + a.speed_mps * next_s;
-      if (s >= a.path.length_m()) {
-        done[k] = true;
-        if (auto st = traffic.remove_actor(a.id); !st) return st.error();
-        continue;
-      }
-      if (a.speed_mps > 0) moving_left = true;
-      if (a.conflict_s_m >= 0 && s < a.conflict_s_m + 20.0) both_clear = false;
-      traffic.place_actor(a.id, a.path.pose_at(s), a.speed_mps);
-    }
-    if (auto st = traffic.step(); !st) return st.error();
-    metrics.observe(traffic.world());
-    ++out.traffic_steps;
-    out.max_vehicles = std::max(out.max_vehicles, traffic.vehicle_count());
-    // The outcome is settled one second after a crash, or once no scripted actor is still moving.
-    if (metrics.crashed() && !stop_at) stop_at = traffic.now() + Time::from_seconds(1.0);
-    if ((stop_at && traffic.now() >= *stop_at) || !moving_left || both_clear) break;
+  r->metrics_ = std::make_unique<results::Metrics>(mp);
+  r->step_ = opt.step;
+  r->end_ = Time::from_seconds(sc.params.get_double("timeout_s"));
+  r->done_.assign(r->plan_.actors.size(), false);
+  return r;
+}
+
+Status ScenarioRun::step() {
+  SumoTraffic& traffic = *traffic_;
+  const double next_s = (traffic.now() + step_).seconds();
+  while (next_background_s_ <= next_s) {
+    const std::string name = "bg_" + std::to_string(background_count_++);
+    if (auto st = traffic.add_background(name, sc_.background.vtype, sc_.background.edges); !st) return st;
+    next_background_s_ += background_rng_->exponential(background_rate_per_s_);
   }
-  out.result = metrics.result();
-  out.series = metrics.series();
-  out.record.sim_s = traffic.now().seconds();
-  return finish(std::move(out));
+  // Mode none: every actor follows its scripted path at its scripted speed and never reacts.
+  bool moving_left = false;
+  bool both_clear = true;  // ego and collider both 20 m past the conflict point: nothing more can happen
+  for (std::size_t k = 0; k < plan_.actors.size(); ++k) {
+    const ActorPlan& a = plan_.actors[k];
+    if (done_[k]) continue;
+    const double s = a.start_s_m + a.speed_mps * next_s;
+    if (s >= a.path.length_m()) {
+      done_[k] = true;
+      if (auto st = traffic.remove_actor(a.id); !st) return st;
+      continue;
+    }
+    if (a.speed_mps > 0) moving_left = true;
+    if (a.conflict_s_m >= 0 && s < a.conflict_s_m + 20.0) both_clear = false;
+    traffic.place_actor(a.id, a.path.pose_at(s), a.speed_mps);
+  }
+  if (auto st = traffic.step(); !st) return st;
+  metrics_->observe(traffic.world());
+  ++out_.traffic_steps;
+  out_.max_vehicles = std::max(out_.max_vehicles, traffic.vehicle_count());
+  // The outcome is settled one second after a crash, or once no scripted actor is still moving.
+  if (metrics_->crashed() && !stop_at_) stop_at_ = traffic.now() + Time::from_seconds(1.0);
+  if ((stop_at_ && traffic.now() >= *stop_at_) || !moving_left || both_clear || traffic.now() >= end_) finished_ = true;
+  return ok_status();
+}
+
+RunOutput ScenarioRun::finish() {
+  out_.result = metrics_->result();
+  out_.series = metrics_->series();
+  out_.record.sim_s = traffic_->now().seconds();
+  out_.record.wall_s = wall_now_s() - wall_start_s_;
+  return std::move(out_);
+}
+
+Expected<SceneAt> scene_when(const scenarios::Scenario& sc,
+                             const std::function<bool(const WorldSnapshot&, const ScenarioPlan&)>& stop) {
+  auto run = ScenarioRun::start(sc);
+  if (!run) return run.error();
+  do {
+    if (auto st = (*run)->step(); !st) return st.error();
+  } while (!(*run)->finished() && !stop((*run)->world(), (*run)->plan()));
+  return SceneAt{(*run)->network(), (*run)->world(), (*run)->plan()};
+}
+
+Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s) {
+  const Time at = Time::from_seconds(t_s);
+  return scene_when(sc, [at](const WorldSnapshot& w, const ScenarioPlan&) { return w.time >= at; });
+}
+
+Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
+  if (!sc.sumocfg.empty()) {
+    RunOutput out;
+    const double t0 = wall_now_s();
+    out.record.run_id = run_id(sc);
+    out.record.scenario = sc.name;
+    out.record.mode = sc.params.get_string("mode");
+    out.record.params_json = sc.params.to_json();
+    out.record.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
+    out.record.program_version = program_version();
+    auto r = run_sumocfg(sc, std::move(out));
+    if (r) r->record.wall_s = wall_now_s() - t0;
+    return r;
+  }
+  auto run = ScenarioRun::start(sc);
+  if (!run) return run.error();
+  while (!(*run)->finished())
+    if (auto st = (*run)->step(); !st) return st.error();
+  return (*run)->finish();
 }
 
 }  // namespace autocast::sim

@@ -3,12 +3,18 @@
 // that knows the order of stages.
 #pragma once
 
+#include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "results/metrics.h"
 #include "results/store.h"
 #include "scenarios/scenario.h"
+#include "sim/actor_plan.h"
+#include "sim/core/rng.h"
+#include "sim/core/road_network.h"
 #include "sim/core/status.h"
 
 namespace autocast::sim {
@@ -27,6 +33,54 @@ struct RunOutput {
 // The run id: a hash of the scenario and its resolved parameters (the resume key of a sweep).
 std::string run_id(const scenarios::Scenario& sc);
 std::string program_version();
+
+class SumoTraffic;
+
+// A scenario run stepped from outside: tools and tests that need the world at some moment (the
+// LiDAR view, the red-light occlusion test) step it themselves; run_scenario steps it to the end.
+class ScenarioRun {
+ public:
+  static Expected<std::unique_ptr<ScenarioRun>> start(const scenarios::Scenario& sc);
+  ~ScenarioRun();
+
+  Status step();              // one traffic step
+  bool finished() const { return finished_; }
+  const WorldSnapshot& world() const;
+  const RoadNetwork& network() const { return network_; }
+  const ScenarioPlan& plan() const { return plan_; }
+  const scenarios::Scenario& scenario() const { return sc_; }
+  // Outcome and everything the store keeps; call once, after the last step.
+  RunOutput finish();
+
+ private:
+  ScenarioRun() = default;
+  scenarios::Scenario sc_;
+  std::unique_ptr<SumoTraffic> traffic_;
+  RoadNetwork network_;
+  ScenarioPlan plan_;
+  std::unique_ptr<results::Metrics> metrics_;
+  RunOutput out_;
+  Time step_{};
+  Time end_{};
+  std::vector<bool> done_;
+  std::optional<Time> stop_at_;
+  bool finished_ = false;
+  std::optional<RngStream> background_rng_;
+  double background_rate_per_s_ = 0.0;
+  double next_background_s_ = 1e300;
+  int background_count_ = 0;
+  double wall_start_s_ = 0.0;
+};
+
+// The network and world at the first traffic step where `stop` holds (or at the end of the run).
+struct SceneAt {
+  RoadNetwork network;
+  WorldSnapshot world;
+  ScenarioPlan plan;
+};
+Expected<SceneAt> scene_when(const scenarios::Scenario& sc,
+                             const std::function<bool(const WorldSnapshot&, const ScenarioPlan&)>& stop);
+Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s);
 
 // Runs one scenario to its end (timeout, or both ego and collider done). Errors (SUMO, network,
 // placement) come back as Error; the caller records a failed run.

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 namespace autocast::sim {
 namespace {
 
@@ -57,6 +59,53 @@ TEST(Determinism, SameConfigSameRows) {
   EXPECT_EQ(a->result, b->result);
   EXPECT_EQ(a->series, b->series);
   EXPECT_FALSE(a->series.empty());
+}
+
+}  // namespace
+}  // namespace autocast::sim
+
+namespace autocast::sim {
+namespace {
+
+// A user's own SUMO configuration loads and its background traffic is counted.
+TEST(SumoCfg, ForeignConfigurationRuns) {
+  auto sc = scenarios::load_scenario("overtaking");
+  ASSERT_TRUE(sc.ok());
+  auto net = scenarios::build_network(sc->network_prefix);
+  ASSERT_TRUE(net.ok());
+  const auto dir = std::filesystem::temp_directory_path() / "autocast_sumocfg_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "flows.rou.xml") << R"(<routes>
+  <vType id="car" length="4.5"/>
+  <flow id="east" type="car" begin="0" end="60" period="4" from="eastbound" to="eastbound"/>
+  <flow id="west" type="car" begin="0" end="60" period="5" from="westbound" to="westbound"/>
+</routes>)";
+  std::ofstream(dir / "user.sumocfg") << "<configuration><input><net-file value=\"" << net->string()
+                                      << "\"/><route-files value=\"flows.rou.xml\"/></input></configuration>";
+  auto user = scenarios::sumocfg_scenario(dir / "user.sumocfg", {"timeout_s=30"});
+  ASSERT_TRUE(user.ok()) << user.error().message;
+  auto out = run_scenario(*user);
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  EXPECT_EQ(out->traffic_steps, 1500);  // 30 s at 20 ms
+  EXPECT_GE(out->departed, 12);         // ~7 + ~6 flows' vehicles in 30 s
+  EXPECT_GT(out->max_vehicles, 0);
+}
+
+TEST(SumoCfg, MissingFileIsNamed) {
+  auto user = scenarios::sumocfg_scenario("/nope/user.sumocfg");
+  ASSERT_FALSE(user.ok());
+  EXPECT_NE(user.error().message.find("/nope/user.sumocfg"), std::string::npos);
+}
+
+// The scene at a moment: the helper other tools use.
+TEST(SceneAt, StopsAtTheRequestedTime) {
+  auto sc = scenarios::load_scenario("red_light");
+  ASSERT_TRUE(sc.ok());
+  auto s = scene_at(*sc, 3.0);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->world.time, Time::from_seconds(3.0));
+  EXPECT_TRUE(s->world.find("occluder_3"));
+  EXPECT_FALSE(s->network.lanes.empty());
 }
 
 }  // namespace
