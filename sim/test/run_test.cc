@@ -1,0 +1,112 @@
+// Calibration of the three NHTSA worlds in mode=none (actors never react), and determinism.
+// Each run starts its own SUMO; runs are sequential (one simulation per process).
+#include "sim/run.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace autocast::sim {
+namespace {
+
+results::RunResult run(const std::string& scenario, std::vector<std::string> sets) {
+  auto sc = scenarios::load_scenario(scenario, sets);
+  EXPECT_TRUE(sc.ok()) << sc.error().message;
+  auto out = run_scenario(*sc);
+  EXPECT_TRUE(out.ok()) << out.error().message;
+  return out.ok() ? out->result : results::RunResult{};
+}
+
+std::string kmh(double v) { return "collider_speed_kmh=" + std::to_string(v); }
+
+class Calibration : public ::testing::TestWithParam<std::tuple<std::string, double>> {};
+
+TEST_P(Calibration, DeltaZeroCrashes) {
+  const auto& [scenario, speed] = GetParam();
+  const auto r = run(scenario, {kmh(speed), "delta_s=0"});
+  EXPECT_EQ(r.outcome, results::Outcome::kCrash) << scenario << " at " << speed << " km/h, closest " << r.closest_distance_m;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllScenarios, Calibration,
+                         ::testing::Combine(::testing::Values("overtaking", "left_turn", "red_light"),
+                                            ::testing::Values(20.0, 30.0, 40.0)));
+
+TEST(Calibration, IntersectionScenariosClearAtPlusMinusTwoSeconds) {
+  for (const char* scenario : {"left_turn", "red_light"}) {
+    for (const char* delta : {"delta_s=-2", "delta_s=2"}) {
+      const auto r = run(scenario, {kmh(40), delta});
+      EXPECT_NE(r.outcome, results::Outcome::kCrash) << scenario << " " << delta;
+      EXPECT_GT(r.closest_distance_m, 0.0) << scenario << " " << delta;
+    }
+  }
+}
+
+TEST(Calibration, OvertakingClearsAtTheNegativeEnd) {
+  // The collider passes the point where the ego would enter its lane before the ego gets there.
+  for (double speed : {20.0, 30.0, 40.0}) {
+    const auto r = run("overtaking", {kmh(speed), "delta_s=-2"});
+    EXPECT_GT(r.closest_distance_m, 0.0) << speed;
+  }
+}
+
+TEST(Determinism, SameConfigSameRows) {
+  auto sc = scenarios::load_scenario("red_light", {"background=true", "delta_s=1"});
+  ASSERT_TRUE(sc.ok());
+  auto a = run_scenario(*sc);
+  auto b = run_scenario(*sc);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->record.run_id, b->record.run_id);
+  EXPECT_EQ(a->result, b->result);
+  EXPECT_EQ(a->series, b->series);
+  EXPECT_FALSE(a->series.empty());
+}
+
+}  // namespace
+}  // namespace autocast::sim
+
+namespace autocast::sim {
+namespace {
+
+// A user's own SUMO configuration loads and its background traffic is counted.
+TEST(SumoCfg, ForeignConfigurationRuns) {
+  auto sc = scenarios::load_scenario("overtaking");
+  ASSERT_TRUE(sc.ok());
+  auto net = scenarios::build_network(sc->network_prefix);
+  ASSERT_TRUE(net.ok());
+  const auto dir = std::filesystem::temp_directory_path() / "autocast_sumocfg_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "flows.rou.xml") << R"(<routes>
+  <vType id="car" length="4.5"/>
+  <flow id="east" type="car" begin="0" end="60" period="4" from="eastbound" to="eastbound"/>
+  <flow id="west" type="car" begin="0" end="60" period="5" from="westbound" to="westbound"/>
+</routes>)";
+  std::ofstream(dir / "user.sumocfg") << "<configuration><input><net-file value=\"" << net->string()
+                                      << "\"/><route-files value=\"flows.rou.xml\"/></input></configuration>";
+  auto user = scenarios::sumocfg_scenario(dir / "user.sumocfg", {"timeout_s=30"});
+  ASSERT_TRUE(user.ok()) << user.error().message;
+  auto out = run_scenario(*user);
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  EXPECT_EQ(out->traffic_steps, 1500);  // 30 s at 20 ms
+  EXPECT_GE(out->departed, 12);         // ~7 + ~6 flows' vehicles in 30 s
+  EXPECT_GT(out->max_vehicles, 0);
+}
+
+TEST(SumoCfg, MissingFileIsNamed) {
+  auto user = scenarios::sumocfg_scenario("/nope/user.sumocfg");
+  ASSERT_FALSE(user.ok());
+  EXPECT_NE(user.error().message.find("/nope/user.sumocfg"), std::string::npos);
+}
+
+// The scene at a moment: the helper other tools use.
+TEST(SceneAt, StopsAtTheRequestedTime) {
+  auto sc = scenarios::load_scenario("red_light");
+  ASSERT_TRUE(sc.ok());
+  auto s = scene_at(*sc, 3.0);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->world.time, Time::from_seconds(3.0));
+  EXPECT_TRUE(s->world.find("occluder_3"));
+  EXPECT_FALSE(s->network.lanes.empty());
+}
+
+}  // namespace
+}  // namespace autocast::sim
