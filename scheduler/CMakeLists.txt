@@ -5,10 +5,11 @@ add_library(autocast_scheduler
   knapsack.cc
   algorithms.cc
   evaluate.cc
-  generator.cc)
+  generator.cc
+  sweep.cc)
 target_link_libraries(autocast_scheduler PUBLIC autocast_core)
 
 autocast_test(autocast_scheduler_tests
-  SOURCES test/problem_test.cc test/knapsack_test.cc test/algorithms_test.cc test/generator_test.cc
+  SOURCES test/problem_test.cc test/knapsack_test.cc test/algorithms_test.cc test/generator_test.cc test/sweep_test.cc
   LIBS autocast_scheduler
   LABELS unit)

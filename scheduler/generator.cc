@@ -26,6 +26,7 @@ const Param kParams[] = {
     {"slot_spacing_m", &IntersectionConfig::slot_spacing_m},
     {"stop_line_m", &IntersectionConfig::stop_line_m},
     {"truck_fraction", &IntersectionConfig::truck_fraction},
+    {"stopped_fraction", &IntersectionConfig::stopped_fraction},
     {"pedestrians_per_vehicle", &IntersectionConfig::pedestrians_per_vehicle},
     {"building_setback_m", &IntersectionConfig::building_setback_m},
     {"lidar_range_m", &IntersectionConfig::lidar_range_m},
@@ -167,6 +168,7 @@ Status validate(const IntersectionConfig& c) {
   }
   if (c.bytes_per_point < 1) return Error{"bytes_per_point = " + std::to_string(c.bytes_per_point) + " (expected >= 1)"};
   if (c.truck_fraction < 0.0 || c.truck_fraction > 1.0) return Error{"truck_fraction = " + std::to_string(c.truck_fraction) + " (expected in [0, 1])"};
+  if (c.stopped_fraction < 0.0 || c.stopped_fraction > 1.0) return Error{"stopped_fraction = " + std::to_string(c.stopped_fraction) + " (expected in [0, 1])"};
   if (c.pedestrians_per_vehicle < 0.0) return Error{"pedestrians_per_vehicle = " + std::to_string(c.pedestrians_per_vehicle) + " (expected >= 0)"};
   if (c.conflict_window_s < 0.0) return Error{"conflict_window_s = " + std::to_string(c.conflict_window_s) + " (expected >= 0)"};
   const double road_half = c.lanes_per_direction * c.lane_width_m;
@@ -220,8 +222,7 @@ Expected<GeneratedInstance> generate_intersection(const IntersectionConfig& cfg,
     std::vector<Vec> poly{pos};
     double speed = rng.uniform(5.0, 13.0);
     if (sl.inbound) {
-      // North-south (arms 1, 3) has green; east-west inbound traffic queues at the red light.
-      if (sl.arm == 0 || sl.arm == 2) speed = 0.0;
+      if (rng.bernoulli(cfg.stopped_fraction)) speed = 0.0;  // waiting at the stop line or in a queue
       const double u = rng.uniform01();
       const int exit = u < 0.6 ? (sl.arm + 2) % 4 : (u < 0.8 ? (sl.arm + 3) % 4 : (sl.arm + 1) % 4);
       const Vec ax = arms[exit];

@@ -9,7 +9,7 @@
 //  2. Vehicles: slots every `slot_spacing_m` along every inbound and outbound lane from
 //     `stop_line_m` to `domain_radius_m` (extended when more vehicles are asked for than 70% of
 //     the slots); C slots are drawn without replacement, jittered +-1 m. `truck_fraction` of them
-//     are trucks. North-south has green: inbound east-west vehicles queue (speed 0); others drive at
+//     are trucks. `stopped_fraction` of the inbound vehicles wait (speed 0); the others drive at
 //     5-13 m/s. Inbound vehicles go straight (60%), left (20%) or right (20%).
 //  3. Pedestrians: round(`pedestrians_per_vehicle` x C) on the four crosswalks, walking across.
 //  4. Visibility: LiDAR at the box centre; entity k is seen by j when within `lidar_range_m` and at
@@ -42,17 +42,18 @@ struct IntersectionConfig {
   double slot_spacing_m = 9.0;          // vehicle slots along a lane (a queue at ~2 m gaps incl. trucks)
   double stop_line_m = 12.0;            // centre to the first slot: junction box plus crosswalk
   double truck_fraction = 0.15;         // trucks are the occluders of the NHTSA scenarios
+  double stopped_fraction = 0.3;        // inbound vehicles waiting (speed 0) at the stop line or in a queue
   double pedestrians_per_vehicle = 0.2; // pedestrians on crosswalks per vehicle
-  double building_setback_m = 4.0;      // corner buildings this far from the road edge; < 0: none
+  double building_setback_m = 2.0;      // corner buildings this far from the road edge (a sidewalk); < 0: none
   double lidar_range_m = 100.0;         // HDL-64E class range
   double points_ref = 200.0;            // points on a car at ref distance: AutoCast's ~200-point clouds
-  double points_ref_distance_m = 15.0;  // distance at which a car yields points_ref points
+  double points_ref_distance_m = 10.0;  // distance at which a car yields points_ref points
   int min_points = 10;                  // a detection needs a few points
-  int max_points = 800;                 // close objects yield more (19.2 kB at 24 B)
+  int max_points = 400;                 // close objects yield more (9.6 kB at 24 B)
   int bytes_per_point = 24;             // three float64 per point (autocast-facts.md)
   double horizon_s = 5.0;               // prediction horizon for relevance (their planner: 5 s)
   double conflict_distance_m = 2.5;     // paths closer than this conflict
-  double conflict_window_s = 2.0;       // ... when the pass times differ by at most this
+  double conflict_window_s = 5.0;       // ... when the pass times differ by at most this (= horizon: paths cross)
   double p_d50_m = 150.0;               // distance of 50% delivery probability
   double p_scale_m = 15.0;              // logistic width
   double bandwidth_mbps = 7.2;          // LTE-V2X QPSK 10 MHz
