@@ -1,3 +1,29 @@
-# Placeholder until this module lands: an empty target so tools/ links.
-add_library(autocast_radio INTERFACE)
-target_link_libraries(autocast_radio INTERFACE autocast_core)
+# autocast_radio: 3GPP V2V channel, SINR/PER, PHY timing and the three MACs. Depends on autocast_core only
+# (no SUMO / Embree / OpenCV / SQLite): it builds and tests with AUTOCAST_SCHEDULER_RADIO_ONLY=ON.
+add_library(autocast_radio
+  pathloss.cc
+  link_state.cc
+  shadowing.cc
+  link_budget.cc
+  per.cc
+  phy.cc
+  medium.cc
+  tdma_mac.cc
+  csma_mac.cc
+  sps_mac.cc
+  metrics.cc
+  highway_study.cc)
+target_link_libraries(autocast_radio PUBLIC autocast_core)
+
+autocast_test(autocast_radio_tests
+  SOURCES test/pathloss_test.cc test/shadowing_test.cc test/per_phy_test.cc test/mac_test.cc test/study_test.cc
+  LIBS autocast_radio
+  LABELS unit)
+
+# Per-packet log and PRR rows of channel studies into SQLite. Lives in results/ (sqlite3.h only in
+# the .cc); declared here until the owner of results/ moves it into results/CMakeLists.txt.
+if(NOT AUTOCAST_SCHEDULER_RADIO_ONLY)
+  find_package(SQLite3 REQUIRED)
+  add_library(autocast_channel_log ${PROJECT_SOURCE_DIR}/results/channel_log.cc)
+  target_link_libraries(autocast_channel_log PUBLIC autocast_core PRIVATE SQLite::SQLite3)
+endif()

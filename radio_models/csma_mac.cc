@@ -1,0 +1,142 @@
+#include "radio_models/csma_mac.h"
+
+#include <algorithm>
+
+#include "radio_models/link_budget.h"
+#include "sim/core/check.h"
+
+namespace autocast::radio {
+
+CsmaMac::CsmaMac(Medium& medium, EventQueue& q, CsmaParams p, PerModel per, RxSink sink)
+    : medium_(medium), q_(q), p_(p), mode_(ieee80211p_mode(p.mcs).value()), per_(per), sink_(std::move(sink)),
+      nodes_(static_cast<std::size_t>(medium.n_nodes())) {
+  for (int n = 0; n < medium.n_nodes(); ++n) rng_.emplace_back(medium.config().seed, "radio.csma", n);
+  medium_.add_listener([this](const TxRecord& t, bool on_air) { on_medium(t, on_air); });
+}
+
+void CsmaMac::enqueue(int node, Time at, int bytes, std::int64_t packet_id) {
+  AC_CHECK(node >= 0 && node < static_cast<int>(nodes_.size()));
+  q_.schedule(at, kPriorityMac, [this, node, bytes, packet_id, at] { arrive(node, {bytes, packet_id, at}); });
+}
+
+Time CsmaMac::busy_time(int node) const {
+  const Node& n = nodes_[node];
+  Time t = n.cbr_total;
+  if (n.busy || n.transmitting) t += q_.now() - n.cbr_since;
+  return t;
+}
+
+void CsmaMac::set_cbr(int n, bool before, bool after) {
+  Node& nd = nodes_[n];
+  if (!before && after) nd.cbr_since = q_.now();
+  if (before && !after) nd.cbr_total += q_.now() - nd.cbr_since;
+}
+
+void CsmaMac::on_medium(const TxRecord&, bool) {
+  for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) recompute_busy(n);
+}
+
+void CsmaMac::recompute_busy(int n) {
+  Node& nd = nodes_[n];
+  bool busy = false;
+  double sum_mw = 0.0;
+  for (const TxRecord& a : medium_.active()) {
+    if (a.req.sender == n) continue;
+    const double p = medium_.rx_power_dbm(a.req.sender, n, a.req.tx_power_dbm);
+    if (p >= p_.cca_preamble_dbm) busy = true;
+    sum_mw += dbm_to_mw(p);
+  }
+  if (sum_mw >= dbm_to_mw(p_.cca_energy_dbm)) busy = true;
+  if (busy == nd.busy) return;
+  const bool cbr_before = nd.busy || nd.transmitting;
+  nd.busy = busy;
+  set_cbr(n, cbr_before, nd.busy || nd.transmitting);
+  const Time now = q_.now();
+  if (busy) {
+    // Freeze the backoff, unless this node's own backoff ends in this very instant: then it cannot
+    // have sensed the other start and both transmit (a collision, as in real DCF).
+    if (nd.attempt_pending && nd.attempt_at > now) {
+      const std::int64_t done = now > nd.countdown_start ? (now - nd.countdown_start).ns / p_.timing.slot.ns : 0;
+      nd.backoff = std::max(0, nd.backoff - static_cast<int>(done));
+      nd.attempt_pending = false;
+      ++nd.gen;
+    }
+  } else {
+    nd.idle_since = now;
+    if (!nd.transmitting && !nd.queue.empty() && !nd.attempt_pending) schedule_attempt(n);
+  }
+}
+
+void CsmaMac::arrive(int n, Packet p) {
+  Node& nd = nodes_[n];
+  const std::size_t waiting = nd.queue.size() - (nd.transmitting ? 1 : 0);
+  if (static_cast<int>(waiting) >= p_.queue_limit) {
+    nd.queue.erase(nd.queue.begin() + (nd.transmitting ? 1 : 0));
+    ++dropped_;
+  }
+  nd.queue.push_back(p);
+  if (nd.transmitting || nd.attempt_pending) return;
+  const Time now = q_.now();
+  if (nd.busy) {
+    if (nd.backoff < 0) nd.backoff = static_cast<int>(rng_[n].uniform_int(0, p_.timing.cw));
+    return;  // waits for the idle transition
+  }
+  if (nd.backoff < 0 && now - nd.idle_since >= p_.timing.aifs()) {
+    transmit(n);  // idle for AIFS: immediate access
+    return;
+  }
+  schedule_attempt(n);
+}
+
+void CsmaMac::schedule_attempt(int n) {
+  Node& nd = nodes_[n];
+  if (nd.backoff < 0) nd.backoff = static_cast<int>(rng_[n].uniform_int(0, p_.timing.cw));
+  nd.countdown_start = std::max(nd.idle_since + p_.timing.aifs(), q_.now());
+  nd.attempt_at = nd.countdown_start + p_.timing.slot * nd.backoff;
+  nd.attempt_pending = true;
+  const std::uint64_t g = ++nd.gen;
+  q_.schedule(nd.attempt_at, kPriorityMac, [this, n, g] {
+    Node& x = nodes_[n];
+    if (x.gen == g && x.attempt_pending) transmit(n);
+  });
+}
+
+void CsmaMac::transmit(int n) {
+  Node& nd = nodes_[n];
+  AC_CHECK(!nd.queue.empty());
+  nd.attempt_pending = false;
+  nd.backoff = -1;
+  const bool cbr_before = nd.busy || nd.transmitting;
+  nd.transmitting = true;
+  set_cbr(n, cbr_before, true);
+  const Packet& pk = nd.queue.front();
+  TxRequest r;
+  r.sender = n;
+  r.start = q_.now();
+  r.duration = ieee80211p_duration(pk.bytes, mode_);
+  r.tx_power_dbm = p_.tx_power_dbm;
+  r.bandwidth_hz = p_.bandwidth_hz;
+  r.bytes = pk.bytes;
+  r.packet_id = pk.id;
+  r.generated = pk.generated;
+  r.per = &per_;
+  ++transmissions_;
+  const std::int64_t id = medium_.begin(r);
+  q_.schedule(r.start + r.duration, kPriorityTxEnd, [this, n, id] {
+    std::vector<RxOutcome> out;
+    medium_.finish(id, out);
+    Node& x = nodes_[n];
+    const bool before = x.busy || x.transmitting;
+    x.transmitting = false;
+    set_cbr(n, before, x.busy);
+    x.queue.pop_front();
+    if (!x.busy) x.idle_since = q_.now();
+    if (!x.queue.empty()) {
+      x.backoff = static_cast<int>(rng_[n].uniform_int(0, p_.timing.cw));  // post-transmission backoff
+      if (!x.busy) schedule_attempt(n);
+    }
+    if (sink_) for (const auto& o : out) sink_(o);
+  });
+}
+
+}  // namespace autocast::radio

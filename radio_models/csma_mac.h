@@ -1,0 +1,80 @@
+// IEEE 802.11p CSMA/CA for broadcast (EDCA, one access category): a packet that finds the medium
+// idle for AIFS goes at once; otherwise the node draws a backoff in [0, CW], counts idle slots after
+// AIFS, freezes while the medium is busy and transmits at zero. No ACK, so no retransmission and no
+// CW doubling. Carrier sense (channel.md §5, WiLabV2Xsim defaults): busy when one transmission is
+// received above the preamble-detect level (-85 dBm) or the total energy exceeds -65 dBm. Two
+// nodes whose backoff ends in the same instant collide; hidden nodes collide at the receiver.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <vector>
+
+#include "radio_models/medium.h"
+#include "radio_models/per.h"
+#include "radio_models/phy.h"
+#include "sim/core/event_queue.h"
+#include "sim/core/rng.h"
+
+namespace autocast::radio {
+
+struct CsmaParams {
+  Ieee80211pTiming timing{};
+  int mcs = 2;                      // QPSK 1/2, 6 Mb/s
+  double tx_power_dbm = 23.0;
+  double bandwidth_hz = 10e6;
+  double cca_preamble_dbm = -85.0;  // a frame received above this marks the medium busy
+  double cca_energy_dbm = -65.0;    // total energy above this marks it busy
+  int queue_limit = 1;              // waiting packets; a newer beacon replaces the oldest waiting one
+};
+
+class CsmaMac {
+ public:
+  // `per` decides reception (e.g. PerModel::logistic(kIeee80211p, mcs)); p.mcs must be 0..7 (checked:
+  // validate user input with ieee80211p_mode first).
+  CsmaMac(Medium& medium, EventQueue& q, CsmaParams p, PerModel per, RxSink sink);
+
+  // A packet for `node` arrives at the MAC at time `at` (schedules the arrival event).
+  void enqueue(int node, Time at, int bytes, std::int64_t packet_id);
+
+  // Time the node sensed the medium busy or transmitted, up to now (for the channel busy ratio).
+  Time busy_time(int node) const;
+  std::int64_t dropped() const { return dropped_; }
+  std::int64_t transmissions() const { return transmissions_; }
+
+ private:
+  struct Packet { int bytes; std::int64_t id; Time generated; };
+  struct Node {
+    std::deque<Packet> queue;
+    bool transmitting = false;
+    bool busy = false;  // sensed from others
+    Time idle_since{std::numeric_limits<std::int64_t>::min() / 2};
+    int backoff = -1;   // remaining slots, -1 = none drawn
+    Time countdown_start{};
+    Time attempt_at{};
+    bool attempt_pending = false;
+    std::uint64_t gen = 0;
+    Time cbr_since{};
+    Time cbr_total{};
+  };
+  void on_medium(const TxRecord& t, bool on_air);
+  void recompute_busy(int n);
+  void set_cbr(int n, bool before, bool after);
+  void arrive(int n, Packet p);
+  void schedule_attempt(int n);
+  void transmit(int n);
+
+  Medium& medium_;
+  EventQueue& q_;
+  CsmaParams p_;
+  Ieee80211pMode mode_;
+  PerModel per_;
+  RxSink sink_;
+  std::vector<Node> nodes_;
+  std::vector<RngStream> rng_;
+  std::int64_t dropped_ = 0;
+  std::int64_t transmissions_ = 0;
+};
+
+}  // namespace autocast::radio

@@ -1,0 +1,149 @@
+#include "radio_models/medium.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "radio_models/link_budget.h"
+#include "sim/core/check.h"
+
+namespace autocast::radio {
+
+Medium::Medium(int n_nodes, MediumConfig cfg)
+    : n_(n_nodes),
+      cfg_(cfg),
+      links_(static_cast<std::size_t>(n_nodes) * static_cast<std::size_t>(std::max(0, n_nodes - 1)) / 2),
+      link_gain_db_(links_.size(), 0.0),
+      shadow_(n_nodes),
+      link_rng_(cfg.seed, "radio.links"),
+      rx_rng_(cfg.seed, "radio.reception") {}
+
+double Medium::noise_dbm(double bandwidth_hz) const { return thermal_noise_dbm(bandwidth_hz, cfg_.noise_figure_db); }
+
+void Medium::update_links(std::span<const Eigen::Vector3d> pos, const LineOfSightQuery* los) {
+  AC_CHECK_EQ(static_cast<int>(pos.size()), n_);
+  const PathLossParams& p = cfg_.pathloss;
+  for (int i = 0; i < n_; ++i) {
+    const double moved_i = have_pos_ ? (pos[i] - last_pos_[i]).norm() : 0.0;
+    for (int j = i + 1; j < n_; ++j) {
+      Link& l = links_[idx(i, j)];
+      Eigen::Vector3d d = pos[j] - pos[i];
+      if (cfg_.wrap_x_m > 0.0) d.x() -= cfg_.wrap_x_m * std::round(d.x() / cfg_.wrap_x_m);
+      l.distance_m = std::max(d.norm(), 1.0);  // co-located antennas: 1 m keeps the logs finite
+      double blocker_h = p.blocker_height_m;
+      switch (cfg_.state_source) {
+        case LinkStateSource::kAlwaysLos: l.state = LinkState::kLos; break;
+        case LinkStateSource::kGeometry:
+          if (los) {
+            const LinkGeometry g = query_link_geometry(*los, pos[i], pos[j]);
+            l.state = g.state;
+            if (g.state == LinkState::kNlosv) blocker_h = g.blocker_height_m;
+          } else {
+            l.state = LinkState::kLos;
+          }
+          break;
+        case LinkStateSource::kProbability: {
+          if (l.state_u < 0.0) l.state_u = link_rng_.uniform01();
+          const double d2 = std::hypot(d.x(), d.y());
+          l.state = state_from_uniform(tr37885_state_probabilities(cfg_.environment, cfg_.density, d2), l.state_u);
+          break;
+        }
+      }
+      double blocker_db = 0.0;
+      if (l.state == LinkState::kNlosv) {
+        const BlockerLoss b = tr37885_blocker_loss(l.distance_m, p.tx_antenna_height_m, p.rx_antenna_height_m, blocker_h);
+        if (cfg_.random_blocker_loss && l.blocker_z == 0.0) l.blocker_z = link_rng_.normal();
+        blocker_db = cfg_.random_blocker_loss ? blocker_loss_from_normal_db(b, l.blocker_z) : b.mean_db;
+      }
+      l.pathloss_db = radio::pathloss_db(cfg_.model, l.state, l.distance_m, p, blocker_db);
+      if (cfg_.shadowing) {
+        const double moved = moved_i + (have_pos_ ? (pos[j] - last_pos_[j]).norm() : 0.0);
+        l.shadowing_db = shadow_.update(i, j, moved, shadowing_params(cfg_.model, l.state), link_rng_);
+      } else {
+        l.shadowing_db = 0.0;
+      }
+      link_gain_db_[idx(i, j)] = cfg_.tx_gain_dbi + cfg_.rx_gain_dbi - l.pathloss_db - l.shadowing_db;
+    }
+  }
+  last_pos_.assign(pos.begin(), pos.end());
+  have_pos_ = true;
+}
+
+std::int64_t Medium::begin(const TxRequest& r) {
+  AC_CHECK(r.sender >= 0 && r.sender < n_);
+  AC_CHECK(r.per != nullptr);
+  TxRecord rec{next_id_++, r};
+  active_.push_back(rec);
+  for (auto& l : listeners_) l(rec, true);
+  return rec.id;
+}
+
+void Medium::finish(std::int64_t id, std::vector<RxOutcome>& out) {
+  auto it = std::find_if(active_.begin(), active_.end(), [&](const TxRecord& t) { return t.id == id; });
+  AC_CHECK(it != active_.end());
+  const TxRecord rec = *it;
+  active_.erase(it);
+  const TxRequest& r = rec.req;
+  const Time end = rec.end();
+
+  // Everything that overlapped this packet in time.
+  std::vector<const TxRecord*> overlap;
+  for (const auto* v : {&active_, &recent_}) {
+    for (const auto& o : *v) {
+      if (o.req.start < end && o.end() > r.start) overlap.push_back(&o);
+    }
+  }
+  const double noise_mw = dbm_to_mw(noise_dbm(r.bandwidth_hz));
+  const int lo = r.first_subchannel, hi = r.first_subchannel + r.n_subchannels;
+  for (int rx = 0; rx < n_; ++rx) {
+    if (rx == r.sender) continue;
+    RxOutcome o;
+    o.tx_id = rec.id;
+    o.packet_id = r.packet_id;
+    o.sender = r.sender;
+    o.receiver = rx;
+    o.distance_m = distance_m(r.sender, rx);
+    o.generated = r.generated;
+    o.end = end;
+    double s_dbm = rx_power_dbm(r.sender, rx, r.tx_power_dbm);
+    if (cfg_.rayleigh_fading) s_dbm += rayleigh_fading_db(rx_rng_);
+    double i_mw = 0.0;
+    for (const TxRecord* t : overlap) {
+      if (t->req.sender == rx) { o.half_duplex = true; continue; }
+      if (t->req.sender == r.sender) continue;
+      const int tlo = t->req.first_subchannel, thi = tlo + t->req.n_subchannels;
+      if (tlo >= hi || thi <= lo) continue;  // other subchannels: no in-band emission modelled
+      double p = rx_power_dbm(t->req.sender, rx, t->req.tx_power_dbm);
+      if (cfg_.rayleigh_fading) p += rayleigh_fading_db(rx_rng_);
+      // Only the overlapping share of the subchannels falls into this packet's band.
+      const double share = static_cast<double>(std::min(hi, thi) - std::max(lo, tlo)) / t->req.n_subchannels;
+      i_mw += dbm_to_mw(p) * share;
+    }
+    o.rx_power_dbm = s_dbm;
+    o.sinr_db = s_dbm - mw_to_dbm(i_mw + noise_mw);
+    const double u = rx_rng_.uniform01();  // drawn always, so the stream does not depend on outcomes
+    o.delivered = !o.half_duplex && u >= r.per->per(o.sinr_db);
+    out.push_back(o);
+  }
+  recent_.push_back(rec);
+  // Keep only ended transmissions that still overlap one on air (future ones start at >= now).
+  Time min_start{std::numeric_limits<std::int64_t>::max()};
+  for (const auto& a : active_) min_start = std::min(min_start, a.req.start);
+  std::erase_if(recent_, [&](const TxRecord& t) { return t.end() <= min_start; });
+  for (auto& l : listeners_) l(rec, false);
+}
+
+void schedule_transmission(EventQueue& q, Medium& m, const TxRequest& r,
+                           std::function<void(const TxRecord&, std::vector<RxOutcome>&)> on_end) {
+  q.schedule(r.start, kPriorityTxStart, [&q, &m, r, on_end = std::move(on_end)]() mutable {
+    const std::int64_t id = m.begin(r);
+    q.schedule(r.start + r.duration, kPriorityTxEnd, [&m, id, r, on_end = std::move(on_end)]() {
+      std::vector<RxOutcome> out;
+      TxRecord rec{id, r};
+      m.finish(id, out);
+      if (on_end) on_end(rec, out);
+    });
+  });
+}
+
+}  // namespace autocast::radio
