@@ -144,6 +144,7 @@ const std::map<std::string, Key, std::less<>>& keys() {
       {"rayleigh_fading", boolean(&C::rayleigh_fading)},
       {"freq_ghz", dbl(&C::freq_ghz, 0.0, true)},
       {"b1_environment_height_m", dbl(&C::b1_environment_height_m, 0.0, false)},
+      {"b1_free_space_floor", boolean(&C::b1_free_space_floor)},
       {"antenna_height_m", dbl(&C::antenna_height_m, 0.0, true)},
       {"noise_figure_db", dbl(&C::noise_figure_db, 0.0, false)},
       {"antenna_gain_dbi", dbl(&C::antenna_gain_dbi, -1e9, true)},
@@ -202,6 +203,7 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
   mc.pathloss.freq_ghz = c.freq_ghz;
   mc.pathloss.tx_antenna_height_m = mc.pathloss.rx_antenna_height_m = c.antenna_height_m;
   mc.pathloss.b1_environment_height_m = c.b1_environment_height_m;
+  mc.pathloss.b1_free_space_floor = c.b1_free_space_floor;
   if (auto st = validate(mc.pathloss); !st) return st.error();
   mc.state_source = c.probabilistic_state ? LinkStateSource::kProbability : LinkStateSource::kAlwaysLos;
   mc.environment = LosEnvironment::kHighway;

@@ -41,6 +41,7 @@ struct HighwayStudyConfig {
   bool rayleigh_fading = false;
   double freq_ghz = 5.9;
   double b1_environment_height_m = 1.0;
+  bool b1_free_space_floor = false;     // UMH get_PL_SH.m floor
   double antenna_height_m = 1.5;
   double noise_figure_db = 9.0;
   double antenna_gain_dbi = 3.0;
