@@ -311,13 +311,33 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
     files.plot_note = "plot script '" + script + "' not found (set AUTOCAST_REPORT_SCRIPT): wrote the CSVs only";
     return files;
   }
-  const std::string probe = shell_quote(options.python) + " -c 'import matplotlib' >/dev/null 2>&1";
-  if (std::system(probe.c_str()) != 0) {
-    files.plot_note = "'" + options.python + "' with matplotlib not available (install python3-matplotlib): wrote the CSVs only";
+  // The first interpreter that has matplotlib: a pyenv or venv python3 first on PATH often lacks
+  // it while Debian's /usr/bin/python3 has python3-matplotlib.
+  std::vector<std::string> candidates;
+  if (!options.python.empty()) {
+    candidates.push_back(options.python);
+  } else {
+    if (const char* env = std::getenv("AUTOCAST_PYTHON"); env && *env) candidates.push_back(env);
+    candidates.push_back("python3");
+    candidates.push_back("/usr/bin/python3");
+  }
+  std::string python;
+  for (const auto& c : candidates) {
+    const std::string probe = shell_quote(c) + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(probe.c_str()) == 0) {
+      python = c;
+      break;
+    }
+  }
+  if (python.empty()) {
+    std::string tried;
+    for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c;
+    files.plot_note = "no python with matplotlib found (tried " + tried +
+                      "; install python3-matplotlib or set AUTOCAST_PYTHON): wrote the CSVs only";
     return files;
   }
   const std::string listing = (fs::path(out_dir) / ".plots.txt").string();
-  const std::string cmd = shell_quote(options.python) + " " + shell_quote(script) + " --csv-dir " + shell_quote(out_dir) +
+  const std::string cmd = shell_quote(python) + " " + shell_quote(script) + " --csv-dir " + shell_quote(out_dir) +
                           " --out " + shell_quote(out_dir) + " --list " + shell_quote(listing);
   const int rc = std::system(cmd.c_str());
   if (rc != 0) return Error{"plot script '" + script + "' failed (exit status " + std::to_string(rc) + "): " + cmd};

@@ -78,7 +78,8 @@ Expected<Report> build_report(const StoreContents& contents);
 std::string format_report_text(const Report& report);
 
 struct ReportOptions {
-  std::string python = "python3";
+  // Empty: $AUTOCAST_PYTHON if set, then python3 on PATH, then /usr/bin/python3 (first with matplotlib).
+  std::string python;
   // Empty: $AUTOCAST_REPORT_SCRIPT if set, else results/plots/report.py of the source tree.
   std::string plot_script;
   bool plots = true;  // false: CSVs only

@@ -3,8 +3,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
-#include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -66,14 +67,16 @@ void cmd_runs(const std::string& db, bool json) {
               "closest_m", "react_s", "wall_s", "params");
   for (const auto& r : contents.runs) {
     const auto it = by_id.find(r.run_id);
-    std::string outcome = "-", closest = "-", react = "-";
+    std::string outcome = "-";
+    char closest[32] = "-", react[32] = "-";
     if (it != by_id.end()) {
       outcome = results::outcome_name(it->second->outcome);
-      if (std::isfinite(it->second->closest_distance_m)) closest = std::to_string(it->second->closest_distance_m).substr(0, 6);
-      if (it->second->reaction_time_s) react = std::to_string(*it->second->reaction_time_s).substr(0, 5);
+      if (std::isfinite(it->second->closest_distance_m))
+        std::snprintf(closest, sizeof closest, "%.2f", it->second->closest_distance_m);
+      if (it->second->reaction_time_s) std::snprintf(react, sizeof react, "%.2f", *it->second->reaction_time_s);
     }
     std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8.2f  %s%s\n", r.run_id.c_str(), r.scenario.c_str(),
-                r.mode.c_str(), results::run_status_name(r.status), outcome.c_str(), closest.c_str(), react.c_str(),
+                r.mode.c_str(), results::run_status_name(r.status), outcome.c_str(), closest, react,
                 r.wall_s, r.params_json.c_str(), r.error.empty() ? "" : ("  error: " + r.error).c_str());
   }
   std::printf("%zu runs\n", contents.runs.size());
@@ -85,6 +88,7 @@ void cmd_report(const std::string& db, const std::string& out_dir) {
   const auto report = take(results::build_report(contents));
   std::cout << results::format_report_text(report);
   if (out_dir.empty()) return;
+  std::cout << std::flush;  // the plot script shares stdout
   const auto files = take(results::write_report_files(report, contents, out_dir));
   std::cout << "\nwrote";
   for (const auto& f : files.csvs) std::cout << " " << f;
@@ -133,10 +137,10 @@ void add_results_commands(CLI::App& app) {
   regress->add_option("--candidate", o->candidate, "candidate results database")->required();
   regress->add_option("--tol-distance-m", o->regress.tol_distance_m, "allowed fall of the closest distance (m)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1000.0));
   regress->add_option("--tol-reaction-s", o->regress.tol_reaction_s, "allowed fall of the reaction time (s)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1000.0));
   regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress); });
 
   auto* merge = app.add_subcommand("merge", "Combine shard databases into one, without duplicate runs");

@@ -144,10 +144,12 @@ def plot_channel(rows, out):
         a1.set_title("crash / near-miss rate", fontsize=9)
         a2.set_ylabel("reward ratio")
         a2.set_title("mean reward ratio", fontsize=9)
-        a1.legend(fontsize=6)
+        handles, labels = a1.get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=6)
         if a2.get_legend_handles_labels()[0]:
             a2.legend(fontsize=6)
-        fig.tight_layout()
+        rows = (len(labels) + 3) // 4
+        fig.tight_layout(rect=(0, min(0.45, 0.05 * rows + 0.02), 1, 1))
         path = os.path.join(out, "channel_%s.png" % param.replace(".", "_").replace("/", "_"))
         fig.savefig(path, dpi=120)
         plt.close(fig)
@@ -171,8 +173,9 @@ def main():
     if args.list:
         with open(args.list, "w") as f:
             f.write("".join(p + "\n" for p in written))
-    for p in written:
-        print(p)
+    else:
+        for p in written:
+            print(p)
     return 0
 
 

@@ -155,7 +155,8 @@ TEST(Report, WritesCsvsAndPlots) {
   EXPECT_NE(runs.find("s2,red_light,single,7,near_miss,1.500000"), std::string::npos) << runs;
 
   // With python3 + matplotlib present (tools/setup installs it) the script must draw the figures.
-  if (std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+  if (std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") != 0 &&
+      std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
     auto again = write_report_files(*rep, c, dir);
     ASSERT_TRUE(again.ok());
     EXPECT_FALSE(again->plot_note.empty());
