@@ -48,6 +48,7 @@ const Param kParams[] = {
 enum class Kind { kCar, kTruck, kPedestrian };
 
 struct Entity {
+  ObjectId id{};  // what senders call it: the entity index, or the snapshot's vehicle id
   Kind kind = Kind::kCar;
   OrientedBox2 box;
   std::vector<Vec> path;  // predicted centre every kStepS over the horizon
@@ -117,6 +118,101 @@ Expected<double> parse_double(std::string_view key, std::string_view value) {
     return Error{"--set " + std::string(key) + "=" + v + ": expected a number"};
   }
   return x;
+}
+
+// Steps 4-8 of the model (generator.h) on placed entities; the first nv entities are the vehicles
+// (senders and receivers), the rest only objects.
+Expected<GeneratedInstance> build_problem(const IntersectionConfig& cfg, const std::vector<Entity>& ents, std::size_t nv,
+                                          const std::vector<OrientedBox2>& buildings, std::vector<VehicleId> ids,
+                                          GeneratedInstance out, const char* what) {
+  const int steps = static_cast<int>(std::ceil(cfg.horizon_s / kStepS));
+  // 4. Visibility: seen[j][k] = fraction of 5 rays from j's LiDAR to k that are clear.
+  const auto ne = ents.size();
+  std::vector<double> seen(nv * ne, 0.0);
+  std::vector<double> radius(ne);
+  for (std::size_t k = 0; k < ne; ++k) radius[k] = 0.5 * std::hypot(ents[k].box.length_m, ents[k].box.width_m);
+  for (std::size_t j = 0; j < nv; ++j) {
+    const Vec src = ents[j].box.center;
+    for (std::size_t k = 0; k < ne; ++k) {
+      if (k == j) continue;
+      const Vec dst = ents[k].box.center;
+      if ((dst - src).norm() > cfg.lidar_range_m) continue;
+      std::vector<Vec> targets{dst};
+      for (const Vec& corner : ents[k].box.corners()) targets.push_back(dst + 0.8 * (corner - dst));
+      int clear = 0;
+      for (const Vec& tgt : targets) {
+        bool blocked = false;
+        for (const OrientedBox2& b : buildings) {
+          if (segment_hits_box(src, tgt, b)) { blocked = true; break; }
+        }
+        for (std::size_t o = 0; o < nv && !blocked; ++o) {  // only vehicles occlude
+          if (o == j || o == k) continue;
+          if (point_segment_distance(ents[o].box.center, src, tgt) > radius[o]) continue;  // cheap reject
+          blocked = segment_hits_box(src, tgt, ents[o].box);
+        }
+        clear += blocked ? 0 : 1;
+      }
+      seen[j * ne + k] = clear / static_cast<double>(targets.size());
+    }
+  }
+  // 6. Relevance between entity k and vehicle j: paths meet within the distance and time window.
+  const int window = static_cast<int>(std::floor(cfg.conflict_window_s / kStepS + 1e-9));
+  const double d2max = cfg.conflict_distance_m * cfg.conflict_distance_m;
+  auto relevant = [&](std::size_t k, std::size_t j) {
+    const auto& pk = ents[k].path;
+    const auto& pj = ents[j].path;
+    for (int s1 = 0; s1 <= steps; ++s1) {
+      for (int s2 = std::max(0, s1 - window); s2 <= std::min(steps, s1 + window); ++s2) {
+        if ((pk[static_cast<std::size_t>(s1)] - pj[static_cast<std::size_t>(s2)]).squaredNorm() < d2max) return true;
+      }
+    }
+    return false;
+  };
+  std::vector<char> rel(ne * nv, 0);
+  for (std::size_t k = 0; k < ne; ++k) {
+    for (std::size_t j = 0; j < nv; ++j) rel[k * nv + j] = (k != j && relevant(k, j)) ? 1 : 0;
+  }
+
+  // 5. Objects with sizes and rewards.
+  SchedulingProblem& pr = out.problem;
+  pr.vehicles = std::move(ids);
+  for (std::size_t i = 0; i < nv; ++i) {
+    for (std::size_t k = 0; k < ne; ++k) {
+      const double frac = seen[i * ne + k];
+      if (k == i || frac <= 0.0) continue;
+      const double d = std::max(1.0, (ents[k].box.center - ents[i].box.center).norm());
+      const double factor = ents[k].kind == Kind::kCar ? 1.0 : (ents[k].kind == Kind::kTruck ? 2.5 : 0.3);
+      const double pts = cfg.points_ref * std::pow(cfg.points_ref_distance_m / d, 2) * factor * frac;
+      const auto npts = std::clamp(static_cast<int>(std::lround(pts)), cfg.min_points, cfg.max_points);
+      SchedObject obj{static_cast<int>(i), ents[k].id,
+                      static_cast<std::int64_t>(npts) * cfg.bytes_per_point, {}};
+      for (std::size_t j = 0; j < nv; ++j) {
+        if (j == i || j == k) continue;
+        const double vis = seen[j * ne + k] > 0.0 ? 1.0 : 0.0;
+        const double y = (1.0 - vis) * rel[k * nv + j];
+        if (y > 0.0) obj.interests.push_back(Interest{static_cast<int>(j), y});
+      }
+      out.relevant_objects += obj.interests.empty() ? 0 : 1;
+      pr.objects.push_back(std::move(obj));
+    }
+  }
+  out.mean_objects_per_vehicle = static_cast<double>(pr.objects.size()) / static_cast<double>(nv);
+  // 7. Channel.
+  pr.p.assign(nv * nv, 0.0);
+  for (std::size_t i = 0; i < nv; ++i) {
+    for (std::size_t j = 0; j < nv; ++j) {
+      if (i == j) continue;
+      const double d = (ents[i].box.center - ents[j].box.center).norm();
+      pr.p[i * nv + j] = 1.0 / (1.0 + std::exp((d - cfg.p_d50_m) / cfg.p_scale_m));
+    }
+  }
+  // 8. Frames.
+  Expected<std::vector<Frame>> frames =
+      make_frames(cfg.bandwidth_mbps * 1e6, Time::from_seconds(cfg.interval_ms * 1e-3), cfg.frames);
+  if (!frames.ok()) return Error{std::string(what) + ": " + frames.error().message};
+  pr.frames = std::move(*frames);
+  if (Status st = pr.validate(); !st.ok()) return Error{std::string(what) + " produced an invalid problem: " + st.error().message};
+  return out;
 }
 
 }  // namespace
@@ -210,6 +306,7 @@ Expected<GeneratedInstance> generate_intersection(const IntersectionConfig& cfg,
   for (int v = 0; v < vehicles; ++v) {
     const Slot& sl = slots[static_cast<std::size_t>(v)];
     Entity e;
+    e.id = ObjectId{v};
     const bool truck = rng.bernoulli(cfg.truck_fraction);
     e.kind = truck ? Kind::kTruck : Kind::kCar;
     out.trucks += truck ? 1 : 0;
@@ -259,6 +356,7 @@ Expected<GeneratedInstance> generate_intersection(const IntersectionConfig& cfg,
     const Vec dir = rng.bernoulli(0.5) ? left_of(a) : right_of(a);
     Entity e;
     e.kind = Kind::kPedestrian;
+    e.id = ObjectId{static_cast<std::int32_t>(ents.size())};
     e.box = OrientedBox2{pos, 0.6, 0.6, std::atan2(dir.y(), dir.x())};
     e.path = sample_polyline({pos, Vec(pos + 100.0 * dir)}, 1.3, steps);
     ents.push_back(std::move(e));
@@ -272,94 +370,48 @@ Expected<GeneratedInstance> generate_intersection(const IntersectionConfig& cfg,
     }
   }
 
-  // 4. Visibility: seen[j][k] = fraction of 5 rays from j's LiDAR to k that are clear.
-  const auto ne = ents.size();
-  const auto nv = static_cast<std::size_t>(vehicles);
-  std::vector<double> seen(nv * ne, 0.0);
-  std::vector<double> radius(ne);
-  for (std::size_t k = 0; k < ne; ++k) radius[k] = 0.5 * std::hypot(ents[k].box.length_m, ents[k].box.width_m);
-  for (std::size_t j = 0; j < nv; ++j) {
-    const Vec src = ents[j].box.center;
-    for (std::size_t k = 0; k < ne; ++k) {
-      if (k == j) continue;
-      const Vec dst = ents[k].box.center;
-      if ((dst - src).norm() > cfg.lidar_range_m) continue;
-      std::vector<Vec> targets{dst};
-      for (const Vec& corner : ents[k].box.corners()) targets.push_back(dst + 0.8 * (corner - dst));
-      int clear = 0;
-      for (const Vec& tgt : targets) {
-        bool blocked = false;
-        for (const OrientedBox2& b : buildings) {
-          if (segment_hits_box(src, tgt, b)) { blocked = true; break; }
-        }
-        for (std::size_t o = 0; o < nv && !blocked; ++o) {  // only vehicles occlude
-          if (o == j || o == k) continue;
-          if (point_segment_distance(ents[o].box.center, src, tgt) > radius[o]) continue;  // cheap reject
-          blocked = segment_hits_box(src, tgt, ents[o].box);
-        }
-        clear += blocked ? 0 : 1;
-      }
-      seen[j * ne + k] = clear / static_cast<double>(targets.size());
-    }
-  }
-  // 6. Relevance between entity k and vehicle j: paths meet within the distance and time window.
-  const int window = static_cast<int>(std::floor(cfg.conflict_window_s / kStepS + 1e-9));
-  const double d2max = cfg.conflict_distance_m * cfg.conflict_distance_m;
-  auto relevant = [&](std::size_t k, std::size_t j) {
-    const auto& pk = ents[k].path;
-    const auto& pj = ents[j].path;
-    for (int s1 = 0; s1 <= steps; ++s1) {
-      for (int s2 = std::max(0, s1 - window); s2 <= std::min(steps, s1 + window); ++s2) {
-        if ((pk[static_cast<std::size_t>(s1)] - pj[static_cast<std::size_t>(s2)]).squaredNorm() < d2max) return true;
-      }
-    }
-    return false;
-  };
-  std::vector<char> rel(ne * nv, 0);
-  for (std::size_t k = 0; k < ne; ++k) {
-    for (std::size_t j = 0; j < nv; ++j) rel[k * nv + j] = (k != j && relevant(k, j)) ? 1 : 0;
-  }
+  std::vector<VehicleId> ids;
+  for (int v = 0; v < vehicles; ++v) ids.push_back(VehicleId{v});
+  return build_problem(cfg, ents, static_cast<std::size_t>(vehicles), buildings, std::move(ids), std::move(out), "generator");
+}
 
-  // 5. Objects with sizes and rewards.
-  SchedulingProblem& pr = out.problem;
-  for (int v = 0; v < vehicles; ++v) pr.vehicles.push_back(VehicleId{v});
-  for (std::size_t i = 0; i < nv; ++i) {
-    for (std::size_t k = 0; k < ne; ++k) {
-      const double frac = seen[i * ne + k];
-      if (k == i || frac <= 0.0) continue;
-      const double d = std::max(1.0, (ents[k].box.center - ents[i].box.center).norm());
-      const double factor = ents[k].kind == Kind::kCar ? 1.0 : (ents[k].kind == Kind::kTruck ? 2.5 : 0.3);
-      const double pts = cfg.points_ref * std::pow(cfg.points_ref_distance_m / d, 2) * factor * frac;
-      const auto npts = std::clamp(static_cast<int>(std::lround(pts)), cfg.min_points, cfg.max_points);
-      SchedObject obj{static_cast<int>(i), ObjectId{static_cast<std::int32_t>(k)},
-                      static_cast<std::int64_t>(npts) * cfg.bytes_per_point, {}};
-      for (std::size_t j = 0; j < nv; ++j) {
-        if (j == i || j == k) continue;
-        const double vis = seen[j * ne + k] > 0.0 ? 1.0 : 0.0;
-        const double y = (1.0 - vis) * rel[k * nv + j];
-        if (y > 0.0) obj.interests.push_back(Interest{static_cast<int>(j), y});
-      }
-      out.relevant_objects += obj.interests.empty() ? 0 : 1;
-      pr.objects.push_back(std::move(obj));
+Expected<GeneratedInstance> problem_from_snapshot(const WorldSnapshot& snapshot, const std::vector<OrientedBox2>& buildings,
+                                                  const IntersectionConfig& cfg, const Eigen::Vector2d& rsu) {
+  if (Status st = validate(cfg); !st.ok()) return Error{"snapshot problem: " + st.error().message};
+  const int steps = static_cast<int>(std::ceil(cfg.horizon_s / kStepS));
+  auto is_vehicle = [](VehicleClass c) { return c == VehicleClass::kCar || c == VehicleClass::kTruck || c == VehicleClass::kBus; };
+  auto entity = [&](const VehicleState& v) {
+    Entity e;
+    e.kind = v.vclass == VehicleClass::kCar ? Kind::kCar
+             : is_vehicle(v.vclass)         ? Kind::kTruck
+                                            : Kind::kPedestrian;
+    e.id = ObjectId{v.id.value};
+    e.box = v.box();
+    const Vec p = v.pose.position();
+    e.path = sample_polyline({p, Vec(p + 300.0 * v.pose.forward())}, std::max(0.0, v.speed_mps), steps);
+    return e;
+  };
+  std::vector<Entity> ents;
+  std::vector<VehicleId> ids;
+  GeneratedInstance out;
+  for (const VehicleState& v : snapshot.vehicles) {  // the domain's vehicles first ...
+    if (is_vehicle(v.vclass) && (v.pose.position() - rsu).norm() <= cfg.domain_radius_m) {
+      ents.push_back(entity(v));
+      ids.push_back(v.id);
+      out.trucks += v.vclass == VehicleClass::kCar ? 0 : 1;
     }
   }
-  out.mean_objects_per_vehicle = static_cast<double>(pr.objects.size()) / vehicles;
-  // 7. Channel.
-  pr.p.assign(nv * nv, 0.0);
-  for (std::size_t i = 0; i < nv; ++i) {
-    for (std::size_t j = 0; j < nv; ++j) {
-      if (i == j) continue;
-      const double d = (ents[i].box.center - ents[j].box.center).norm();
-      pr.p[i * nv + j] = 1.0 / (1.0 + std::exp((d - cfg.p_d50_m) / cfg.p_scale_m));
-    }
+  const std::size_t nv = ents.size();
+  if (nv == 0) {
+    return Error{"snapshot problem: no car, truck or bus within domain_radius_m = " + std::to_string(cfg.domain_radius_m) +
+                 " m of the RSU at time " + std::to_string(snapshot.time.seconds()) + " s"};
   }
-  // 8. Frames.
-  Expected<std::vector<Frame>> frames =
-      make_frames(cfg.bandwidth_mbps * 1e6, Time::from_seconds(cfg.interval_ms * 1e-3), cfg.frames);
-  if (!frames.ok()) return Error{"generator: " + frames.error().message};
-  pr.frames = std::move(*frames);
-  if (Status st = pr.validate(); !st.ok()) return Error{"generator produced an invalid problem: " + st.error().message};
-  return out;
+  for (const VehicleState& v : snapshot.vehicles) {  // ... then everything else as objects only
+    if (is_vehicle(v.vclass) && (v.pose.position() - rsu).norm() <= cfg.domain_radius_m) continue;
+    ents.push_back(entity(v));
+    out.pedestrians += is_vehicle(v.vclass) ? 0 : 1;
+  }
+  return build_problem(cfg, ents, nv, buildings, std::move(ids), std::move(out), "snapshot problem");
 }
 
 }  // namespace autocast::scheduler

@@ -32,6 +32,8 @@
 #include <vector>
 
 #include "scheduler/problem.h"
+#include "sim/core/geometry.h"
+#include "sim/core/world.h"
 
 namespace autocast::scheduler {
 
@@ -78,5 +80,15 @@ struct GeneratedInstance {
 
 Expected<GeneratedInstance> generate_intersection(const IntersectionConfig& config, int vehicles, std::uint64_t seed,
                                                   std::uint64_t instance = 0);
+
+// Steps 4-8 of the same model on a recorded simulator tick: every car, truck or bus within
+// domain_radius_m of `rsu` is a vehicle of the scheduling domain (problem.vehicles carries the
+// snapshot's ids); pedestrians, bicycles and vehicles outside the domain are objects only. The
+// snapshot has no routes, so paths are predicted at constant velocity along the heading.
+// `buildings` are the occluders of the map (e.g. from the scenario's polygons). Errors when no
+// vehicle is in the domain or the config is invalid.
+Expected<GeneratedInstance> problem_from_snapshot(const WorldSnapshot& snapshot, const std::vector<OrientedBox2>& buildings,
+                                                  const IntersectionConfig& config,
+                                                  const Eigen::Vector2d& rsu = Eigen::Vector2d::Zero());
 
 }  // namespace autocast::scheduler

@@ -57,6 +57,45 @@ TEST(Generator, SetParam) {
   EXPECT_FALSE(generate_intersection(cfg, 0, 1).ok());
 }
 
+TEST(Generator, ProblemFromSnapshot) {
+  // A drives east towards a stopped car C hidden behind a stopped truck; B, coming from the south,
+  // sees C. So B (and the truck) should offer C to A, and A cannot report C itself.
+  WorldSnapshot w;
+  auto add = [&](int id, VehicleClass c, double x, double y, double heading, double speed, double len, double wid) {
+    VehicleState v;
+    v.id = VehicleId{id};
+    v.vclass = c;
+    v.pose = Pose2{x, y, heading};
+    v.speed_mps = speed;
+    v.length_m = len;
+    v.width_m = wid;
+    w.vehicles.push_back(v);
+  };
+  add(10, VehicleClass::kCar, -30, 0, 0.0, 10.0, 4.6, 1.9);           // A
+  add(11, VehicleClass::kTruck, -20, 0, 0.0, 0.0, 8.5, 2.5);          // the occluding truck
+  add(12, VehicleClass::kCar, 0, -25, kPi / 2, 10.0, 4.6, 1.9);       // B
+  add(13, VehicleClass::kCar, -5, 0, 0.0, 0.0, 4.6, 1.9);             // C, stopped in A's path
+  add(14, VehicleClass::kPedestrian, 20, 20, kPi / 2, 1.3, 0.6, 0.6);  // object only
+  add(15, VehicleClass::kCar, 400, 400, 0.0, 10.0, 4.6, 1.9);         // outside the domain: object only
+  const IntersectionConfig cfg;
+  auto g = problem_from_snapshot(w, {}, cfg);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  const SchedulingProblem& p = g->problem;
+  ASSERT_EQ(p.num_vehicles(), 4);
+  EXPECT_EQ(p.vehicles, (std::vector<VehicleId>{VehicleId{10}, VehicleId{11}, VehicleId{12}, VehicleId{13}}));
+  EXPECT_EQ(g->pedestrians, 1);
+  EXPECT_EQ(g->trucks, 1);
+  EXPECT_TRUE(p.validate().ok());
+  bool b_offers_c_to_a = false;
+  for (const SchedObject& o : p.objects) {
+    EXPECT_FALSE(o.owner == 0 && o.id.value == 13) << "A cannot see C behind the truck";
+    if (o.owner == 2 && o.id.value == 13) b_offers_c_to_a = o.interests == std::vector<Interest>{Interest{0, 1.0}};
+  }
+  EXPECT_TRUE(b_offers_c_to_a);
+  WorldSnapshot empty;
+  EXPECT_FALSE(problem_from_snapshot(empty, {}, cfg).ok());
+}
+
 // The chapter's shape (§4.4.4, Fig. 4.14) on the generator's instances, averaged over seeds.
 struct ShapeRow {
   double greedy = 0, optimal = 0, agnostic = 0, greedy_ratio = 0, greedy_demand_ratio = 0;
