@@ -4,7 +4,8 @@ add_executable(autocast
   cmd_scenarios.cc
   cmd_lidar.cc
   cmd_channel.cc
-  cmd_bench_scheduler.cc)
+  cmd_bench_scheduler.cc
+  cmd_results.cc)
 target_link_libraries(autocast PRIVATE
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
   autocast_scheduler autocast_results autocast_core
@@ -23,3 +24,8 @@ foreach(src ${AUTOCAST_BENCH_SOURCES})
     autocast_scheduler autocast_results autocast_core benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_${name} PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+autocast_test(autocast_cli_tests SOURCES tests/cli_test.cc LIBS autocast_core LABELS sumo)
+target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
+  AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(autocast_cli_tests autocast)

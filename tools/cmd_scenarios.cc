@@ -35,7 +35,7 @@ void list_scenarios(bool as_json) {
     std::printf("%-12s NHTSA #%-3d %s\n", s["name"].get<std::string>().c_str(), s["nhtsa"].get<int>(),
                 s["description"].get<std::string>().c_str());
   }
-  std::printf("\nparameters (--set key=value), defaults of the first scenario where they differ per scenario:\n");
+  std::printf("\nparameters (--set key=value); where the scenarios differ, defaults are left_turn / overtaking / red_light:\n");
   for (const auto& spec : scenarios::param_schema()) {
     std::string defaults;
     for (const auto& s : all) {
