@@ -1,3 +1,21 @@
-# Placeholder until this module lands: an empty target so tools/ links.
-add_library(autocast_perception INTERFACE)
-target_link_libraries(autocast_perception INTERFACE autocast_core)
+# Perception: Embree LiDAR scene, object extraction, tracking, visibility/relevance, fusion, BEV images.
+add_library(autocast_perception
+  scene.cc
+  lidar.cc
+  objects.cc
+  tracking.cc
+  spatial.cc
+  fusion.cc
+  truth.cc
+  render.cc
+  synthetic.cc)
+target_link_libraries(autocast_perception
+  PUBLIC autocast_core Threads::Threads
+  PRIVATE embree opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(autocast_perception PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+autocast_test(autocast_perception_tests
+  SOURCES test/scene_test.cc test/lidar_test.cc test/objects_test.cc test/tracking_test.cc
+          test/spatial_test.cc test/fusion_test.cc
+  LIBS autocast_perception
+  LABELS unit)

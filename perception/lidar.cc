@@ -1,0 +1,177 @@
+#include "perception/lidar.h"
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+namespace autocast::perception {
+
+namespace {
+
+// reference/lidar.md: per-laser elevations from the Velodyne driver calibration files.
+const std::vector<double> kVlp16 = {-15, 1, -13, 3, -11, 5, -9, 7, -7, 9, -5, 11, -3, 13, -1, 15};
+const std::vector<double> kVlp32c = {-25,    -1,     -1.667, -15.639, -11.31, 0,      -0.667, -8.843,
+                                     -7.254, 0.333,  -0.333, -6.148,  -5.333, 1.333,  0.667,  -4,
+                                     -4.667, 1.667,  1,      -3.667,  -3.333, 3.333,  2.333,  -2.667,
+                                     -3,     7,      4.667,  -2.333,  -2,     15,     10.333, -1.333};
+const std::vector<double> kHdl64e = {
+    -7.158,  -6.818,  0.318,   0.658,   -6.478,  -6.138,  -8.521,  -8.180,  -5.798,  -5.458,  -7.839,
+    -7.499,  -3.080,  -2.741,  -5.118,  -4.778,  -2.401,  -2.061,  -4.439,  -4.099,  -1.722,  -1.382,
+    -3.759,  -3.420,  0.999,   1.339,   -1.042,  -0.702,  1.680,   2.021,   -0.362,  -0.022,  -22.738,
+    -22.226, -11.514, -11.002, -21.715, -21.204, -24.711, -24.276, -20.693, -20.183, -23.763, -23.250,
+    -16.615, -16.106, -19.673, -19.163, -15.596, -15.087, -18.558, -18.144, -14.577, -14.067, -17.634,
+    -17.125, -10.490, -9.977,  -13.557, -13.047, -9.464,  -8.950,  -12.536, -12.025};
+
+std::vector<double> hdl32e() {  // -30.67..+10.67 in 1.333 degree steps
+  std::vector<double> e;
+  for (int i = 0; i < 32; ++i) e.push_back(-30.67 + 1.3333 * i);
+  return e;
+}
+
+std::string fmt(double v) {
+  std::string s = std::to_string(v);
+  while (s.size() > 1 && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+Expected<BeamTable> beam_table(const LidarConfig& c) {
+  // Datasheet figures from reference/lidar.md (azimuth step at 10 Hz, range).
+  if (c.model == "HDL-64E") return BeamTable{c.model, kHdl64e, 360.0 / 2083.0, 120.0};
+  if (c.model == "VLP-32C") return BeamTable{c.model, kVlp32c, 0.2, 200.0};
+  if (c.model == "VLP-16") return BeamTable{c.model, kVlp16, 0.2, 100.0};
+  if (c.model == "HDL-32E") return BeamTable{c.model, hdl32e(), 0.16, 100.0};
+  if (c.model == "custom") {
+    if (c.custom_elevations_deg.empty())
+      return Error{"lidar.custom_elevations_deg: zero beams; expected at least one elevation angle for model 'custom'"};
+    for (double e : c.custom_elevations_deg)
+      if (!std::isfinite(e) || e < -90 || e > 90)
+        return Error{"lidar.custom_elevations_deg: " + fmt(e) + " is not an elevation; expected degrees in [-90, 90]"};
+    return BeamTable{c.model, c.custom_elevations_deg, 0.2, 100.0};
+  }
+  return Error{"lidar.model: unknown sensor model '" + c.model + "'; expected HDL-64E, VLP-32C, VLP-16, HDL-32E or custom"};
+}
+
+Expected<Lidar> Lidar::create(const LidarConfig& c, std::uint64_t run_seed, VehicleId vehicle) {
+  auto table = beam_table(c);
+  if (!table) return table.error();
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive(c.rotation_hz)) return Error{"lidar.rotation_hz: " + fmt(c.rotation_hz) + "; expected > 0"};
+  if (c.azimuth_resolution_deg != 0 && !(positive(c.azimuth_resolution_deg) && c.azimuth_resolution_deg <= 360))
+    return Error{"lidar.azimuth_resolution_deg: " + fmt(c.azimuth_resolution_deg) + "; expected in (0, 360] or 0 for the model default"};
+  if (c.max_range_m < 0 || !std::isfinite(c.max_range_m))
+    return Error{"lidar.max_range_m: " + fmt(c.max_range_m) + "; expected a positive range (or 0 for the model default)"};
+  if (c.min_range_m < 0 || !std::isfinite(c.min_range_m))
+    return Error{"lidar.min_range_m: " + fmt(c.min_range_m) + "; expected >= 0"};
+  if (!(c.range_noise_m >= 0) || !std::isfinite(c.range_noise_m))
+    return Error{"lidar.range_noise_m: " + fmt(c.range_noise_m) + "; expected >= 0"};
+  if (!(c.dropout >= 0 && c.dropout < 1)) return Error{"lidar.dropout: " + fmt(c.dropout) + "; expected in [0, 1)"};
+  if (!std::isfinite(c.mount_above_roof_m + c.mount_forward_m)) return Error{"lidar.mount: non-finite offset"};
+  const double range = c.max_range_m > 0 ? c.max_range_m : table->max_range_m;
+  if (range <= c.min_range_m)
+    return Error{"lidar.max_range_m: " + fmt(range) + " is not above min_range_m " + fmt(c.min_range_m)};
+  return Lidar(c, std::move(*table), run_seed, vehicle);
+}
+
+Lidar::Lidar(LidarConfig config, BeamTable table, std::uint64_t run_seed, VehicleId vehicle)
+    : config_(std::move(config)), vehicle_(vehicle), rng_(run_seed, "lidar", static_cast<std::uint64_t>(vehicle.value)) {
+  max_range_m_ = config_.max_range_m > 0 ? config_.max_range_m : table.max_range_m;
+  const double res = config_.azimuth_resolution_deg > 0 ? config_.azimuth_resolution_deg
+                                                        : table.azimuth_resolution_deg * config_.rotation_hz / 10.0;
+  columns_ = std::max(1, static_cast<int>(std::lround(360.0 / res)));
+  for (double e : table.elevations_deg) {
+    const double r = e * kPi / 180.0;
+    elevations_rad_.push_back(r);
+    cos_el_.push_back(static_cast<float>(std::cos(r)));
+    sin_el_.push_back(static_cast<float>(std::sin(r)));
+  }
+  for (int c = 0; c < columns_; ++c) {
+    const double a = 2.0 * kPi * c / columns_;
+    cos_az_.push_back(static_cast<float>(std::cos(a)));
+    sin_az_.push_back(static_cast<float>(std::sin(a)));
+  }
+}
+
+Eigen::Isometry3d Lidar::sensor_pose(const VehicleState& self) const {
+  const Eigen::Vector2d p = self.pose.to_world({config_.mount_forward_m, 0.0});
+  return make_pose3(p.x(), p.y(), self.z_m + self.height_m + config_.mount_above_roof_m, self.pose.heading_rad);
+}
+
+void Lidar::make_rays(const VehicleState& self, std::vector<Ray>& rays) const {
+  const Eigen::Isometry3d pose = sensor_pose(self);
+  const Eigen::Vector3f o = pose.translation().cast<float>();
+  const float ch = static_cast<float>(std::cos(self.pose.heading_rad)), sh = static_cast<float>(std::sin(self.pose.heading_rad));
+  const std::size_t nb = elevations_rad_.size();
+  rays.resize(rays_per_frame());
+  const float tfar = static_cast<float>(max_range_m_), tnear = 0.0f;
+  for (int c = 0; c < columns_; ++c) {
+    // Column azimuth in the map frame: sensor-frame azimuth rotated by the heading.
+    const float cx = ch * cos_az_[c] - sh * sin_az_[c], cy = sh * cos_az_[c] + ch * sin_az_[c];
+    Ray* row = &rays[static_cast<std::size_t>(c) * nb];
+    for (std::size_t b = 0; b < nb; ++b) {
+      row[b].origin = o;
+      row[b].dir = Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]);
+      row[b].tnear = tnear;
+      row[b].tfar = tfar;
+    }
+  }
+}
+
+PointCloud Lidar::scan(const Scene& scene, const VehicleState& self, Time t) {
+  PointCloud pc;
+  pc.time = t;
+  pc.sensor_vehicle = self.id;
+  pc.sensor_pose = sensor_pose(self);
+  make_rays(self, rays_);
+  hits_.resize(rays_.size());
+  scene.trace(rays_, hits_, config_.trace);
+  pc.rays_cast = rays_.size();
+  pc.points_sensor.reserve(rays_.size() / 2);
+  pc.points_world.reserve(rays_.size() / 2);
+  pc.tags.reserve(rays_.size() / 2);
+  const Eigen::Matrix3f rot_inv = pc.sensor_pose.rotation().transpose().cast<float>();
+  const Eigen::Vector3f origin = pc.sensor_pose.translation().cast<float>();
+  const float min_r = static_cast<float>(config_.min_range_m), max_r = static_cast<float>(max_range_m_);
+  const bool noisy = config_.range_noise_m > 0, drops = config_.dropout > 0;
+  for (std::size_t i = 0; i < rays_.size(); ++i) {
+    const Hit& h = hits_[i];
+    if (!h.hit) continue;
+    if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body blocks the beam
+    if (drops && rng_.bernoulli(config_.dropout)) continue;
+    float r = h.t;
+    if (noisy) r += static_cast<float>(rng_.normal(0.0, config_.range_noise_m));
+    if (r < min_r || r > max_r) continue;
+    const Eigen::Vector3f w = origin + rays_[i].dir * r;
+    pc.points_world.push_back(w);
+    pc.points_sensor.push_back(rot_inv * (w - origin));
+    pc.tags.push_back(h.tag);
+  }
+  return pc;
+}
+
+std::vector<PointCloud> scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world,
+                                 int threads) {
+  std::vector<PointCloud> out(sensors.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < sensors.size(); i = next++) {
+      const VehicleState* v = world.find(sensors[i]->vehicle());
+      if (!v) {
+        out[i].time = world.time;
+        out[i].sensor_vehicle = sensors[i]->vehicle();
+        continue;
+      }
+      out[i] = sensors[i]->scan(scene, *v, world.time);
+    }
+  };
+  const int n = std::max(1, std::min<int>(threads, static_cast<int>(sensors.size())));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < n; ++k) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  return out;
+}
+
+}  // namespace autocast::perception

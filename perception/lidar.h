@@ -1,0 +1,88 @@
+// A spinning multi-beam LiDAR on one vehicle: beam tables of real sensors (reference/lidar.md), mount,
+// range, rotation rate and azimuth resolution, range noise and dropout from the vehicle's own RNG stream
+// (run seed, "lidar", vehicle). scan() traces one full revolution against the committed Scene, treating
+// the world as frozen for the 1/rotation_hz of a sweep (rolling-shutter motion is ignored).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "perception/scene.h"
+#include "perception/types.h"
+#include "sim/core/rng.h"
+#include "sim/core/status.h"
+#include "sim/core/world.h"
+
+namespace autocast::perception {
+
+struct LidarConfig {
+  std::string model = "HDL-64E";              // HDL-64E | VLP-32C | VLP-16 | HDL-32E | custom
+  std::vector<double> custom_elevations_deg;  // beam elevations when model == "custom"
+  double rotation_hz = 10.0;                  // frames per second
+  // Degrees between firings; 0 = the model's datasheet figure at 10 Hz, scaled by rotation_hz / 10
+  // (the firing rate is fixed, so a faster spin spreads the same firings over more degrees).
+  double azimuth_resolution_deg = 0.0;
+  double max_range_m = 0.0;                   // 0 = the model's datasheet range
+  double min_range_m = 0.5;                   // returns closer than this are discarded (sensor housing)
+  double mount_above_roof_m = 0.3;            // sensor origin above the vehicle's roof
+  double mount_forward_m = 0.0;               // along the body axis from the body centre
+  double range_noise_m = 0.02;                // Gaussian sigma on each range (datasheet ~2 cm)
+  double dropout = 0.0;                       // probability a return is lost
+  TraceOptions trace;                         // packets + analytic ground by default
+  bool operator==(const LidarConfig&) const = default;
+};
+
+// Elevation angles in degrees, by laser id (reference/lidar.md).
+struct BeamTable {
+  std::string model;
+  std::vector<double> elevations_deg;
+  double azimuth_resolution_deg = 0.2;  // datasheet figure at 10 Hz
+  double max_range_m = 100.0;           // datasheet range
+};
+
+// The table for a model name, or an Error naming the model and the accepted names.
+Expected<BeamTable> beam_table(const LidarConfig& config);
+
+class Lidar {
+ public:
+  // Validates the config (known model, >= 1 beam, elevations within [-90, 90], positive ranges and
+  // rates, noise >= 0, dropout in [0, 1)) and seeds the stream (run_seed, "lidar", vehicle).
+  static Expected<Lidar> create(const LidarConfig& config, std::uint64_t run_seed, VehicleId vehicle);
+
+  // One revolution from `self`'s sensor pose. Rays that hit the sensor's own vehicle, fall short of
+  // min_range, miss within max_range or drop out give no point. Advances the noise stream.
+  PointCloud scan(const Scene& scene, const VehicleState& self, Time t);
+  // The rays of one revolution (map frame, unit directions), columns outer, beams inner.
+  void make_rays(const VehicleState& self, std::vector<Ray>& rays) const;
+
+  Eigen::Isometry3d sensor_pose(const VehicleState& self) const;  // sensor frame -> map frame
+  int beams() const { return static_cast<int>(elevations_rad_.size()); }
+  int columns() const { return columns_; }
+  std::size_t rays_per_frame() const { return static_cast<std::size_t>(beams()) * columns_; }
+  double max_range_m() const { return max_range_m_; }
+  VehicleId vehicle() const { return vehicle_; }
+  const LidarConfig& config() const { return config_; }
+
+ private:
+  Lidar(LidarConfig config, BeamTable table, std::uint64_t run_seed, VehicleId vehicle);
+  LidarConfig config_;
+  VehicleId vehicle_;
+  RngStream rng_;
+  std::vector<double> elevations_rad_;
+  std::vector<float> cos_el_, sin_el_;
+  std::vector<float> cos_az_, sin_az_;  // per column, sensor frame
+  int columns_ = 0;
+  double max_range_m_ = 0.0;
+  std::vector<Ray> rays_;   // scratch, reused across frames
+  std::vector<Hit> hits_;
+};
+
+// Scans every sensor against one committed scene with `threads` worker threads (each Lidar is
+// touched by one thread only, so results do not depend on the thread count). sensors[i] scans
+// world.find(sensors[i]->vehicle()); a sensor whose vehicle is absent yields an empty cloud.
+std::vector<PointCloud> scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world,
+                                 int threads);
+
+}  // namespace autocast::perception

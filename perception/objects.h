@@ -1,0 +1,97 @@
+// Roadway-object extraction as AutoCast §4.3.1 describes it: a fine bird's-eye occupancy grid over the
+// LiDAR frame, each cell labelled empty / ground only / above ground, cells restricted to drivable space
+// from the lanes; contiguous above-ground cells form one object (OpenCV connected components, oriented
+// box by minAreaRect), which keeps its points and payload size (points x bytes per point).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "perception/types.h"
+#include "sim/core/road_network.h"
+#include "sim/core/status.h"
+
+namespace autocast::perception {
+
+// Drivable space and road height rasterised once from the lanes and junctions of a network.
+class DrivableMap {
+ public:
+  // cell_m: raster resolution; margin_m widens every lane on both sides (kerb tolerance).
+  static Expected<DrivableMap> build(const RoadNetwork& net, double cell_m = 0.25, double margin_m = 0.3);
+  bool drivable(double x_m, double y_m) const;
+  // Road surface height at (x, y): the lane's z where drivable, the network's lowest z elsewhere.
+  double ground_z(double x_m, double y_m) const;
+  double cell_m() const { return cell_m_; }
+  Eigen::Vector2d origin() const { return origin_; }
+  int width() const { return w_; }
+  int height() const { return h_; }
+  const std::vector<std::uint8_t>& mask() const { return mask_; }  // row-major, row = y
+
+ private:
+  double cell_m_ = 0.25;
+  Eigen::Vector2d origin_{0, 0};
+  int w_ = 0, h_ = 0;
+  double base_z_ = 0.0;
+  std::vector<std::uint8_t> mask_;
+  std::vector<float> z_;
+};
+
+enum class CellState : std::uint8_t { kUnknown = 0, kGround = 1, kObject = 2 };
+
+// A square window of cells around a sensor, axis-aligned in the map frame.
+struct OccupancyGrid {
+  Eigen::Vector2d origin{0, 0};  // map-frame corner of cell (0, 0)
+  double cell_m = 0.4;
+  int size = 0;                  // cells per side
+  std::vector<CellState> cells;  // row-major, row = y
+  std::vector<std::uint8_t> drivable;
+
+  bool index(const Eigen::Vector2d& p, int& col, int& row) const;
+  CellState at(int col, int row) const { return cells[static_cast<std::size_t>(row) * size + col]; }
+  // Marks cells under these map-frame points as object cells (fusion of received clouds).
+  void mark_objects(std::span<const Eigen::Vector3f> points_world);
+};
+
+struct ExtractionConfig {
+  double cell_m = 0.4;               // BEV cell edge (sub-metre, §4.4); AutoCast's CARLA runs used 0.5
+  double half_extent_m = 70.0;       // grid covers +-70 m around the sensor, as AutoCast
+  double ground_clearance_m = 0.3;   // points this far above the road are "above ground"
+  double max_height_m = 5.0;         // above this over the road: overhangs, not roadway objects
+  int min_points = 3;                // smaller components are noise
+  // Components separated by at most 2 * merge_gap_cells empty cells join one object (morphological
+  // closing before labelling): the sparse rings on a roof or a tailgate would otherwise split one
+  // vehicle into several objects. Vehicles in adjacent lanes (~1.4 m apart) stay apart at 0.4 m cells.
+  int merge_gap_cells = 1;
+  // A component with at most fragment_points points within fragment_gap_m of a larger one joins it: a
+  // face seen at grazing incidence gets one column of points per ~1-2 m and would stand apart.
+  int fragment_points = 30;
+  double fragment_gap_m = 1.5;
+  bool drivable_only = true;         // keep only cells over drivable space
+  int bytes_per_point = kBytesPerPoint;
+  bool operator==(const ExtractionConfig&) const = default;
+};
+
+// Checks the config (positive cell and extent, clearance < max height, min_points >= 1).
+Status validate(const ExtractionConfig& config);
+
+class ObjectExtractor {
+ public:
+  // map must outlive the extractor; null map = flat ground at z 0, everything drivable.
+  ObjectExtractor(const DrivableMap* map, ExtractionConfig config);
+  // Objects of one frame, ordered by their first cell (row-major) so ids are deterministic.
+  std::vector<DetectedObject> extract(const PointCloud& cloud, OccupancyGrid* grid = nullptr) const;
+  const ExtractionConfig& config() const { return config_; }
+
+ private:
+  const DrivableMap* map_;
+  ExtractionConfig config_;
+};
+
+// The minimum-area oriented rectangle around the points' (x, y) (OpenCV minAreaRect); length >= width
+// and heading along the length. Degenerate input gives a box of size zero at the mean.
+OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points);
+
+}  // namespace autocast::perception

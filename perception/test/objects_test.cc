@@ -1,0 +1,162 @@
+#include "perception/objects.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "perception/lidar.h"
+#include "perception/test/test_util.h"
+#include "sim/core/rng.h"
+
+namespace autocast::perception {
+namespace {
+
+using testing::make_scene;
+using testing::plaza;
+using testing::vehicle;
+
+// Dense points on the four sides and the top of a box (what several viewpoints together would see).
+void sample_box(const OrientedBox2& b, double h, std::vector<Eigen::Vector3f>& out, std::vector<HitTag>& tags, int id) {
+  const Eigen::Vector2d f(std::cos(b.heading_rad), std::sin(b.heading_rad)), l(-f.y(), f.x());
+  const double step = 0.05;
+  for (double u = -b.length_m / 2; u <= b.length_m / 2 + 1e-9; u += step)
+    for (double v = -b.width_m / 2; v <= b.width_m / 2 + 1e-9; v += step) {
+      const bool edge = std::abs(std::abs(u) - b.length_m / 2) < step / 2 || std::abs(std::abs(v) - b.width_m / 2) < step / 2;
+      for (double z = 0.4; z <= h + 1e-9; z += edge ? 0.2 : 10.0) {
+        const Eigen::Vector2d p = b.center + u * f + v * l;
+        out.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(edge ? z : h));
+        tags.push_back(HitTag{HitKind::kVehicle, VehicleId{id}});
+      }
+    }
+}
+
+struct GridCase {
+  double cell_m;
+  int boxes;
+};
+
+class SeparatedBoxes : public ::testing::TestWithParam<GridCase> {};
+
+// N separated boxes -> N objects, centres within one cell, length and width within one cell.
+TEST_P(SeparatedBoxes, OneObjectPerBox) {
+  const auto [cell, n] = GetParam();
+  RngStream rng(11 + n);
+  PointCloud pc;
+  std::vector<OrientedBox2> truth;
+  while (static_cast<int>(truth.size()) < n) {
+    OrientedBox2 b{{rng.uniform(-50, 50), rng.uniform(-50, 50)}, rng.uniform(3, 12), rng.uniform(1.5, 2.6), rng.uniform(-kPi, kPi)};
+    bool apart = true;
+    for (const auto& o : truth) apart = apart && box_distance(o, b) > 3 * cell;
+    if (!apart) continue;
+    sample_box(b, rng.uniform(1.4, 3.5), pc.points_world, pc.tags, static_cast<int>(truth.size()));
+    truth.push_back(b);
+  }
+  pc.points_sensor = pc.points_world;
+  ExtractionConfig c;
+  c.cell_m = cell;
+  ObjectExtractor ex(nullptr, c);
+  const auto objs = ex.extract(pc);
+  ASSERT_EQ(static_cast<int>(objs.size()), n);
+  for (const auto& o : objs) {
+    ASSERT_TRUE(o.truth_vehicle.valid());
+    const OrientedBox2& t = truth[o.truth_vehicle.value];
+    EXPECT_LE((o.box.center - t.center).norm(), cell) << "object " << o.id.value;
+    EXPECT_NEAR(o.box.length_m, t.length_m, cell);
+    EXPECT_NEAR(o.box.width_m, t.width_m, cell);
+    EXPECT_EQ(o.payload_bytes, static_cast<std::int64_t>(o.points_world.size()) * 24);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cells, SeparatedBoxes,
+                         ::testing::Values(GridCase{0.25, 5}, GridCase{0.4, 8}, GridCase{0.5, 12}, GridCase{0.4, 1}));
+
+// From a real scan: N vehicles around the sensor give N objects, each mostly one vehicle's points.
+TEST(Objects, LidarScanGivesOneObjectPerVehicle) {
+  WorldSnapshot w;
+  w.vehicles = {vehicle(0, VehicleClass::kCar, 0, 0, 0, 4.5, 1.8, 1.5)};
+  const double ring[6][3] = {{12, 0, 0.5}, {-10, 6, 0}, {0, -14, 1.2}, {18, 15, -0.6}, {-20, -12, 2.4}, {5, 22, 1.6}};
+  for (int i = 0; i < 6; ++i)
+    w.vehicles.push_back(vehicle(i + 1, i % 2 ? VehicleClass::kTruck : VehicleClass::kCar, ring[i][0], ring[i][1], ring[i][2],
+                                 i % 2 ? 10 : 4.5, i % 2 ? 2.5 : 1.8, i % 2 ? 3.5 : 1.5));
+  const RoadNetwork net = plaza();
+  auto scene = make_scene(net, w);
+  auto lidar = Lidar::create(LidarConfig{}, 1, VehicleId{0});
+  const PointCloud pc = lidar->scan(*scene, w.vehicles[0], Time{});
+  auto map = DrivableMap::build(net, 0.25);
+  ASSERT_TRUE(map.ok());
+  ObjectExtractor ex(&*map, ExtractionConfig{});
+  OccupancyGrid grid;
+  const auto objs = ex.extract(pc, &grid);
+  for (const auto& o : objs)
+    std::printf("object %d: truth %d, %zu points, centre (%.2f, %.2f) %.2f x %.2f\n", o.id.value, o.truth_vehicle.value,
+                o.points_world.size(), o.box.center.x(), o.box.center.y(), o.box.length_m, o.box.width_m);
+  ASSERT_EQ(objs.size(), 6u);
+  std::vector<bool> seen(7, false);
+  for (const auto& o : objs) {
+    ASSERT_TRUE(o.truth_vehicle.valid());
+    EXPECT_FALSE(seen[o.truth_vehicle.value]) << "vehicle split into two objects";
+    seen[o.truth_vehicle.value] = true;
+    EXPECT_TRUE(w.vehicles[o.truth_vehicle.value].box().contains(o.box.center)) << "object centre outside its vehicle";
+  }
+  int object_cells = 0;
+  for (auto s : grid.cells) object_cells += s == CellState::kObject;
+  EXPECT_GT(object_cells, 100);
+}
+
+TEST(Objects, OffRoadAndGroundPointsAreNotObjects) {
+  // A road along x (y in +-3.2) and a building beside it: building hits are off the drivable space.
+  RoadNetwork net;
+  for (const double y : {-1.6, 1.6}) {
+    Lane l;
+    l.id = y < 0 ? "a_0" : "b_0";
+    const double dir = y < 0 ? 1.0 : -1.0;
+    l.shape = {{-100 * dir, y, 0}, {100 * dir, y, 0}};
+    net.lanes.push_back(l);
+  }
+  net.buildings.push_back(Building{"wall", {{-30, 8}, {30, 8}, {30, 14}, {-30, 14}}, 12});
+  net.min_xy = {-100, -20};
+  net.max_xy = {100, 20};
+  WorldSnapshot w;
+  w.vehicles = {vehicle(0, VehicleClass::kCar, 0, -1.6, 0, 4.5, 1.8, 1.5)};
+  auto scene = make_scene(net, w);
+  auto lidar = Lidar::create(LidarConfig{}, 1, VehicleId{0});
+  const PointCloud pc = lidar->scan(*scene, w.vehicles[0], Time{});
+  int building = 0;
+  for (const auto& t : pc.tags) building += t.kind == HitKind::kBuilding;
+  ASSERT_GT(building, 1000);
+  auto map = DrivableMap::build(net, 0.25);
+  ASSERT_TRUE(map.ok());
+  EXPECT_TRUE(map->drivable(0, 0));
+  EXPECT_FALSE(map->drivable(0, 10));
+  EXPECT_TRUE(ObjectExtractor(&*map, ExtractionConfig{}).extract(pc).empty());
+  ExtractionConfig everywhere;
+  everywhere.drivable_only = false;
+  EXPECT_FALSE(ObjectExtractor(&*map, everywhere).extract(pc).empty()) << "the wall is an object off the drivable mask";
+}
+
+TEST(Objects, FitBox) {
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<HitTag> tags;
+  sample_box(OrientedBox2{{3, -2}, 6, 2, 0.7}, 2, pts, tags, 0);
+  const OrientedBox2 b = fit_box(pts);
+  EXPECT_NEAR(b.center.x(), 3, 0.05);
+  EXPECT_NEAR(b.center.y(), -2, 0.05);
+  EXPECT_NEAR(b.length_m, 6, 0.05);
+  EXPECT_NEAR(b.width_m, 2, 0.05);
+  EXPECT_NEAR(b.heading_rad, 0.7, 0.01);
+}
+
+TEST(Objects, BadConfig) {
+  ExtractionConfig c;
+  c.cell_m = -0.4;
+  auto s = validate(c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("perception.cell_m"), std::string::npos);
+  c = ExtractionConfig{};
+  c.min_points = 0;
+  EXPECT_FALSE(validate(c).ok());
+  EXPECT_FALSE(DrivableMap::build(plaza(), 0.0).ok());
+}
+
+}  // namespace
+}  // namespace autocast::perception

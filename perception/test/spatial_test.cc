@@ -1,0 +1,122 @@
+#include "perception/spatial.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "perception/synthetic.h"
+#include "perception/test/test_util.h"
+#include "perception/truth.h"
+
+namespace autocast::perception {
+namespace {
+
+KnownBox kb(double x, double y, double L, double W, double h = 0.0, double top = 1.5) {
+  return KnownBox{OrientedBox2{{x, y}, L, W, h}, top};
+}
+
+TEST(Spatial, SegmentHitsBox) {
+  const OrientedBox2 b{{10, 0}, 4, 2, 0};
+  EXPECT_TRUE(segment_hits_box({0, 0}, {20, 0}, b));
+  EXPECT_TRUE(segment_hits_box({0, 0}, {9, 0.5}, b));     // ends inside
+  EXPECT_FALSE(segment_hits_box({0, 0}, {7.9, 0}, b));    // stops short
+  EXPECT_FALSE(segment_hits_box({0, 2}, {20, 2}, b));     // passes beside
+  EXPECT_TRUE(segment_hits_box({0, -5}, {20, 5}, OrientedBox2{{10, 0}, 4, 0.5, kPi / 4}));
+}
+
+struct VisCase {
+  const char* name;
+  std::vector<KnownBox> known;  // target is index 0
+  ViewerSensor j;
+  bool expect;
+};
+
+class VisibilityRule : public ::testing::TestWithParam<VisCase> {};
+
+TEST_P(VisibilityRule, MatchesChapterDefinition) {
+  const auto& c = GetParam();
+  EXPECT_EQ(visible(c.known, 0, c.j), c.expect) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, VisibilityRule, ::testing::Values(
+    VisCase{"no_occluder", {kb(20, 0, 4.5, 1.8)}, {{0, 0}, 1.8, 100}, true},
+    VisCase{"fully_behind_truck", {kb(25, 0, 4.5, 1.8, kPi / 2), kb(10, 0, 2.5, 10, 0, 3.5)}, {{0, 0}, 1.8, 100}, false},
+    VisCase{"partly_behind_truck", {kb(25, 14, 4.5, 1.8, kPi / 2), kb(10, 0, 2.5, 10, 0, 3.5)}, {{0, 0}, 1.8, 100}, true},
+    VisCase{"in_front_of_truck", {kb(5, 0, 1.8, 1.0), kb(10, 0, 2.5, 10, 0, 3.5)}, {{0, 0}, 1.8, 100}, true},
+    VisCase{"out_of_range", {kb(120, 0, 4.5, 1.8)}, {{0, 0}, 1.8, 100}, false},
+    VisCase{"range_to_nearest_point", {kb(101, 0, 4.5, 1.8)}, {{0, 0}, 1.8, 100}, true},
+    VisCase{"occluder_holding_viewer_ignored", {kb(20, 0, 4.5, 1.8), kb(0, 0, 4.5, 1.8)}, {{0.5, 0}, 1.8, 100}, true},
+    VisCase{"two_occluders_each_partial", {kb(30, 0, 1.0, 6.0), kb(10, -1, 1, 2.2), kb(10, 1, 1, 2.2)}, {{0, 0}, 1.8, 100}, true}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Spatial, HeightExtensionLooksOverLowOccluders) {
+  // A tall truck behind a low car: the 2-D chapter rule says hidden, the height extension sees it.
+  const std::vector<KnownBox> known = {kb(30, 0, 10, 2.5, kPi / 2, 3.5), kb(8, 0, 1.8, 4.5, 0, 1.5)};
+  const ViewerSensor j{{0, 0}, 2.0, 100};
+  EXPECT_FALSE(visible(known, 0, j));
+  EXPECT_TRUE(visible(known, 0, j, VisibilityConfig{true}));
+  const std::vector<KnownBox> tall = {kb(30, 0, 4.5, 1.8, kPi / 2, 1.5), kb(8, 0, 2.5, 10, 0, 3.5)};
+  EXPECT_FALSE(visible(tall, 0, j, VisibilityConfig{true}));
+}
+
+// Shadow-casting visibility against Embree ground truth on synthetic multi-vehicle worlds: >= 95%.
+TEST(Spatial, VisibilityAgreesWithRayTruth) {
+  struct World { const char* name; synthetic::Scene s; };
+  std::vector<World> worlds;
+  worlds.push_back({"grid40_seed1", {synthetic::grid_network(3, 80), {}}});
+  worlds.back().s.world = synthetic::place_vehicles(worlds.back().s.net, 40, 1);
+  worlds.push_back({"cross25_seed2", {synthetic::cross_network(100, true), {}}});
+  worlds.back().s.world = synthetic::place_vehicles(worlds.back().s.net, 25, 2);
+  worlds.push_back({"red_light", synthetic::red_light(40)});
+  for (bool heights : {false, true}) {
+    VisibilityAgreement total;
+    for (const auto& w : worlds) {
+      auto scene = testing::make_scene(w.s.net, w.s.world);
+      const auto a = measure_visibility_agreement(*scene, w.s.net, w.s.world, LidarConfig{}, ExtractionConfig{},
+                                                  VisibilityConfig{heights}, 7, true);
+      std::printf("%-14s heights=%d: %d pairs, agreement %.4f (rule visible %d, truth visible %d, false visible %d, "
+                  "false hidden %d)\n", w.name, heights, a.pairs, a.ratio(), a.rule_visible, a.truth_visible,
+                  a.false_visible, a.false_hidden);
+      total.pairs += a.pairs;
+      total.agree += a.agree;
+    }
+    EXPECT_GT(total.pairs, 500);
+    EXPECT_GE(total.ratio(), 0.95) << "heights=" << heights;
+  }
+}
+
+TEST(Relevance, CrossingPathsCollide) {
+  // j drives east at 10 m/s from the origin; k drives north at 10 m/s and reaches j's lane at t = 2 s.
+  Trajectory tj;
+  for (int i = 0; i <= 60; ++i) tj.waypoints.push_back(Waypoint{Pose2{i * 1.0, 0, 0}, Time::from_ms(100 * i), 10});
+  Track k;
+  k.box = OrientedBox2{{20, -20}, 4.5, 1.8, kPi / 2};
+  k.velocity_mps = {0, 10};
+  const Relevance r = relevance(tj, 4.5, 1.8, k, Time{});
+  EXPECT_TRUE(r.can_collide);
+  // Contact when the boxes first touch: k's front (y = -20 + 2.25 + 10 t) meets j's inflated side
+  // (0.9 + 0.5) while j's front (10 t + 2.25 + 0.5) has passed k's left edge (20 - 0.9).
+  EXPECT_GT(r.ttc_s, 1.5);
+  EXPECT_LT(r.ttc_s, 2.0);
+  EXPECT_DOUBLE_EQ(r.inverse_ttc_ms, 1.0 / (r.ttc_s * 1000.0));
+
+  Track away = k;
+  away.velocity_mps = {0, -10};
+  EXPECT_FALSE(relevance(tj, 4.5, 1.8, away, Time{}).can_collide);
+  EXPECT_EQ(relevance(tj, 4.5, 1.8, away, Time{}).inverse_ttc_ms, 0.0);
+
+  // A stopped car on j's path 32.75 m ahead: gap 32.75 - 2.25 - 0.5 - 2.25 = 27.75 m at 10 m/s.
+  Track parked;
+  parked.box = OrientedBox2{{32.75, 0}, 4.5, 1.8, 0};
+  const Relevance rp = relevance(tj, 4.5, 1.8, parked, Time{});
+  EXPECT_TRUE(rp.can_collide);
+  EXPECT_NEAR(rp.ttc_s, 2.775, 0.05 + 1e-9);
+
+  // Already overlapping: TTC 0, reciprocal clamped to 1.
+  Track touching;
+  touching.box = OrientedBox2{{3, 0}, 4.5, 1.8, 0};
+  EXPECT_EQ(relevance(tj, 4.5, 1.8, touching, Time{}).inverse_ttc_ms, 1.0);
+}
+
+}  // namespace
+}  // namespace autocast::perception
