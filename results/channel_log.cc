@@ -64,7 +64,7 @@ Status write_channel_study(const std::string& path, const ChannelStudyRecord& r)
   if (auto st = exec(path, d, kSchema); !st) return st;
   if (auto st = exec(path, d, "BEGIN IMMEDIATE;"); !st) return st;
   const auto fail = [&](Error e) -> Status {
-    exec(path, d, "ROLLBACK;");
+    (void)exec(path, d, "ROLLBACK;");  // the original error is the one to report
     return e;
   };
   for (const char* del : {"DELETE FROM packet_log WHERE study_id = ?1;", "DELETE FROM prr WHERE study_id = ?1;",

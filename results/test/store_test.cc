@@ -7,6 +7,10 @@
 #include <fstream>
 #include <limits>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "results/store.h"
 #include "results/test/test_util.h"
 
@@ -28,6 +32,13 @@ long long count_rows(const std::string& path, const std::string& sql) {
   sqlite3_finalize(s);
   sqlite3_close(db);
   return n;
+}
+
+// Appends rather than `"w" + std::to_string(k)`, which trips GCC 12's -Wrestrict false positive at -O3.
+std::string id_of(const char* prefix, int k) {
+  std::string id = prefix;
+  id += std::to_string(k);
+  return id;
 }
 
 std::vector<SeriesRow> sample_series(double x0) {
@@ -163,6 +174,66 @@ TEST(Store, AFailureMidwayLeavesNoRow) {
   // The store still works afterwards.
   ASSERT_TRUE(store->write_run(sample_run("after"), sample_result()).ok());
   EXPECT_EQ(store->list_runs()->size(), 2u);
+}
+
+TEST(Store, TwoConnectionsShareOneFile) {
+  // Sweep workers are processes with their own connection to the same file.
+  const std::string path = temp_path("shared.sqlite");
+  auto a = Store::open(path);
+  auto b = Store::open(path);
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (int k = 0; k < 10; ++k) {
+    Store& s = k % 2 ? *b : *a;
+    ASSERT_TRUE(s.write_run(sample_run(id_of("w", k)), sample_result(), sample_series(k)).ok());
+  }
+  EXPECT_EQ(a->list_runs()->size(), 10u);
+  EXPECT_EQ(b->list_runs()->size(), 10u);
+  EXPECT_EQ(*a->load_series("w7"), sample_series(7));
+}
+
+TEST(Store, AKilledWriterLeavesOnlyWholeRuns) {
+  // A child process writes runs with large series; the parent SIGKILLs it while it is writing.
+  // Every run the file then holds must be complete: its outcome and all of its series rows.
+  const std::string path = temp_path("killed.sqlite");
+  constexpr int kRows = 20000;
+  constexpr int kRunsBeforeKill = 3;
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    close(fds[0]);
+    auto store = Store::open(path);
+    if (!store.ok()) _exit(3);
+    std::vector<SeriesRow> series;
+    for (int i = 0; i < kRows; ++i) series.push_back({i * 0.02, "ego", 1.0 * i, 0.0, 0.0, 10.0});
+    for (int k = 0;; ++k) {
+      const char starting = 1;  // "about to write run k"
+      if (k <= kRunsBeforeKill && write(fds[1], &starting, 1) != 1) _exit(5);
+      if (!store->write_run(sample_run(id_of("k", k)), sample_result(), series).ok()) _exit(4);
+    }
+  }
+  close(fds[1]);
+  char c = 0;
+  for (int k = 0; k <= kRunsBeforeKill; ++k) ASSERT_EQ(read(fds[0], &c, 1), 1);
+  // Aim the kill into the middle of a write (one run takes ~100 ms here). The assertions below
+  // hold wherever it lands; the pause only makes a broken writer likely to be caught.
+  usleep(30 * 1000);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  close(fds[0]);
+  ASSERT_TRUE(WIFSIGNALED(status));
+
+  auto store = Store::open(path, Store::Mode::kExisting);
+  ASSERT_TRUE(store.ok()) << store.error().message;
+  auto runs = store->list_runs();
+  ASSERT_TRUE(runs.ok());
+  EXPECT_GE(runs->size(), static_cast<std::size_t>(kRunsBeforeKill));
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM outcomes"), static_cast<long long>(runs->size()));
+  for (const auto& r : *runs)
+    EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM series WHERE run_id = '" + r.run_id + "'"), kRows) << r.run_id;
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(DISTINCT run_id) FROM series"), static_cast<long long>(runs->size()));
 }
 
 TEST(Store, MergeHasNoDuplicates) {
