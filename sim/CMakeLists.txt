@@ -1,4 +1,4 @@
-add_library(autocast_sim actor_plan.cc path.cc run.cc sumo_traffic.cc)
+add_library(autocast_sim actor_plan.cc bare_traffic.cc path.cc run.cc sumo_traffic.cc)
 target_link_libraries(autocast_sim
   PUBLIC autocast_core autocast_scenarios autocast_results
   PRIVATE ${SUMOCPP_LIBRARY})

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 
 #include <libsumo/libsumo.h>
 
@@ -33,8 +34,6 @@ Status guarded(const std::string& what, F&& f) {
   return ok_status();
 }
 
-const std::vector<int> kVehicleVars = {libsumo::VAR_POSITION3D, libsumo::VAR_ANGLE, libsumo::VAR_SPEED,
-                                       libsumo::VAR_LANE_ID, libsumo::VAR_TYPE};
 
 }  // namespace
 
@@ -56,6 +55,7 @@ Expected<std::unique_ptr<SumoTraffic>> SumoTraffic::start(const SumoOptions& o) 
   args.insert(args.end(), o.extra_args.begin(), o.extra_args.end());
   std::unique_ptr<SumoTraffic> t(new SumoTraffic());
   t->step_ = o.step;
+  t->read_lanes_ = o.read_lanes;
   if (auto st = guarded("start", [&] { libsumo::Simulation::start(args); }); !st) return st.error();
   g_running = true;
   return t;
@@ -196,17 +196,15 @@ Status SumoTraffic::step() {
 
 Status SumoTraffic::read_world() {
   return guarded("reading vehicles", [&] {
-    for (const auto& id : libsumo::Simulation::getDepartedIDList()) libsumo::Vehicle::subscribe(id, kVehicleVars);
-    const auto results = libsumo::Vehicle::getAllSubscriptionResults();
     world_.time = world_.time + step_;
-    world_.vehicles.clear();
-    for (const auto& [name, vars] : results) {
-      if (actors_.contains(name)) continue;  // actors are where we put them (below), not where SUMO maps them
+    auto& vs = world_.vehicles;
+    // Departures: static fields (id, type, size) are read once per vehicle, not every step.
+    for (const auto& name : libsumo::Simulation::getDepartedIDList()) {
+      if (actors_.contains(name)) continue;
       VehicleState v;
       v.name = name;
       v.id = id_for(name);
-      auto type_it = vars.find(libsumo::VAR_TYPE);
-      v.vtype = type_it != vars.end() ? type_it->second->getString() : "";
+      v.vtype = libsumo::Vehicle::getTypeID(name);
       auto dims_it = vtypes_.find(v.vtype);
       if (dims_it == vtypes_.end()) {
         // A vType of the user's own files: read its dimensions once.
@@ -222,36 +220,53 @@ Status SumoTraffic::read_world() {
       v.length_m = d.length_m;
       v.width_m = d.width_m;
       v.height_m = d.height_m;
-      const auto* pos = dynamic_cast<const libsumo::TraCIPosition*>(vars.at(libsumo::VAR_POSITION3D).get());
-      const auto* ang = dynamic_cast<const libsumo::TraCIDouble*>(vars.at(libsumo::VAR_ANGLE).get());
-      const auto* spd = dynamic_cast<const libsumo::TraCIDouble*>(vars.at(libsumo::VAR_SPEED).get());
-      v.lane = vars.at(libsumo::VAR_LANE_ID)->getString();
-      const double h = heading_from_sumo(ang ? ang->value : 0.0);
-      v.pose = {pos->x - std::cos(h) * d.length_m / 2, pos->y - std::sin(h) * d.length_m / 2, h};
-      v.z_m = pos->z;
-      v.speed_mps = spd ? spd->value : 0.0;
-      world_.vehicles.push_back(std::move(v));
+      vs.push_back(std::move(v));  // new ids are the largest so far: the vector stays ordered by id
     }
+    const auto arrived = libsumo::Simulation::getArrivedIDList();
+    if (!arrived.empty()) {
+      const std::set<std::string> gone(arrived.begin(), arrived.end());
+      std::erase_if(vs, [&](const VehicleState& v) { return gone.contains(v.name); });
+    }
+    bool reorder = false;
     for (const auto& [name, a] : actors_) {
-      if (!a.placed || a.removed) continue;
-      const VTypeDims& d = vtypes_.at(a.vtype);
-      VehicleState v;
-      v.id = a.id;
-      v.name = name;
-      v.role = a.role;
-      v.vtype = a.vtype;
-      v.vclass = vehicle_class_from_sumo(d.sumo_vclass);
-      v.length_m = d.length_m;
-      v.width_m = d.width_m;
-      v.height_m = d.height_m;
-      v.pose = a.pose;
-      v.speed_mps = a.speed_mps;
-      auto r = results.find(name);
-      if (r != results.end()) v.lane = r->second.at(libsumo::VAR_LANE_ID)->getString();
-      world_.vehicles.push_back(std::move(v));
+      auto it = std::find_if(vs.begin(), vs.end(), [&](const VehicleState& v) { return v.id == a.id; });
+      if (!a.placed || a.removed) {
+        if (it != vs.end()) vs.erase(it);
+        continue;
+      }
+      if (it == vs.end()) {
+        // Actors are in the snapshot from the moment we place them, whether SUMO inserted them yet or not.
+        const VTypeDims& d = vtypes_.at(a.vtype);
+        VehicleState v;
+        v.id = a.id;
+        v.name = name;
+        v.role = a.role;
+        v.vtype = a.vtype;
+        v.vclass = vehicle_class_from_sumo(d.sumo_vclass);
+        v.length_m = d.length_m;
+        v.width_m = d.width_m;
+        v.height_m = d.height_m;
+        vs.push_back(std::move(v));
+        it = vs.end() - 1;
+        reorder = true;
+      }
+      // Actors are where we put them, not where SUMO maps them onto a lane.
+      it->pose = a.pose;
+      it->speed_mps = a.speed_mps;
     }
-    std::sort(world_.vehicles.begin(), world_.vehicles.end(),
-              [](const VehicleState& a, const VehicleState& b) { return a.id < b.id; });
+    if (reorder)
+      std::sort(vs.begin(), vs.end(), [](const VehicleState& a, const VehicleState& b) { return a.id < b.id; });
+    // Per step, three getters per SUMO-driven vehicle: measured cheaper than copying the subscription
+    // result maps (tools/bench/traffic).
+    for (auto& v : vs) {
+      if (v.role != Role::kBackground || actors_.contains(v.name)) continue;
+      const auto pos = libsumo::Vehicle::getPosition3D(v.name);
+      const double h = heading_from_sumo(libsumo::Vehicle::getAngle(v.name));
+      v.pose = {pos.x - std::cos(h) * v.length_m / 2, pos.y - std::sin(h) * v.length_m / 2, h};
+      v.z_m = pos.z;
+      v.speed_mps = libsumo::Vehicle::getSpeed(v.name);
+      if (read_lanes_) v.lane = libsumo::Vehicle::getLaneID(v.name);
+    }
   });
 }
 

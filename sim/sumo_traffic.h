@@ -25,6 +25,7 @@ struct SumoOptions {
   Time step = Time::from_ms(20);    // traffic step
   std::uint64_t seed = 1;           // SUMO --seed
   std::vector<std::string> extra_args;
+  bool read_lanes = false;          // fill VehicleState::lane for background vehicles (costs a getter each step)
 };
 
 struct VTypeDims {
@@ -76,6 +77,7 @@ class SumoTraffic {
   Status read_world();
 
   Time step_{};
+  bool read_lanes_ = false;
   std::map<std::string, VTypeDims> vtypes_;
   std::map<std::string, Actor> actors_;
   std::map<std::string, VehicleId> ids_;
