@@ -128,7 +128,9 @@ Expected<SweepResult> run_sweep(const SweepConfig& cfg, const std::function<void
         }
         RngStream rng(cfg.seed, "scheduler.evaluate", static_cast<std::uint64_t>(vehicles) * 1000 + k);
         const Evaluation ev = evaluate(p, *s, rng);
-        row.method = s->method;
+        // Instances of one count may need different exact methods (e.g. mdp_exact and per_frame_knapsack).
+        if (row.method.empty()) row.method = s->method;
+        else if (("+" + row.method + "+").find("+" + s->method + "+") == std::string::npos) row.method += "+" + s->method;
         row.total_reward += ev.scheduled_reward / cfg.instances;
         row.expected_reward += ev.expected_reward / cfg.instances;
         row.delivered_reward += ev.delivered_reward / cfg.instances;

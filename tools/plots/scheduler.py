@@ -54,7 +54,7 @@ def grouped_bars(ax, vehicles, by, key, scale=1.0):
 
 
 def fig_4_14(d, vehicles, by):
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
     grouped_bars(top, vehicles, by, "total_reward")
     top.set_ylabel("Total scheduled reward")
     top.set_yscale("log")
@@ -71,7 +71,7 @@ def fig_4_14(d, vehicles, by):
     bottom.set_ylabel("Reward ratio (%)\nbars: delivered / scheduled")
     bottom.set_xlabel("Number of vehicles")
     bottom.set_ylim(0, 105)
-    bottom.legend(loc="lower left", fontsize=8)
+    bottom.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=5, fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "fig4_14_rewards.png"), dpi=120)
     plt.close(fig)
