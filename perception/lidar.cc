@@ -1,5 +1,6 @@
 #include "perception/lidar.h"
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <thread>
@@ -121,49 +122,110 @@ void Lidar::make_rays(const VehicleState& self, std::vector<Ray>& rays) const {
 
 PointCloud Lidar::scan(const Scene& scene, const VehicleState& self, Time t) {
   PointCloud pc;
+  scan(scene, self, t, pc);
+  return pc;
+}
+
+void Lidar::update_self_mask(const VehicleState& self) {
+  const std::array<double, 4> key = {static_cast<double>(self.vclass), self.length_m, self.width_m, self.height_m};
+  if (!self_mask_.empty() && key == self_key_) return;
+  self_key_ = key;
+  const std::size_t nb = elevations_rad_.size();
+  self_mask_.assign(rays_per_frame(), 0);
+  // Body frame: x forward from the body centre, z up from the ground; the sensor frame is parallel.
+  const Eigen::Vector3d o(config_.mount_forward_m, 0.0, self.height_m + config_.mount_above_roof_m);
+  const Eigen::Vector3d scale(self.length_m, self.width_m, self.height_m);
+  const auto boxes = prototype_boxes(self.vclass);
+  for (int c = 0; c < columns_; ++c)
+    for (std::size_t b = 0; b < nb; ++b) {
+      const Eigen::Vector3d d(cos_az_[c] * cos_el_[b], sin_az_[c] * cos_el_[b], sin_el_[b]);
+      bool blocked = false;
+      for (const auto& box : boxes) {
+        const Eigen::Vector3d lo = box.min.cast<double>().cwiseProduct(scale), hi = box.max.cast<double>().cwiseProduct(scale);
+        double t0 = 0, t1 = max_range_m_;
+        for (int a = 0; a < 3 && t0 <= t1; ++a) {
+          if (std::abs(d[a]) < 1e-12) {
+            if (o[a] < lo[a] || o[a] > hi[a]) t0 = t1 + 1;
+            continue;
+          }
+          double u = (lo[a] - o[a]) / d[a], w = (hi[a] - o[a]) / d[a];
+          if (u > w) std::swap(u, w);
+          t0 = std::max(t0, u);
+          t1 = std::min(t1, w);
+        }
+        blocked = blocked || t0 <= t1;
+      }
+      self_mask_[static_cast<std::size_t>(c) * nb + b] = blocked ? 1 : 0;
+    }
+}
+
+void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointCloud& pc) {
+  pc.points_sensor.clear();
+  pc.points_world.clear();
+  pc.tags.clear();
   pc.time = t;
   pc.sensor_vehicle = self.id;
   pc.sensor_pose = sensor_pose(self);
-  make_rays(self, rays_);
+  pc.rays_cast = rays_per_frame();
+  // Rays that hit the sensor's own body are known from the body's shape alone (it is fixed relative to
+  // the sensor): they give no return and are not traced, like the analytic ground.
+  update_self_mask(self);
+  const Eigen::Vector3f o = pc.sensor_pose.translation().cast<float>();
+  const float ch = static_cast<float>(std::cos(self.pose.heading_rad)), sh = static_cast<float>(std::sin(self.pose.heading_rad));
+  const std::size_t nb = elevations_rad_.size();
+  const float tfar = static_cast<float>(max_range_m_);
+  rays_.clear();
+  ray_index_.clear();
+  for (int c = 0; c < columns_; ++c) {
+    const float cx = ch * cos_az_[c] - sh * sin_az_[c], cy = sh * cos_az_[c] + ch * sin_az_[c];
+    const std::size_t base = static_cast<std::size_t>(c) * nb;
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (self_mask_[base + b]) continue;
+      rays_.push_back(Ray{o, Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]), 0.0f, tfar});
+      ray_index_.push_back(static_cast<std::uint32_t>(base + b));
+    }
+  }
   hits_.resize(rays_.size());
   scene.trace(rays_, hits_, config_.trace);
-  pc.rays_cast = rays_.size();
-  pc.points_sensor.reserve(rays_.size() / 2);
-  pc.points_world.reserve(rays_.size() / 2);
-  pc.tags.reserve(rays_.size() / 2);
-  const Eigen::Matrix3f rot_inv = pc.sensor_pose.rotation().transpose().cast<float>();
-  const Eigen::Vector3f origin = pc.sensor_pose.translation().cast<float>();
   const float min_r = static_cast<float>(config_.min_range_m), max_r = static_cast<float>(max_range_m_);
   const bool noisy = config_.range_noise_m > 0, drops = config_.dropout > 0;
   for (std::size_t i = 0; i < rays_.size(); ++i) {
     const Hit& h = hits_[i];
     if (!h.hit) continue;
-    if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body blocks the beam
+    if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body (beyond the mask)
     if (drops && rng_.bernoulli(config_.dropout)) continue;
     float r = h.t;
     if (noisy) r += static_cast<float>(rng_.normal(0.0, config_.range_noise_m));
     if (r < min_r || r > max_r) continue;
-    const Eigen::Vector3f w = origin + rays_[i].dir * r;
-    pc.points_world.push_back(w);
-    pc.points_sensor.push_back(rot_inv * (w - origin));
+    pc.points_world.push_back(o + rays_[i].dir * r);
+    const std::uint32_t k = ray_index_[i];
+    const std::size_t c = k / nb, b = k % nb;
+    pc.points_sensor.emplace_back(cos_az_[c] * cos_el_[b] * r, sin_az_[c] * cos_el_[b] * r, sin_el_[b] * r);
     pc.tags.push_back(h.tag);
   }
-  return pc;
 }
 
 std::vector<PointCloud> scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world,
                                  int threads) {
-  std::vector<PointCloud> out(sensors.size());
+  std::vector<PointCloud> out;
+  scan_all(scene, sensors, world, threads, out);
+  return out;
+}
+
+void scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world, int threads,
+              std::vector<PointCloud>& out) {
+  out.resize(sensors.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i = next++; i < sensors.size(); i = next++) {
       const VehicleState* v = world.find(sensors[i]->vehicle());
       if (!v) {
+        out[i] = PointCloud{};
         out[i].time = world.time;
         out[i].sensor_vehicle = sensors[i]->vehicle();
         continue;
       }
-      out[i] = sensors[i]->scan(scene, *v, world.time);
+      sensors[i]->scan(scene, *v, world.time, out[i]);
     }
   };
   const int n = std::max(1, std::min<int>(threads, static_cast<int>(sensors.size())));
@@ -171,7 +233,6 @@ std::vector<PointCloud> scan_all(const Scene& scene, std::span<Lidar* const> sen
   for (int k = 1; k < n; ++k) pool.emplace_back(work);
   work();
   for (auto& th : pool) th.join();
-  return out;
 }
 
 }  // namespace autocast::perception

@@ -4,6 +4,7 @@
 // the world as frozen for the 1/rotation_hz of a sweep (rolling-shutter motion is ignored).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -52,8 +53,13 @@ class Lidar {
   static Expected<Lidar> create(const LidarConfig& config, std::uint64_t run_seed, VehicleId vehicle);
 
   // One revolution from `self`'s sensor pose. Rays that hit the sensor's own vehicle, fall short of
-  // min_range, miss within max_range or drop out give no point. Advances the noise stream.
+  // min_range, miss within max_range or drop out give no point. Advances the noise stream. Rays whose
+  // first obstacle is the own body (found from its prototype shape, as it never moves relative to the
+  // sensor) are not traced; anything intruding between the sensor and its own body is not seen.
   PointCloud scan(const Scene& scene, const VehicleState& self, Time t);
+  // The same into `out`, reusing its capacity: fresh point buffers every frame cost page faults that
+  // (on a VM) take longer than the tracing itself, so per-frame loops should keep their clouds.
+  void scan(const Scene& scene, const VehicleState& self, Time t, PointCloud& out);
   // The rays of one revolution (map frame, unit directions), columns outer, beams inner.
   void make_rays(const VehicleState& self, std::vector<Ray>& rays) const;
 
@@ -67,6 +73,7 @@ class Lidar {
 
  private:
   Lidar(LidarConfig config, BeamTable table, std::uint64_t run_seed, VehicleId vehicle);
+  void update_self_mask(const VehicleState& self);
   LidarConfig config_;
   VehicleId vehicle_;
   RngStream rng_;
@@ -77,6 +84,9 @@ class Lidar {
   double max_range_m_ = 0.0;
   std::vector<Ray> rays_;   // scratch, reused across frames
   std::vector<Hit> hits_;
+  std::vector<std::uint32_t> ray_index_;  // column * beams + beam of each traced ray
+  std::vector<std::uint8_t> self_mask_;   // rays blocked by the own body, for self_key_'s body
+  std::array<double, 4> self_key_{};      // class, length, width, height
 };
 
 // Scans every sensor against one committed scene with `threads` worker threads (each Lidar is
@@ -84,5 +94,8 @@ class Lidar {
 // world.find(sensors[i]->vehicle()); a sensor whose vehicle is absent yields an empty cloud.
 std::vector<PointCloud> scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world,
                                  int threads);
+// The same into `out` (resized to sensors.size()), reusing the clouds' buffers across frames.
+void scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world, int threads,
+              std::vector<PointCloud>& out);
 
 }  // namespace autocast::perception

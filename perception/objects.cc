@@ -153,22 +153,27 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   g.origin = ((s.array() - c.half_extent_m) / c.cell_m).floor() * c.cell_m;
   const std::size_t ncell = static_cast<std::size_t>(g.size) * g.size;
   g.cells.assign(ncell, CellState::kUnknown);
-  g.drivable.assign(ncell, 0);
-  if (map_) {
-    for (int r = 0; r < g.size; ++r)
-      for (int col = 0; col < g.size; ++col)
-        g.drivable[static_cast<std::size_t>(r) * g.size + col] =
-            map_->drivable(g.origin.x() + (col + 0.5) * c.cell_m, g.origin.y() + (r + 0.5) * c.cell_m) ? 1 : 0;
+  // The per-cell drivable layer is only for callers that want the grid (rendering, fusion, planning);
+  // extraction itself looks up drivable space per above-ground point, which is far cheaper.
+  if (grid_out) {
+    g.drivable.assign(ncell, 1);
+    if (map_)
+      for (int r = 0; r < g.size; ++r)
+        for (int col = 0; col < g.size; ++col)
+          g.drivable[static_cast<std::size_t>(r) * g.size + col] =
+              map_->drivable(g.origin.x() + (col + 0.5) * c.cell_m, g.origin.y() + (r + 0.5) * c.cell_m) ? 1 : 0;
   } else {
-    std::fill(g.drivable.begin(), g.drivable.end(), 1);
+    g.drivable.clear();
   }
 
   cv::Mat occ(g.size, g.size, CV_8U, cv::Scalar(0));
   std::vector<std::int32_t> point_cell(cloud.points_world.size(), -1);
+  const double inv_cell = 1.0 / c.cell_m;
   for (std::size_t i = 0; i < cloud.points_world.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_world[i];
-    int col, row;
-    if (!g.index(p.head<2>().cast<double>(), col, row)) continue;
+    const int col = static_cast<int>(std::floor((p.x() - g.origin.x()) * inv_cell));
+    const int row = static_cast<int>(std::floor((p.y() - g.origin.y()) * inv_cell));
+    if (col < 0 || row < 0 || col >= g.size || row >= g.size) continue;
     const std::size_t k = static_cast<std::size_t>(row) * g.size + col;
     const double h = p.z() - (map_ ? map_->ground_z(p.x(), p.y()) : 0.0);
     if (h < c.ground_clearance_m) {
@@ -176,7 +181,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
       continue;
     }
     if (h > c.max_height_m) continue;
-    if (c.drivable_only && !g.drivable[k]) continue;
+    if (c.drivable_only && map_ && !map_->drivable(p.x(), p.y())) continue;
     g.cells[k] = CellState::kObject;
     occ.at<std::uint8_t>(row, col) = 255;
     point_cell[i] = static_cast<std::int32_t>(k);

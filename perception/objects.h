@@ -47,7 +47,7 @@ struct OccupancyGrid {
   double cell_m = 0.4;
   int size = 0;                  // cells per side
   std::vector<CellState> cells;  // row-major, row = y
-  std::vector<std::uint8_t> drivable;
+  std::vector<std::uint8_t> drivable;  // per cell, filled when the grid is returned to a caller
 
   bool index(const Eigen::Vector2d& p, int& col, int& row) const;
   CellState at(int col, int row) const { return cells[static_cast<std::size_t>(row) * size + col]; }
