@@ -98,7 +98,7 @@ TEST(Generator, ProblemFromSnapshot) {
 
 // The chapter's shape (§4.4.4, Fig. 4.14) on the generator's instances, averaged over seeds.
 struct ShapeRow {
-  double greedy = 0, optimal = 0, agnostic = 0, greedy_ratio = 0, greedy_demand_ratio = 0;
+  double greedy = 0, optimal = 0, upper_bound = 0, agnostic = 0, greedy_ratio = 0, greedy_demand_ratio = 0, demand = 0;
   int optimal_exact = 0;
 };
 
@@ -115,19 +115,27 @@ ShapeRow shape(int vehicles, int seeds) {
     r.greedy += gr->expected_reward;
     r.agnostic += ag->expected_reward;
     r.optimal += op->expected_reward;
+    auto ub = optimal_upper_bound(p);
+    AC_CHECK(ub.ok());
+    r.upper_bound += *ub;
     r.optimal_exact += op->method == "mdp_exact" ? 1 : 0;
     RngStream rng(static_cast<std::uint64_t>(s), "eval");
     const Evaluation ev = evaluate(p, *gr, rng);
     r.greedy_ratio += ev.reward_ratio / seeds;
+    r.demand += ev.demand_reward;
     r.greedy_demand_ratio += ev.demand_ratio / seeds;
   }
   return r;
 }
 
 TEST(GeneratorShape, GreedyWithinTwoPercentOfOptimal) {
-  for (int vehicles : {5, 10, 20, 40}) {
+  for (int vehicles : {5, 10, 20, 40, 100}) {
     const ShapeRow r = shape(vehicles, 4);
     EXPECT_GE(r.greedy, 0.98 * r.optimal) << vehicles << " vehicles";
+    // Also against the certified bound (one bin of all frames' capacity): within 2% of the TRUE
+    // optimum even where schedule_optimal() is only per-frame exact.
+    EXPECT_GE(r.greedy, 0.98 * r.upper_bound) << vehicles << " vehicles";
+    EXPECT_LE(r.optimal, r.upper_bound + 1e-9);
   }
 }
 
@@ -138,10 +146,18 @@ TEST(GeneratorShape, AgnosticWellBelowGreedyWhenBandwidthIsScarce) {
   }
 }
 
-TEST(GeneratorShape, RewardRatioNearOneWithFewVehicles) {
+TEST(GeneratorShape, RewardRatioNearOneWithFewVehiclesAndFallingFromTwenty) {
+  // Fig. 4.14 (bottom): with 5-10 vehicles the bandwidth suffices and the channel is good, so greedy
+  // delivers ~all reward on offer; from 20 vehicles the interval cannot carry everything.
   for (int vehicles : {5, 10}) {
     const ShapeRow r = shape(vehicles, 6);
+    EXPECT_GT(r.demand, 0.0) << vehicles << " vehicles: the instances must offer some reward";
     EXPECT_GE(r.greedy_ratio, 0.95) << vehicles << " vehicles";
+    EXPECT_GE(r.greedy_demand_ratio, 0.95) << vehicles << " vehicles";
+  }
+  for (int vehicles : {20, 40}) {
+    const ShapeRow r = shape(vehicles, 4);
+    EXPECT_LT(r.greedy_demand_ratio, 0.95) << vehicles << " vehicles";
   }
 }
 
