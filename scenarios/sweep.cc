@@ -1,0 +1,145 @@
+#include "scenarios/sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <toml++/toml.h>
+
+#include "scenarios/scenario.h"
+
+namespace autocast::scenarios {
+namespace {
+
+std::string at(const std::string& file, const toml::node& n) {
+  return file + ":" + std::to_string(n.source().begin.line) + ":" + std::to_string(n.source().begin.column);
+}
+
+Expected<std::string> scalar_text(const std::string& file, const toml::node& n, const std::string& key) {
+  if (auto b = n.value_exact<bool>()) return std::string(*b ? "true" : "false");
+  if (auto i = n.value_exact<std::int64_t>()) return std::to_string(*i);
+  if (auto d = n.value_exact<double>()) return param_to_string(*d);
+  if (auto s = n.value_exact<std::string>()) return *s;
+  return Error{at(file, n) + ": " + key + ": expected a boolean, number or string"};
+}
+
+}  // namespace
+
+Expected<SweepSpec> load_sweep(const std::string& path) {
+  if (!std::filesystem::exists(path)) return Error{path + ": sweep file not found"};
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    return Error{path + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
+                 ": TOML parse error: " + std::string(e.description())};
+  }
+  SweepSpec spec;
+  spec.file = path;
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "name" && key != "scenarios" && key != "axes" && key != "fixed" && key != "description")
+      return Error{at(path, v) + ": unknown key '" + key + "' (expected name, description, scenarios, axes, fixed)"};
+  }
+  spec.name = root["name"].value_or(std::filesystem::path(path).stem().string());
+  const toml::array* sc = root["scenarios"].as_array();
+  if (!sc || sc->empty()) return Error{path + ": scenarios: expected a non-empty list of scenario names"};
+  for (const auto& n : *sc) {
+    auto s = n.value<std::string>();
+    if (!s) return Error{at(path, n) + ": scenarios: expected strings"};
+    spec.scenarios.push_back(*s);
+  }
+  if (const toml::table* axes = root["axes"].as_table()) {
+    std::vector<std::uint32_t> lines;
+    for (const auto& [k, v] : *axes) {
+      SweepAxis axis;
+      axis.key = std::string(k.str());
+      if (!find_param(axis.key))
+        return Error{at(path, v) + ": axes." + axis.key + ": unknown parameter (autocast scenarios lists them)"};
+      if (const toml::array* a = v.as_array()) {
+        for (const auto& e : *a) {
+          auto t = scalar_text(path, e, "axes." + axis.key);
+          if (!t) return t.error();
+          axis.values.push_back(*t);
+        }
+      } else if (const toml::table* r = v.as_table()) {
+        const auto from = (*r)["from"].value<double>(), to = (*r)["to"].value<double>(), step = (*r)["step"].value<double>();
+        if (!from || !to || !step || *step <= 0 || *to < *from)
+          return Error{at(path, v) + ": axes." + axis.key + ": expected { from = A, to = B, step = S } with S > 0 and B >= A"};
+        const long n = std::lround(std::floor((*to - *from) / *step + 1e-9));
+        for (long i = 0; i <= n; ++i) axis.values.push_back(param_to_string(*from + static_cast<double>(i) * *step));
+      } else {
+        return Error{at(path, v) + ": axes." + axis.key + ": expected a list of values or { from, to, step }"};
+      }
+      if (axis.values.empty()) return Error{at(path, v) + ": axes." + axis.key + ": empty list of values"};
+      lines.push_back(v.source().begin.line);
+      spec.axes.push_back(std::move(axis));
+    }
+    // toml++ tables iterate by key; the sweep's order is the file's order.
+    std::vector<std::size_t> order(spec.axes.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return lines[a] < lines[b]; });
+    std::vector<SweepAxis> sorted;
+    for (std::size_t i : order) sorted.push_back(std::move(spec.axes[i]));
+    spec.axes = std::move(sorted);
+  }
+  if (const toml::table* fixed = root["fixed"].as_table()) {
+    for (const auto& [k, v] : *fixed) {
+      auto t = scalar_text(path, v, "fixed." + std::string(k.str()));
+      if (!t) return t.error();
+      spec.fixed.push_back(std::string(k.str()) + "=" + *t);
+    }
+  }
+  return spec;
+}
+
+Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::vector<std::string>& extra_sets) {
+  std::vector<SweepRun> runs;
+  for (const auto& scenario : spec.scenarios) {
+    std::vector<std::size_t> idx(spec.axes.size(), 0);
+    while (true) {
+      SweepRun r;
+      r.index = runs.size();
+      r.scenario = scenario;
+      r.assignments = spec.fixed;
+      for (std::size_t a = 0; a < spec.axes.size(); ++a)
+        r.assignments.push_back(spec.axes[a].key + "=" + spec.axes[a].values[idx[a]]);
+      r.assignments.insert(r.assignments.end(), extra_sets.begin(), extra_sets.end());
+      runs.push_back(std::move(r));
+      // Odometer increment, last axis fastest.
+      std::size_t a = spec.axes.size();
+      while (a > 0 && ++idx[a - 1] == spec.axes[a - 1].values.size()) idx[--a] = 0;
+      if (a == 0) break;
+    }
+  }
+  // Validate every run up front so a bad value fails before anything runs or is written.
+  for (const auto& r : runs) {
+    auto sc = load_scenario(r.scenario, r.assignments);
+    if (!sc) return Error{spec.file + ": " + sc.error().message};
+  }
+  return runs;
+}
+
+std::vector<SweepRun> shard(const std::vector<SweepRun>& runs, int i, int n) {
+  std::vector<SweepRun> out;
+  for (const auto& r : runs)
+    if (static_cast<int>(r.index % static_cast<std::size_t>(n)) == i) out.push_back(r);
+  return out;
+}
+
+Status parse_shard(const std::string& text, int& i, int& n) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t p1 = 0, p2 = 0;
+    i = std::stoi(text.substr(0, slash), &p1);
+    n = std::stoi(text.substr(slash + 1), &p2);
+    if (p1 != slash || p2 != text.size() - slash - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    return Error{"--shard = '" + text + "': expected I/N with 0 <= I < N (e.g. 0/4)"};
+  }
+  if (n < 1 || i < 0 || i >= n) return Error{"--shard = '" + text + "': expected I/N with 0 <= I < N (e.g. 0/4)"};
+  return ok_status();
+}
+
+}  // namespace autocast::scenarios

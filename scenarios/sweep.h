@@ -1,0 +1,51 @@
+// Sweep files: scenarios x parameter axes, expanded into a deterministic list of runs.
+//
+//   name = "nhtsa"
+//   scenarios = ["overtaking", "left_turn", "red_light"]
+//   [axes]                      # every key is a parameter of `autocast scenarios`
+//   mode = ["single", "autocast"]
+//   collider_speed_kmh = [20, 30, 40]
+//   delta_s = { from = -2.0, to = 2.0, step = 0.25 }
+//   [fixed]                     # optional: parameters set for every run
+//   timeout_s = 40
+//
+// Expansion order: scenarios in file order, then axes in file order, the last axis varying fastest.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scenarios/params.h"
+#include "sim/core/status.h"
+
+namespace autocast::scenarios {
+
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;  // as text, parsed and checked against the schema on load
+  bool operator==(const SweepAxis&) const = default;
+};
+
+struct SweepSpec {
+  std::string name;
+  std::string file;
+  std::vector<std::string> scenarios;
+  std::vector<SweepAxis> axes;
+  std::vector<std::string> fixed;   // key=value
+};
+
+// One run of a sweep: a scenario and its --set assignments (fixed, then axes, then the CLI's).
+struct SweepRun {
+  std::size_t index = 0;            // position in the full expansion (stable across shards)
+  std::string scenario;
+  std::vector<std::string> assignments;
+};
+
+Expected<SweepSpec> load_sweep(const std::string& path);
+// Expands and validates every run (each is loaded once, so a bad value fails before anything runs).
+Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::vector<std::string>& extra_sets = {});
+// The share of shard i (0-based) of n: runs whose index % n == i.
+std::vector<SweepRun> shard(const std::vector<SweepRun>& runs, int i, int n);
+Status parse_shard(const std::string& text, int& i, int& n);
+
+}  // namespace autocast::scenarios

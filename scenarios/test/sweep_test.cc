@@ -1,0 +1,74 @@
+#include "scenarios/sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "scenarios/scenario.h"
+
+namespace autocast::scenarios {
+namespace {
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(Sweep, DefaultNhtsaSweepHas306Runs) {
+  auto spec = load_sweep((scenario_dir() / "sweeps" / "nhtsa.toml").string());
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  auto runs = expand_sweep(*spec);
+  ASSERT_TRUE(runs.ok()) << runs.error().message;
+  EXPECT_EQ(runs->size(), 306u);
+  EXPECT_EQ(runs->front().scenario, "overtaking");
+  EXPECT_EQ(runs->front().assignments, (std::vector<std::string>{"mode=single", "collider_speed_kmh=20", "delta_s=-2"}));
+  EXPECT_EQ(runs->at(16).assignments.back(), "delta_s=2");
+}
+
+TEST(Sweep, ShardsCoverEveryRunExactlyOnce) {
+  auto spec = load_sweep((scenario_dir() / "sweeps" / "nhtsa.toml").string());
+  ASSERT_TRUE(spec.ok());
+  auto runs = expand_sweep(*spec);
+  ASSERT_TRUE(runs.ok());
+  std::multiset<std::size_t> seen;
+  for (int i = 0; i < 4; ++i)
+    for (const auto& r : shard(*runs, i, 4)) seen.insert(r.index);
+  EXPECT_EQ(seen.size(), runs->size());
+  for (std::size_t k = 0; k < runs->size(); ++k) EXPECT_EQ(seen.count(k), 1u);
+}
+
+TEST(Sweep, BadFilesGiveClearErrors) {
+  struct Case { std::string text, part; };
+  const std::vector<Case> cases = {
+      {"scenarios = [\"red_light\"]\n[axes]\nwarp = [1, 2]\n", "axes.warp: unknown parameter"},
+      {"scenarios = [\"red_light\"]\n[axes]\ndelta_s = []\n", "axes.delta_s: empty list"},
+      {"scenarios = []\n", "scenarios: expected a non-empty list"},
+      {"scenarios = [\"red_light\"]\n[axes]\ndelta_s = { from = 1, to = 0, step = 0.5 }\n", "expected { from"},
+  };
+  for (const auto& c : cases) {
+    auto spec = load_sweep(write("bad_sweep.toml", c.text));
+    ASSERT_FALSE(spec.ok()) << c.text;
+    EXPECT_NE(spec.error().message.find(c.part), std::string::npos) << spec.error().message;
+  }
+  auto spec = load_sweep(write("bad_value.toml", "scenarios = [\"red_light\"]\n[axes]\nego_speed_kmh = [10, -1]\n"));
+  ASSERT_TRUE(spec.ok());
+  auto runs = expand_sweep(*spec);
+  ASSERT_FALSE(runs.ok());
+  EXPECT_NE(runs.error().message.find("ego_speed_kmh = -1"), std::string::npos) << runs.error().message;
+}
+
+TEST(Sweep, ShardSyntax) {
+  int i = 0, n = 0;
+  EXPECT_TRUE(parse_shard("2/4", i, n).ok());
+  EXPECT_EQ(i, 2);
+  EXPECT_EQ(n, 4);
+  EXPECT_FALSE(parse_shard("4/4", i, n).ok());
+  EXPECT_FALSE(parse_shard("x", i, n).ok());
+  EXPECT_FALSE(parse_shard("1/0", i, n).ok());
+}
+
+}  // namespace
+}  // namespace autocast::scenarios
