@@ -12,5 +12,6 @@ void add_lidar_command(CLI::App& app);       // lidar                         (i
 void add_channel_commands(CLI::App& app);    // channel pathloss, channel-study (issue 4)
 void add_bench_scheduler_command(CLI::App& app);  // bench-scheduler          (issue 5)
 void add_results_commands(CLI::App& app);    // runs, report, regress, merge  (issues 2, 7)
+void add_sweep_command(CLI::App& app);       // sweep                         (issue 7)
 
 }  // namespace autocast::tools

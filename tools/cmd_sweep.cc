@@ -1,0 +1,243 @@
+// `autocast sweep FILE`: runs every configuration of a sweep file in worker processes (libsumo allows
+// one simulation per process, so never threads), each run stored in its own transaction. Resumable:
+// run ids already stored with status ok are skipped, so a killed sweep loses and duplicates nothing.
+// Ctrl-C stops dispatching; workers finish the run in hand and the sweep exits cleanly.
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+
+#include "results/store.h"
+#include "scenarios/scenario.h"
+#include "scenarios/sweep.h"
+#include "sim/run.h"
+#include "tools/cli_util.h"
+#include "tools/commands.h"
+
+namespace autocast::tools {
+namespace {
+
+volatile sig_atomic_t g_interrupted = 0;
+void on_sigint(int) { g_interrupted = 1; }
+
+struct SweepArgs {
+  std::string file;
+  int jobs = 1;
+  std::string db = "sweep.sqlite";
+  std::vector<std::string> sets;
+  std::string shard;
+  bool quiet = false;
+};
+
+// Runs one configuration and stores it; a run that fails is stored as failed with its error.
+// Returns 0 for ok, 1 for a failed run, 2 if even the store write failed.
+int run_one(const scenarios::SweepRun& r, results::Store& store) {
+  auto sc = scenarios::load_scenario(r.scenario, r.assignments);
+  if (!sc) return 2;  // validated before dispatch; cannot happen unless files changed underneath
+  auto out = sim::run_scenario(*sc);
+  if (out) return store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries).ok() ? 0 : 2;
+  results::RunRecord rec;
+  rec.run_id = sim::run_id(*sc);
+  rec.scenario = sc->name;
+  rec.mode = sc->params.get_string("mode");
+  rec.params_json = sc->params.to_json();
+  rec.seed = static_cast<std::uint64_t>(sc->params.get_int("seed"));
+  rec.program_version = sim::program_version();
+  rec.status = results::RunStatus::kFailed;
+  rec.error = out.error().message;
+  return store.write_run(rec, std::nullopt).ok() ? 1 : 2;
+}
+
+struct Worker {
+  pid_t pid = -1;
+  int to_worker = -1;    // parent writes run positions
+  int from_worker = -1;  // worker writes (position, code)
+  std::optional<std::size_t> busy;  // position of the run in hand
+};
+
+// Worker body: read a position, run it, report; exit on EOF.
+[[noreturn]] void worker_main(int in_fd, int out_fd, const std::vector<scenarios::SweepRun>& runs, const std::string& db) {
+  signal(SIGINT, SIG_IGN);  // the parent decides when to stop; the run in hand finishes
+  auto store = results::Store::open(db);
+  std::uint32_t pos = 0;
+  while (read(in_fd, &pos, sizeof pos) == static_cast<ssize_t>(sizeof pos)) {
+    std::int32_t msg[2] = {static_cast<std::int32_t>(pos), store ? run_one(runs[pos], *store) : 2};
+    if (write(out_fd, msg, sizeof msg) != static_cast<ssize_t>(sizeof msg)) break;
+  }
+  _exit(0);
+}
+
+Worker spawn(const std::vector<scenarios::SweepRun>& runs, const std::string& db) {
+  int down[2], up[2];
+  if (pipe(down) != 0 || pipe(up) != 0) fail(Error{std::string("sweep: pipe: ") + std::strerror(errno)}, 1);
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) fail(Error{std::string("sweep: fork: ") + std::strerror(errno)}, 1);
+  if (pid == 0) {
+    close(down[1]);
+    close(up[0]);
+    worker_main(down[0], up[1], runs, db);
+  }
+  close(down[0]);
+  close(up[1]);
+  return Worker{pid, down[1], up[0], std::nullopt};
+}
+
+std::string format_eta(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buf;
+}
+
+void sweep_command(const SweepArgs& a) {
+  auto spec = scenarios::load_sweep(a.file);
+  if (!spec) fail(spec.error());
+  auto all = scenarios::expand_sweep(*spec, a.sets);
+  if (!all) fail(all.error());
+  std::vector<scenarios::SweepRun> runs = *all;
+  if (!a.shard.empty()) {
+    int i = 0, n = 1;
+    if (auto st = scenarios::parse_shard(a.shard, i, n); !st) fail(st.error());
+    runs = scenarios::shard(runs, i, n);
+  }
+  if (a.jobs < 1 || a.jobs > 256) fail(Error{"--jobs = " + std::to_string(a.jobs) + ": expected 1..256"});
+
+  // Resume: skip runs already stored as ok.
+  std::vector<std::size_t> todo;
+  {
+    auto store = results::Store::open(a.db);
+    if (!store) fail(store.error());
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      auto sc = scenarios::load_scenario(runs[k].scenario, runs[k].assignments);
+      auto rec = store->has_run(sim::run_id(*sc));
+      if (!rec) fail(rec.error(), 1);
+      bool done = false;
+      if (*rec) {
+        auto r = store->load_run(sim::run_id(*sc));
+        done = r && r->status == results::RunStatus::kOk;
+      }
+      if (!done) todo.push_back(k);
+    }
+  }  // closed before forking: each worker opens its own connection
+  const std::size_t skipped = runs.size() - todo.size();
+  std::fprintf(stderr, "sweep %s: %zu runs, %zu already stored, %zu to run with %d worker%s -> %s\n", spec->name.c_str(),
+               runs.size(), skipped, todo.size(), a.jobs, a.jobs == 1 ? "" : "s", a.db.c_str());
+
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;
+  sigaction(SIGINT, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  std::deque<std::size_t> queue(todo.begin(), todo.end());
+  std::vector<Worker> workers;
+  const int jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(a.jobs), std::max<std::size_t>(1, todo.size())));
+  for (int w = 0; w < jobs && !todo.empty(); ++w) workers.push_back(spawn(runs, a.db));
+  auto dispatch = [&](Worker& w) {
+    if (g_interrupted || queue.empty()) {
+      if (w.to_worker >= 0) close(w.to_worker);
+      w.to_worker = -1;
+      return;
+    }
+    const std::uint32_t pos = static_cast<std::uint32_t>(queue.front());
+    queue.pop_front();
+    if (write(w.to_worker, &pos, sizeof pos) == static_cast<ssize_t>(sizeof pos)) w.busy = pos;
+  };
+  for (auto& w : workers) dispatch(w);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t done = 0, failed = 0;
+  const bool tty = isatty(STDERR_FILENO);
+  std::size_t last_line = 0;
+  auto progress = [&](bool final) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double eta = done ? el / static_cast<double>(done) * static_cast<double>(todo.size() - done) : NAN;
+    const int width = 30;
+    const int filled = todo.empty() ? width : static_cast<int>(width * done / todo.size());
+    if (tty) {
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, ETA %s   ", std::string(filled, '#').c_str(),
+                   std::string(width - filled, ' ').c_str(), done, todo.size(), failed, format_eta(eta).c_str());
+      if (final) std::fprintf(stderr, "\n");
+    } else if (final || done >= last_line + std::max<std::size_t>(1, todo.size() / 10)) {
+      last_line = done;
+      std::fprintf(stderr, "%zu/%zu done, %zu failed, ETA %s\n", done, todo.size(), failed, format_eta(eta).c_str());
+    }
+  };
+
+  while (true) {
+    std::vector<pollfd> fds;
+    std::vector<std::size_t> which;
+    for (std::size_t k = 0; k < workers.size(); ++k)
+      if (workers[k].from_worker >= 0) {
+        fds.push_back({workers[k].from_worker, POLLIN, 0});
+        which.push_back(k);
+      }
+    if (fds.empty()) break;
+    const int n = poll(fds.data(), fds.size(), 500);
+    if (n < 0 && errno == EINTR) {
+      for (auto& w : workers)
+        if (!w.busy) dispatch(w);
+      continue;
+    }
+    for (std::size_t f = 0; f < fds.size(); ++f) {
+      if (!(fds[f].revents & (POLLIN | POLLHUP))) continue;
+      Worker& w = workers[which[f]];
+      std::int32_t msg[2];
+      if (read(w.from_worker, msg, sizeof msg) == static_cast<ssize_t>(sizeof msg)) {
+        ++done;
+        if (msg[1] != 0) ++failed;
+        w.busy.reset();
+        dispatch(w);
+        progress(false);
+        continue;
+      }
+      // EOF: the worker exited (queue drained) or crashed with a run in hand.
+      close(w.from_worker);
+      w.from_worker = -1;
+      int status = 0;
+      waitpid(w.pid, &status, 0);
+      if (w.busy) {
+        ++done;
+        ++failed;
+        std::fprintf(stderr, "\nsweep: worker for run %zu (%s) died (status %d); continuing\n", *w.busy,
+                     runs[*w.busy].scenario.c_str(), status);
+        w.busy.reset();
+        if (!g_interrupted && !queue.empty()) {
+          if (w.to_worker >= 0) close(w.to_worker);
+          w = spawn(runs, a.db);
+          dispatch(w);
+        }
+      }
+    }
+  }
+  progress(true);
+  if (g_interrupted) {
+    std::fprintf(stderr, "sweep: interrupted; %zu runs stored, re-run the same command to resume\n", done);
+    throw CLI::RuntimeError(130);
+  }
+  if (failed) std::fprintf(stderr, "sweep: %zu runs failed (their errors are in the runs table)\n", failed);
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  static SweepArgs args;
+  auto* cmd = app.add_subcommand("sweep", "Run every configuration of a sweep file in worker processes (resumable)");
+  cmd->add_option("file", args.file, "sweep TOML (e.g. scenarios/sweeps/nhtsa.toml)")->required();
+  cmd->add_option("--jobs,-j", args.jobs, "worker processes");
+  cmd->add_option("--db", args.db, "SQLite results file");
+  cmd->add_option("--set", args.sets, "override a parameter in every run: key=value (repeatable)");
+  cmd->add_option("--shard", args.shard, "run only share I of N (0-based I/N), e.g. a Slurm array task");
+  cmd->callback([] { sweep_command(args); });
+}
+
+}  // namespace autocast::tools

@@ -1,0 +1,126 @@
+// `autocast sweep` end to end: same rows with one worker or two, resume after a kill without loss or
+// duplicates, shards that add up, and bad sweep files rejected before anything is written.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "results/store.h"
+
+namespace {
+namespace fs = std::filesystem;
+using autocast::results::Store;
+
+const std::string kSweep = AUTOCAST_SOURCE_DIR "/tools/tests/data/small_sweep.toml";
+
+int sh(const std::string& args, std::string* out = nullptr) {
+  FILE* p = popen((std::string(AUTOCAST_BIN) + " " + args + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::string text;
+  while (std::fgets(buf.data(), buf.size(), p)) text += buf.data();
+  if (out) *out = text;
+  return WEXITSTATUS(pclose(p));
+}
+
+std::string fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "autocast_sweep_test";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(p.string() + ext);
+  return p.string();
+}
+
+// run id -> (outcome, closest distance), the rows that must not depend on how the sweep ran.
+std::map<std::string, std::pair<std::string, double>> outcomes(const std::string& db) {
+  auto store = Store::open(db, Store::Mode::kExisting);
+  EXPECT_TRUE(store.ok()) << store.error().message;
+  std::map<std::string, std::pair<std::string, double>> m;
+  auto rows = store->load_outcomes();  // keep the Expected alive while iterating
+  EXPECT_TRUE(rows.ok());
+  for (const auto& row : *rows)
+    m[row.run.run_id] = {autocast::results::outcome_name(row.result.outcome), row.result.closest_distance_m};
+  return m;
+}
+
+TEST(Sweep, OneOrTwoWorkersGiveIdenticalOutcomes) {
+  const std::string a = fresh("jobs1.sqlite"), b = fresh("jobs2.sqlite");
+  ASSERT_EQ(sh("sweep " + kSweep + " --jobs 1 --db " + a), 0);
+  ASSERT_EQ(sh("sweep " + kSweep + " --jobs 2 --db " + b), 0);
+  const auto oa = outcomes(a), ob = outcomes(b);
+  EXPECT_EQ(oa.size(), 12u);
+  EXPECT_EQ(oa, ob);
+}
+
+TEST(Sweep, ResumesAfterAKillWithoutLossOrDuplicates) {
+  const std::string db = fresh("killed.sqlite");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    execl(AUTOCAST_BIN, AUTOCAST_BIN, "sweep", kSweep.c_str(), "--jobs", "2", "--db", db.c_str(), nullptr);
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  // Kill the whole sweep (parent and workers) once a few runs are in.
+  for (int i = 0; i < 200; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (fs::exists(db)) {
+      auto s = Store::open(db, Store::Mode::kExisting);
+      if (!s) continue;
+      auto runs = s->list_runs();
+      if (runs && runs->size() >= 3) break;
+    }
+  }
+  kill(-pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  const auto before = outcomes(db).size();
+  EXPECT_LT(before, 12u) << "the sweep finished before it could be killed; the test proves nothing";
+  std::string out;
+  ASSERT_EQ(sh("sweep " + kSweep + " --jobs 2 --db " + db, &out), 0) << out;
+  EXPECT_NE(out.find(std::to_string(before) + " already stored"), std::string::npos) << out;
+  auto store = Store::open(db, Store::Mode::kExisting);
+  ASSERT_TRUE(store.ok());
+  auto runs = store->list_runs();
+  ASSERT_TRUE(runs.ok());
+  EXPECT_EQ(runs->size(), 12u);
+  std::set<std::string> ids;
+  for (const auto& r : *runs) ids.insert(r.run_id);
+  EXPECT_EQ(ids.size(), 12u);
+  // A second resume has nothing left to do.
+  ASSERT_EQ(sh("sweep " + kSweep + " --db " + db, &out), 0);
+  EXPECT_NE(out.find("12 already stored, 0 to run"), std::string::npos) << out;
+}
+
+TEST(Sweep, ShardsMergeIntoTheWholeSweep) {
+  const std::string s0 = fresh("shard0.sqlite"), s1 = fresh("shard1.sqlite"), whole = fresh("whole.sqlite"),
+                    merged = fresh("merged.sqlite");
+  ASSERT_EQ(sh("sweep " + kSweep + " --shard 0/2 --db " + s0), 0);
+  ASSERT_EQ(sh("sweep " + kSweep + " --shard 1/2 --db " + s1), 0);
+  ASSERT_EQ(sh("sweep " + kSweep + " --jobs 2 --db " + whole), 0);
+  EXPECT_EQ(outcomes(s0).size() + outcomes(s1).size(), 12u);
+  ASSERT_EQ(sh("merge " + merged + " " + s0 + " " + s1 + " " + s0), 0);
+  EXPECT_EQ(outcomes(merged), outcomes(whole));
+}
+
+TEST(Sweep, BadSweepFilesWriteNothing) {
+  const std::string db = fresh("bad.sqlite");
+  const fs::path bad = fs::temp_directory_path() / "autocast_sweep_test" / "bad_axis.toml";
+  FILE* f = std::fopen(bad.c_str(), "w");
+  std::fputs("scenarios = [\"red_light\"]\n[axes]\nwarp = [1]\n", f);
+  std::fclose(f);
+  std::string out;
+  EXPECT_EQ(sh("sweep " + bad.string() + " --db " + db, &out), 2);
+  EXPECT_NE(out.find("axes.warp: unknown parameter"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(db));
+  EXPECT_EQ(sh("sweep /nonexistent/sweep.toml --db " + db, &out), 2);
+  EXPECT_NE(out.find("sweep file not found"), std::string::npos) << out;
+}
+
+}  // namespace
