@@ -1,0 +1,105 @@
+#include "planner/conflict.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/core/check.h"
+
+namespace autocast::planner {
+
+namespace {
+double pass_time_s(double speed_mps, const ConflictParams& p) {
+  return speed_mps > 1e-6 ? std::min(p.max_pass_time_s, p.pass_length_m / speed_mps) : p.max_pass_time_s;
+}
+int steps(const ConflictParams& p) { return static_cast<int>(std::llround(p.horizon_s / p.step_s)); }
+}  // namespace
+
+PredictedObject predict_track(const perception::Track& t, Time now, const ConflictParams& p) {
+  PredictedObject o;
+  o.truth_vehicle = t.truth_vehicle;
+  o.shared = t.shared;
+  o.track = t.id;
+  const double stale_s = std::max(0.0, t.shared ? t.age.seconds() : (now - t.last_update).seconds());
+  const double speed = t.velocity_mps.norm();
+  OrientedBox2 b = t.box;
+  if (speed > 1e-6) b.heading_rad = std::atan2(t.velocity_mps.y(), t.velocity_mps.x());
+  for (int k = 0; k <= steps(p); ++k) {
+    const double dt = stale_s + k * p.step_s;
+    OrientedBox2 bk = b;
+    bk.center = t.box.center + t.velocity_mps * dt;
+    o.boxes.push_back(bk);
+    o.times.push_back(now + Time::from_seconds(k * p.step_s));
+    o.speeds_mps.push_back(speed);
+  }
+  return o;
+}
+
+PredictedObject predict_trajectory(const Trajectory& t, VehicleId sender, double length_m, double width_m, Time now,
+                                   const ConflictParams& p) {
+  AC_CHECK(!t.empty());
+  PredictedObject o;
+  o.truth_vehicle = sender;
+  o.shared = true;
+  for (int k = 0; k <= steps(p); ++k) {
+    const Time tk = now + Time::from_seconds(k * p.step_s);
+    const Pose2 q = t.at(tk);
+    o.boxes.push_back(OrientedBox2{q.position(), length_m, width_m, q.heading_rad});
+    o.times.push_back(tk);
+    // Speed from the waypoint pair around tk (0 outside the trajectory's span: held at its ends).
+    double v = 0.0;
+    if (tk > t.waypoints.front().time && tk < t.waypoints.back().time) {
+      auto it = std::upper_bound(t.waypoints.begin(), t.waypoints.end(), tk,
+                                 [](Time x, const Waypoint& w) { return x < w.time; });
+      v = 0.5 * (it->speed_mps + (it - 1)->speed_mps);
+    }
+    o.speeds_mps.push_back(v);
+  }
+  return o;
+}
+
+std::optional<Conflict> first_conflict(const Trajectory& ego, const std::vector<double>& ego_s, double ego_length_m,
+                                       double ego_width_m, const std::vector<PredictedObject>& objects,
+                                       const ConflictParams& p) {
+  AC_CHECK(ego_s.size() == ego.waypoints.size());
+  if (ego.empty() || objects.empty()) return std::nullopt;
+  const Time t0 = ego.waypoints.front().time;
+  const Time t_end = t0 + Time::from_seconds(p.horizon_s + p.max_pass_time_s);
+  const double ego_half_diag = 0.5 * std::hypot(ego_length_m, ego_width_m);
+  for (std::size_t i = 0; i < ego.waypoints.size(); ++i) {
+    const Waypoint& w = ego.waypoints[i];
+    if (w.time > t_end) break;
+    const OrientedBox2 eb{w.pose.position(), ego_length_m, ego_width_m, w.pose.heading_rad};
+    const double pe = pass_time_s(w.speed_mps, p);
+    for (std::size_t j = 0; j < objects.size(); ++j) {
+      const PredictedObject& o = objects[j];
+      for (std::size_t k = 0; k < o.boxes.size(); ++k) {
+        const double window = 0.5 * (pe + pass_time_s(o.speeds_mps[k], p)) + p.time_margin_s;
+        if (std::abs((o.times[k] - w.time).seconds()) > window) continue;
+        const OrientedBox2& ob = o.boxes[k];
+        const double reach = p.margin_m + ego_half_diag + 0.5 * std::hypot(ob.length_m, ob.width_m);
+        if ((ob.center - eb.center).squaredNorm() > reach * reach) continue;
+        if (box_distance(eb, ob) > p.margin_m) continue;
+        Conflict c{i, ego_s[i], w.pose.position(), w.time, o.times[k], j, o.truth_vehicle};
+        // Waypoints are ~1 m apart: find the onset between the previous waypoint and this one against
+        // the same predicted box, so the stop point does not creep with the waypoint grid.
+        if (i > 0) {
+          const Waypoint& a = ego.waypoints[i - 1];
+          for (int q = 1; q < 10; ++q) {
+            const double u = q / 10.0;
+            const Eigen::Vector2d pos = a.pose.position() + u * (w.pose.position() - a.pose.position());
+            const double h = a.pose.heading_rad + u * wrap_angle(w.pose.heading_rad - a.pose.heading_rad);
+            if (box_distance(OrientedBox2{pos, ego_length_m, ego_width_m, h}, ob) <= p.margin_m) {
+              c.s_m = ego_s[i - 1] + u * (ego_s[i] - ego_s[i - 1]);
+              c.point = pos;
+              break;
+            }
+          }
+        }
+        return c;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace autocast::planner

@@ -1,0 +1,172 @@
+#include "planner/grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sim/core/check.h"
+
+namespace autocast::planner {
+
+DrivableGrid::DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m)
+    : origin_(min_xy), cell_m_(cell_m) {
+  AC_CHECK(cell_m > 0);
+  nx_ = std::max(1, static_cast<int>(std::ceil((max_xy.x() - min_xy.x()) / cell_m)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((max_xy.y() - min_xy.y()) / cell_m)));
+  cells_.assign(static_cast<std::size_t>(nx_) * ny_, Cell{});
+  blocked_.assign(cells_.size(), 0);
+}
+
+Expected<DrivableGrid> DrivableGrid::from_network(const RoadNetwork& net, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy,
+                                                  double cell_m, std::int64_t max_cells) {
+  if (!(cell_m > 0)) return Error{"planner grid: cell_m = " + std::to_string(cell_m) + ", expected > 0"};
+  if (!(max_xy.x() > min_xy.x() && max_xy.y() > min_xy.y()))
+    return Error{"planner grid: empty area, expected max_xy > min_xy"};
+  const double cells = std::ceil((max_xy.x() - min_xy.x()) / cell_m) * std::ceil((max_xy.y() - min_xy.y()) / cell_m);
+  if (cells > static_cast<double>(max_cells))
+    return Error{"planner grid: " + std::to_string(static_cast<std::int64_t>(cells)) + " cells exceed the limit of " +
+                 std::to_string(max_cells) + "; use a smaller area or larger cell_m"};
+  DrivableGrid g(min_xy, max_xy, cell_m);
+  for (const auto& lane : net.lanes) {
+    if (!lane.allows_cars || lane.shape.size() < 2) continue;
+    std::vector<Eigen::Vector2d> pts;
+    for (const auto& p : lane.shape) pts.emplace_back(p.x(), p.y());
+    g.add_lane(pts, lane.width_m);
+  }
+  return g;
+}
+
+int DrivableGrid::cell_of(const Eigen::Vector2d& p) const {
+  const int ix = static_cast<int>(std::floor((p.x() - origin_.x()) / cell_m_));
+  const int iy = static_cast<int>(std::floor((p.y() - origin_.y()) / cell_m_));
+  return in_bounds(ix, iy) ? index(ix, iy) : -1;
+}
+
+Eigen::Vector2d DrivableGrid::center(int ix, int iy) const {
+  return origin_ + Eigen::Vector2d((ix + 0.5) * cell_m_, (iy + 0.5) * cell_m_);
+}
+
+namespace {
+// Calls f(cell index, cell centre) for every cell whose centre lies inside the box.
+template <class F>
+void for_cells_in_box(const DrivableGrid& g, const OrientedBox2& box, F&& f) {
+  const auto corners = box.corners();
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (const auto& c : corners) {
+    x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x());
+    y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
+  }
+  const int ix0 = std::max(0, static_cast<int>(std::floor((x0 - g.origin().x()) / g.cell_m())));
+  const int iy0 = std::max(0, static_cast<int>(std::floor((y0 - g.origin().y()) / g.cell_m())));
+  const int ix1 = std::min(g.nx() - 1, static_cast<int>(std::floor((x1 - g.origin().x()) / g.cell_m())));
+  const int iy1 = std::min(g.ny() - 1, static_cast<int>(std::floor((y1 - g.origin().y()) / g.cell_m())));
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const Eigen::Vector2d c = g.center(ix, iy);
+      if (box.contains(c)) f(g.index(ix, iy), c);
+    }
+}
+}  // namespace
+
+void DrivableGrid::add_lane(const std::vector<Eigen::Vector2d>& line, double width_m) {
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const Eigen::Vector2d a = line[i], b = line[i + 1];
+    const double len = (b - a).norm();
+    if (len < 1e-6) continue;
+    const Eigen::Vector2d f = (b - a) / len;
+    // Interior joints are overlapped by half a width so the outside of a bend has no gaps; the lane's
+    // own ends are not extended (they meet junction lanes there).
+    const double ext0 = i > 0 ? width_m / 2 : 0.0;
+    const double ext1 = i + 2 < line.size() ? width_m / 2 : 0.0;
+    const Eigen::Vector2d c = (a - ext0 * f + b + ext1 * f) / 2;
+    const double heading = std::atan2(f.y(), f.x());
+    // A hair of extra length so that abutting lanes leave no unmarked row of cells between them.
+    const OrientedBox2 strip{c, len + ext0 + ext1 + 1e-6, width_m, heading};
+    for_cells_in_box(*this, strip, [&](int cell, const Eigen::Vector2d&) {
+      Cell& k = cells_[cell];
+      for (int j = 0; j < k.lanes; ++j)
+        if (std::abs(wrap_angle(k.heading_rad[j] - heading)) < 0.2) return;  // same direction already known
+      if (k.lanes < kMaxLanesPerCell) k.heading_rad[k.lanes++] = static_cast<float>(heading);
+    });
+  }
+}
+
+Travel DrivableGrid::travel(int cell, double heading_rad, double tolerance_rad) const {
+  const Cell& k = cells_[cell];
+  Travel best = Travel::kNone;
+  for (int j = 0; j < k.lanes; ++j) {
+    const double diff = std::abs(wrap_angle(heading_rad - k.heading_rad[j]));
+    if (diff <= tolerance_rad) return Travel::kWith;
+    if (kPi - diff <= tolerance_rad) best = Travel::kOncoming;
+  }
+  return best;
+}
+
+void DrivableGrid::clear_obstacles() { std::fill(blocked_.begin(), blocked_.end(), 0); }
+
+void DrivableGrid::block_box(const OrientedBox2& box, bool hard) {
+  const std::uint8_t v = hard ? 2 : 1;
+  for_cells_in_box(*this, box, [&](int cell, const Eigen::Vector2d&) { blocked_[cell] = std::max(blocked_[cell], v); });
+}
+
+void DrivableGrid::block_tracks(const std::vector<perception::Track>& tracks, Time now, const ObstacleParams& p) {
+  for (const auto& t : tracks) {
+    if (t.velocity_mps.norm() >= p.moving_speed_mps) continue;
+    const double stale_s = std::max(0.0, t.shared ? t.age.seconds() : (now - t.last_update).seconds());
+    const double grow = p.ego_half_width_m + (t.shared ? stale_s * p.speed_uncertainty_mps : 0.0);
+    OrientedBox2 b = t.box;
+    b.center += t.velocity_mps * stale_s;
+    b.length_m += 2 * grow;
+    b.width_m += 2 * grow;
+    block_box(b, true);
+    b.length_m += 2 * p.margin_m;
+    b.width_m += 2 * p.margin_m;
+    block_box(b, false);
+  }
+}
+
+int DrivableGrid::blocked_count() const {
+  return static_cast<int>(std::count(blocked_.begin(), blocked_.end(), std::uint8_t{2}));
+}
+
+RouteField::RouteField(const DrivableGrid& g, const ReferencePath& ref, double corridor_m) {
+  const std::size_t n = static_cast<std::size_t>(g.nx()) * g.ny();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  s_.assign(n, nan), d_.assign(n, nan), h_.assign(n, nan), w_.assign(n, nan);
+  std::vector<float> best(n, std::numeric_limits<float>::infinity());
+  const auto& pts = ref.points();
+  const auto& s = ref.s();
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Eigen::Vector2d a = pts[i], b = pts[i + 1];
+    const double len = s[i + 1] - s[i];
+    const Eigen::Vector2d f = (b - a) / len;
+    const double heading = std::atan2(f.y(), f.x());
+    // The first and last segments extend past the path ends so cells there still get an (s, d).
+    const double ext0 = i == 0 ? corridor_m : corridor_m / 2;
+    const double ext1 = i + 2 == pts.size() ? corridor_m : corridor_m / 2;
+    const OrientedBox2 box{(a - ext0 * f + b + ext1 * f) / 2, len + ext0 + ext1, 2 * corridor_m, heading};
+    for_cells_in_box(g, box, [&](int cell, const Eigen::Vector2d& c) {
+      const Eigen::Vector2d r = c - a;
+      const double t = std::clamp(r.dot(f), i == 0 ? -corridor_m : 0.0, i + 2 == pts.size() ? len + corridor_m : len);
+      const Eigen::Vector2d q = a + t * f;
+      const double dist = (c - q).norm();
+      if (dist >= best[cell]) return;
+      best[cell] = static_cast<float>(dist);
+      s_[cell] = static_cast<float>(s[i] + t);
+      d_[cell] = static_cast<float>(f.x() * r.y() - f.y() * r.x());
+      h_[cell] = static_cast<float>(heading);
+      w_[cell] = static_cast<float>(ref.widths_m()[i] / 2);
+    });
+  }
+}
+
+Eigen::Vector2d RouteField::exact_sd(const DrivableGrid& g, int cell, const Eigen::Vector2d& p) const {
+  const int ix = cell % g.nx(), iy = cell / g.nx();
+  const Eigen::Vector2d off = p - g.center(ix, iy);
+  const double h = h_[cell];
+  const double c = std::cos(h), s = std::sin(h);
+  return {s_[cell] + c * off.x() + s * off.y(), d_[cell] - s * off.x() + c * off.y()};
+}
+
+}  // namespace autocast::planner

@@ -1,0 +1,114 @@
+// The planner's drivable grid (§4.3.2 "Path Planning"): square cells over a rectangle of the map,
+// each knowing which lanes cover it and their directions of travel, plus a per-tick layer of cells
+// blocked by tracked and received objects. Moving with a lane is free, against it (the oncoming lane,
+// for overtaking) costs extra, across lanes at a steep angle is not allowed outside junction lanes.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "perception/types.h"
+#include "planner/reference_path.h"
+#include "sim/core/geometry.h"
+#include "sim/core/road_network.h"
+#include "sim/core/status.h"
+#include "sim/core/time.h"
+
+namespace autocast::planner {
+
+enum class Travel : std::uint8_t {
+  kNone,      // not drivable in this direction (off road, or across the lanes)
+  kWith,      // along a lane in its direction of travel
+  kOncoming,  // along a lane against its direction of travel
+};
+
+// How objects are turned into blocked cells.
+struct ObstacleParams {
+  double ego_half_width_m = 0.9;        // dilation so the planner can treat the ego as its centre point
+  double margin_m = 0.5;                // clearance zone beyond the half width: drivable only at a cost
+  double speed_uncertainty_mps = 2.0;   // received objects: unknown motion since capture grows the box by age * this
+  double moving_speed_mps = 1.0;        // faster objects are left to conflict prediction instead of the grid
+  bool operator==(const ObstacleParams&) const = default;
+};
+
+class DrivableGrid {
+ public:
+  static constexpr int kMaxLanesPerCell = 4;
+
+  DrivableGrid() = default;
+  // An empty (undrivable) grid covering [min_xy, max_xy].
+  DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
+  // Rasterises every car lane of the network (normal and internal) that overlaps [min_xy, max_xy].
+  // Errors if the rectangle is empty or would exceed max_cells.
+  static Expected<DrivableGrid> from_network(const RoadNetwork& net, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy,
+                                             double cell_m = 0.5, std::int64_t max_cells = 4'000'000);
+
+  // Marks the cells of a lane strip (centre line in driving direction) as drivable in that direction.
+  void add_lane(const std::vector<Eigen::Vector2d>& centre_line, double width_m);
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  double cell_m() const { return cell_m_; }
+  Eigen::Vector2d origin() const { return origin_; }
+  bool in_bounds(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_; }
+  int index(int ix, int iy) const { return iy * nx_ + ix; }
+  // Cell index of a map point, -1 outside the grid.
+  int cell_of(const Eigen::Vector2d& p) const;
+  Eigen::Vector2d center(int ix, int iy) const;
+
+  bool drivable(int cell) const { return cells_[cell].lanes > 0; }
+  // Blocked: the object dilated by half the ego width (the centre there means contact). In the margin:
+  // within margin_m beyond that (or blocked); the search avoids it at a cost.
+  bool blocked(int cell) const { return blocked_[cell] >= 2; }
+  bool in_margin(int cell) const { return blocked_[cell] >= 1; }
+  int lane_count(int cell) const { return cells_[cell].lanes; }
+  float lane_heading(int cell, int k) const { return cells_[cell].heading_rad[k]; }
+  // Direction class of moving through the cell with heading_rad; tolerance_rad around a lane direction.
+  Travel travel(int cell, double heading_rad, double tolerance_rad) const;
+
+  // Obstacle layer.
+  void clear_obstacles();
+  void block_box(const OrientedBox2& box, bool hard = true);  // cells whose centre is inside the box
+  // Blocks the static objects among tracks (speed below moving_speed_mps), each extrapolated at its
+  // velocity over its staleness (shared: age; own: now - last_update) and dilated by half the ego width
+  // plus, for shared objects, age * speed_uncertainty (blocked), and by the margin beyond that (in_margin).
+  void block_tracks(const std::vector<perception::Track>& tracks, Time now, const ObstacleParams& params);
+  int blocked_count() const;  // hard-blocked cells
+
+ private:
+  struct Cell {
+    std::array<float, kMaxLanesPerCell> heading_rad{};
+    std::uint8_t lanes = 0;
+  };
+  Eigen::Vector2d origin_{0, 0};  // lower-left corner of cell (0, 0)
+  double cell_m_ = 0.5;
+  int nx_ = 0, ny_ = 0;
+  std::vector<Cell> cells_;
+  std::vector<std::uint8_t> blocked_;
+};
+
+// Per-cell progress s and lateral offset d relative to the reference path, for cells within
+// corridor_m of it (NaN elsewhere). Built once per route; drives the A* heuristic and the
+// preference for the reference lane.
+class RouteField {
+ public:
+  RouteField() = default;
+  RouteField(const DrivableGrid& grid, const ReferencePath& ref, double corridor_m = 10.0);
+  bool known(int cell) const { return !std::isnan(s_[cell]); }
+  float s_m(int cell) const { return s_[cell]; }
+  float d_m(int cell) const { return d_[cell]; }
+  float heading_rad(int cell) const { return h_[cell]; }
+  float half_width_m(int cell) const { return w_[cell]; }
+  // (s, d) of an exact map point p inside a known cell: the cell's values corrected by p's offset from
+  // the cell centre along and across the path (cells alone would quantise d to +-cell/2).
+  Eigen::Vector2d exact_sd(const DrivableGrid& grid, int cell, const Eigen::Vector2d& p) const;
+
+ private:
+  std::vector<float> s_, d_, h_, w_;
+};
+
+}  // namespace autocast::planner

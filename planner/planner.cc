@@ -1,0 +1,149 @@
+#include "planner/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace autocast::planner {
+
+Expected<Planner> Planner::create(const RoadNetwork& net, ReferencePath route, const PlannerParams& params) {
+  if (route.empty()) return Error{"planner: empty route, expected at least two distinct points"};
+  Eigen::Vector2d lo = route.points().front(), hi = lo;
+  for (const auto& p : route.points()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector2d m(params.grid_margin_m, params.grid_margin_m);
+  auto grid = DrivableGrid::from_network(net, lo - m, hi + m, params.cell_m);
+  if (!grid) return grid.error();
+  return Planner(std::move(*grid), std::move(route), params);
+}
+
+Planner::Planner(DrivableGrid road, ReferencePath route, const PlannerParams& params)
+    : params_(params), route_(std::move(route)), grid_(std::move(road)) {
+  field_ = RouteField(grid_, route_);
+}
+
+namespace {
+
+// The ego itself may come back as a received object (another vehicle saw it).
+bool is_self(const Eigen::Vector2d& c, const EgoState& ego, double margin) {
+  const OrientedBox2 own{ego.pose.position(), ego.length_m + 2 * margin, ego.width_m + 2 * margin, ego.pose.heading_rad};
+  return own.contains(c);
+}
+
+// Behind the ego and going the same way: the follower's job to keep its distance, not ours.
+bool is_following(const Eigen::Vector2d& c, const Eigen::Vector2d& vel, const EgoState& ego) {
+  const Eigen::Vector2d rel = ego.pose.to_body(c);
+  if (rel.x() >= -ego.length_m / 2) return false;
+  if (vel.norm() < 1e-3) return false;
+  return std::abs(wrap_angle(std::atan2(vel.y(), vel.x()) - ego.pose.heading_rad)) < kPi / 3;
+}
+
+// Fallback path along the reference from the ego's pose (route end, or a start outside the grid).
+PathResult reference_remainder(const ReferencePath& ref, const Pose2& start, double s0, double s1, double step) {
+  PathResult r;
+  r.points.push_back(PathPoint{start, 0.0, 0.0, false});
+  double s_path = 0.0;
+  Eigen::Vector2d prev = start.position();
+  for (double s = s0 + step; s <= s1 + 1e-9; s += step) {
+    const Eigen::Vector2d q = ref.point_at(s);
+    const double ds = (q - prev).norm();
+    if (ds < 1e-6) continue;
+    s_path += ds;
+    const Eigen::Vector2d d = q - prev;
+    r.points.push_back(PathPoint{Pose2{q.x(), q.y(), std::atan2(d.y(), d.x())}, s_path, 0.0, false});
+    prev = q;
+  }
+  return r;
+}
+
+}  // namespace
+
+Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::Track>& tracks,
+                   const std::vector<ReceivedTrajectory>& received) {
+  const PlannerParams& P = params_;
+  Plan out;
+  out.time = now;
+
+  // Objects: static ones into the grid, moving ones to conflict prediction.
+  std::vector<perception::Track> statics;
+  for (const auto& t : tracks) {
+    if (is_self(t.box.center, ego, P.self_filter_margin_m)) continue;
+    if (t.velocity_mps.norm() < P.obstacles.moving_speed_mps) {
+      statics.push_back(t);
+      continue;
+    }
+    if (P.ignore_following && is_following(t.box.center, t.velocity_mps, ego)) continue;
+    out.predicted.push_back(predict_track(t, now, P.conflict));
+  }
+  for (const auto& r : received) {
+    if (r.sender == ego.id || r.trajectory.empty()) continue;
+    const Pose2 q = r.trajectory.at(now);
+    const double v = r.trajectory.waypoints.front().speed_mps;
+    const Eigen::Vector2d vel = v * q.forward();
+    if (is_self(q.position(), ego, 0.0)) continue;
+    if (P.ignore_following && is_following(q.position(), vel, ego)) continue;
+    out.predicted.push_back(predict_trajectory(r.trajectory, r.sender, r.length_m, r.width_m, now, P.conflict));
+  }
+  grid_.clear_obstacles();
+  ObstacleParams op = P.obstacles;
+  op.ego_half_width_m = ego.width_m / 2;
+  grid_.block_tracks(statics, now, op);
+  out.blocked_cells = grid_.blocked_count();
+
+  // Progress along the route, continuous from the previous tick.
+  const PathProjection pr = last_s_ ? route_.project(ego.pose.position(), *last_s_ - 10.0, *last_s_ + 60.0)
+                                    : route_.project(ego.pose.position());
+  last_s_ = pr.s_m;
+  out.route_s_m = pr.s_m;
+  const double L = route_.length_m();
+  const double dist = std::max(P.plan_min_m, P.plan_time_s * std::max(P.speed.target_speed_mps, ego.speed_mps));
+  const double goal_cap = L - P.search.max_step_m - 1.0;  // the last primitive must still end on the lane
+  out.goal_s_m = std::min(goal_cap, pr.s_m + dist);
+  const bool to_route_end = pr.s_m + dist >= goal_cap;
+
+  if (out.goal_s_m - pr.s_m < 2 * P.search.max_step_m || grid_.cell_of(ego.pose.position()) < 0) {
+    out.path = reference_remainder(route_, ego.pose, pr.s_m, L, P.speed.waypoint_spacing_m);
+    out.path.found = true;
+  } else {
+    SearchParams sp = P.search;
+    sp.body_offset_m = std::max(0.0, ego.length_m / 2 - ego.width_m / 2);
+    out.path = search_path(grid_, field_, route_, ego.pose, ego.speed_mps, out.goal_s_m, sp);
+  }
+  // Stop at the end of the path when it is the route's end or a partial (blocked) path.
+  std::optional<double> end_speed;
+  if (!out.path.found || to_route_end) end_speed = 0.0;
+
+  Resampled rs = resample_path(out.path.points, P.speed.waypoint_spacing_m);
+  if (end_speed) {
+    // The path may be shorter than the braking distance (blocked right ahead): the vehicle cannot
+    // stop at its end, so the plan shows the overshoot straight ahead at the braking limit.
+    const double brake_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2);
+    const double extra = brake_m - rs.s_m.back();
+    if (extra > 1e-3) {
+      const Pose2 e = rs.poses.back();
+      rs.poses.push_back(Pose2{e.x_m + extra * std::cos(e.heading_rad), e.y_m + extra * std::sin(e.heading_rad), e.heading_rad});
+      rs.s_m.push_back(brake_m);
+      rs.curvature_1pm.push_back(0.0);
+    }
+  }
+  const auto v_nom = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, std::nullopt, end_speed, P.speed);
+  out.nominal = make_trajectory(rs, v_nom, now, P.speed);
+  out.conflict = first_conflict(out.nominal, trajectory_s(out.nominal), ego.length_m, ego.width_m, out.predicted,
+                                P.conflict);
+  if (out.conflict) {
+    out.stop_s_m = std::max(0.0, out.conflict->s_m - P.stop_margin_m);
+    insert_waypoint_at(rs, *out.stop_s_m);  // the trajectory ends exactly at the stop, not at the next station
+    // Too close to stop there: the profile brakes at the limit; end it where that brake ends.
+    insert_waypoint_at(rs, ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2));
+    const auto v = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, out.stop_s_m, end_speed, P.speed);
+    out.trajectory = make_trajectory(rs, v, now, P.speed);
+    // Already (almost) standing at the stop: hold here rather than creep toward the next waypoint.
+    if (ego.speed_mps < 0.5 && *out.stop_s_m <= ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2) + 1e-3) {
+      out.trajectory.waypoints = {Waypoint{ego.pose, now, 0.0}, Waypoint{ego.pose, now + Time::from_seconds(P.speed.hold_horizon_s), 0.0}};
+    }
+  } else {
+    out.trajectory = out.nominal;
+  }
+  return out;
+}
+
+}  // namespace autocast::planner

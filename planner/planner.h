@@ -1,0 +1,95 @@
+// The planner of one vehicle (§4.3.2): drivable grid with its objects -> A* path toward the route
+// goal -> speed profile -> conflict prediction against moving objects and received trajectories ->
+// the trajectory to follow and broadcast (stopping before a predicted conflict). Pure: plain values
+// in, plain values out; the only state is the reusable grid and the progress along the route.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "perception/types.h"
+#include "planner/conflict.h"
+#include "planner/grid.h"
+#include "planner/path_search.h"
+#include "planner/reference_path.h"
+#include "planner/speed_profile.h"
+#include "sim/core/ids.h"
+#include "sim/core/road_network.h"
+#include "sim/core/status.h"
+#include "sim/core/time.h"
+#include "sim/core/trajectory.h"
+
+namespace autocast::planner {
+
+struct PlannerParams {
+  double cell_m = 0.5;                 // grid cell (AutoCast's A* uses 0.5 m)
+  double grid_margin_m = 20.0;         // grid = route bounding box grown by this
+  ObstacleParams obstacles;
+  SearchParams search;
+  SpeedParams speed;
+  ConflictParams conflict;
+  double stop_margin_m = 2.0;          // stop this far (centre, along the path) before the first conflicting waypoint
+  double plan_min_m = 30.0;            // planning distance: max(plan_min_m, plan_time_s * speed)
+  double plan_time_s = 6.0;
+  double self_filter_margin_m = 1.0;   // objects whose centre is inside the own box grown by this are the ego itself
+  bool ignore_following = true;        // ignore same-direction objects behind the ego in conflict prediction
+  bool operator==(const PlannerParams&) const = default;
+};
+
+struct EgoState {
+  VehicleId id;
+  Pose2 pose;            // centre of the body
+  double speed_mps = 0.0;
+  double length_m = 4.5;
+  double width_m = 1.8;
+  bool operator==(const EgoState&) const = default;
+};
+
+// Another vehicle's trajectory from its control message.
+struct ReceivedTrajectory {
+  VehicleId sender;
+  Trajectory trajectory;
+  double length_m = 4.5;
+  double width_m = 1.8;
+  bool operator==(const ReceivedTrajectory&) const = default;
+};
+
+struct Plan {
+  Time time;
+  PathResult path;
+  Trajectory nominal;                 // the path at the speed profile without any conflict stop
+  Trajectory trajectory;              // what to follow and broadcast
+  std::optional<Conflict> conflict;   // first predicted conflict on the nominal trajectory
+  std::optional<double> stop_s_m;     // planned stop (along the path), when stopping
+  double route_s_m = 0.0;             // ego progress along the route
+  double goal_s_m = 0.0;
+  int blocked_cells = 0;
+  std::vector<PredictedObject> predicted;  // the moving objects considered
+  bool operator==(const Plan&) const = default;
+};
+
+class Planner {
+ public:
+  // Grid over the route's bounding box (+ grid_margin_m) rasterised from the network.
+  static Expected<Planner> create(const RoadNetwork& net, ReferencePath route, const PlannerParams& params);
+  Planner(DrivableGrid road, ReferencePath route, const PlannerParams& params);
+
+  // One planning tick. tracks: own and received objects (Track::shared); received: other vehicles'
+  // trajectories (the own id is skipped).
+  Plan plan(Time now, const EgoState& ego, const std::vector<perception::Track>& tracks,
+            const std::vector<ReceivedTrajectory>& received);
+
+  const ReferencePath& route() const { return route_; }
+  const DrivableGrid& grid() const { return grid_; }
+  const PlannerParams& params() const { return params_; }
+
+ private:
+  PlannerParams params_;
+  ReferencePath route_;
+  DrivableGrid grid_;
+  RouteField field_;
+  std::optional<double> last_s_;
+};
+
+}  // namespace autocast::planner

@@ -1,0 +1,92 @@
+#include "planner/agent.h"
+
+#include <gtest/gtest.h>
+
+#include "planner/test/fixtures.h"
+
+namespace autocast::planner {
+namespace {
+
+using testing::make_track;
+using testing::two_lane_road;
+
+struct OvertakeRun {
+  std::vector<Trajectory> trajectories;
+  std::vector<ControlCommand> commands;
+  AgentRecord record;
+  double min_truck_gap = 1e9;
+  double max_y = -1e9;
+};
+
+// Overtaking closed loop: a truck parked 12 m ahead in the ego's lane, an oncoming car in the other lane
+// (constant velocity, starts 120 m ahead at 8 m/s). The ego waits for it if needed, then overtakes.
+OvertakeRun run_overtake(bool avoid, double target_mps = 8.0) {
+  const RoadNetwork net = two_lane_road(200);
+  VehicleState init;
+  init.id = VehicleId{0};
+  init.pose = Pose2{20, -1.6, 0};
+  AgentParams ap;
+  ap.avoid = avoid;
+  ap.planner.speed.target_speed_mps = target_mps;
+  auto agent = *Agent::create(net, {"E0_0"}, init, ap);
+  agent.set_collider(VehicleId{2});
+  OvertakeRun run;
+  const OrientedBox2 truck{{40, -1.6}, 12, 2.5, 0};
+  for (int tick = 0; tick < 5 * 200; ++tick) {
+    const Time now = Time::from_ms(20 * tick);
+    const Eigen::Vector2d car(140 - 8.0 * now.seconds(), 1.6);
+    if (tick % 5 == 0) {
+      std::vector<perception::Track> tracks{make_track(1, truck.center, 12, 2.5, 0, {0, 0}, now, 1),
+                                            make_track(2, car, 4.5, 1.8, kPi, {-8, 0}, now, 2)};
+      run.trajectories.push_back(agent.plan(now, tracks, {}).trajectory);
+    }
+    run.commands.push_back(agent.step(Time::from_ms(20)));
+    const auto& st = agent.state();
+    run.min_truck_gap = std::min(run.min_truck_gap, box_distance({st.pose.position(), 4.5, 1.8, st.pose.heading_rad}, truck));
+    run.max_y = std::max(run.max_y, st.pose.y_m);
+    VehicleState c;
+    c.id = VehicleId{2};
+    c.pose = Pose2{car.x(), car.y(), kPi};
+    c.speed_mps = 8.0;
+    agent.observe_collider(now + Time::from_ms(20), c);
+  }
+  run.record = agent.record();
+  return run;
+}
+
+TEST(Agent, OvertakesParkedTruckWithoutTouchingIt) {
+  const OvertakeRun r = run_overtake(true);
+  EXPECT_GT(r.min_truck_gap, 0.0);  // never touches it
+  EXPECT_GT(r.max_y, 0.85);                                    // went into the oncoming lane
+  EXPECT_GT(r.commands.back().pose.x_m, 70.0);                  // and past the truck
+  EXPECT_NEAR(r.commands.back().pose.y_m, -1.6, 0.4);           // back in its lane
+  ASSERT_TRUE(r.record.first_aware_own.has_value());
+  EXPECT_EQ(*r.record.first_aware_own, Time{});
+}
+
+TEST(Agent, SameInputsSameTrajectories) {
+  const OvertakeRun a = run_overtake(true);
+  const OvertakeRun b = run_overtake(true);
+  ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
+  EXPECT_EQ(a.trajectories, b.trajectories);
+  EXPECT_EQ(a.commands, b.commands);
+  EXPECT_EQ(a.record, b.record);
+}
+
+TEST(Agent, AvoidFalseIgnoresObjects) {
+  // Without avoidance the actor drives straight through the truck's place at target speed.
+  const OvertakeRun r = run_overtake(false);
+  EXPECT_LT(r.max_y, -1.2);
+  EXPECT_EQ(r.min_truck_gap, 0.0);
+  EXPECT_GT(r.commands.back().pose.x_m, 120.0);
+}
+
+TEST(Agent, RouteErrorsNameTheLane) {
+  const RoadNetwork net = two_lane_road(200);
+  auto a = Agent::create(net, {"nope_0"}, VehicleState{}, AgentParams{});
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.error().message.find("'nope_0'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace autocast::planner

@@ -1,0 +1,138 @@
+#include "planner/conflict.h"
+
+#include <gtest/gtest.h>
+
+#include "planner/agent.h"
+#include "planner/test/fixtures.h"
+
+namespace autocast::planner {
+namespace {
+
+using testing::make_track;
+using testing::two_lane_road;
+
+TEST(Conflict, ConstantVelocityPredictionAndWindows) {
+  ConflictParams p;
+  const Time now = Time::from_seconds(1);
+  const auto o = predict_track(make_track(1, {0, 0}, 4, 2, 0, {5, 0}, now), now, p);
+  ASSERT_EQ(o.boxes.size(), 51u);  // 5 s in 0.1 s steps, both ends
+  EXPECT_NEAR(o.boxes[10].center.x(), 5.0, 1e-12);
+  EXPECT_EQ(o.times[50], now + Time::from_seconds(5));
+  // Ego waiting on the object's path: conflicts; the same place 3 s later than the object: the
+  // windows (0.5 * (min(2, 6/5) + 2) = 1.6 s) no longer overlap.
+  for (const auto& [ego_at_s, expect] : {std::pair{1.0, true}, std::pair{4.5, false}}) {
+    Trajectory ego;
+    ego.waypoints = {{Pose2{5, 0, 0}, now + Time::from_seconds(ego_at_s), 0.0}};
+    const auto c = first_conflict(ego, {0.0}, 4.5, 1.8, {o}, p);
+    EXPECT_EQ(c.has_value(), expect) << ego_at_s;
+  }
+  // Adjacent lane (3.2 m between centres): boxes 1.4 m apart > 0.8 m margin, never a conflict.
+  Trajectory side;
+  side.waypoints = {{Pose2{5, 3.2, kPi}, now + Time::from_seconds(1), 0.0}};
+  EXPECT_FALSE(first_conflict(side, {0.0}, 4.5, 1.8, {o}, p).has_value());
+}
+
+enum class Source { kOwnTrack, kSharedTrack, kReceivedTrajectory };
+
+struct CrossCase {
+  const char* name;
+  Source source;
+};
+
+class CrossingObject : public ::testing::TestWithParam<CrossCase> {};
+
+// Closed loop, no SUMO: the ego drives east at 10 m/s; a car crosses the road northward at x = 60
+// at 3 m/s (from y = -25). Plans every 100 ms, controller every 20 ms. The ego must stop with its
+// centre at least stop_margin before the first conflicting waypoint (the point where its box would
+// come within the conflict margin of the crossing car), and go on once the car has passed.
+TEST_P(CrossingObject, StopsBeforeConflictPointAndGoesOn) {
+  const auto c = GetParam();
+  const RoadNetwork net = two_lane_road(200);
+  VehicleState init;
+  init.id = VehicleId{0};
+  init.pose = Pose2{0, -1.6, 0};
+  init.speed_mps = 10.0;
+  AgentParams ap;
+  ap.planner.speed.target_speed_mps = 10.0;
+  auto agent = *Agent::create(net, {"E0_0"}, init, ap);
+  agent.set_collider(VehicleId{7});
+
+  const double cross_x = 60.0, v_obj = 3.0, y0 = -25.0;
+  const double ego_len = 4.5, obj_w = 1.8;
+  // The ego's box comes within margin of the crossing car's lane once its centre passes this x.
+  const double conflict_x = cross_x - obj_w / 2 - ap.planner.conflict.margin_m - ego_len / 2;
+  // Tolerance 0.5 m: the onset is refined to 0.1 m, but it moves back as the ego slows (its pass
+  // window grows) while braking is replanned only every 100 ms.
+  const double stop_limit_x = conflict_x - ap.planner.stop_margin_m + 0.5;
+
+  double max_x_while_blocking = -1e9, min_gap = 1e9, min_gap_blocking = 1e9, min_speed = 1e9;
+  for (int tick = 0; tick < 5 * 250; ++tick) {  // 25 s
+    const Time now = Time::from_ms(20 * tick);
+    const double t = now.seconds();
+    const Eigen::Vector2d obj(cross_x, y0 + v_obj * t);
+    if (tick % 5 == 0) {
+      std::vector<perception::Track> tracks;
+      std::vector<ReceivedTrajectory> received;
+      if (c.source == Source::kReceivedTrajectory) {
+        ReceivedTrajectory r;
+        r.sender = VehicleId{7};
+        for (int k = 0; k <= 60; ++k)
+          r.trajectory.waypoints.push_back(
+              {Pose2{cross_x, obj.y() + v_obj * 0.1 * k, kPi / 2}, now + Time::from_ms(100 * k), v_obj});
+        received.push_back(r);
+      } else {
+        tracks.push_back(make_track(3, obj, 4.5, obj_w, kPi / 2, {0, v_obj}, now, 7, c.source == Source::kSharedTrack));
+      }
+      agent.plan(now, tracks, received);
+    }
+    agent.step(Time::from_ms(20));
+    const auto& st = agent.state();
+    VehicleState truth;
+    truth.id = VehicleId{7};
+    truth.pose = Pose2{obj.x(), obj.y(), kPi / 2};
+    truth.speed_mps = v_obj;
+    agent.observe_collider(now + Time::from_ms(20), truth);
+    // "Blocking": the crossing car's box is within the conflict margin of the ego's lane strip
+    // (ego box y in [-2.5, -0.7]), i.e. its centre y in (-2.5 - 0.8 - 2.25, -0.7 + 0.8 + 2.25).
+    const double oy = y0 + v_obj * (t + 0.02);
+    const bool blocking = oy > -2.5 - 0.8 - 2.25 && oy < -0.7 + 0.8 + 2.25;
+    const OrientedBox2 eb{st.pose.position(), ego_len, 1.8, st.pose.heading_rad};
+    const OrientedBox2 ob{Eigen::Vector2d(cross_x, oy), 4.5, obj_w, kPi / 2};
+    if (blocking) {
+      max_x_while_blocking = std::max(max_x_while_blocking, st.pose.x_m);
+      min_gap_blocking = std::min(min_gap_blocking, box_distance(eb, ob));
+    }
+    min_gap = std::min(min_gap, box_distance(eb, ob));
+    min_speed = std::min(min_speed, st.speed_mps);
+  }
+  EXPECT_LT(min_speed, 0.05) << c.name << ": the ego never stopped";
+  EXPECT_LE(max_x_while_blocking, stop_limit_x) << c.name;
+  // While it crosses: at least stop margin + conflict margin (less the 0.5 m tolerance) between the boxes.
+  EXPECT_GE(min_gap_blocking, ap.planner.stop_margin_m + ap.planner.conflict.margin_m - 0.5) << c.name;
+  // Moving on only once the windows no longer overlap: never closer than the conflict margin (less 0.3 m).
+  EXPECT_GE(min_gap, ap.planner.conflict.margin_m - 0.3) << c.name;
+  EXPECT_GT(agent.state().pose.x_m, 100.0) << c.name << ": did not go on";
+  // Bookkeeping: aware from the first tick via the right source; the last brake moment precedes the stop.
+  const auto& rec = agent.record();
+  if (c.source == Source::kOwnTrack) {
+    ASSERT_TRUE(rec.first_aware_own.has_value());
+    EXPECT_FALSE(rec.first_aware_shared.has_value());
+  } else if (c.source == Source::kSharedTrack) {
+    ASSERT_TRUE(rec.first_aware_shared.has_value());
+    EXPECT_FALSE(rec.first_aware_own.has_value());
+  }
+  ASSERT_TRUE(rec.last_brake_time.has_value());
+  if (rec.first_aware()) {
+    EXPECT_EQ(*rec.first_aware(), Time{});
+    EXPECT_NEAR(*rec.reaction_time_s(), (*rec.last_brake_time - *rec.first_aware()).seconds(), 1e-12);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sources, CrossingObject,
+                         ::testing::Values(CrossCase{"own_track", Source::kOwnTrack},
+                                           CrossCase{"shared_track", Source::kSharedTrack},
+                                           CrossCase{"received_trajectory", Source::kReceivedTrajectory}),
+                         [](const auto& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace autocast::planner

@@ -1,0 +1,99 @@
+#include "planner/grid.h"
+
+#include <gtest/gtest.h>
+
+#include "planner/test/fixtures.h"
+
+namespace autocast::planner {
+namespace {
+
+using testing::make_track;
+using testing::two_lane_road;
+
+DrivableGrid road_grid() {
+  const RoadNetwork net = two_lane_road(100);
+  return *DrivableGrid::from_network(net, {-5, -10}, {105, 10}, 0.5);
+}
+
+struct TravelCase {
+  Eigen::Vector2d p;
+  double heading;
+  Travel expected;
+};
+
+TEST(DrivableGrid, LaneDirections) {
+  const DrivableGrid g = road_grid();
+  const TravelCase cases[] = {
+      {{50, -1.6}, 0.0, Travel::kWith},          // eastbound lane, eastbound
+      {{50, -1.6}, kPi, Travel::kOncoming},      // against it
+      {{50, 1.6}, kPi, Travel::kWith},           // westbound lane
+      {{50, 1.6}, 0.3, Travel::kOncoming},       // overtaking, slightly angled
+      {{50, -1.6}, kPi / 2, Travel::kNone},      // straight across the road
+      {{50, 5.0}, 0.0, Travel::kNone},           // off the road
+  };
+  for (const auto& c : cases) {
+    const int cell = g.cell_of(c.p);
+    ASSERT_GE(cell, 0);
+    EXPECT_EQ(g.travel(cell, c.heading, 0.9), c.expected) << c.p.transpose() << " heading " << c.heading;
+  }
+  EXPECT_FALSE(g.drivable(g.cell_of({50, 3.3})));
+  EXPECT_TRUE(g.drivable(g.cell_of({50, 2.9})));  // cell centre 2.75
+  EXPECT_EQ(g.cell_of({-6, 0}), -1);
+}
+
+TEST(DrivableGrid, ParseErrorsNameTheValue) {
+  const RoadNetwork net = two_lane_road(100);
+  auto bad = DrivableGrid::from_network(net, {0, 0}, {10, 10}, -1.0);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("cell_m"), std::string::npos);
+  auto huge = DrivableGrid::from_network(net, {0, 0}, {1e5, 1e5}, 0.5);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(huge.error().message.find("exceed"), std::string::npos);
+}
+
+TEST(DrivableGrid, ObstaclesDilatedByHalfWidthMarginAndAge) {
+  DrivableGrid g = road_grid();
+  ObstacleParams p;  // blocked: half width 0.9 m; margin zone 0.5 m beyond
+  const Time now = Time::from_seconds(10);
+  // Parked truck 10 x 2.5 m centred at (50, -1.6).
+  g.block_tracks({make_track(1, {50, -1.6}, 10, 2.5, 0, {0, 0}, now)}, now, p);
+  // Test points are cell centres (x.25 / x.75). Blocked: x in [44.1, 55.9], y in [-3.75, 0.55];
+  // margin zone: x in [43.6, 56.4], y in [-4.25, 1.05].
+  EXPECT_TRUE(g.blocked(g.cell_of({55.75, -1.75})));
+  EXPECT_FALSE(g.blocked(g.cell_of({56.25, -1.75})));
+  EXPECT_TRUE(g.in_margin(g.cell_of({56.25, -1.75})));
+  EXPECT_FALSE(g.in_margin(g.cell_of({56.75, -1.75})));
+  EXPECT_TRUE(g.blocked(g.cell_of({50.25, 0.25})));
+  EXPECT_FALSE(g.blocked(g.cell_of({50.25, 0.75})));
+  EXPECT_TRUE(g.in_margin(g.cell_of({50.25, 0.75})));
+  EXPECT_FALSE(g.in_margin(g.cell_of({50.25, 1.25})));
+  EXPECT_TRUE(g.blocked(g.cell_of({44.25, -3.25})));
+  // A moving car is left to conflict prediction.
+  g.clear_obstacles();
+  g.block_tracks({make_track(2, {50, 1.6}, 4.5, 1.8, kPi, {-10, 0}, now)}, now, p);
+  EXPECT_EQ(g.blocked_count(), 0);
+  // A received object 0.5 s old grows by 0.5 s * 2 m/s = 1 m more than an own one.
+  for (const bool shared : {false, true}) {
+    g.clear_obstacles();
+    auto t = make_track(3, {50, -1.6}, 4, 2, 0, {0, 0}, now, -1, shared);
+    t.age = Time::from_ms(500);
+    g.block_tracks({t}, now, p);
+    // Blocked own: x up to 52 + 0.9 = 52.9; shared: up to 53.9.
+    EXPECT_EQ(g.blocked(g.cell_of({53.75, -1.75})), shared);
+    EXPECT_TRUE(g.blocked(g.cell_of({52.75, -1.75})));
+  }
+}
+
+TEST(RouteField, ProgressAndOffset) {
+  const DrivableGrid g = road_grid();
+  const ReferencePath ref({{0, -1.6}, {100, -1.6}}, {3.2});
+  const RouteField f(g, ref);
+  const int c = g.cell_of({40.1, -0.1});
+  ASSERT_TRUE(f.known(c));
+  EXPECT_NEAR(f.s_m(c), 40.25, 1e-4);  // cell centre (40.25, -0.25)
+  EXPECT_NEAR(f.d_m(c), 1.35, 1e-4);
+  EXPECT_FALSE(f.known(g.cell_of({40, 9.9})));
+}
+
+}  // namespace
+}  // namespace autocast::planner
