@@ -66,10 +66,11 @@ void print_row(const scheduler::SweepRow& r) {
   if (r.skipped) {
     std::printf("%8d  %-9s  skipped: %s\n", r.vehicles, r.algorithm.c_str(), r.reason.c_str());
   } else {
-    const double of_ub = r.upper_bound > 0.0 ? 100.0 * r.expected_reward / r.upper_bound : 0.0;
-    std::printf("%8d  %-9s  %12.2f  %12.2f  %7.1f%%  %7.1f%%  %7.2f%%  %8.1f  %12.4f  %s\n", r.vehicles,
-                r.algorithm.c_str(), r.total_reward, r.expected_reward, 100.0 * r.reward_ratio, 100.0 * r.demand_ratio,
-                of_ub, r.objects_sent, r.compute_ms, r.method.c_str());
+    char of_ub[16] = "       -";  // no bound when it exceeds optimal_max_cells
+    if (r.upper_bound > 0.0) std::snprintf(of_ub, sizeof of_ub, "%7.2f%%", 100.0 * r.expected_reward / r.upper_bound);
+    std::printf("%8d  %-9s  %12.2f  %12.2f  %7.1f%%  %7.1f%%  %s  %8.1f  %12.4f  %s\n", r.vehicles, r.algorithm.c_str(),
+                r.total_reward, r.expected_reward, 100.0 * r.reward_ratio, 100.0 * r.demand_ratio, of_ub, r.objects_sent,
+                r.compute_ms, r.method.c_str());
   }
   std::fflush(stdout);
 }
