@@ -36,6 +36,13 @@ Agent::Agent(Planner planner, const VehicleState& initial, const AgentParams& pa
   state_.speed_mps = initial.speed_mps;
 }
 
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive, see agent.h
+Agent::Agent(Agent&&) noexcept = default;
+Agent& Agent::operator=(Agent&&) noexcept = default;
+Agent::~Agent() = default;
+#pragma GCC diagnostic pop
+
 EgoState Agent::ego() const { return EgoState{id_, state_.pose, state_.speed_mps, length_m_, width_m_}; }
 
 const Plan& Agent::plan(Time now, const std::vector<perception::Track>& tracks,

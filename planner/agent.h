@@ -47,6 +47,13 @@ class Agent {
   static Expected<Agent> create(const RoadNetwork& net, const std::vector<std::string>& route_lanes,
                                 const VehicleState& initial, const AgentParams& params);
   Agent(Planner planner, const VehicleState& initial, const AgentParams& params);
+  // Out of line: GCC 12 reports a false -Wmaybe-uninitialized on the disengaged optional<Conflict>
+  // when this move is inlined; agent.cc silences it in one place.
+  Agent(Agent&&) noexcept;
+  Agent& operator=(Agent&&) noexcept;
+  Agent(const Agent&) = default;
+  Agent& operator=(const Agent&) = default;
+  ~Agent();
 
   // The vehicle whose tracks count as "aware of the collider" (Track::truth_vehicle).
   void set_collider(VehicleId collider) { collider_ = collider; }

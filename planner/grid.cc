@@ -10,7 +10,7 @@
 namespace autocast::planner {
 
 DrivableGrid::DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m)
-    : origin_(min_xy), cell_m_(cell_m) {
+    : origin_(min_xy), cell_m_(cell_m), inv_cell_(1.0 / cell_m) {
   AC_CHECK(cell_m > 0);
   nx_ = std::max(1, static_cast<int>(std::ceil((max_xy.x() - min_xy.x()) / cell_m)));
   ny_ = std::max(1, static_cast<int>(std::ceil((max_xy.y() - min_xy.y()) / cell_m)));
@@ -35,12 +35,6 @@ Expected<DrivableGrid> DrivableGrid::from_network(const RoadNetwork& net, Eigen:
     g.add_lane(pts, lane.width_m);
   }
   return g;
-}
-
-int DrivableGrid::cell_of(const Eigen::Vector2d& p) const {
-  const int ix = static_cast<int>(std::floor((p.x() - origin_.x()) / cell_m_));
-  const int iy = static_cast<int>(std::floor((p.y() - origin_.y()) / cell_m_));
-  return in_bounds(ix, iy) ? index(ix, iy) : -1;
 }
 
 Eigen::Vector2d DrivableGrid::center(int ix, int iy) const {
@@ -133,7 +127,7 @@ int DrivableGrid::blocked_count() const {
 RouteField::RouteField(const DrivableGrid& g, const ReferencePath& ref, double corridor_m) {
   const std::size_t n = static_cast<std::size_t>(g.nx()) * g.ny();
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  s_.assign(n, nan), d_.assign(n, nan), h_.assign(n, nan), w_.assign(n, nan);
+  s_.assign(n, nan), d_.assign(n, nan), h_.assign(n, nan), w_.assign(n, nan), cos_.assign(n, nan), sin_.assign(n, nan);
   std::vector<float> best(n, std::numeric_limits<float>::infinity());
   const auto& pts = ref.points();
   const auto& s = ref.s();
@@ -156,6 +150,8 @@ RouteField::RouteField(const DrivableGrid& g, const ReferencePath& ref, double c
       s_[cell] = static_cast<float>(s[i] + t);
       d_[cell] = static_cast<float>(f.x() * r.y() - f.y() * r.x());
       h_[cell] = static_cast<float>(heading);
+      cos_[cell] = static_cast<float>(f.x());
+      sin_[cell] = static_cast<float>(f.y());
       w_[cell] = static_cast<float>(ref.widths_m()[i] / 2);
     });
   }
@@ -164,8 +160,7 @@ RouteField::RouteField(const DrivableGrid& g, const ReferencePath& ref, double c
 Eigen::Vector2d RouteField::exact_sd(const DrivableGrid& g, int cell, const Eigen::Vector2d& p) const {
   const int ix = cell % g.nx(), iy = cell / g.nx();
   const Eigen::Vector2d off = p - g.center(ix, iy);
-  const double h = h_[cell];
-  const double c = std::cos(h), s = std::sin(h);
+  const double c = cos_[cell], s = sin_[cell];
   return {s_[cell] + c * off.x() + s * off.y(), d_[cell] - s * off.x() + c * off.y()};
 }
 

@@ -56,8 +56,12 @@ class DrivableGrid {
   Eigen::Vector2d origin() const { return origin_; }
   bool in_bounds(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_; }
   int index(int ix, int iy) const { return iy * nx_ + ix; }
-  // Cell index of a map point, -1 outside the grid.
-  int cell_of(const Eigen::Vector2d& p) const;
+  // Cell index of a map point, -1 outside the grid (inline: the search calls it for every sample).
+  int cell_of(const Eigen::Vector2d& p) const {
+    const double fx = (p.x() - origin_.x()) * inv_cell_, fy = (p.y() - origin_.y()) * inv_cell_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_)) return -1;
+    return index(static_cast<int>(fx), static_cast<int>(fy));
+  }
   Eigen::Vector2d center(int ix, int iy) const;
 
   bool drivable(int cell) const { return cells_[cell].lanes > 0; }
@@ -86,6 +90,7 @@ class DrivableGrid {
   };
   Eigen::Vector2d origin_{0, 0};  // lower-left corner of cell (0, 0)
   double cell_m_ = 0.5;
+  double inv_cell_ = 2.0;
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;
   std::vector<std::uint8_t> blocked_;
@@ -108,7 +113,7 @@ class RouteField {
   Eigen::Vector2d exact_sd(const DrivableGrid& grid, int cell, const Eigen::Vector2d& p) const;
 
  private:
-  std::vector<float> s_, d_, h_, w_;
+  std::vector<float> s_, d_, h_, w_, cos_, sin_;
 };
 
 }  // namespace autocast::planner

@@ -83,6 +83,27 @@ PathResult search_path(const DrivableGrid& grid, const RouteField& field, const 
     return ((ix + (1 << 20)) << 36) ^ ((iy + (1 << 20)) << 12) ^ ib;
   };
 
+  // With a small curvature limit, every turning primitive would land in its straight sibling's
+  // (cell, heading bin) and be pruned: lengthen the primitives until the widest turn crosses a bin.
+  const double bin_rad = 2 * kPi / p.heading_bins;
+  const double step = std::clamp(1.2 * bin_rad / std::max(kmax, 1e-9), p.step_m, std::max(p.step_m, p.max_step_m));
+  const int samples = std::max(1, static_cast<int>(std::ceil(step / p.sample_m - 1e-9)));
+  const double ds = step / samples;
+
+  // Every primitive's samples in the frame of its start pose: the same for all nodes, so an expansion
+  // costs one sin/cos instead of one per sample.
+  struct Sample {
+    Eigen::Vector2d offset;
+    double dheading, cos_dh, sin_dh;
+  };
+  std::vector<std::vector<Sample>> prim(kappas.size());
+  for (std::size_t j = 0; j < kappas.size(); ++j)
+    for (int i = 1; i <= samples; ++i) {
+      const Pose2 q = arc(Pose2{}, kappas[j], ds * i);
+      const double dh = kappas[j] * ds * i;
+      prim[j].push_back(Sample{q.position(), dh, std::cos(dh), std::sin(dh)});
+    }
+
   std::vector<Node> nodes;
   nodes.reserve(static_cast<std::size_t>(p.max_expansions) * 3);
   std::unordered_map<std::int64_t, double> best_g;
@@ -95,12 +116,7 @@ PathResult search_path(const DrivableGrid& grid, const RouteField& field, const 
   open.push({p.heuristic_weight * nodes[0].h, seq++, 0});
   int best_partial = 0;
   int goal_node = -1;
-  // With a small curvature limit, every turning primitive would land in its straight sibling's
-  // (cell, heading bin) and be pruned: lengthen the primitives until the widest turn crosses a bin.
-  const double bin_rad = 2 * kPi / p.heading_bins;
-  const double step = std::clamp(1.2 * bin_rad / std::max(kmax, 1e-9), p.step_m, std::max(p.step_m, p.max_step_m));
-  const int samples = std::max(1, static_cast<int>(std::ceil(step / p.sample_m - 1e-9)));
-  const double ds = step / samples;
+
 
   while (!open.empty() && result.expansions < p.max_expansions) {
     const Open top = open.top();
@@ -115,15 +131,21 @@ PathResult search_path(const DrivableGrid& grid, const RouteField& field, const 
       goal_node = top.node;
       break;
     }
-    for (const double k : kappas) {
+    const double c0 = std::cos(cur.pose.heading_rad), s0 = std::sin(cur.pose.heading_rad);
+    for (std::size_t j = 0; j < kappas.size(); ++j) {
+      const double k = kappas[j];
       double g = cur.g + (kmax > 0 ? p.curvature_change_cost * std::abs(k - cur.kappa) / kmax : 0.0);
       bool ok = true, oncoming = false;
       Pose2 q = cur.pose;
       for (int i = 1; i <= samples && ok; ++i) {
-        q = arc(cur.pose, k, ds * i);
-        const int c = grid.cell_of(q.position());
+        const Sample& sm = prim[j][static_cast<std::size_t>(i - 1)];
+        const Eigen::Vector2d pos(cur.pose.x_m + c0 * sm.offset.x() - s0 * sm.offset.y(),
+                                  cur.pose.y_m + s0 * sm.offset.x() + c0 * sm.offset.y());
+        const Eigen::Vector2d dir(c0 * sm.cos_dh - s0 * sm.sin_dh, s0 * sm.cos_dh + c0 * sm.sin_dh);
+        q = Pose2{pos.x(), pos.y(), cur.pose.heading_rad + sm.dheading};  // wrapped once the primitive is accepted
+        const int c = grid.cell_of(pos);
         if (c < 0 || !grid.drivable(c)) { ok = false; break; }
-        const Eigen::Vector2d fwd = p.body_offset_m * q.forward();
+        const Eigen::Vector2d fwd = p.body_offset_m * dir;
         const int cf = grid.cell_of(q.position() + fwd), cr = grid.cell_of(q.position() - fwd);
         const bool hard = grid.blocked(c) || (cf >= 0 && grid.blocked(cf)) || (cr >= 0 && grid.blocked(cr));
         if (hard && cur.dist_m + ds * i > p.start_clearance_m) { ok = false; break; }
@@ -143,6 +165,7 @@ PathResult search_path(const DrivableGrid& grid, const RouteField& field, const 
         g += cost * ds;
       }
       if (!ok) continue;
+      q.heading_rad = wrap_angle(q.heading_rad);
       const std::int64_t kk = key(q);
       auto it = best_g.find(kk);
       if (it != best_g.end() && it->second <= g) continue;
