@@ -151,6 +151,7 @@ const std::map<std::string, Key, std::less<>>& keys() {
       {"bandwidth_mhz", dbl(&C::bandwidth_mhz, 0.0, true)},
       {"subchannel_size_prb", integer(&C::subchannel_size_prb, 1, 100)},
       {"threshold_per", boolean(&C::threshold_per)},
+      {"rx_sensitivity_dbm", dbl(&C::rx_sensitivity_dbm, -1e9, true)},
       {"keep_probability", dbl(&C::keep_probability, 0.0, false)},
       {"rsrp_threshold_dbm", dbl(&C::rsrp_threshold_dbm, -1e9, true)},
       {"bin_m", dbl(&C::bin_m, 0.0, true)},
@@ -213,6 +214,7 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
   mc.tx_gain_dbi = mc.rx_gain_dbi = c.antenna_gain_dbi;
   mc.noise_figure_db = c.noise_figure_db;
   mc.wrap_x_m = c.length_m;
+  mc.rx_sensitivity_dbm = c.rx_sensitivity_dbm;
   mc.seed = c.seed;
   Medium medium(n, mc);
 

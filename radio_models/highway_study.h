@@ -48,6 +48,7 @@ struct HighwayStudyConfig {
   double bandwidth_mhz = 10.0;
   int subchannel_size_prb = 10;
   bool threshold_per = false;           // step-threshold PER instead of the logistic curves
+  double rx_sensitivity_dbm = -1000.0;  // off; -90.5 = UMH model's sensing threshold
   double keep_probability = 0.8;        // WiLabV2Xsim default probResKeep
   double rsrp_threshold_dbm = -110.0;
   double bin_m = 20.0;                  // TR 36.885 PRR bins

@@ -31,8 +31,13 @@ StateProbabilities tr37885_state_probabilities(LosEnvironment env, VehicleDensit
     static constexpr Quad kNlos[] = {{-2.9e-7, 0.00059, 0.0017}, {-3.7e-7, 0.00061, 0.015}, {-4.1e-7, 0.00067, 0.0}};
     const auto& l = kLos[static_cast<int>(density)];
     const auto& n = kNlos[static_cast<int>(density)];
-    p.los = clamp01(l.a * d * d + l.b * d + l.c);
-    p.nlos = std::min(clamp01(n.a * d * d + n.b * d + n.c), 1.0 - p.los);
+    // The quadratics turn around at their vertex (-b / 2a: ~463 m for medium density LOS), after which
+    // P_LOS would grow again with distance. We hold each at its vertex value beyond it (our guard for
+    // an extrapolated fit; ns-3 evaluates the raw quadratic).
+    const double dl = std::min(d, -l.b / (2.0 * l.a));
+    const double dn = std::min(d, -n.b / (2.0 * n.a));
+    p.los = clamp01(l.a * dl * dl + l.b * dl + l.c);
+    p.nlos = std::min(clamp01(n.a * dn * dn + n.b * dn + n.c), 1.0 - p.los);
     p.nlosv = 1.0 - p.los - p.nlos;
   } else {
     // Urban: P_LOS = A exp(-B d); P_NLOSv = 1/(a d) exp(-(ln d - m)^2 / s); NLOS is the rest.

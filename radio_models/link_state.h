@@ -32,7 +32,8 @@ struct StateProbabilities {
   bool operator==(const StateProbabilities&) const = default;
 };
 
-// TR 37.885 LOS / NLOSv / NLOS probabilities at 2D distance d (channel.md §1b table).
+// TR 37.885 LOS / NLOSv / NLOS probabilities at 2D distance d (channel.md §1b table). Highway
+// quadratics are held at their vertex value beyond the vertex (P_LOS must not rise with distance).
 StateProbabilities tr37885_state_probabilities(LosEnvironment env, VehicleDensity density, double d2d_m);
 
 // Maps a uniform u in [0,1) to a state: [0, P_LOS) LOS, then NLOSv, then NLOS. A link that keeps its

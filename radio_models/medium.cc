@@ -122,7 +122,7 @@ void Medium::finish(std::int64_t id, std::vector<RxOutcome>& out) {
     o.rx_power_dbm = s_dbm;
     o.sinr_db = s_dbm - mw_to_dbm(i_mw + noise_mw);
     const double u = rx_rng_.uniform01();  // drawn always, so the stream does not depend on outcomes
-    o.delivered = !o.half_duplex && u >= r.per->per(o.sinr_db);
+    o.delivered = !o.half_duplex && s_dbm >= cfg_.rx_sensitivity_dbm && u >= r.per->per(o.sinr_db);
     out.push_back(o);
   }
   recent_.push_back(rec);

@@ -43,6 +43,9 @@ struct MediumConfig {
   double tx_gain_dbi = 3.0;         // channel.md defaults
   double rx_gain_dbi = 3.0;
   double noise_figure_db = 9.0;
+  // Packets received below this power are lost whatever the SINR (the UMH C-V2X model's sensing
+  // threshold -90.5 dBm for PSCCH reception, channel.md §3). -inf = off.
+  double rx_sensitivity_dbm = -std::numeric_limits<double>::infinity();
   double wrap_x_m = 0.0;  // > 0: a ring road of this length; distances use the nearest image in x
   std::uint64_t seed = 1;
   bool operator==(const MediumConfig&) const = default;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -138,7 +139,11 @@ void run_study(const StudyOptions& o) {
 
   if (!o.png.empty()) {
     const std::string script = std::string(AUTOCAST_SOURCE_DIR) + "/tools/plots/channel.py";
-    const std::string command = "python3 '" + script + "' --json - --out '" + o.png + "'";
+    // Debian's python3-matplotlib lives under /usr/bin/python3; a pyenv/venv python3 first on PATH
+    // may lack it. AUTOCAST_PYTHON overrides.
+    const char* env_py = std::getenv("AUTOCAST_PYTHON");
+    const std::string py = env_py ? env_py : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string command = "'" + py + "' '" + script + "' --json - --out '" + o.png + "'";
     FILE* p = popen(command.c_str(), "w");
     if (!p) fail(cmd, "cannot run " + command, 1);
     const std::string text = out.dump();

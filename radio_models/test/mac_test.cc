@@ -272,6 +272,26 @@ TEST(Sps, HalfDuplexAndSameResourceCollision) {
   }
 }
 
+TEST(Medium, BelowSensitivityIsLostWhateverTheSinr) {
+  MediumConfig c = plain_config();
+  c.rx_sensitivity_dbm = -70.0;
+  Medium m(3, c);
+  m.update_links(on_x({0, 100, 1000}));  // -58.9 dBm at 100 m, -78.9 dBm at 1000 m (23 dBm + 6 dBi)
+  EventQueue q;
+  PerModel per = PerModel::threshold_db(5.0);
+  std::map<int, RxOutcome> got;
+  TxRequest r;
+  r.sender = 0;
+  r.start = Time::from_ms(1);
+  r.duration = Time::from_ms(1);
+  r.per = &per;
+  schedule_transmission(q, m, r, [&](const TxRecord&, std::vector<RxOutcome>& o) { for (auto& x : o) got[x.receiver] = x; });
+  q.run_until(Time::from_ms(5));
+  EXPECT_TRUE(got[1].delivered);
+  EXPECT_GT(got[2].sinr_db, 5.0);  // decodable by SINR alone
+  EXPECT_FALSE(got[2].delivered);
+}
+
 TEST(Medium, InterferenceOnlyFromOverlappingSubchannels) {
   Medium m(3, plain_config());
   m.update_links(on_x({0, 100, 200}));

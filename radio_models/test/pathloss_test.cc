@@ -122,6 +122,8 @@ TEST(LinkState, Tr37885Probabilities) {
   const P cases[] = {{LosEnvironment::kHighway, VehicleDensity::kMedium, 300, 0.493},
                      {LosEnvironment::kHighway, VehicleDensity::kLow, 100, 1.5e-6 * 1e4 - 0.15 + 1.0},
                      {LosEnvironment::kHighway, VehicleDensity::kHigh, 10, 3.2e-6 * 100 - 0.03 + 1.0},
+                     // Beyond the vertex (0.0025 / 5.4e-6 = 462.96 m) P_LOS is held at its minimum 0.42130.
+                     {LosEnvironment::kHighway, VehicleDensity::kMedium, 800, 1.0 - 0.0025 * 0.0025 / (4 * 2.7e-6)},
                      {LosEnvironment::kUrban, VehicleDensity::kLow, 100, 0.8548 * std::exp(-0.64)},
                      {LosEnvironment::kUrban, VehicleDensity::kHigh, 50, 0.8962 * std::exp(-0.85)}};
   for (const auto& c : cases) {
