@@ -41,7 +41,7 @@ std::vector<cv::Point> shadow_polygon(const View& v, const OrientedBox2& b, cons
     if (a < amin) { amin = a; lo = i; }
     if (a > amax) { amax = a; hi = i; }
   }
-  auto far = [&](const Eigen::Vector2d& q) { return p + (q - p).normalized() * range; };
+  auto far = [&](const Eigen::Vector2d& q) -> Eigen::Vector2d { return p + (q - p).normalized() * range; };
   // Near side: the corners between lo and hi that face p, approximated by the two extremes and the box
   // centre's nearest corner (enough for a picture).
   int nearest = 0;
@@ -91,9 +91,9 @@ Status render_bev_png(const std::string& path, const RenderInput& in, const Rend
     for (const auto& b : in.boxes) {
       if (b.contains(s)) continue;
       const auto poly = shadow_polygon(v, b, s, o.shadow_range_m);
-      cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(110, 40, 110));
+      cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(170, 60, 170));
     }
-    cv::addWeighted(layer, 0.45, img, 0.55, 0, img);
+    cv::addWeighted(layer, 0.5, img, 0.5, 0, img);
   }
   if (o.truth_outlines && in.world) {
     for (const auto& veh : in.world->vehicles) {
