@@ -14,6 +14,7 @@ Medium::Medium(int n_nodes, MediumConfig cfg)
       cfg_(cfg),
       links_(static_cast<std::size_t>(n_nodes) * static_cast<std::size_t>(std::max(0, n_nodes - 1)) / 2),
       link_gain_db_(links_.size(), 0.0),
+      link_gain_lin_(links_.size(), 0.0),
       shadow_(n_nodes),
       link_rng_(cfg.seed, "radio.links"),
       rx_rng_(cfg.seed, "radio.reception") {}
@@ -62,7 +63,9 @@ void Medium::update_links(std::span<const Eigen::Vector3d> pos, const LineOfSigh
       } else {
         l.shadowing_db = 0.0;
       }
-      link_gain_db_[idx(i, j)] = cfg_.tx_gain_dbi + cfg_.rx_gain_dbi - l.pathloss_db - l.shadowing_db;
+      const double g = cfg_.tx_gain_dbi + cfg_.rx_gain_dbi - l.pathloss_db - l.shadowing_db;
+      link_gain_db_[idx(i, j)] = g;
+      link_gain_lin_[idx(i, j)] = dbm_to_mw(g);
     }
   }
   last_pos_.assign(pos.begin(), pos.end());
@@ -86,15 +89,23 @@ void Medium::finish(std::int64_t id, std::vector<RxOutcome>& out) {
   const TxRequest& r = rec.req;
   const Time end = rec.end();
 
-  // Everything that overlapped this packet in time.
-  std::vector<const TxRecord*> overlap;
+  // Everything that overlapped this packet in time; co-channel ones with their power share (mW).
+  struct Other { int sender; double p_mw; };  // p_mw = 0: overlaps in time only (half duplex)
+  std::vector<Other> overlap;
+  const int lo = r.first_subchannel, hi = r.first_subchannel + r.n_subchannels;
   for (const auto* v : {&active_, &recent_}) {
     for (const auto& o : *v) {
-      if (o.req.start < end && o.end() > r.start) overlap.push_back(&o);
+      if (!(o.req.start < end && o.end() > r.start) || o.req.sender == r.sender) continue;
+      const int tlo = o.req.first_subchannel, thi = tlo + o.req.n_subchannels;
+      // Only the overlapping share of its subchannels falls into this packet's band; no in-band emission.
+      const double share = (tlo >= hi || thi <= lo) ? 0.0
+                                                    : static_cast<double>(std::min(hi, thi) - std::max(lo, tlo)) / o.req.n_subchannels;
+      overlap.push_back({o.req.sender, share * dbm_to_mw(o.req.tx_power_dbm)});
     }
   }
   const double noise_mw = dbm_to_mw(noise_dbm(r.bandwidth_hz));
-  const int lo = r.first_subchannel, hi = r.first_subchannel + r.n_subchannels;
+  const double ptx_mw = dbm_to_mw(r.tx_power_dbm);
+  out.reserve(out.size() + static_cast<std::size_t>(n_));
   for (int rx = 0; rx < n_; ++rx) {
     if (rx == r.sender) continue;
     RxOutcome o;
@@ -105,24 +116,25 @@ void Medium::finish(std::int64_t id, std::vector<RxOutcome>& out) {
     o.distance_m = distance_m(r.sender, rx);
     o.generated = r.generated;
     o.end = end;
-    double s_dbm = rx_power_dbm(r.sender, rx, r.tx_power_dbm);
-    if (cfg_.rayleigh_fading) s_dbm += rayleigh_fading_db(rx_rng_);
-    double i_mw = 0.0;
-    for (const TxRecord* t : overlap) {
-      if (t->req.sender == rx) { o.half_duplex = true; continue; }
-      if (t->req.sender == r.sender) continue;
-      const int tlo = t->req.first_subchannel, thi = tlo + t->req.n_subchannels;
-      if (tlo >= hi || thi <= lo) continue;  // other subchannels: no in-band emission modelled
-      double p = rx_power_dbm(t->req.sender, rx, t->req.tx_power_dbm);
-      if (cfg_.rayleigh_fading) p += rayleigh_fading_db(rx_rng_);
-      // Only the overlapping share of the subchannels falls into this packet's band.
-      const double share = static_cast<double>(std::min(hi, thi) - std::max(lo, tlo)) / t->req.n_subchannels;
-      i_mw += dbm_to_mw(p) * share;
+    const std::size_t k = idx(r.sender, rx);
+    double s_mw = ptx_mw * link_gain_lin_[k];
+    o.rx_power_dbm = r.tx_power_dbm + link_gain_db_[k];
+    if (cfg_.rayleigh_fading) {
+      const double h = std::max(rx_rng_.rayleigh_power(), 1e-12);
+      s_mw *= h;
+      o.rx_power_dbm += 10.0 * std::log10(h);
     }
-    o.rx_power_dbm = s_dbm;
-    o.sinr_db = s_dbm - mw_to_dbm(i_mw + noise_mw);
+    double i_mw = 0.0;
+    for (const Other& t : overlap) {
+      if (t.sender == rx) { o.half_duplex = true; continue; }
+      if (t.p_mw == 0.0) continue;
+      double p = t.p_mw * link_gain_lin_[idx(t.sender, rx)];
+      if (cfg_.rayleigh_fading) p *= rx_rng_.rayleigh_power();
+      i_mw += p;
+    }
+    o.sinr_db = 10.0 * std::log10(s_mw / (i_mw + noise_mw));
     const double u = rx_rng_.uniform01();  // drawn always, so the stream does not depend on outcomes
-    o.delivered = !o.half_duplex && s_dbm >= cfg_.rx_sensitivity_dbm && u >= r.per->per(o.sinr_db);
+    o.delivered = !o.half_duplex && o.rx_power_dbm >= cfg_.rx_sensitivity_dbm && u >= r.per->per(o.sinr_db);
     out.push_back(o);
   }
   recent_.push_back(rec);

@@ -131,6 +131,7 @@ class Medium {
   MediumConfig cfg_;
   std::vector<Link> links_;
   std::vector<double> link_gain_db_;
+  std::vector<double> link_gain_lin_;  // the same in linear scale: SINR sums need no pow per reception
   ShadowingState shadow_;
   std::vector<Eigen::Vector3d> last_pos_;
   bool have_pos_ = false;
