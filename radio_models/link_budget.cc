@@ -4,7 +4,8 @@
 
 namespace autocast::radio {
 
-double dbm_to_mw(double dbm) { return std::pow(10.0, dbm / 10.0); }
+// exp(x ln10 / 10) is the same number as 10^(x/10) and cheaper than pow in the per-link loops.
+double dbm_to_mw(double dbm) { return std::exp(dbm * 0.23025850929940458); }
 double mw_to_dbm(double mw) { return 10.0 * std::log10(mw); }
 double thermal_noise_dbm(double bandwidth_hz, double nf_db) {
   return kThermalNoiseDbmPerHz + 10.0 * std::log10(bandwidth_hz) + nf_db;

@@ -45,7 +45,7 @@ void Medium::update_links(std::span<const Eigen::Vector3d> pos, const LineOfSigh
           break;
         case LinkStateSource::kProbability: {
           if (l.state_u < 0.0) l.state_u = link_rng_.uniform01();
-          const double d2 = std::hypot(d.x(), d.y());
+          const double d2 = std::sqrt(d.x() * d.x() + d.y() * d.y());
           l.state = state_from_uniform(tr37885_state_probabilities(cfg_.environment, cfg_.density, d2), l.state_u);
           break;
         }
