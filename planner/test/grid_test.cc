@@ -95,5 +95,39 @@ TEST(RouteField, ProgressAndOffset) {
   EXPECT_FALSE(f.known(g.cell_of({40, 9.9})));
 }
 
+TEST(ReferencePath, InsertsJunctionLaneAndProjects) {
+  const RoadNetwork net = testing::four_way();
+  // South arm northbound, then the west arm's outgoing lane: the left-turn lane from the south is inserted.
+  const auto ref = ReferencePath::from_lanes(net, {"S_in_0", "W_out_0"});
+  ASSERT_TRUE(ref.ok()) << ref.error().message;
+  const double quarter = kPi / 2 * 8.0;  // left-turn arc radius 8 m (as a 12-segment polygon, slightly shorter)
+  EXPECT_NEAR(ref->length_m(), 23.6 + quarter + 23.6, 0.05);
+  EXPECT_NEAR(ref->heading_at(5.0), kPi / 2, 1e-9);
+  EXPECT_NEAR(std::abs(ref->heading_at(ref->length_m() - 1.0)), kPi, 1e-9);
+  const PathProjection p = ref->project({2.6, -20.0});  // 1 m right of the northbound centre line
+  EXPECT_NEAR(p.s_m, 10.0, 1e-9);
+  EXPECT_NEAR(p.d_m, -1.0, 1e-9);
+  // Unknown lanes are an error naming the lane.
+  const auto bad = ReferencePath::from_lanes(net, {"S_in_0", "X_0"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("'X_0'"), std::string::npos);
+}
+
+TEST(DrivableGrid, JunctionLanesGiveTurningDirections) {
+  const RoadNetwork net = testing::four_way();
+  const DrivableGrid g = *DrivableGrid::from_network(net, {-30, -30}, {30, 30}, 0.5);
+  // Inside the junction at (1, -1) the eastbound and northbound straight lanes overlap: both directions
+  // are "with"; southbound is oncoming; a 45 degree heading is within 50 deg of both.
+  const int c = g.cell_of({1.0, -1.0});
+  ASSERT_GE(c, 0);
+  EXPECT_GE(g.lane_count(c), 2);
+  EXPECT_EQ(g.travel(c, 0.0, 0.9), Travel::kWith);
+  EXPECT_EQ(g.travel(c, kPi / 2, 0.9), Travel::kWith);
+  EXPECT_EQ(g.travel(c, kPi / 4, 0.9), Travel::kWith);
+  EXPECT_EQ(g.travel(c, -kPi / 2, 0.9), Travel::kOncoming);
+  // On the southern arm (x = 1.6 northbound only) eastbound is across the road.
+  EXPECT_EQ(g.travel(g.cell_of({1.6, -20.0}), 0.0, 0.9), Travel::kNone);
+}
+
 }  // namespace
 }  // namespace autocast::planner

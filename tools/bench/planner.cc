@@ -1,6 +1,6 @@
 // Planner benchmark: planning time per agent per tick (grid obstacles + A* + speed profile +
 // conflict prediction) on scenario-sized synthetic maps: a 200 m x 30 m two-lane road (overtaking a
-// parked truck with an oncoming car; free road) and a 60 m x 60 m four-way intersection (unprotected
+// parked truck with an oncoming car; both lanes blocked; free road) and a 60 m x 60 m four-way intersection (unprotected
 // left turn with an opposite truck and a crossing collider). Target: <= 5 ms per plan.
 #include <benchmark/benchmark.h>
 
@@ -11,61 +11,21 @@
 #include <vector>
 
 #include "planner/planner.h"
+#include "planner/test/fixtures.h"
 
 namespace {
 
 using namespace autocast;
 using namespace autocast::planner;
 
-Lane make_lane(const std::string& id, std::vector<Eigen::Vector2d> pts, bool internal = false) {
-  Lane l;
-  l.id = id;
-  l.edge = id.substr(0, id.rfind('_'));
-  l.width_m = 3.2;
-  l.internal = internal;
-  for (const auto& p : pts) l.shape.emplace_back(p.x(), p.y(), 0.0);
-  return l;
-}
-
 RoadNetwork straight_road() {
-  RoadNetwork net;
-  net.lanes = {make_lane("E0_0", {{0, -1.6}, {200, -1.6}}), make_lane("-E0_0", {{200, 1.6}, {0, 1.6}})};
+  RoadNetwork net = testing::two_lane_road(200);
   net.min_xy = {0, -15};
   net.max_xy = {200, 15};
   return net;
 }
 
-// Four arms of 30 m; junction box +-6.4 m; right-hand traffic, one lane each way per arm.
-// Arm k is the approach rotated by k * 90 degrees from the one coming from the west (driving east).
-RoadNetwork four_way() {
-  RoadNetwork net;
-  const char* arm[] = {"W", "S", "E", "N"};
-  auto rot = [](int k, Eigen::Vector2d p) {
-    const double a = k * autocast::kPi / 2;
-    return Eigen::Vector2d(std::cos(a) * p.x() - std::sin(a) * p.y(), std::sin(a) * p.x() + std::cos(a) * p.y());
-  };
-  for (int k = 0; k < 4; ++k) {
-    const std::string a = arm[k];
-    // Incoming from this arm (toward the centre) and outgoing to it.
-    net.lanes.push_back(make_lane(a + "_in_0", {rot(k, {-30, -1.6}), rot(k, {-6.4, -1.6})}));
-    net.lanes.push_back(make_lane(a + "_out_0", {rot(k, {-6.4, 1.6}), rot(k, {-30, 1.6})}));
-    // Junction lanes from this arm: straight, left (to arm k+1's opposite... exits at +90 deg), right.
-    net.lanes.push_back(make_lane(":J_" + a + "_s_0", {rot(k, {-6.4, -1.6}), rot(k, {6.4, -1.6})}, true));
-    std::vector<Eigen::Vector2d> left, right;
-    for (int i = 0; i <= 12; ++i) {
-      const double t = (autocast::kPi / 2) * i / 12;
-      // Left: quarter circle of radius 8 centred at (-6.4, 6.4): from (-6.4, -1.6) to (1.6, 6.4).
-      left.push_back(rot(k, {-6.4 + 8 * std::sin(t), 6.4 - 8 * std::cos(t)}));
-      // Right: radius 4.8 centred at (-6.4, -6.4): from (-6.4, -1.6) to (-1.6, -6.4).
-      right.push_back(rot(k, {-6.4 + 4.8 * std::sin(t), -6.4 + 4.8 * std::cos(t)}));
-    }
-    net.lanes.push_back(make_lane(":J_" + a + "_l_0", left, true));
-    net.lanes.push_back(make_lane(":J_" + a + "_r_0", right, true));
-  }
-  net.min_xy = {-30, -30};
-  net.max_xy = {30, 30};
-  return net;
-}
+RoadNetwork four_way() { return testing::four_way(); }
 
 perception::Track track(int id, Eigen::Vector2d c, double len, double wid, double heading, Eigen::Vector2d v) {
   perception::Track t;
@@ -100,6 +60,12 @@ std::vector<Case> make_cases() {
     for (int k = 0; k <= 60; ++k) r.trajectory.waypoints.push_back({Pose2{150 - k * 0.83, 1.6, autocast::kPi}, Time::from_ms(100 * k), 8.3});
     c.received.push_back(r);
     cases.push_back(std::move(c));
+    // Deadlock geometry: the oncoming car has stopped beside the truck, no way through. The search
+    // exhausts its reachable states (worst case) and returns the partial path.
+    cases.push_back(Case{"road_blocked_worst", Planner(road, ref, params),
+                         EgoState{VehicleId{0}, Pose2{20, -1.6, 0}, 2.0, 4.5, 1.8},
+                         {track(1, {40, -1.6}, 12, 2.5, 0, {0, 0}), track(2, {42, 1.6}, 4.5, 1.8, autocast::kPi, {0, 0})},
+                         {}});
     cases.push_back(Case{"road_free_11mps", Planner(road, ref, params),
                          EgoState{VehicleId{0}, Pose2{20, -1.6, 0}, 11.1, 4.5, 1.8}, {}, {}});
   }
@@ -130,7 +96,7 @@ void BM_Plan(benchmark::State& state) {
     benchmark::DoNotOptimize(p);
   }
 }
-BENCHMARK(BM_Plan)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
