@@ -29,6 +29,17 @@ bool segment_hits_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const 
   return true;
 }
 
+KnownBox known_box(const DetectedObject& o, const Eigen::Vector2d& observer, double min_width_m) {
+  KnownBox k{o.box, o.z_max_m};
+  if (k.box.width_m < min_width_m) {
+    const Eigen::Vector2d lat(-std::sin(k.box.heading_rad), std::cos(k.box.heading_rad));
+    const double side = (k.box.center - observer).dot(lat) >= 0 ? 1.0 : -1.0;
+    k.box.center += lat * side * (min_width_m - k.box.width_m) / 2;
+    k.box.width_m = min_width_m;
+  }
+  return k;
+}
+
 bool in_shadow(const OrientedBox2& target, const OrientedBox2& occluder, const Eigen::Vector2d& p) {
   if (occluder.contains(p)) return false;
   for (const auto& c : target.corners())

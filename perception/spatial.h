@@ -51,6 +51,11 @@ struct MapOccluder {
   bool operator==(const MapOccluder&) const = default;
 };
 
+// i's box for one of its objects, completed where i saw only one face: a box thinner than min_width_m
+// is widened to it on the side away from i's sensor (where the unseen part of a vehicle must be), so
+// the object casts the shadow of a vehicle rather than of a sheet. z_top from the object's points.
+KnownBox known_box(const DetectedObject& object, const Eigen::Vector2d& observer_xy, double min_width_m = 1.5);
+
 struct ViewerSensor {
   Eigen::Vector2d position{0, 0};  // j's sensor (map frame)
   double z_m = 1.8;                // j's sensor height (only with use_heights)

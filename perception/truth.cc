@@ -50,7 +50,8 @@ VisibilityAgreement measure_visibility_agreement(const Scene& scene, const RoadN
     const VehicleState& vi = world.vehicles[i];
     const auto objs = ex.extract(clouds[i]);
     std::vector<KnownBox> known;
-    for (const auto& o : objs) known.push_back(KnownBox{o.box, o.z_max_m});
+    const Eigen::Vector2d si = clouds[i].sensor_pose.translation().head<2>();
+    for (const auto& o : objs) known.push_back(known_box(o, si));
     known.push_back(KnownBox{vi.box(), vi.z_m + vi.height_m});  // i itself
     for (std::size_t j = 0; j < world.vehicles.size(); ++j) {
       if (j == i) continue;

@@ -15,6 +15,7 @@
 #include "perception/render.h"
 #include "perception/scene.h"
 #include "perception/synthetic.h"
+#include "perception/truth.h"
 #include "scenarios/scenario.h"
 #include "sim/run.h"
 #include "tools/commands.h"
@@ -38,6 +39,7 @@ struct LidarArgs {
   double extent_m = 60.0;
   int vehicles = 30;
   std::uint64_t seed = 1;
+  bool check_visibility = false;
 };
 
 [[noreturn]] void fail(const std::string& msg) {
@@ -129,6 +131,15 @@ void run_lidar(const LidarArgs& a) {
     std::printf("  %-12s %-8s %-10s %6.1f m  %6d points\n", v.name.c_str(), role_name(v.role), vehicle_class_name(v.vclass), d,
                 per_vehicle.count(v.id.value) ? per_vehicle[v.id.value] : 0);
   }
+  if (a.check_visibility) {
+    for (bool heights : {false, true}) {
+      const auto agr = perception::measure_visibility_agreement(**scene, net, world, lc, ec, perception::VisibilityConfig{heights},
+                                                                a.seed, true);
+      std::printf("visibility vs ray truth (%s): %d pairs, agreement %.4f (rule visible %d, truth visible %d, "
+                  "false visible %d, false hidden %d)\n", heights ? "height extension" : "chapter 2-D rule", agr.pairs,
+                  agr.ratio(), agr.rule_visible, agr.truth_visible, agr.false_visible, agr.false_hidden);
+    }
+  }
   for (const auto& o : objects)
     std::printf("  object %-3d centre (%7.2f, %7.2f)  %5.2f x %4.2f m  %5zu points  %7lld bytes\n", o.id.value, o.box.center.x(),
                 o.box.center.y(), o.box.length_m, o.box.width_m, o.points_world.size(), static_cast<long long>(o.payload_bytes));
@@ -153,6 +164,8 @@ void add_lidar_command(CLI::App& app) {
   c->add_option("--extent", args->extent_m, "image half-width in metres")->capture_default_str();
   c->add_option("--vehicles", args->vehicles, "vehicles in a synthetic cross/grid layout")->capture_default_str();
   c->add_option("--seed", args->seed, "run seed (LiDAR noise, synthetic placement)")->capture_default_str();
+  c->add_flag("--check-visibility", args->check_visibility,
+              "also compare shadow-casting visibility with Embree ray truth for every (vehicle, object, receiver)");
   c->callback([args] { run_lidar(*args); });
 }
 
