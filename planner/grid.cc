@@ -34,6 +34,8 @@ Expected<DrivableGrid> DrivableGrid::from_network(const RoadNetwork& net, Eigen:
     for (const auto& p : lane.shape) pts.emplace_back(p.x(), p.y());
     g.add_lane(pts, lane.width_m);
   }
+  for (const auto& j : net.junctions)
+    if (j.outline.size() >= 3) g.add_open_area(j.outline);
   return g;
 }
 
@@ -86,8 +88,30 @@ void DrivableGrid::add_lane(const std::vector<Eigen::Vector2d>& line, double wid
   }
 }
 
+void DrivableGrid::add_open_area(const std::vector<Eigen::Vector2d>& poly) {
+  double x0 = poly[0].x(), x1 = x0, y0 = poly[0].y(), y1 = y0;
+  for (const auto& p : poly) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  const int ix0 = std::max(0, static_cast<int>(std::floor((x0 - origin_.x()) / cell_m_)));
+  const int iy0 = std::max(0, static_cast<int>(std::floor((y0 - origin_.y()) / cell_m_)));
+  const int ix1 = std::min(nx_ - 1, static_cast<int>(std::floor((x1 - origin_.x()) / cell_m_)));
+  const int iy1 = std::min(ny_ - 1, static_cast<int>(std::floor((y1 - origin_.y()) / cell_m_)));
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const Eigen::Vector2d c = center(ix, iy);
+      bool inside = false;  // even-odd rule
+      for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+        const auto& a = poly[i];
+        const auto& b = poly[j];
+        if ((a.y() > c.y()) != (b.y() > c.y()) && c.x() < (b.x() - a.x()) * (c.y() - a.y()) / (b.y() - a.y()) + a.x())
+          inside = !inside;
+      }
+      if (inside) cells_[index(ix, iy)].open = true;
+    }
+}
+
 Travel DrivableGrid::travel(int cell, double heading_rad, double tolerance_rad) const {
   const Cell& k = cells_[cell];
+  if (k.open) return Travel::kWith;
   Travel best = Travel::kNone;
   for (int j = 0; j < k.lanes; ++j) {
     const double diff = std::abs(wrap_angle(heading_rad - k.heading_rad[j]));

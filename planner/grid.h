@@ -42,13 +42,16 @@ class DrivableGrid {
   DrivableGrid() = default;
   // An empty (undrivable) grid covering [min_xy, max_xy].
   DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
-  // Rasterises every car lane of the network (normal and internal) that overlaps [min_xy, max_xy].
+  // Rasterises every car lane of the network (normal and internal) that overlaps [min_xy, max_xy],
+  // and marks junction outlines drivable in any direction (turning vehicles use the whole box).
   // Errors if the rectangle is empty or would exceed max_cells.
   static Expected<DrivableGrid> from_network(const RoadNetwork& net, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy,
                                              double cell_m = 0.5, std::int64_t max_cells = 4'000'000);
 
   // Marks the cells of a lane strip (centre line in driving direction) as drivable in that direction.
   void add_lane(const std::vector<Eigen::Vector2d>& centre_line, double width_m);
+  // Marks the cells inside a polygon drivable in every direction.
+  void add_open_area(const std::vector<Eigen::Vector2d>& polygon);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -64,7 +67,7 @@ class DrivableGrid {
   }
   Eigen::Vector2d center(int ix, int iy) const;
 
-  bool drivable(int cell) const { return cells_[cell].lanes > 0; }
+  bool drivable(int cell) const { return cells_[cell].lanes > 0 || cells_[cell].open; }
   // Blocked: the object dilated by half the ego width (the centre there means contact). In the margin:
   // within margin_m beyond that (or blocked); the search avoids it at a cost.
   bool blocked(int cell) const { return blocked_[cell] >= 2; }
@@ -87,6 +90,7 @@ class DrivableGrid {
   struct Cell {
     std::array<float, kMaxLanesPerCell> heading_rad{};
     std::uint8_t lanes = 0;
+    bool open = false;  // junction area: any direction is "with"
   };
   Eigen::Vector2d origin_{0, 0};  // lower-left corner of cell (0, 0)
   double cell_m_ = 0.5;

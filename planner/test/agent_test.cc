@@ -81,6 +81,31 @@ TEST(Agent, AvoidFalseIgnoresObjects) {
   EXPECT_GT(r.commands.back().pose.x_m, 120.0);
 }
 
+TEST(Agent, DrivesALeftTurnThroughTheJunction) {
+  const RoadNetwork net = testing::four_way();
+  VehicleState init;
+  init.id = VehicleId{0};
+  init.pose = Pose2{1.6, -25, kPi / 2};
+  init.speed_mps = 6.0;
+  AgentParams ap;
+  ap.planner.speed.target_speed_mps = 8.0;
+  auto agent = *Agent::create(net, {"S_in_0", "W_out_0"}, init, ap);
+  const ReferencePath ref = *ReferencePath::from_lanes(net, {"S_in_0", "W_out_0"});
+  double worst_lateral = 0;
+  for (int tick = 0; tick < 5 * 100; ++tick) {  // 10 s
+    if (tick % 5 == 0) agent.plan(Time::from_ms(20 * tick), {}, {});
+    agent.step(Time::from_ms(20));
+    // Distance to the route's centre line (arms and the 8 m left-turn arc).
+    worst_lateral = std::max(worst_lateral, std::abs(ref.project(agent.state().pose.position()).d_m));
+  }
+  EXPECT_LT(agent.state().pose.x_m, -15.0);                 // well into the western arm
+  EXPECT_NEAR(agent.state().pose.y_m, 1.6, 0.3);            // in its westbound lane
+  EXPECT_NEAR(std::abs(agent.state().pose.heading_rad), kPi, 0.05);
+  // Known weakness: the search cuts the corner inside the junction box (measured 2.85 m off the
+  // route centre line); bound: never more than one lane width off it.
+  EXPECT_LT(worst_lateral, testing::kLaneWidth);
+}
+
 TEST(Agent, RouteErrorsNameTheLane) {
   const RoadNetwork net = two_lane_road(200);
   auto a = Agent::create(net, {"nope_0"}, VehicleState{}, AgentParams{});

@@ -66,6 +66,10 @@ inline RoadNetwork four_way() {
     net.lanes.push_back(make_lane(":J_" + a + "_l_0", left, true));
     net.lanes.push_back(make_lane(":J_" + a + "_r_0", right, true));
   }
+  Junction j;
+  j.id = "J";
+  j.outline = {{-6.4, -6.4}, {6.4, -6.4}, {6.4, 6.4}, {-6.4, 6.4}};
+  net.junctions.push_back(j);
   net.min_xy = {-30, -30};
   net.max_xy = {30, 30};
   return net;

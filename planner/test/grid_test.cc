@@ -116,15 +116,14 @@ TEST(ReferencePath, InsertsJunctionLaneAndProjects) {
 TEST(DrivableGrid, JunctionLanesGiveTurningDirections) {
   const RoadNetwork net = testing::four_way();
   const DrivableGrid g = *DrivableGrid::from_network(net, {-30, -30}, {30, 30}, 0.5);
-  // Inside the junction at (1, -1) the eastbound and northbound straight lanes overlap: both directions
-  // are "with"; southbound is oncoming; a 45 degree heading is within 50 deg of both.
+  // Inside the junction outline every direction is drivable; lanes still overlap there.
   const int c = g.cell_of({1.0, -1.0});
   ASSERT_GE(c, 0);
   EXPECT_GE(g.lane_count(c), 2);
-  EXPECT_EQ(g.travel(c, 0.0, 0.9), Travel::kWith);
-  EXPECT_EQ(g.travel(c, kPi / 2, 0.9), Travel::kWith);
-  EXPECT_EQ(g.travel(c, kPi / 4, 0.9), Travel::kWith);
-  EXPECT_EQ(g.travel(c, -kPi / 2, 0.9), Travel::kOncoming);
+  for (const double h : {0.0, kPi / 4, kPi / 2, kPi, -kPi / 2}) EXPECT_EQ(g.travel(c, h, 0.9), Travel::kWith) << h;
+  // Just outside it, on the southern arm's northbound lane, southbound is oncoming.
+  EXPECT_EQ(g.travel(g.cell_of({1.6, -7.0}), -kPi / 2, 0.9), Travel::kOncoming);
+  EXPECT_FALSE(g.drivable(g.cell_of({-7.0, -7.0})));  // the corner outside the box and the lanes
   // On the southern arm (x = 1.6 northbound only) eastbound is across the road.
   EXPECT_EQ(g.travel(g.cell_of({1.6, -20.0}), 0.0, 0.9), Travel::kNone);
 }
