@@ -58,6 +58,22 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("deadlock_s", 5.0, 0.0, 600.0, "ego and collider both stopped this long without progress = deadlock", true),
       boolean("background", false, "add the scenario's background stream"),
       dbl("background_veh_per_h", 600.0, 0.0, 20000.0, "background stream flow"),
+      // Perception (modes single, autocast, oracle).
+      choice("lidar.model", "HDL-64E", {"HDL-64E", "HDL-32E", "VLP-32C", "VLP-16"}, "LiDAR on every sensing vehicle"),
+      dbl("lidar.azimuth_deg", 0.4, 0.0, 10.0, "azimuth step between firings (0 = the model's datasheet figure)"),
+      dbl("lidar.range_m", 100.0, 0.0, 500.0, "LiDAR max range", true),
+      dbl("perception.cell_m", 0.4, 0.05, 2.0, "BEV occupancy cell"),
+      // V2X (mode autocast). Every one is a sweep axis for channel studies.
+      dbl("radio.rate_mbps", 7.2, 0.0, 1000.0, "data-plane PHY rate B (AutoCast: LTE-Direct QPSK 10 MHz ~7.2 Mbps)", true),
+      integer("radio.frames", 4, 1, 100, "PHY frames per 100 ms decision interval"),
+      dbl("radio.tx_power_dbm", 23.0, -30.0, 40.0, "transmit power (channel.md default 23 dBm)"),
+      choice("radio.pathloss", "tr37885-urban", {"tr37885-highway", "tr37885-urban", "tr36885-b1", "freespace"}, "path-loss model"),
+      choice("radio.link_state", "geometry", {"geometry", "probability", "los"}, "LOS/NLOSv/NLOS from the scene's geometry, the 3GPP probabilities, or always LOS"),
+      boolean("radio.shadowing", true, "correlated log-normal shadowing"),
+      boolean("radio.fading", false, "Rayleigh fading per packet"),
+      integer("radio.mcs", 7, 0, 28, "LTE-V2X MCS of the PER curve (table has 4, 5, 7, 9, 11)"),
+      dbl("radio.domain_radius_m", 150.0, 0.0, 5000.0, "RSU scheduling domain radius R/2 (plus the speed-limit guard band)", true),
+      choice("rsu", "auto", {"auto", "junction", "cluster_head"}, "where the scheduler runs: the junction's RSU, or the ego as cluster head; auto = junction when there is one near the conflict point"),
   };
   return schema;
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "sim/actor_plan.h"
+#include "sim/cooperation.h"
 #include "sim/core/rng.h"
 #include "sim/sumo_traffic.h"
 
@@ -115,6 +116,11 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   r->step_ = opt.step;
   r->end_ = Time::from_seconds(sc.params.get_double("timeout_s"));
   r->done_.assign(r->plan_.actors.size(), false);
+  if (out.record.mode != "none") {
+    auto coop = Cooperation::create(sc, r->network_, r->plan_);
+    if (!coop) return coop.error();
+    r->coop_ = std::move(*coop);
+  }
   return r;
 }
 
@@ -126,12 +132,31 @@ Status ScenarioRun::step() {
     if (auto st = traffic.add_background(name, sc_.background.vtype, sc_.background.edges); !st) return st;
     next_background_s_ += background_rng_->exponential(background_rate_per_s_);
   }
-  // Mode none: every actor follows its scripted path at its scripted speed and never reacts.
+  // Driven actors (modes single, autocast, oracle) follow their controllers; the rest follow their
+  // scripted paths at their scripted speeds and never react (mode none: everyone).
+  commands_.clear();
+  if (coop_) coop_->commands(step_, commands_);
   bool moving_left = false;
   bool both_clear = true;  // ego and collider both 20 m past the conflict point: nothing more can happen
   for (std::size_t k = 0; k < plan_.actors.size(); ++k) {
     const ActorPlan& a = plan_.actors[k];
     if (done_[k]) continue;
+    const ActorCommand* cmd = nullptr;
+    for (const auto& c : commands_)
+      if (c.actor == k) cmd = &c;
+    if (cmd) {
+      traffic.place_actor(a.id, cmd->pose, cmd->speed_mps);
+      const double s = a.path.project(cmd->pose.position());
+      if (s < a.path.length_m() - 1.0) moving_left = true;
+      if (a.conflict_s_m >= 0 && s < a.conflict_s_m + 20.0) both_clear = false;
+      continue;
+    }
+    if (coop_ && coop_->drives(k)) {  // before its first plan: where the script puts it
+      moving_left = true;
+      both_clear = false;
+      traffic.place_actor(a.id, a.path.pose_at(a.start_s_m + a.speed_mps * next_s), a.speed_mps);
+      continue;
+    }
     const double s = a.start_s_m + a.speed_mps * next_s;
     if (s >= a.path.length_m()) {
       done_[k] = true;
@@ -144,17 +169,22 @@ Status ScenarioRun::step() {
   }
   if (auto st = traffic.step(); !st) return st;
   metrics_->observe(traffic.world());
+  if (coop_)
+    if (auto st = coop_->after_step(traffic.world()); !st) return st;
   ++out_.traffic_steps;
   out_.max_vehicles = std::max(out_.max_vehicles, traffic.vehicle_count());
   // The outcome is settled one second after a crash, or once no scripted actor is still moving.
   if (metrics_->crashed() && !stop_at_) stop_at_ = traffic.now() + Time::from_seconds(1.0);
-  if ((stop_at_ && traffic.now() >= *stop_at_) || !moving_left || both_clear || traffic.now() >= end_) finished_ = true;
+  if ((stop_at_ && traffic.now() >= *stop_at_) || !moving_left || both_clear || metrics_->deadlocked() ||
+      traffic.now() >= end_)
+    finished_ = true;
   return ok_status();
 }
 
 RunOutput ScenarioRun::finish() {
   out_.result = metrics_->result();
   out_.series = metrics_->series();
+  if (coop_) coop_->fill(out_.result, out_.schedules, out_.deliveries);
   out_.record.sim_s = traffic_->now().seconds();
   out_.record.wall_s = wall_now_s() - wall_start_s_;
   return std::move(out_);

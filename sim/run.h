@@ -35,6 +35,8 @@ std::string run_id(const scenarios::Scenario& sc);
 std::string program_version();
 
 class SumoTraffic;
+class Cooperation;
+struct ActorCommand;
 
 // A scenario run stepped from outside: tools and tests that need the world at some moment (the
 // LiDAR view, the red-light occlusion test) step it themselves; run_scenario steps it to the end.
@@ -59,10 +61,12 @@ class ScenarioRun {
   RoadNetwork network_;
   ScenarioPlan plan_;
   std::unique_ptr<results::Metrics> metrics_;
+  std::unique_ptr<Cooperation> coop_;  // modes single, autocast, oracle
   RunOutput out_;
   Time step_{};
   Time end_{};
   std::vector<bool> done_;
+  std::vector<ActorCommand> commands_;
   std::optional<Time> stop_at_;
   bool finished_ = false;
   std::optional<RngStream> background_rng_;

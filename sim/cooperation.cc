@@ -1,0 +1,508 @@
+#include "sim/cooperation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "perception/fusion.h"
+#include "perception/lidar.h"
+#include "perception/objects.h"
+#include "perception/scene.h"
+#include "perception/spatial.h"
+#include "perception/tracking.h"
+#include "planner/agent.h"
+#include "radio_models/medium.h"
+#include "radio_models/per.h"
+#include "radio_models/tdma_mac.h"
+#include "scheduler/algorithms.h"
+#include "scheduler/problem.h"
+#include "sim/core/event_queue.h"
+#include "sim/core/rng.h"
+
+namespace autocast::sim {
+namespace {
+
+constexpr Time kInterval = Time::from_ms(100);  // AutoCast decision interval T_d
+constexpr Time kInboxLifetime = Time::from_ms(500);
+constexpr int kControlBytes = 300;               // trajectory (compressed waypoints) + object map
+
+enum class Mode { kSingle, kAutocast, kOracle };
+
+struct Sensor {
+  std::size_t actor = 0;
+  VehicleId id;
+  std::string name;
+  perception::Lidar lidar;
+  perception::TrackerState tracker;
+  std::vector<perception::Track> tracks;
+  perception::PointCloud cloud;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  VehicleState state;
+  bool present = false;
+  // Control plane: what this vehicle last heard of every other vehicle's trajectory (index = sensor).
+  std::vector<std::optional<Trajectory>> heard;
+  // Data plane: received objects keyed by (sender, sender's track id).
+  std::map<std::pair<int, int>, perception::SharedObject> inbox;
+};
+
+struct AgentSlot {
+  std::size_t actor = 0;
+  std::size_t sensor = 0;  // its own sensor
+  planner::Agent agent;
+};
+
+// One object-map entry as the RSU last received it.
+struct MapEntry {
+  int owner = 0;                 // sensor index
+  int track = 0;                 // the owner's track id
+  std::int64_t bytes = 0;
+  std::vector<std::pair<int, double>> rewards;  // (receiver sensor, y = (1 - v) * r)
+};
+
+}  // namespace
+
+struct Cooperation::Impl {
+  Mode mode = Mode::kSingle;
+  std::string algorithm = "greedy";
+  std::uint64_t seed = 1;
+  const ScenarioPlan* plan = nullptr;
+  std::unique_ptr<perception::Scene> scene;
+  std::unique_ptr<perception::DrivableMap> map;
+  std::unique_ptr<perception::ObjectExtractor> extractor;
+  perception::Tracker tracker;
+  std::vector<Sensor> sensors;
+  std::vector<AgentSlot> agents;
+  std::optional<std::size_t> ego_agent;
+  std::size_t ego_sensor = 0, collider_sensor = 0;
+  double lidar_range_m = 100.0;
+  // Radio.
+  std::unique_ptr<radio::Medium> medium;
+  std::optional<radio::PerModel> per;
+  double rate_bps = 7.2e6;
+  int frames = 4;
+  double tx_power_dbm = 23.0;
+  double domain_radius_m = 150.0;
+  Eigen::Vector2d rsu{0, 0};
+  bool rsu_is_ego = false;
+  RngStream control_rng{1};
+  std::map<int, std::vector<MapEntry>> rsu_maps;  // last object map the RSU got from each sensor
+  // Logs.
+  std::vector<results::ScheduleRow> schedule_rows;
+  std::vector<results::DeliveryRow> delivery_rows;
+  Time last_decision{-1};
+
+  int rsu_node() const { return static_cast<int>(sensors.size()); }
+  double delivery_probability(int tx, int rx) const;
+  Status sense(const WorldSnapshot& world);
+  Trajectory trajectory_of(std::size_t sensor, Time now) const;
+  void control_plane(Time now, std::vector<std::vector<MapEntry>>& maps);
+  Status data_plane(Time now, const std::vector<std::vector<MapEntry>>& maps, CooperationStats& stats);
+  void oracle(Time now);
+  void plan_agents(Time now, CooperationStats& stats);
+};
+
+Cooperation::Cooperation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Cooperation::~Cooperation() = default;
+
+Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scenario& sc, const RoadNetwork& net,
+                                                           const ScenarioPlan& plan) {
+  auto impl = std::make_unique<Impl>();
+  Impl& m = *impl;
+  const auto& p = sc.params;
+  const std::string mode = p.get_string("mode");
+  m.mode = mode == "autocast" ? Mode::kAutocast : mode == "oracle" ? Mode::kOracle : Mode::kSingle;
+  m.algorithm = p.get_string("scheduler");
+  m.seed = static_cast<std::uint64_t>(p.get_int("seed"));
+  m.plan = &plan;
+  m.control_rng = RngStream(m.seed, "control_plane");
+
+  auto scene = perception::Scene::build(net);
+  if (!scene) return scene.error();
+  m.scene = std::move(*scene);
+  auto dmap = perception::DrivableMap::build(net, 0.25, 0.5);
+  if (!dmap) return dmap.error();
+  m.map = std::make_unique<perception::DrivableMap>(std::move(*dmap));
+  perception::ExtractionConfig ex;
+  ex.cell_m = p.get_double("perception.cell_m");
+  m.extractor = std::make_unique<perception::ObjectExtractor>(m.map.get(), ex);
+
+  perception::LidarConfig lc;
+  lc.model = p.get_string("lidar.model");
+  lc.azimuth_resolution_deg = p.get_double("lidar.azimuth_deg");
+  lc.max_range_m = p.get_double("lidar.range_m");
+  m.lidar_range_m = lc.max_range_m;
+  for (std::size_t k = 0; k < plan.actors.size(); ++k) {
+    const ActorPlan& a = plan.actors[k];
+    auto lidar = perception::Lidar::create(lc, m.seed, VehicleId{static_cast<int>(k)});
+    if (!lidar) return lidar.error();
+    Sensor s{k, VehicleId{static_cast<int>(k)}, a.id, std::move(*lidar), {}, {}, {}, Eigen::Isometry3d::Identity(), {}, false,
+             std::vector<std::optional<Trajectory>>(plan.actors.size()), {}};
+    if (a.id == "ego") m.ego_sensor = m.sensors.size();
+    if (a.id == "collider") m.collider_sensor = m.sensors.size();
+    m.sensors.push_back(std::move(s));
+  }
+
+  // Ego and collider plan and drive; parked actors stay put.
+  for (std::size_t k = 0; k < plan.actors.size(); ++k) {
+    const ActorPlan& a = plan.actors[k];
+    if (a.speed_mps <= 0) continue;
+    const scenarios::ActorSpec* spec = sc.find_actor(a.id);
+    const scenarios::VTypeSpec* vt = sc.find_vtype(a.vtype);
+    VehicleState init;
+    init.id = VehicleId{static_cast<int>(k)};
+    init.name = a.id;
+    init.role = a.role;
+    init.vtype = a.vtype;
+    init.length_m = vt->length_m;
+    init.width_m = vt->width_m;
+    init.height_m = vt->height_m;
+    init.pose = a.path.pose_at(a.start_s_m);
+    init.speed_mps = a.speed_mps;
+    planner::AgentParams ap;
+    ap.avoid = spec->avoid;
+    ap.planner.speed.target_speed_mps = a.speed_mps;
+    // Past the scenario lanes' end the route is done: the planner stops there.
+    auto agent = planner::Agent::create(net, spec->lanes, init, ap);
+    if (!agent) return Error{sc.file.string() + ": actor " + a.id + ": planner: " + agent.error().message};
+    if (a.id == "ego") {
+      agent->set_collider(VehicleId{static_cast<int>(m.collider_sensor)});
+      m.ego_agent = m.agents.size();
+    }
+    m.agents.push_back(AgentSlot{k, k, std::move(*agent)});
+  }
+
+  // Radio: one node per sensing vehicle, plus the RSU.
+  radio::MediumConfig mc;
+  auto model = radio::parse_pathloss_model(p.get_string("radio.pathloss"));
+  if (!model) return model.error();
+  mc.model = *model;
+  const std::string ls = p.get_string("radio.link_state");
+  mc.state_source = ls == "geometry" ? radio::LinkStateSource::kGeometry
+                    : ls == "probability" ? radio::LinkStateSource::kProbability
+                                          : radio::LinkStateSource::kAlwaysLos;
+  mc.environment = mc.model == radio::PathLossModel::kTr37885Highway ? radio::LosEnvironment::kHighway : radio::LosEnvironment::kUrban;
+  mc.shadowing = p.get_bool("radio.shadowing");
+  mc.rayleigh_fading = p.get_bool("radio.fading");
+  mc.seed = m.seed;
+  m.medium = std::make_unique<radio::Medium>(static_cast<int>(m.sensors.size()) + 1, mc);
+  auto per = radio::PerModel::logistic(radio::RadioTech::kLteV2x, static_cast<int>(p.get_int("radio.mcs")));
+  if (!per) return Error{"--set radio.mcs = " + std::to_string(p.get_int("radio.mcs")) + ": " + per.error().message};
+  m.per = *per;
+  m.rate_bps = p.get_double("radio.rate_mbps") * 1e6;
+  m.frames = static_cast<int>(p.get_int("radio.frames"));
+  m.tx_power_dbm = p.get_double("radio.tx_power_dbm");
+  m.domain_radius_m = p.get_double("radio.domain_radius_m");
+
+  // The RSU: at the junction nearest the conflict point, or the ego as cluster head.
+  const std::string rsu = p.get_string("rsu");
+  const Junction* nearest = nullptr;
+  double best = 1e300;
+  for (const auto& j : net.junctions) {
+    if (j.id.empty() || j.id[0] == ':' || j.outline.size() < 3) continue;
+    const double d = (j.center - plan.conflict_point).norm();
+    if (d < best) { best = d; nearest = &j; }
+  }
+  const bool junction_ok = nearest && best < 60.0;
+  if (rsu == "junction" && !junction_ok) return Error{"--set rsu = junction: no junction within 60 m of the conflict point"};
+  m.rsu_is_ego = rsu == "cluster_head" || (rsu == "auto" && !junction_ok);
+  if (!m.rsu_is_ego) m.rsu = nearest->center;
+  return std::unique_ptr<Cooperation>(new Cooperation(std::move(impl)));
+}
+
+bool Cooperation::drives(std::size_t actor) const {
+  for (const auto& a : impl_->agents)
+    if (a.actor == actor) return true;
+  return false;
+}
+
+void Cooperation::commands(Time dt, std::vector<ActorCommand>& out) {
+  if (impl_->last_decision.ns < 0) return;  // nothing planned yet: the first step follows the script
+  for (auto& a : impl_->agents) {
+    const planner::ControlCommand c = a.agent.step(dt);
+    out.push_back({a.actor, c.pose, c.speed_mps});
+  }
+}
+
+double Cooperation::Impl::delivery_probability(int tx, int rx) const {
+  const double signal = medium->rx_power_dbm(tx, rx, tx_power_dbm);
+  const double sinr = radio::sinr_db(signal, 0.0, medium->noise_dbm(10e6));  // TDMA: one sender at a time
+  return 1.0 - per->per(sinr);
+}
+
+Status Cooperation::Impl::sense(const WorldSnapshot& world) {
+  if (auto st = scene->update(world); !st) return st;
+  std::vector<Eigen::Vector3d> antennas;
+  for (auto& s : sensors) {
+    const VehicleState* v = world.find(s.id);
+    s.present = v != nullptr;
+    if (!v) {
+      antennas.emplace_back(1e6, 1e6, 0);  // gone: far away, never heard
+      continue;
+    }
+    s.state = *v;
+    s.lidar.scan(*scene, *v, world.time, s.cloud);
+    s.pose = s.cloud.sensor_pose;
+    const auto objects = extractor->extract(s.cloud);
+    s.tracks = tracker.update(s.tracker, objects, world.time);
+    antennas.push_back(s.pose.translation());
+  }
+  antennas.emplace_back(rsu_is_ego ? antennas[ego_sensor] : Eigen::Vector3d(rsu.x(), rsu.y(), 5.0));
+  medium->update_links(antennas, scene.get());
+  return ok_status();
+}
+
+Trajectory Cooperation::Impl::trajectory_of(std::size_t k, Time now) const {
+  for (const auto& a : agents)
+    if (a.sensor == k && !a.agent.trajectory().empty()) return a.agent.trajectory();
+  // A parked vehicle's trajectory: where it is, held for the relevance horizon.
+  Trajectory t;
+  const Pose2 p = sensors[k].state.pose;
+  t.waypoints = {{p, now, 0.0}, {p, now + Time::from_seconds(5.0), 0.0}};
+  return t;
+}
+
+void Cooperation::Impl::control_plane(Time now, std::vector<std::vector<MapEntry>>& maps) {
+  const int n = static_cast<int>(sensors.size());
+  // Trajectories first: each vehicle hears the others' broadcasts, or keeps the last one it heard.
+  for (int i = 0; i < n; ++i) {
+    if (!sensors[i].present) continue;
+    for (int j = 0; j < n; ++j) {
+      if (i == j || !sensors[j].present) continue;
+      if (control_rng.bernoulli(delivery_probability(j, i))) sensors[i].heard[j] = trajectory_of(j, now);
+    }
+  }
+  // Object maps: v(i,k),j by shadow casting against what i knows, r(i,k),j from j's trajectory.
+  maps.assign(n, {});
+  for (int i = 0; i < n; ++i) {
+    const Sensor& si = sensors[i];
+    if (!si.present) continue;
+    std::vector<perception::KnownBox> known;
+    for (const auto& t : si.tracks) known.push_back({t.box, 2.0});
+    known.push_back({si.state.box(), si.state.height_m});
+    for (std::size_t k = 0; k < si.tracks.size(); ++k) {
+      const perception::Track& tr = si.tracks[k];
+      MapEntry e{i, tr.id.value, tr.payload_bytes, {}};
+      for (int j = 0; j < n; ++j) {
+        if (j == i || !si.heard[j]) continue;
+        if (tr.truth_vehicle == sensors[j].id) continue;  // j itself: it needs no picture of itself
+        const Trajectory& tj = *si.heard[j];
+        perception::ViewerSensor viewer{tj.at(now).position(), 2.0, lidar_range_m};
+        const bool v = perception::visible(known, k, viewer);
+        const auto r = perception::relevance(tj, sensors[j].state.length_m, sensors[j].state.width_m, tr, now);
+        const double y = (v ? 0.0 : 1.0) * (r.can_collide ? 1.0 : 0.0);
+        if (y > 0) e.rewards.emplace_back(j, y);
+      }
+      maps[i].push_back(std::move(e));
+    }
+  }
+}
+
+Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<MapEntry>>& maps, CooperationStats& stats) {
+  const int n = static_cast<int>(sensors.size());
+  const Eigen::Vector2d rsu_pos = rsu_is_ego ? sensors[ego_sensor].state.pose.position() : rsu;
+  // The RSU hears object maps over the lossy channel; for a lost one it reuses the last it heard.
+  for (int i = 0; i < n; ++i) {
+    if (!sensors[i].present) {
+      rsu_maps.erase(i);
+      continue;
+    }
+    const bool own = rsu_is_ego && i == static_cast<int>(ego_sensor);
+    if (own || control_rng.bernoulli(delivery_probability(i, rsu_node()))) rsu_maps[i] = maps[i];
+  }
+  // Scheduling domain: within R/2 of the RSU plus the guard band (speed limit x T_d, 40 mph -> 1.8 m).
+  const double guard_m = 17.9 * kInterval.seconds();
+  std::vector<int> domain;  // sensor indices
+  for (int i = 0; i < n; ++i)
+    if (sensors[i].present && (sensors[i].state.pose.position() - rsu_pos).norm() <= domain_radius_m + guard_m) domain.push_back(i);
+  std::vector<int> slot(n, -1);
+  for (std::size_t d = 0; d < domain.size(); ++d) slot[domain[d]] = static_cast<int>(d);
+
+  scheduler::SchedulingProblem problem;
+  for (int i : domain) problem.vehicles.push_back(sensors[i].id);
+  std::vector<const MapEntry*> entries;
+  for (int i : domain) {
+    auto it = rsu_maps.find(i);
+    if (it == rsu_maps.end()) continue;
+    for (const MapEntry& e : it->second) {
+      scheduler::SchedObject o;
+      o.owner = slot[i];
+      o.id = ObjectId{e.track};
+      o.size_bytes = std::max<std::int64_t>(e.bytes, 1);
+      for (const auto& [j, y] : e.rewards)
+        if (slot[j] >= 0) o.interests.push_back({slot[j], y});
+      std::sort(o.interests.begin(), o.interests.end(), [](const auto& a, const auto& b) { return a.receiver < b.receiver; });
+      if (o.interests.empty()) continue;
+      problem.objects.push_back(std::move(o));
+      entries.push_back(&e);
+    }
+  }
+  const int c = static_cast<int>(domain.size());
+  problem.p.assign(static_cast<std::size_t>(c) * c, 0.0);
+  for (int a = 0; a < c; ++a)
+    for (int b = 0; b < c; ++b) problem.p[a * c + b] = a == b ? 1.0 : delivery_probability(domain[a], domain[b]);
+  auto frames = scheduler::make_frames(rate_bps, kInterval, frames);
+  if (!frames) return frames.error();
+  problem.frames = *frames;
+  if (problem.objects.empty()) return ok_status();
+  auto alg = scheduler::parse_algorithm(algorithm);
+  if (!alg) return alg.error();
+  scheduler::SchedulerOptions opt;
+  opt.seed = seed ^ static_cast<std::uint64_t>(now.ns);
+  auto schedule = scheduler::run_scheduler(*alg, problem, opt);
+  if (!schedule) return schedule.error();
+
+  // The schedule goes out over the lossy channel: a vehicle that misses it does not transmit.
+  std::vector<bool> has_schedule(n, false);
+  for (int i : domain) {
+    const bool own = rsu_is_ego && i == static_cast<int>(ego_sensor);
+    has_schedule[i] = own || control_rng.bernoulli(delivery_probability(rsu_node(), i));
+  }
+  // Central TDMA: frame by frame, scheduled objects back to back.
+  radio::TdmaSchedule tdma;
+  tdma.interval = kInterval;
+  std::vector<std::pair<int, int>> packet_object;  // packet id -> (frame, problem object)
+  Time frame_start{};
+  for (std::size_t f = 0; f < schedule->frames.size(); ++f) {
+    Time offset = frame_start;
+    for (const auto& tx : schedule->frames[f]) {
+      const auto& obj = problem.objects[tx.object];
+      const Time dur = radio::tdma_slot_duration(static_cast<int>(obj.size_bytes), rate_bps);
+      results::ScheduleRow row;
+      row.t_s = now.seconds();
+      row.frame = static_cast<int>(f);
+      row.sender = sensors[domain[obj.owner]].name;
+      row.object = obj.id.value;
+      for (const auto& in : obj.interests) {
+        row.receivers.push_back(sensors[domain[in.receiver]].name);
+        row.reward += in.reward;
+      }
+      schedule_rows.push_back(row);
+      stats.scheduled_reward += row.reward;
+      stats.intended += static_cast<long long>(obj.interests.size());
+      if (has_schedule[domain[obj.owner]] && offset + dur <= kInterval) {
+        tdma.slots.push_back({domain[obj.owner], offset, dur, static_cast<int>(obj.size_bytes),
+                              static_cast<std::int64_t>(packet_object.size())});
+        packet_object.emplace_back(static_cast<int>(f), tx.object);
+      }
+      offset = offset + dur;
+    }
+    frame_start = frame_start + problem.frames[f].duration;
+  }
+  EventQueue q;
+  std::vector<radio::RxOutcome> outcomes;
+  radio::TdmaParams tp;
+  tp.tx_power_dbm = tx_power_dbm;
+  tp.rate_bps = rate_bps;
+  radio::TdmaMac mac(*medium, q, tp, *per, [&](const radio::RxOutcome& o) { outcomes.push_back(o); });
+  // The MAC's clock starts at 0 for each interval: it only orders the transmissions of this one.
+  if (auto st = mac.execute(tdma, Time{}); !st) return st;
+  q.run_until(kInterval);
+  for (const auto& o : outcomes) {
+    if (o.receiver >= n || o.packet_id < 0) continue;
+    const auto [frame, oi] = packet_object[static_cast<std::size_t>(o.packet_id)];
+    const auto& obj = problem.objects[oi];
+    double y = 0;
+    for (const auto& in : obj.interests)
+      if (domain[in.receiver] == o.receiver) y = in.reward;
+    if (y <= 0) continue;  // log the receivers the object was scheduled for
+    const int sender = domain[obj.owner];
+    results::DeliveryRow d;
+    d.t_s = now.seconds();
+    d.sender = sensors[sender].name;
+    d.receiver = sensors[o.receiver].name;
+    d.object = obj.id.value;
+    d.bytes = obj.size_bytes;
+    d.delivered = o.delivered;
+    if (o.delivered) {
+      d.latency_ms = o.end.seconds() * 1e3;
+      stats.delivered += 1;
+      stats.delivered_reward += y;
+      stats.latency_ms_sum += *d.latency_ms;
+      // The receiver gets the sender's current cloud of that track, in the sender's frame.
+      for (const auto& tr : sensors[sender].tracks)
+        if (tr.id.value == obj.id.value)
+          sensors[o.receiver].inbox[{sender, tr.id.value}] =
+              perception::make_shared(tr, sensors[sender].id, sensors[sender].pose, now);
+    }
+    delivery_rows.push_back(std::move(d));
+  }
+  return ok_status();
+}
+
+void Cooperation::Impl::oracle(Time now) {
+  // Every object relevant to the ego, from every other vehicle, delivered at once.
+  Sensor& ego = sensors[ego_sensor];
+  const Trajectory te = trajectory_of(ego_sensor, now);
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    if (i == ego_sensor || !sensors[i].present) continue;
+    for (const auto& tr : sensors[i].tracks) {
+      if (tr.truth_vehicle == ego.id) continue;
+      if (!perception::relevance(te, ego.state.length_m, ego.state.width_m, tr, now).can_collide) continue;
+      ego.inbox[{static_cast<int>(i), tr.id.value}] = perception::make_shared(tr, sensors[i].id, sensors[i].pose, now);
+    }
+  }
+}
+
+void Cooperation::Impl::plan_agents(Time now, CooperationStats& stats) {
+  for (auto& a : agents) {
+    Sensor& s = sensors[a.sensor];
+    std::vector<perception::Track> tracks = s.tracks;
+    if (ego_agent && &a == &agents[*ego_agent] && mode != Mode::kSingle) {
+      std::erase_if(s.inbox, [&](const auto& kv) { return now - kv.second.capture_time > kInboxLifetime; });
+      std::vector<perception::SharedObject> received;
+      for (const auto& [key, obj] : s.inbox) received.push_back(obj);
+      auto fused = perception::fuse(s.tracks, received, s.pose, now);
+      tracks = std::move(fused.tracks);
+      for (const auto& t : tracks)
+        if (t.shared) {
+          ++stats.fused;
+          stats.staleness_ms_sum += t.age.seconds() * 1e3;
+        }
+    }
+    a.agent.plan(now, tracks, {});
+  }
+}
+
+Status Cooperation::after_step(const WorldSnapshot& world) {
+  Impl& m = *impl_;
+  if (m.ego_agent) {
+    const VehicleState* c = world.find(VehicleId{static_cast<int>(m.collider_sensor)});
+    if (c) m.agents[*m.ego_agent].agent.observe_collider(world.time, *c);
+  }
+  if (world.time.ns % kInterval.ns != 0 && m.last_decision.ns >= 0) return ok_status();
+  m.last_decision = world.time;
+  if (auto st = m.sense(world); !st) return st;
+  if (m.mode == Mode::kAutocast) {
+    std::vector<std::vector<MapEntry>> maps;
+    m.control_plane(world.time, maps);
+    if (auto st = m.data_plane(world.time, maps, stats_); !st) return st;
+  } else if (m.mode == Mode::kOracle) {
+    m.oracle(world.time);
+  }
+  m.plan_agents(world.time, stats_);
+  return ok_status();
+}
+
+void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>& schedules,
+                       std::vector<results::DeliveryRow>& deliveries) const {
+  const Impl& m = *impl_;
+  if (m.ego_agent) {
+    const planner::AgentRecord& rec = m.agents[*m.ego_agent].agent.record();
+    r.reaction_time_s = rec.reaction_time_s();
+    if (rec.first_aware_own) r.aware_own_s = rec.first_aware_own->seconds();
+    if (rec.first_aware_shared) r.aware_shared_s = rec.first_aware_shared->seconds();
+    if (r.aware_own_s || r.aware_shared_s) {
+      const double own = r.aware_own_s.value_or(1e300), shared = r.aware_shared_s.value_or(1e300);
+      r.awareness_source = own <= shared ? results::AwarenessSource::kOwn : results::AwarenessSource::kShared;
+    }
+  }
+  if (m.mode == Mode::kAutocast) {
+    if (stats_.scheduled_reward > 0) r.reward_ratio = stats_.delivered_reward / stats_.scheduled_reward;
+    if (stats_.intended > 0) r.object_loss_rate = 1.0 - static_cast<double>(stats_.delivered) / static_cast<double>(stats_.intended);
+    if (stats_.delivered > 0) r.scheduled_latency_ms = stats_.latency_ms_sum / static_cast<double>(stats_.delivered);
+  }
+  if (stats_.fused > 0) r.staleness_ms = stats_.staleness_ms_sum / static_cast<double>(stats_.fused);
+  schedules = m.schedule_rows;
+  deliveries = m.delivery_rows;
+}
+
+}  // namespace autocast::sim
