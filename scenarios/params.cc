@@ -62,7 +62,9 @@ const std::vector<ParamSpec>& param_schema() {
       choice("lidar.model", "HDL-64E", {"HDL-64E", "HDL-32E", "VLP-32C", "VLP-16"}, "LiDAR on every sensing vehicle"),
       dbl("lidar.azimuth_deg", 0.4, 0.0, 10.0, "azimuth step between firings (0 = the model's datasheet figure)"),
       dbl("lidar.range_m", 100.0, 0.0, 500.0, "LiDAR max range", true),
+      dbl("lidar.mount_m", 0.5, 0.0, 5.0, "sensor height above the roof (AutoCast's CARLA set-up: 0.5 m)"),
       dbl("perception.cell_m", 0.4, 0.05, 2.0, "BEV occupancy cell"),
+      dbl("relevance_horizon_s", 8.0, 0.0, 60.0, "how far ahead r(i,k),j extrapolates trajectories", true),
       // V2X (mode autocast). Every one is a sweep axis for channel studies.
       dbl("radio.rate_mbps", 7.2, 0.0, 1000.0, "data-plane PHY rate B (AutoCast: LTE-Direct QPSK 10 MHz ~7.2 Mbps)", true),
       integer("radio.frames", 4, 1, 100, "PHY frames per 100 ms decision interval"),

@@ -1,7 +1,10 @@
 #include "sim/cooperation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "perception/fusion.h"
 #include "perception/lidar.h"
@@ -10,6 +13,7 @@
 #include "perception/spatial.h"
 #include "perception/tracking.h"
 #include "planner/agent.h"
+#include "radio_models/link_budget.h"
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
 #include "radio_models/tdma_mac.h"
@@ -58,6 +62,29 @@ struct MapEntry {
   std::vector<std::pair<int, double>> rewards;  // (receiver sensor, y = (1 - v) * r)
 };
 
+// v(i,k),j by the chapter's ray test: i traces rays from j's sensor to k and k is invisible to j when
+// every ray is blocked by some other object i knows. Rays go to k's four corners and its centre; one
+// blocker per ray suffices, so a truck that i sees as two fragments still hides what is behind it
+// (perception::visible requires a single box to shadow k whole). Boxes containing j's sensor are j.
+bool visible_to(const std::vector<perception::KnownBox>& known, std::size_t k, const Eigen::Vector2d& viewer,
+                double range_m) {
+  const OrientedBox2& target = known[k].box;
+  const auto corners = target.corners();
+  double nearest = (target.center - viewer).norm();
+  for (const auto& c : corners) nearest = std::min(nearest, (c - viewer).norm());
+  if (nearest > range_m) return false;
+  std::array<Eigen::Vector2d, 5> aims = {corners[0], corners[1], corners[2], corners[3], target.center};
+  for (const auto& aim : aims) {
+    bool blocked = false;
+    for (std::size_t o = 0; o < known.size() && !blocked; ++o) {
+      if (o == k || known[o].box.contains(viewer)) continue;
+      blocked = perception::segment_hits_box(viewer, aim, known[o].box);
+    }
+    if (!blocked) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 struct Cooperation::Impl {
@@ -74,6 +101,7 @@ struct Cooperation::Impl {
   std::optional<std::size_t> ego_agent;
   std::size_t ego_sensor = 0, collider_sensor = 0;
   double lidar_range_m = 100.0;
+  perception::RelevanceConfig relevance;
   // Radio.
   std::unique_ptr<radio::Medium> medium;
   std::optional<radio::PerModel> per;
@@ -129,6 +157,8 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   lc.model = p.get_string("lidar.model");
   lc.azimuth_resolution_deg = p.get_double("lidar.azimuth_deg");
   lc.max_range_m = p.get_double("lidar.range_m");
+  lc.mount_above_roof_m = p.get_double("lidar.mount_m");
+  m.relevance.horizon_s = p.get_double("relevance_horizon_s");
   m.lidar_range_m = lc.max_range_m;
   for (std::size_t k = 0; k < plan.actors.size(); ++k) {
     const ActorPlan& a = plan.actors[k];
@@ -160,6 +190,10 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
     planner::AgentParams ap;
     ap.avoid = spec->avoid;
     ap.planner.speed.target_speed_mps = a.speed_mps;
+    // Parked vehicles seen as several fragments get jittery centres, i.e. a few m/s of phantom velocity:
+    // below 2.5 m/s an object is a static obstacle for the grid, not a mover for conflict prediction.
+    ap.planner.conflict.moving_speed_mps = 2.5;
+    ap.planner.obstacles.moving_speed_mps = 2.5;
     // Past the scenario lanes' end the route is done: the planner stops there.
     auto agent = planner::Agent::create(net, spec->lanes, init, ap);
     if (!agent) return Error{sc.file.string() + ": actor " + a.id + ": planner: " + agent.error().message};
@@ -285,10 +319,12 @@ void Cooperation::Impl::control_plane(Time now, std::vector<std::vector<MapEntry
         if (j == i || !si.heard[j]) continue;
         if (tr.truth_vehicle == sensors[j].id) continue;  // j itself: it needs no picture of itself
         const Trajectory& tj = *si.heard[j];
-        perception::ViewerSensor viewer{tj.at(now).position(), 2.0, lidar_range_m};
-        const bool v = perception::visible(known, k, viewer);
-        const auto r = perception::relevance(tj, sensors[j].state.length_m, sensors[j].state.width_m, tr, now);
+        const bool v = visible_to(known, k, tj.at(now).position(), lidar_range_m);
+        const auto r = perception::relevance(tj, sensors[j].state.length_m, sensors[j].state.width_m, tr, now, relevance);
         const double y = (v ? 0.0 : 1.0) * (r.can_collide ? 1.0 : 0.0);
+        if (std::getenv("AUTOCAST_DEBUG_COOP") && tr.truth_vehicle == sensors[collider_sensor].id && j == static_cast<int>(ego_sensor))
+          std::fprintf(stderr, "t=%.1f %s sees collider track %d: v=%d r=%d ttc=%.2f traj=%zu wp %.2f..%.2f s vel=(%.1f,%.1f) at (%.1f,%.1f)\n", now.seconds(), si.name.c_str(),
+                       tr.id.value, v, r.can_collide, r.ttc_s, tj.waypoints.size(), tj.waypoints.front().time.seconds(), tj.waypoints.back().time.seconds(), tr.velocity_mps.x(), tr.velocity_mps.y(), tr.box.center.x(), tr.box.center.y());
         if (y > 0) e.rewards.emplace_back(j, y);
       }
       maps[i].push_back(std::move(e));
@@ -339,9 +375,9 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
   problem.p.assign(static_cast<std::size_t>(c) * c, 0.0);
   for (int a = 0; a < c; ++a)
     for (int b = 0; b < c; ++b) problem.p[a * c + b] = a == b ? 1.0 : delivery_probability(domain[a], domain[b]);
-  auto frames = scheduler::make_frames(rate_bps, kInterval, frames);
-  if (!frames) return frames.error();
-  problem.frames = *frames;
+  auto made = scheduler::make_frames(rate_bps, kInterval, frames);
+  if (!made) return made.error();
+  problem.frames = *made;
   if (problem.objects.empty()) return ok_status();
   auto alg = scheduler::parse_algorithm(algorithm);
   if (!alg) return alg.error();
@@ -436,29 +472,57 @@ void Cooperation::Impl::oracle(Time now) {
     if (i == ego_sensor || !sensors[i].present) continue;
     for (const auto& tr : sensors[i].tracks) {
       if (tr.truth_vehicle == ego.id) continue;
-      if (!perception::relevance(te, ego.state.length_m, ego.state.width_m, tr, now).can_collide) continue;
+      if (!perception::relevance(te, ego.state.length_m, ego.state.width_m, tr, now, relevance).can_collide) continue;
       ego.inbox[{static_cast<int>(i), tr.id.value}] = perception::make_shared(tr, sensors[i].id, sensors[i].pose, now);
     }
   }
 }
 
+// What a planner takes as moving: a track seen in at least kMinHits frames whose velocity is known to
+// better than half its magnitude. Parked trucks that LiDAR splits into fragments otherwise produce
+// short-lived tracks with jumping centres, i.e. phantom velocities that stop the ego for nothing.
+constexpr int kMinHits = 4;
+std::vector<perception::Track> for_planning(std::vector<perception::Track> tracks) {
+  for (auto& t : tracks) {
+    if (t.shared) continue;  // the sender's estimate, already filtered on its side
+    const double speed = t.velocity_mps.norm();
+    const double sigma = std::sqrt(std::max(0.0, t.covariance(2, 2) + t.covariance(3, 3)));
+    if (t.hits < kMinHits || sigma > 0.5 * speed) t.velocity_mps.setZero();
+  }
+  return tracks;
+}
+
 void Cooperation::Impl::plan_agents(Time now, CooperationStats& stats) {
   for (auto& a : agents) {
     Sensor& s = sensors[a.sensor];
-    std::vector<perception::Track> tracks = s.tracks;
+    std::vector<perception::Track> tracks = for_planning(s.tracks);
     if (ego_agent && &a == &agents[*ego_agent] && mode != Mode::kSingle) {
       std::erase_if(s.inbox, [&](const auto& kv) { return now - kv.second.capture_time > kInboxLifetime; });
       std::vector<perception::SharedObject> received;
       for (const auto& [key, obj] : s.inbox) received.push_back(obj);
-      auto fused = perception::fuse(s.tracks, received, s.pose, now);
+      auto fused = perception::fuse(for_planning(s.tracks), received, s.pose, now);
       tracks = std::move(fused.tracks);
+      // Ground truth for the awareness bookkeeping only: which vehicle a received object is. fuse()
+      // numbers a received track 1'000'000 * (sender + 1) + the sender's track id.
+      for (auto& t : tracks) {
+        if (!t.shared) continue;
+        for (const auto& [key, obj] : s.inbox)
+          if (t.id.value == 1'000'000 * (obj.sender.value + 1) + obj.source_id.value)
+            for (const auto& src : sensors[static_cast<std::size_t>(key.first)].tracks)
+              if (src.id == obj.source_id) t.truth_vehicle = src.truth_vehicle;
+      }
       for (const auto& t : tracks)
         if (t.shared) {
           ++stats.fused;
           stats.staleness_ms_sum += t.age.seconds() * 1e3;
         }
     }
-    a.agent.plan(now, tracks, {});
+    const planner::Plan& plan = a.agent.plan(now, tracks, {});
+    if (std::getenv("AUTOCAST_DEBUG_PLAN") && s.name == "ego")
+      std::fprintf(stderr, "t=%.1f ego v=%.2f path=%zu blocked=%d conflict=%s truth=%d at (%.1f,%.1f) stop_s=%.1f\n", now.seconds(),
+                   a.agent.state().speed_mps, plan.path.points.size(), plan.blocked_cells, plan.conflict ? "yes" : "no",
+                   plan.conflict ? plan.conflict->truth_vehicle.value : -1, plan.conflict ? plan.conflict->point.x() : 0.0,
+                   plan.conflict ? plan.conflict->point.y() : 0.0, plan.stop_s_m.value_or(-1));
   }
 }
 
@@ -479,6 +543,16 @@ Status Cooperation::after_step(const WorldSnapshot& world) {
     m.oracle(world.time);
   }
   m.plan_agents(world.time, stats_);
+  if (std::getenv("AUTOCAST_DEBUG_COOP")) {
+    std::fprintf(stderr, "t=%.1f", world.time.seconds());
+    for (const auto& s : m.sensors) {
+      int heard = 0;
+      for (const auto& h : s.heard) heard += h.has_value();
+      std::fprintf(stderr, " %s:%zu tracks/%zu pts/%d heard", s.name.c_str(), s.tracks.size(), s.cloud.points_world.size(), heard);
+      for (const auto& t : s.tracks) std::fprintf(stderr, "[%d]", t.truth_vehicle.value);
+    }
+    std::fprintf(stderr, "\n");
+  }
   return ok_status();
 }
 

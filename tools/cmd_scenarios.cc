@@ -76,7 +76,19 @@ void run_command(const RunArgs& a) {
                         {"closest_distance_m", std::isfinite(r.closest_distance_m) ? nlohmann::json(r.closest_distance_m) : nlohmann::json()},
                         {"wall_s", out->record.wall_s}, {"sim_s", out->record.sim_s}, {"traffic_steps", out->traffic_steps}};
     if (r.crash_time_s) j["crash_time_s"] = *r.crash_time_s;
-    if (r.reaction_time_s) j["reaction_time_s"] = *r.reaction_time_s;
+    auto opt = [&](const char* key, const std::optional<double>& v) {
+      if (v) j[key] = *v;
+    };
+    opt("reaction_time_s", r.reaction_time_s);
+    opt("aware_own_s", r.aware_own_s);
+    opt("aware_shared_s", r.aware_shared_s);
+    if (r.awareness_source) j["awareness_source"] = results::awareness_source_name(*r.awareness_source);
+    opt("reward_ratio", r.reward_ratio);
+    opt("object_loss_rate", r.object_loss_rate);
+    opt("scheduled_latency_ms", r.scheduled_latency_ms);
+    opt("staleness_ms", r.staleness_ms);
+    if (!out->schedules.empty()) j["scheduled_objects"] = out->schedules.size();
+    if (!out->deliveries.empty()) j["deliveries"] = out->deliveries.size();
     if (!sc->sumocfg.empty()) {
       j["max_vehicles"] = out->max_vehicles;
       j["departed"] = out->departed;
