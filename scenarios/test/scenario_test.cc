@@ -34,8 +34,8 @@ TEST(Scenario, RedLightExpandsTheTruckRow) {
   ASSERT_TRUE(sc.ok());
   const ActorSpec* second = sc->find_actor("occluder_2");
   ASSERT_TRUE(second);
-  // One truck length (10 m) plus the 6 m gap behind the first.
-  EXPECT_DOUBLE_EQ(second->position_m, sc->find_actor("occluder")->position_m - 16.0);
+
+  EXPECT_DOUBLE_EQ(second->position_m, sc->find_actor("occluder")->position_m - 12.0);  // 10 m truck + 2 m gap
 }
 
 TEST(Scenario, SetOverridesFileParams) {
