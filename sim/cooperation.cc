@@ -194,6 +194,13 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
     // below 2.5 m/s an object is a static obstacle for the grid, not a mover for conflict prediction.
     ap.planner.conflict.moving_speed_mps = 2.5;
     ap.planner.obstacles.moving_speed_mps = 2.5;
+    // Hard clearance around obstacles: half the body width plus 0.3 m for the controller's tracking
+    // error (up to 0.3 m on curves), so a vehicle pulling out past a parked truck does not scrape it.
+    ap.planner.obstacles.ego_half_width_m = vt->width_m / 2 + 0.3;
+    ap.planner.search.body_offset_m = std::max(0.0, vt->length_m / 2 - vt->width_m / 2);
+    // Yield unless clearly first: a crossing vehicle that does not avoid (the left-turn collider)
+    // would otherwise meet an ego that slowed in the turn after deciding to go.
+    ap.planner.conflict.time_margin_s = 1.0;
     // Past the scenario lanes' end the route is done: the planner stops there.
     auto agent = planner::Agent::create(net, spec->lanes, init, ap);
     if (!agent) return Error{sc.file.string() + ": actor " + a.id + ": planner: " + agent.error().message};

@@ -184,6 +184,7 @@ Status ScenarioRun::step() {
 RunOutput ScenarioRun::finish() {
   out_.result = metrics_->result();
   out_.series = metrics_->series();
+  out_.contacts = metrics_->contacts();
   if (coop_) coop_->fill(out_.result, out_.schedules, out_.deliveries);
   out_.record.sim_s = traffic_->now().seconds();
   out_.record.wall_s = wall_now_s() - wall_start_s_;

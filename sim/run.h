@@ -25,6 +25,7 @@ struct RunOutput {
   std::vector<results::SeriesRow> series;
   std::vector<results::ScheduleRow> schedules;
   std::vector<results::DeliveryRow> deliveries;
+  std::vector<results::Contact> contacts;  // every contact between vehicles (who touched whom, when)
   int traffic_steps = 0;
   int max_vehicles = 0;   // most vehicles seen at once (sumocfg runs)
   int departed = 0;       // vehicles that entered (sumocfg runs)

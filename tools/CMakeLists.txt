@@ -36,3 +36,9 @@ autocast_test(autocast_sweep_tests SOURCES tests/sweep_test.cc LIBS autocast_res
 target_compile_definitions(autocast_sweep_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_sweep_tests autocast)
+
+# Crash/near-miss regression against the committed baseline (regenerate with:
+#   autocast sweep scenarios/sweeps/ci.toml --db results/baseline/ci.sqlite).
+add_test(NAME autocast_ci_regression
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/ci_regression.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
+set_tests_properties(autocast_ci_regression PROPERTIES LABELS slow ENVIRONMENT "SUMO_HOME=/usr/share/sumo")

@@ -87,6 +87,8 @@ void run_command(const RunArgs& a) {
     opt("object_loss_rate", r.object_loss_rate);
     opt("scheduled_latency_ms", r.scheduled_latency_ms);
     opt("staleness_ms", r.staleness_ms);
+    if (!out->contacts.empty())
+      j["first_contact"] = out->contacts.front().a + "-" + out->contacts.front().b + "@" + std::to_string(out->contacts.front().t_s);
     if (!out->schedules.empty()) j["scheduled_objects"] = out->schedules.size();
     if (!out->deliveries.empty()) j["deliveries"] = out->deliveries.size();
     if (!sc->sumocfg.empty()) {
