@@ -50,7 +50,11 @@ std::vector<std::string> compare_one(const Entry& b, const Entry& c, const Regre
   }
   const RunResult& rb = *b.result;
   const RunResult& rc = *c.result;
-  if (severity(rc.outcome) > severity(rb.outcome))
+  // safe -> near_miss is a distance crossing the near-miss threshold: within the distance tolerance it
+  // is noise (e.g. float differences between machines), not a regression. Crash and deadlock always count.
+  const bool threshold_only = rb.outcome == Outcome::kSafe && rc.outcome == Outcome::kNearMiss &&
+                              rb.closest_distance_m - rc.closest_distance_m <= opt.tol_distance_m;
+  if (severity(rc.outcome) > severity(rb.outcome) && !threshold_only)
     why.push_back(std::string("outcome ") + outcome_name(rb.outcome) + " -> " + outcome_name(rc.outcome));
   if (std::isfinite(rb.closest_distance_m) && rb.closest_distance_m - rc.closest_distance_m > opt.tol_distance_m)
     why.push_back("closest distance " + num(rb.closest_distance_m, "m") + " -> " + num(rc.closest_distance_m, "m"));

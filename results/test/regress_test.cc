@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <tuple>
 
 #include "results/regress.h"
 #include "results/test/test_util.h"
@@ -71,6 +72,20 @@ TEST(Regress, CatchesEachKindOfWorse) {
     bool found = false;
     for (const auto& r : rep->worse[0].reasons) found = found || r.find(c.reason) != std::string::npos;
     EXPECT_TRUE(found) << c.name << ": " << format_regress_text(*rep);
+  }
+}
+
+// Safe -> near miss is the near-miss threshold crossed: worse only when the distance fell beyond the
+// tolerance (2.05 m -> 1.98 m is float noise; 2.6 m -> 1.9 m is a regression).
+TEST(Regress, NearMissThresholdCrossingWithinToleranceIsNotWorse) {
+  for (const auto& [from, to, worse] : {std::tuple{2.05, 1.98, false}, std::tuple{2.6, 1.9, true}}) {
+    StoreContents base = baseline(), cand = baseline();
+    base.outcomes[0].result.closest_distance_m = from;
+    cand.outcomes[0].result.outcome = Outcome::kNearMiss;
+    cand.outcomes[0].result.closest_distance_m = to;
+    auto rep = compare_stores(base, cand, RegressOptions{0.5, 0.5});
+    ASSERT_TRUE(rep.ok());
+    EXPECT_EQ(rep->any_worse(), worse) << from << " -> " << to << "\n" << format_regress_text(*rep);
   }
 }
 
