@@ -27,6 +27,17 @@ std::string run_id(const scenarios::Scenario& sc) {
   return hex;
 }
 
+results::RunRecord run_record(const scenarios::Scenario& sc) {
+  results::RunRecord rec;
+  rec.run_id = run_id(sc);
+  rec.scenario = sc.name;
+  rec.mode = sc.params.get_string("mode");
+  rec.params_json = sc.params.to_json();
+  rec.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
+  rec.program_version = program_version();
+  return rec;
+}
+
 namespace {
 
 Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
@@ -73,12 +84,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   r->wall_start_s_ = wall_now_s();
   r->sc_ = sc;
   RunOutput& out = r->out_;
-  out.record.run_id = run_id(sc);
-  out.record.scenario = sc.name;
-  out.record.mode = sc.params.get_string("mode");
-  out.record.params_json = sc.params.to_json();
-  out.record.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
-  out.record.program_version = program_version();
+  out.record = run_record(sc);
 
   auto net_file = scenarios::build_network(sc.network_prefix);
   if (!net_file) return net_file.error();
@@ -210,12 +216,7 @@ Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
   if (!sc.sumocfg.empty()) {
     RunOutput out;
     const double t0 = wall_now_s();
-    out.record.run_id = run_id(sc);
-    out.record.scenario = sc.name;
-    out.record.mode = sc.params.get_string("mode");
-    out.record.params_json = sc.params.to_json();
-    out.record.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
-    out.record.program_version = program_version();
+    out.record = run_record(sc);
     auto r = run_sumocfg(sc, std::move(out));
     if (r) r->record.wall_s = wall_now_s() - t0;
     return r;

@@ -45,13 +45,7 @@ int run_one(const scenarios::SweepRun& r, results::Store& store) {
   if (!sc) return 2;  // validated before dispatch; cannot happen unless files changed underneath
   auto out = sim::run_scenario(*sc);
   if (out) return store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries).ok() ? 0 : 2;
-  results::RunRecord rec;
-  rec.run_id = sim::run_id(*sc);
-  rec.scenario = sc->name;
-  rec.mode = sc->params.get_string("mode");
-  rec.params_json = sc->params.to_json();
-  rec.seed = static_cast<std::uint64_t>(sc->params.get_int("seed"));
-  rec.program_version = sim::program_version();
+  results::RunRecord rec = sim::run_record(*sc);
   rec.status = results::RunStatus::kFailed;
   rec.error = out.error().message;
   return store.write_run(rec, std::nullopt).ok() ? 1 : 2;
