@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   const fs::path net = dir / "grid.net.xml", trips = dir / "trips.rou.xml";
   const std::string gen = "netgenerate --grid --grid.number 6 --grid.length 150 --default.lanenumber 2 --no-turnarounds -o " +
                           net.string() + " > /dev/null 2>&1 && python3 /usr/share/sumo/tools/randomTrips.py -n " + net.string() +
-                          " -r " + trips.string() + " -e 400 -p " + std::to_string(period_s) +
+                          " -r " + trips.string() + " -o " + (dir / "trips.trips.xml").string() + " -e 400 -p " + std::to_string(period_s) +
                           " --seed 7 --fringe-factor 5 --min-distance 300 > /dev/null 2>&1";
   if (std::system(gen.c_str()) != 0) {
     std::fprintf(stderr, "traffic bench: netgenerate/randomTrips failed (packages sumo, sumo-tools)\n");
