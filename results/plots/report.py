@@ -148,8 +148,8 @@ def plot_channel(rows, out):
         fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=6)
         if a2.get_legend_handles_labels()[0]:
             a2.legend(fontsize=6)
-        rows = (len(labels) + 3) // 4
-        fig.tight_layout(rect=(0, min(0.45, 0.05 * rows + 0.02), 1, 1))
+        legend_rows = (len(labels) + 3) // 4  # not `rows`: that is the input of the next parameter's pass
+        fig.tight_layout(rect=(0, min(0.45, 0.05 * legend_rows + 0.02), 1, 1))
         path = os.path.join(out, "channel_%s.png" % param.replace(".", "_").replace("/", "_"))
         fig.savefig(path, dpi=120)
         plt.close(fig)
