@@ -19,11 +19,3 @@ autocast_test(autocast_radio_tests
   SOURCES test/pathloss_test.cc test/shadowing_test.cc test/per_phy_test.cc test/mac_test.cc test/study_test.cc
   LIBS autocast_radio
   LABELS unit)
-
-# Per-packet log and PRR rows of channel studies into SQLite. Lives in results/ (sqlite3.h only in
-# the .cc); declared here until the owner of results/ moves it into results/CMakeLists.txt.
-if(NOT AUTOCAST_SCHEDULER_RADIO_ONLY)
-  find_package(SQLite3 REQUIRED)
-  add_library(autocast_channel_log ${PROJECT_SOURCE_DIR}/results/channel_log.cc)
-  target_link_libraries(autocast_channel_log PUBLIC autocast_core PRIVATE SQLite::SQLite3)
-endif()

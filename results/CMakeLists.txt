@@ -1,5 +1,6 @@
 # Results: metrics and outcome classification, the SQLite store, reports and regression compare.
 add_library(autocast_results
+  channel_log.cc
   outcome.cc
   params.cc
   metrics.cc

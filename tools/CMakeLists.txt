@@ -25,7 +25,6 @@ foreach(src ${AUTOCAST_BENCH_SOURCES})
     autocast_scheduler autocast_results autocast_core benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_${name} PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
-target_link_libraries(autocast PRIVATE autocast_channel_log)
 
 autocast_test(autocast_cli_tests SOURCES tests/cli_test.cc LIBS autocast_core LABELS sumo)
 target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
