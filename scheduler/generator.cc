@@ -109,17 +109,6 @@ bool segment_hits_box(const Vec& p, const Vec& q, const OrientedBox2& b) {
   return true;
 }
 
-Expected<double> parse_double(std::string_view key, std::string_view value) {
-  const std::string v(value);
-  char* end = nullptr;
-  errno = 0;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || errno != 0 || !std::isfinite(x)) {
-    return Error{"--set " + std::string(key) + "=" + v + ": expected a number"};
-  }
-  return x;
-}
-
 // Steps 4-8 of the model (generator.h) on placed entities; the first nv entities are the vehicles
 // (senders and receivers), the rest only objects.
 Expected<GeneratedInstance> build_problem(const IntersectionConfig& cfg, const std::vector<Entity>& ents, std::size_t nv,
@@ -217,6 +206,18 @@ Expected<GeneratedInstance> build_problem(const IntersectionConfig& cfg, const s
 
 }  // namespace
 
+Expected<double> parse_set_number(std::string_view key, std::string_view value) {
+  const std::string v(value);
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || errno != 0 || !std::isfinite(x)) {
+    return Error{"--set " + std::string(key) + "=" + v + ": expected a number"};
+  }
+  return x;
+}
+
+
 std::vector<std::string> generator_param_keys() {
   std::vector<std::string> keys;
   for (const Param& p : kParams) keys.emplace_back(p.key);
@@ -226,7 +227,7 @@ std::vector<std::string> generator_param_keys() {
 Status set_generator_param(IntersectionConfig& config, std::string_view key, std::string_view value) {
   for (const Param& p : kParams) {
     if (key != p.key) continue;
-    Expected<double> x = parse_double(key, value);
+    Expected<double> x = parse_set_number(key, value);
     if (!x.ok()) return x.error();
     if (std::holds_alternative<int IntersectionConfig::*>(p.field)) {
       if (*x != std::floor(*x) || std::abs(*x) > 1e9) {

@@ -66,6 +66,8 @@ struct IntersectionConfig {
 
 // Sets one field by its name (the names above without units changed); the error names the key
 // and lists the valid ones, or names the value and what was expected.
+// A finite number from `--set key=value`; the error names the key and value.
+Expected<double> parse_set_number(std::string_view key, std::string_view value);
 Status set_generator_param(IntersectionConfig& config, std::string_view key, std::string_view value);
 std::vector<std::string> generator_param_keys();
 Status validate(const IntersectionConfig& config);

@@ -10,19 +10,8 @@
 namespace autocast::scheduler {
 namespace {
 
-Expected<double> number(std::string_view key, std::string_view value) {
-  const std::string v(value);
-  char* end = nullptr;
-  errno = 0;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || errno != 0 || !std::isfinite(x)) {
-    return Error{"--set " + std::string(key) + "=" + v + ": expected a number"};
-  }
-  return x;
-}
-
 Expected<std::int64_t> positive_int(std::string_view key, std::string_view value) {
-  Expected<double> x = number(key, value);
+  Expected<double> x = parse_set_number(key, value);
   if (!x.ok()) return x.error();
   if (*x < 1 || *x != std::floor(*x) || *x > 9e18) {
     return Error{"--set " + std::string(key) + "=" + std::string(value) + ": expected a positive integer"};
@@ -41,7 +30,7 @@ double median(std::vector<double> v) {
 
 Status set_sweep_param(SweepConfig& c, std::string_view key, std::string_view value) {
   if (key == "fptas_epsilon") {
-    Expected<double> x = number(key, value);
+    Expected<double> x = parse_set_number(key, value);
     if (!x.ok()) return x.error();
     if (!(*x > 0.0 && *x < 1.0)) return Error{"--set fptas_epsilon=" + std::string(value) + ": expected 0 < eps < 1"};
     c.scheduler.fptas.epsilon = *x;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "perception/fusion.h"
 #include "perception/lidar.h"
@@ -329,9 +327,6 @@ void Cooperation::Impl::control_plane(Time now, std::vector<std::vector<MapEntry
         const bool v = visible_to(known, k, tj.at(now).position(), lidar_range_m);
         const auto r = perception::relevance(tj, sensors[j].state.length_m, sensors[j].state.width_m, tr, now, relevance);
         const double y = (v ? 0.0 : 1.0) * (r.can_collide ? 1.0 : 0.0);
-        if (std::getenv("AUTOCAST_DEBUG_COOP") && tr.truth_vehicle == sensors[collider_sensor].id && j == static_cast<int>(ego_sensor))
-          std::fprintf(stderr, "t=%.1f %s sees collider track %d: v=%d r=%d ttc=%.2f traj=%zu wp %.2f..%.2f s vel=(%.1f,%.1f) at (%.1f,%.1f)\n", now.seconds(), si.name.c_str(),
-                       tr.id.value, v, r.can_collide, r.ttc_s, tj.waypoints.size(), tj.waypoints.front().time.seconds(), tj.waypoints.back().time.seconds(), tr.velocity_mps.x(), tr.velocity_mps.y(), tr.box.center.x(), tr.box.center.y());
         if (y > 0) e.rewards.emplace_back(j, y);
       }
       maps[i].push_back(std::move(e));
@@ -524,12 +519,7 @@ void Cooperation::Impl::plan_agents(Time now, CooperationStats& stats) {
           stats.staleness_ms_sum += t.age.seconds() * 1e3;
         }
     }
-    const planner::Plan& plan = a.agent.plan(now, tracks, {});
-    if (std::getenv("AUTOCAST_DEBUG_PLAN") && s.name == "ego")
-      std::fprintf(stderr, "t=%.1f ego v=%.2f path=%zu blocked=%d conflict=%s truth=%d at (%.1f,%.1f) stop_s=%.1f\n", now.seconds(),
-                   a.agent.state().speed_mps, plan.path.points.size(), plan.blocked_cells, plan.conflict ? "yes" : "no",
-                   plan.conflict ? plan.conflict->truth_vehicle.value : -1, plan.conflict ? plan.conflict->point.x() : 0.0,
-                   plan.conflict ? plan.conflict->point.y() : 0.0, plan.stop_s_m.value_or(-1));
+    a.agent.plan(now, tracks, {});
   }
 }
 
@@ -550,16 +540,6 @@ Status Cooperation::after_step(const WorldSnapshot& world) {
     m.oracle(world.time);
   }
   m.plan_agents(world.time, stats_);
-  if (std::getenv("AUTOCAST_DEBUG_COOP")) {
-    std::fprintf(stderr, "t=%.1f", world.time.seconds());
-    for (const auto& s : m.sensors) {
-      int heard = 0;
-      for (const auto& h : s.heard) heard += h.has_value();
-      std::fprintf(stderr, " %s:%zu tracks/%zu pts/%d heard", s.name.c_str(), s.tracks.size(), s.cloud.points_world.size(), heard);
-      for (const auto& t : s.tracks) std::fprintf(stderr, "[%d]", t.truth_vehicle.value);
-    }
-    std::fprintf(stderr, "\n");
-  }
   return ok_status();
 }
 
