@@ -136,6 +136,32 @@ std::vector<bool> visibility(std::span<const KnownBox> known, const ViewerSensor
   return out;
 }
 
+namespace {
+
+// k's box over [dt - slack, dt + slack] along its velocity (clamped at now), bounded by a box aligned
+// with the velocity: its extent along the motion grows by the distance covered in the window.
+OrientedBox2 swept_box(const Track& k, double dt, double slack) {
+  OrientedBox2 b = k.box;
+  const double speed = k.velocity_mps.norm();
+  if (slack <= 0 || speed < 1e-6) {
+    b.center += k.velocity_mps * dt;
+    return b;
+  }
+  const Eigen::Vector2d u = k.velocity_mps / speed, n(-u.y(), u.x());
+  double lo_u = 1e300, hi_u = -1e300, lo_n = 1e300, hi_n = -1e300;
+  for (const auto& c : b.corners()) {
+    const Eigen::Vector2d r = c - b.center;
+    lo_u = std::min(lo_u, r.dot(u)), hi_u = std::max(hi_u, r.dot(u));
+    lo_n = std::min(lo_n, r.dot(n)), hi_n = std::max(hi_n, r.dot(n));
+  }
+  const double back = speed * std::max(0.0, dt - slack), ahead = speed * (dt + slack);
+  lo_u += back, hi_u += ahead;
+  const Eigen::Vector2d centre = b.center + u * (lo_u + hi_u) / 2 + n * (lo_n + hi_n) / 2;
+  return OrientedBox2{centre, hi_u - lo_u, hi_n - lo_n, std::atan2(u.y(), u.x())};
+}
+
+}  // namespace
+
 Relevance relevance(const Trajectory& tj, double j_length_m, double j_width_m, const Track& k, Time now,
                     const RelevanceConfig& c) {
   Relevance r;
@@ -146,9 +172,7 @@ Relevance relevance(const Trajectory& tj, double j_length_m, double j_width_m, c
     const Time t = now + Time::from_seconds(dt);
     const Pose2 pj = tj.at(t);
     const OrientedBox2 bj{pj.position(), j_length_m + 2 * c.margin_m, j_width_m + 2 * c.margin_m, pj.heading_rad};
-    OrientedBox2 bk = k.box;
-    bk.center += k.velocity_mps * dt;
-    if (boxes_intersect(bj, bk)) {
+    if (boxes_intersect(bj, swept_box(k, dt, c.time_slack_s))) {
       r.can_collide = true;
       r.ttc_s = dt;
       r.inverse_ttc_ms = std::min(1.0, 1.0 / std::max(dt * 1000.0, 1e-300));

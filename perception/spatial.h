@@ -24,6 +24,8 @@
 // waypoint), k's box moved by its track velocity * (t - now); the first t where the boxes intersect is
 // the time to collision. Boolean variant: a collision within the horizon. Reciprocal variant:
 // 1 / TTC in milliseconds, "a value between 0 and 1", clamped to 1 for TTC < 1 ms; 0 without collision.
+// With time_slack_s > 0, k's box at t is the bounding box (aligned with k's velocity) of its positions
+// over the slack window, a conservative superset of the swept region.
 #pragma once
 
 #include <span>
@@ -87,6 +89,10 @@ struct RelevanceConfig {
   double horizon_s = 5.0;   // how far ahead trajectories are extrapolated
   double step_s = 0.05;     // sampling step of the extrapolation
   double margin_m = 0.5;    // j's box is inflated by this on every side (safety envelope)
+  // Timing uncertainty: k may be up to this much early or late on its constant-velocity path (and j
+  // may slow down), so k's box at t covers its positions over [t - slack, t + slack] (never behind
+  // where it is now). 0 is the plain simultaneous-intersection test.
+  double time_slack_s = 0.0;
   bool operator==(const RelevanceConfig&) const = default;
 };
 

@@ -1,8 +1,9 @@
 // One scenario actor driven by us: planner + controller + the outcome bookkeeping (§4.4.1 metrics).
 // The run loop calls plan() every decision interval (100 ms) with the vehicle's tracks (own and,
 // in autocast mode, received) and received trajectories, step() every traffic step (20 ms) and
-// applies the returned pose/speed to the SUMO actor, and observe_collider() with the collider's true
-// state for the reaction-time bookkeeping (metrics only: the planner never sees it).
+// applies the returned pose/speed to the SUMO actor. The run loop also tells it the last moment it
+// could have braked for the conflict point (set_last_brake_time, from the scenario's unreacting
+// timing) for the reaction-time bookkeeping (metrics only: the planner never sees it).
 // Deterministic: no randomness; same inputs in the same order give identical outputs.
 #pragma once
 
@@ -34,7 +35,6 @@ struct AgentRecord {
   std::optional<Time> first_aware_shared;  // first plan() with a received track of the collider
   std::optional<Time> last_brake_time;     // latest moment a brake_limit stop before the conflict point was possible
   std::optional<Time> first_reaction;      // first plan() that stopped for a conflict with the collider
-  std::optional<double> conflict_distance_m;  // ego's distance along its path to the conflict point, last seen
   std::optional<Time> first_aware() const;
   // last_brake_time - first_aware, clamped at 0 (aware too late); empty if either is unknown.
   std::optional<double> reaction_time_s() const;
@@ -62,8 +62,8 @@ class Agent {
   const Plan& plan(Time now, const std::vector<perception::Track>& tracks, const std::vector<ReceivedTrajectory>& received);
   // Traffic step: advances the controller by dt along the latest trajectory.
   ControlCommand step(Time dt);
-  // Bookkeeping after each step: where the ego's current path meets the collider's constant-velocity path.
-  void observe_collider(Time now, const VehicleState& collider);
+  // The chapter's "last possible moment before it can start braking" (reaction time = this - first awareness).
+  void set_last_brake_time(Time t) { record_.last_brake_time = t; }
 
   const Trajectory& trajectory() const { return plan_.trajectory; }  // to broadcast
   const Plan& last_plan() const { return plan_; }
@@ -82,7 +82,6 @@ class Agent {
   Plan plan_;
   VehicleId collider_;
   AgentRecord record_;
-  bool brake_frozen_ = false;
 };
 
 }  // namespace autocast::planner

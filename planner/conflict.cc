@@ -57,6 +57,29 @@ PredictedObject predict_trajectory(const Trajectory& t, VehicleId sender, double
   return o;
 }
 
+namespace {
+
+// Onset between waypoint i - 1 and i against box ob, so the stop point does not creep with the ~1 m
+// waypoint grid: the first of 10 sub-steps whose box comes within the margin.
+void refine_onset(const Trajectory& ego, const std::vector<double>& ego_s, std::size_t i, double length_m,
+                  double width_m, const OrientedBox2& ob, double margin_m, Conflict& c) {
+  if (i == 0) return;
+  const Waypoint& a = ego.waypoints[i - 1];
+  const Waypoint& w = ego.waypoints[i];
+  for (int q = 1; q < 10; ++q) {
+    const double u = q / 10.0;
+    const Eigen::Vector2d pos = a.pose.position() + u * (w.pose.position() - a.pose.position());
+    const double h = a.pose.heading_rad + u * wrap_angle(w.pose.heading_rad - a.pose.heading_rad);
+    if (box_distance(OrientedBox2{pos, length_m, width_m, h}, ob) <= margin_m) {
+      c.s_m = ego_s[i - 1] + u * (ego_s[i] - ego_s[i - 1]);
+      c.point = pos;
+      return;
+    }
+  }
+}
+
+}  // namespace
+
 std::optional<Conflict> first_conflict(const Trajectory& ego, const std::vector<double>& ego_s, double ego_length_m,
                                        double ego_width_m, const std::vector<PredictedObject>& objects,
                                        const ConflictParams& p) {
@@ -65,41 +88,49 @@ std::optional<Conflict> first_conflict(const Trajectory& ego, const std::vector<
   const Time t0 = ego.waypoints.front().time;
   const Time t_end = t0 + Time::from_seconds(p.horizon_s + p.max_pass_time_s);
   const double ego_half_diag = 0.5 * std::hypot(ego_length_m, ego_width_m);
-  for (std::size_t i = 0; i < ego.waypoints.size(); ++i) {
-    const Waypoint& w = ego.waypoints[i];
-    if (w.time > t_end) break;
-    const OrientedBox2 eb{w.pose.position(), ego_length_m, ego_width_m, w.pose.heading_rad};
-    const double pe = pass_time_s(w.speed_mps, p);
-    for (std::size_t j = 0; j < objects.size(); ++j) {
-      const PredictedObject& o = objects[j];
-      for (std::size_t k = 0; k < o.boxes.size(); ++k) {
-        const double window = 0.5 * (pe + pass_time_s(o.speeds_mps[k], p)) + p.time_margin_s;
-        if (std::abs((o.times[k] - w.time).seconds()) > window) continue;
-        const OrientedBox2& ob = o.boxes[k];
-        const double reach = p.margin_m + ego_half_diag + 0.5 * std::hypot(ob.length_m, ob.width_m);
-        if ((ob.center - eb.center).squaredNorm() > reach * reach) continue;
-        if (box_distance(eb, ob) > p.margin_m) continue;
-        Conflict c{i, ego_s[i], w.pose.position(), w.time, o.times[k], j, o.truth_vehicle};
-        // Waypoints are ~1 m apart: find the onset between the previous waypoint and this one against
-        // the same predicted box, so the stop point does not creep with the waypoint grid.
-        if (i > 0) {
-          const Waypoint& a = ego.waypoints[i - 1];
-          for (int q = 1; q < 10; ++q) {
-            const double u = q / 10.0;
-            const Eigen::Vector2d pos = a.pose.position() + u * (w.pose.position() - a.pose.position());
-            const double h = a.pose.heading_rad + u * wrap_angle(w.pose.heading_rad - a.pose.heading_rad);
-            if (box_distance(OrientedBox2{pos, ego_length_m, ego_width_m, h}, ob) <= p.margin_m) {
-              c.s_m = ego_s[i - 1] + u * (ego_s[i] - ego_s[i - 1]);
-              c.point = pos;
-              break;
-            }
+  std::optional<Conflict> best;
+  for (std::size_t j = 0; j < objects.size(); ++j) {
+    const PredictedObject& o = objects[j];
+    // A crossing zone: consecutive ego waypoints whose box comes within the margin of the object's
+    // predicted path at any time. The zone conflicts when some of those encounters also overlap in
+    // time; the onset is then the zone's entry, so the ego stops before the other's whole path, not
+    // only before the part the other is predicted to cover inside the time window.
+    std::optional<Conflict> zone;
+    bool in_time = false;
+    for (std::size_t i = 0; i < ego.waypoints.size(); ++i) {
+      const Waypoint& w = ego.waypoints[i];
+      if (best && !zone && ego_s[i] >= best->s_m) break;  // a later zone cannot start earlier
+      const bool past_end = w.time > t_end;
+      bool near = false;
+      if (!past_end) {
+        const OrientedBox2 eb{w.pose.position(), ego_length_m, ego_width_m, w.pose.heading_rad};
+        const double pe = pass_time_s(w.speed_mps, p);
+        for (std::size_t k = 0; k < o.boxes.size(); ++k) {
+          const OrientedBox2& ob = o.boxes[k];
+          const double reach = p.margin_m + ego_half_diag + 0.5 * std::hypot(ob.length_m, ob.width_m);
+          if ((ob.center - eb.center).squaredNorm() > reach * reach) continue;
+          if (box_distance(eb, ob) > p.margin_m) continue;
+          if (!near && !zone) {
+            zone = Conflict{i, ego_s[i], w.pose.position(), w.time, o.times[k], j, o.truth_vehicle};
+            refine_onset(ego, ego_s, i, ego_length_m, ego_width_m, ob, p.margin_m, *zone);
+          }
+          near = true;
+          const double window = 0.5 * (pe + pass_time_s(o.speeds_mps[k], p)) + p.time_margin_s;
+          if (std::abs((o.times[k] - w.time).seconds()) <= window) {
+            if (!in_time) zone->other_time = o.times[k];
+            in_time = true;
+            break;
           }
         }
-        return c;
       }
+      if (near) continue;
+      if (zone && in_time) break;  // the zone ended with a conflict in it
+      zone.reset();
+      if (past_end) break;
     }
+    if (zone && in_time && (!best || zone->s_m < best->s_m)) best = zone;
   }
-  return std::nullopt;
+  return best;
 }
 
 }  // namespace autocast::planner

@@ -1,8 +1,9 @@
 // Conflict prediction (§4.3.2 "Trajectory Planning and Collision Avoidance"): other road users are
-// predicted at constant velocity (tracks) or along their broadcast trajectories over a horizon; the
-// ego's trajectory conflicts with one of them at the first waypoint where the two boxes come within
-// a spatial margin while their pass-time windows overlap. Pass time = min(2 s, 6 m / speed) as in
-// the AutoCast A* agent.
+// predicted at constant velocity (tracks) or along their broadcast trajectories over a horizon. The
+// ego's trajectory crosses another's predicted path in a zone of consecutive waypoints where the two
+// boxes come within a spatial margin (at any predicted time); the zone is a conflict when, for some
+// of those encounters, the pass-time windows overlap too, and the conflict begins at the zone's
+// entry. Pass time = min(2 s, 6 m / speed) as in the AutoCast A* agent.
 #pragma once
 
 #include <optional>
@@ -46,7 +47,7 @@ PredictedObject predict_trajectory(const Trajectory& t, VehicleId sender, double
                                    const ConflictParams& p);
 
 struct Conflict {
-  std::size_t waypoint = 0;      // first conflicting ego waypoint
+  std::size_t waypoint = 0;      // first ego waypoint of the conflicting zone
   double s_m = 0.0;              // onset along the ego trajectory, refined to 1/10 of the waypoint spacing
   Eigen::Vector2d point{0, 0};   // ego centre at the onset
   Time ego_time;                 // when the ego would be there

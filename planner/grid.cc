@@ -132,7 +132,7 @@ void DrivableGrid::block_tracks(const std::vector<perception::Track>& tracks, Ti
   for (const auto& t : tracks) {
     if (t.velocity_mps.norm() >= p.moving_speed_mps) continue;
     const double stale_s = std::max(0.0, t.shared ? t.age.seconds() : (now - t.last_update).seconds());
-    const double grow = p.ego_half_width_m + (t.shared ? stale_s * p.speed_uncertainty_mps : 0.0);
+    const double grow = p.ego_half_width_m + p.clearance_m + (t.shared ? stale_s * p.speed_uncertainty_mps : 0.0);
     OrientedBox2 b = t.box;
     b.center += t.velocity_mps * stale_s;
     b.length_m += 2 * grow;

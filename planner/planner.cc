@@ -129,7 +129,18 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   out.nominal = make_trajectory(rs, v_nom, now, P.speed);
   out.conflict = first_conflict(out.nominal, trajectory_s(out.nominal), ego.length_m, ego.width_m, out.predicted,
                                 P.conflict);
-  if (out.conflict) {
+  // Committed: even a stop at the braking limit would end with the body inside the other's path (past
+  // the onset by more than the conflict margin). Standing there is the worst place to be; clearing
+  // the path at speed is the lesser risk, so the ego keeps its nominal trajectory.
+  // The commitment holds until the ego's body is past the onset by its length plus the passing
+  // length: the profile slows on the turn's curve, and a second look at lower speed would otherwise
+  // stop it halfway through the other's path.
+  const double brake_limit_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2);
+  if (commit_until_s_ && pr.s_m > *commit_until_s_) commit_until_s_.reset();
+  if (out.conflict && !commit_until_s_ && brake_limit_m > out.conflict->s_m + P.conflict.margin_m)
+    commit_until_s_ = pr.s_m + out.conflict->s_m + ego.length_m + P.conflict.pass_length_m;
+  out.committed = out.conflict && commit_until_s_.has_value();
+  if (out.conflict && !out.committed) {
     out.stop_s_m = std::max(0.0, out.conflict->s_m - P.stop_margin_m);
     insert_waypoint_at(rs, *out.stop_s_m);  // the trajectory ends exactly at the stop, not at the next station
     // Too close to stop there: the profile brakes at the limit; end it where that brake ends.

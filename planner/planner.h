@@ -62,6 +62,7 @@ struct Plan {
   Trajectory trajectory;              // what to follow and broadcast
   std::optional<Conflict> conflict;   // first predicted conflict on the nominal trajectory
   std::optional<double> stop_s_m;     // planned stop (along the path), when stopping
+  bool committed = false;             // a conflict it can no longer stop short of: it drives through
   double route_s_m = 0.0;             // ego progress along the route
   double goal_s_m = 0.0;
   int blocked_cells = 0;
@@ -90,6 +91,7 @@ class Planner {
   DrivableGrid grid_;
   RouteField field_;
   std::optional<double> last_s_;
+  std::optional<double> commit_until_s_;  // route progress until which a committed crossing holds
 };
 
 }  // namespace autocast::planner

@@ -24,7 +24,10 @@ namespace autocast::sim {
 namespace {
 
 constexpr Time kInterval = Time::from_ms(100);  // AutoCast decision interval T_d
-constexpr Time kInboxLifetime = Time::from_ms(500);
+// A sender's track of a vehicle that comes out of occlusion is often re-created under a new id, and
+// a new track's velocity counts only after a few frames: a received object is kept (and extrapolated
+// at constant velocity) long enough to bridge that gap.
+constexpr Time kInboxLifetime = Time::from_ms(1500);
 constexpr int kControlBytes = 300;               // trajectory (compressed waypoints) + object map
 
 enum class Mode { kSingle, kAutocast, kOracle };
@@ -44,6 +47,8 @@ struct Sensor {
   std::vector<std::optional<Trajectory>> heard;
   // Data plane: received objects keyed by (sender, sender's track id).
   std::map<std::pair<int, int>, perception::SharedObject> inbox;
+  // Where and when each live track was first seen (track id), for the motion-consistency check.
+  std::map<int, std::pair<Time, Eigen::Vector2d>> first_seen;
 };
 
 struct AgentSlot {
@@ -84,6 +89,29 @@ bool visible_to(const std::vector<perception::KnownBox>& known, std::size_t k, c
 }
 
 }  // namespace
+
+// What counts as moving: a track seen in at least kMinHits frames whose velocity is known to better
+// than half its magnitude and whose centre has actually covered at least half the distance that
+// velocity implies since it was first seen. A parked truck that LiDAR splits into fragments yields
+// tracks whose centre jumps between fragments: a few to 20 m/s of phantom velocity that flips sign,
+// which would stop planners for nothing and make the truck "relevant". Applied to every sensor's
+// tracks, so senders share (and judge relevance with) filtered velocities.
+constexpr int kMinHits = 4;
+void keep_steady_velocities(std::vector<perception::Track>& tracks, std::map<int, std::pair<Time, Eigen::Vector2d>>& first_seen,
+                            Time now) {
+  std::map<int, std::pair<Time, Eigen::Vector2d>> live;
+  for (auto& t : tracks) {
+    auto it = first_seen.find(t.id.value);
+    const auto first = it != first_seen.end() ? it->second : std::make_pair(now, Eigen::Vector2d(t.box.center));
+    live.emplace(t.id.value, first);
+    const double speed = t.velocity_mps.norm();
+    const double sigma = std::sqrt(std::max(0.0, t.covariance(2, 2) + t.covariance(3, 3)));
+    const double covered = (t.box.center - first.second).norm();
+    const double implied = speed * (now - first.first).seconds();
+    if (t.hits < kMinHits || sigma > 0.5 * speed || covered < 0.5 * implied) t.velocity_mps.setZero();
+  }
+  first_seen = std::move(live);
+}
 
 struct Cooperation::Impl {
   Mode mode = Mode::kSingle;
@@ -157,13 +185,16 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   lc.max_range_m = p.get_double("lidar.range_m");
   lc.mount_above_roof_m = p.get_double("lidar.mount_m");
   m.relevance.horizon_s = p.get_double("relevance_horizon_s");
+  // As wide as the planners' conflict test (pass window up to 2 s plus the 1 s time margin set below):
+  // an object the receiver's planner would yield to must count as relevant to it.
+  m.relevance.time_slack_s = 3.0;
   m.lidar_range_m = lc.max_range_m;
   for (std::size_t k = 0; k < plan.actors.size(); ++k) {
     const ActorPlan& a = plan.actors[k];
     auto lidar = perception::Lidar::create(lc, m.seed, VehicleId{static_cast<int>(k)});
     if (!lidar) return lidar.error();
     Sensor s{k, VehicleId{static_cast<int>(k)}, a.id, std::move(*lidar), {}, {}, {}, Eigen::Isometry3d::Identity(), {}, false,
-             std::vector<std::optional<Trajectory>>(plan.actors.size()), {}};
+             std::vector<std::optional<Trajectory>>(plan.actors.size()), {}, {}};
     if (a.id == "ego") m.ego_sensor = m.sensors.size();
     if (a.id == "collider") m.collider_sensor = m.sensors.size();
     m.sensors.push_back(std::move(s));
@@ -194,16 +225,24 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
     ap.planner.obstacles.moving_speed_mps = 2.5;
     // Hard clearance around obstacles: half the body width plus 0.3 m for the controller's tracking
     // error (up to 0.3 m on curves), so a vehicle pulling out past a parked truck does not scrape it.
-    ap.planner.obstacles.ego_half_width_m = vt->width_m / 2 + 0.3;
+    ap.planner.obstacles.clearance_m = 0.3;
     ap.planner.search.body_offset_m = std::max(0.0, vt->length_m / 2 - vt->width_m / 2);
     // Yield unless clearly first: a crossing vehicle that does not avoid (the left-turn collider)
     // would otherwise meet an ego that slowed in the turn after deciding to go.
     ap.planner.conflict.time_margin_s = 1.0;
+    // Predict others as far ahead as relevance looks (the chapter's 8 s horizon), so a fast collider
+    // is a conflict before the ego reaches the junction, not once it is in it.
+    ap.planner.conflict.horizon_s = p.get_double("relevance_horizon_s");
     // Past the scenario lanes' end the route is done: the planner stops there.
     auto agent = planner::Agent::create(net, spec->lanes, init, ap);
     if (!agent) return Error{sc.file.string() + ": actor " + a.id + ": planner: " + agent.error().message};
     if (a.id == "ego") {
       agent->set_collider(VehicleId{static_cast<int>(m.collider_sensor)});
+      // The last moment to brake (chapter 4, reaction time): the unreacting ego reaches the conflict
+      // point at ego_conflict_time_s at constant speed v, and a stop at the braking limit b takes
+      // v^2 / 2b metres, i.e. it must begin v / 2b seconds earlier.
+      const double brake_lead_s = a.speed_mps / (2 * ap.controller.max_brake_mps2);
+      agent->set_last_brake_time(Time::from_seconds(plan.ego_conflict_time_s - brake_lead_s));
       m.ego_agent = m.agents.size();
     }
     m.agents.push_back(AgentSlot{k, k, std::move(*agent)});
@@ -282,6 +321,7 @@ Status Cooperation::Impl::sense(const WorldSnapshot& world) {
     s.pose = s.cloud.sensor_pose;
     const auto objects = extractor->extract(s.cloud);
     s.tracks = tracker.update(s.tracker, objects, world.time);
+    keep_steady_velocities(s.tracks, s.first_seen, world.time);
     antennas.push_back(s.pose.translation());
   }
   antennas.emplace_back(rsu_is_ego ? antennas[ego_sensor] : Eigen::Vector3d(rsu.x(), rsu.y(), 5.0));
@@ -290,8 +330,12 @@ Status Cooperation::Impl::sense(const WorldSnapshot& world) {
 }
 
 Trajectory Cooperation::Impl::trajectory_of(std::size_t k, Time now) const {
+  // A planning vehicle broadcasts where it intends to go: its path at the nominal speed profile, not
+  // the stop it plans for a conflict. Otherwise an object that makes it stop stops being relevant to
+  // it (the stopped trajectory no longer reaches it), is no longer shared, is forgotten, and the
+  // vehicle sets off again toward it.
   for (const auto& a : agents)
-    if (a.sensor == k && !a.agent.trajectory().empty()) return a.agent.trajectory();
+    if (a.sensor == k && !a.agent.last_plan().nominal.empty()) return a.agent.last_plan().nominal;
   // A parked vehicle's trajectory: where it is, held for the relevance horizon.
   Trajectory t;
   const Pose2 p = sensors[k].state.pose;
@@ -480,29 +524,15 @@ void Cooperation::Impl::oracle(Time now) {
   }
 }
 
-// What a planner takes as moving: a track seen in at least kMinHits frames whose velocity is known to
-// better than half its magnitude. Parked trucks that LiDAR splits into fragments otherwise produce
-// short-lived tracks with jumping centres, i.e. phantom velocities that stop the ego for nothing.
-constexpr int kMinHits = 4;
-std::vector<perception::Track> for_planning(std::vector<perception::Track> tracks) {
-  for (auto& t : tracks) {
-    if (t.shared) continue;  // the sender's estimate, already filtered on its side
-    const double speed = t.velocity_mps.norm();
-    const double sigma = std::sqrt(std::max(0.0, t.covariance(2, 2) + t.covariance(3, 3)));
-    if (t.hits < kMinHits || sigma > 0.5 * speed) t.velocity_mps.setZero();
-  }
-  return tracks;
-}
-
 void Cooperation::Impl::plan_agents(Time now, CooperationStats& stats) {
   for (auto& a : agents) {
     Sensor& s = sensors[a.sensor];
-    std::vector<perception::Track> tracks = for_planning(s.tracks);
+    std::vector<perception::Track> tracks = s.tracks;
     if (ego_agent && &a == &agents[*ego_agent] && mode != Mode::kSingle) {
       std::erase_if(s.inbox, [&](const auto& kv) { return now - kv.second.capture_time > kInboxLifetime; });
       std::vector<perception::SharedObject> received;
       for (const auto& [key, obj] : s.inbox) received.push_back(obj);
-      auto fused = perception::fuse(for_planning(s.tracks), received, s.pose, now);
+      auto fused = perception::fuse(s.tracks, received, s.pose, now);
       tracks = std::move(fused.tracks);
       // Ground truth for the awareness bookkeeping only: which vehicle a received object is. fuse()
       // numbers a received track 1'000'000 * (sender + 1) + the sender's track id.
@@ -525,10 +555,6 @@ void Cooperation::Impl::plan_agents(Time now, CooperationStats& stats) {
 
 Status Cooperation::after_step(const WorldSnapshot& world) {
   Impl& m = *impl_;
-  if (m.ego_agent) {
-    const VehicleState* c = world.find(VehicleId{static_cast<int>(m.collider_sensor)});
-    if (c) m.agents[*m.ego_agent].agent.observe_collider(world.time, *c);
-  }
   if (world.time.ns % kInterval.ns != 0 && m.last_decision.ns >= 0) return ok_status();
   m.last_decision = world.time;
   if (auto st = m.sense(world); !st) return st;

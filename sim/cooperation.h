@@ -9,7 +9,7 @@
 //   shares, and deliveries to every receiver are logged.
 // - Planners do not use other vehicles' broadcast trajectories for conflict prediction, so a benefit
 //   comes from shared perception, not from cooperative awareness; the trajectories feed relevance.
-// - A received object is kept until a fresher copy arrives or it is older than 0.5 s.
+// - A received object is kept until a fresher copy arrives or it is older than 1.5 s.
 #pragma once
 
 #include <map>

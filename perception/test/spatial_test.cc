@@ -89,6 +89,31 @@ TEST(Spatial, VisibilityAgreesWithRayTruth) {
   }
 }
 
+TEST(Relevance, TimeSlackCoversEarlyAndLateArrivals) {
+  // j drives east at 10 m/s and passes x = 20 at t = 2 s; k drives north at 10 m/s on x = 20 and
+  // reaches j's lane 3 s late (y0 = -50): boxes never meet at the same moment.
+  Trajectory tj;
+  for (int i = 0; i <= 80; ++i) tj.waypoints.push_back(Waypoint{Pose2{i * 1.0, 0, 0}, Time::from_ms(100 * i), 10});
+  Track k;
+  k.box = OrientedBox2{{20, -50}, 4.5, 1.8, kPi / 2};
+  k.velocity_mps = {0, 10};
+  RelevanceConfig c;
+  c.horizon_s = 8.0;
+  EXPECT_FALSE(relevance(tj, 4.5, 1.8, k, Time{}, c).can_collide);
+  // j occupies x = 20 (inflated: |x - 20| < 2.25 + 0.5 + 0.9) for t in [1.635, 2.365] s; k's front
+  // reaches j's inflated side at y = -1.4 - 2.25, i.e. t = 4.635 s: late by 2.27 s beyond j's window.
+  c.time_slack_s = 2.0;
+  EXPECT_FALSE(relevance(tj, 4.5, 1.8, k, Time{}, c).can_collide);
+  c.time_slack_s = 2.5;
+  EXPECT_TRUE(relevance(tj, 4.5, 1.8, k, Time{}, c).can_collide);
+  // At y = 10 moving north, k has already crossed j's lane: the window never reaches behind where it
+  // is now, so no slack makes it relevant.
+  Track past = k;
+  past.box.center = {20, 10};
+  c.time_slack_s = 5.0;
+  EXPECT_FALSE(relevance(tj, 4.5, 1.8, past, Time{}, c).can_collide);
+}
+
 TEST(Relevance, CrossingPathsCollide) {
   // j drives east at 10 m/s from the origin; k drives north at 10 m/s and reaches j's lane at t = 2 s.
   Trajectory tj;

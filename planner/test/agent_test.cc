@@ -44,11 +44,6 @@ OvertakeRun run_overtake(bool avoid, double target_mps = 8.0) {
     const auto& st = agent.state();
     run.min_truck_gap = std::min(run.min_truck_gap, box_distance({st.pose.position(), 4.5, 1.8, st.pose.heading_rad}, truck));
     run.max_y = std::max(run.max_y, st.pose.y_m);
-    VehicleState c;
-    c.id = VehicleId{2};
-    c.pose = Pose2{car.x(), car.y(), kPi};
-    c.speed_mps = 8.0;
-    agent.observe_collider(now + Time::from_ms(20), c);
   }
   run.record = agent.record();
   return run;

@@ -32,6 +32,60 @@ TEST(Conflict, ConstantVelocityPredictionAndWindows) {
   EXPECT_FALSE(first_conflict(side, {0.0}, 4.5, 1.8, {o}, p).has_value());
 }
 
+// The ego (east at 5 m/s along y = 0) crosses the path of a car driving south on x = 30 at 10 m/s.
+// The ego's box is within the 0.8 m margin of the car's lane for t in [5.21, 6.79] s (centre x from
+// 26.05 to 33.95); the car is within the margin of the ego's lane for t in [8.0, 8.8] s. Windows:
+// 0.5 * (min(2, 6/5) + 6/10) = 0.9 s plus the time margin. With a 1 s margin only ego waypoints
+// from t = 6.1 s (x = 30.5, the body already in the car's lane) meet the car in time; the onset
+// must still be where the ego first comes within the margin of the car's path, x = 26.05.
+TEST(Conflict, OnsetIsTheEntryOfTheCrossingZone) {
+  ConflictParams p;
+  p.horizon_s = 10.0;
+  p.time_margin_s = 1.0;
+  const Time now{};
+  const auto car = predict_track(make_track(1, {30, 83.95}, 4.5, 1.8, -kPi / 2, {0, -10}, now), now, p);
+  Trajectory ego;
+  std::vector<double> s;
+  for (int i = 0; i <= 60; ++i) {
+    ego.waypoints.push_back({Pose2{i * 1.0, 0, 0}, Time::from_seconds(i / 5.0), 5.0});
+    s.push_back(i * 1.0);
+  }
+  const auto c = first_conflict(ego, s, 4.5, 1.8, {car}, p);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NEAR(c->s_m, 30 - 0.9 - 0.8 - 2.25, 0.1 + 1e-9);
+  // Without the time margin the windows (0.9 s) never reach the 1.21 s gap: no conflict.
+  p.time_margin_s = 0.0;
+  EXPECT_FALSE(first_conflict(ego, s, 4.5, 1.8, {car}, p).has_value());
+}
+
+// Too close to stop short of the other's path: the ego keeps its nominal trajectory through it
+// rather than braking to a stand inside it, and stays committed while the profile slows it.
+TEST(Planner, CommitsWhenItCannotStopShortOfTheOthersPath) {
+  const RoadNetwork net = two_lane_road(200);
+  PlannerParams pp;
+  pp.speed.target_speed_mps = 10.0;
+  auto planner = *Planner::create(net, *ReferencePath::from_lanes(net, {"E0_0"}), pp);
+  const Time now = Time::from_seconds(1);
+  // A car crossing northward at x = 60, 0.5 s from the ego's lane; the ego at 10 m/s needs 8.3 m at
+  // the braking limit and its box is 1 m from the car's lane: committed.
+  EgoState ego{VehicleId{0}, Pose2{60 - 0.9 - 2.25 - 1.0, -1.6, 0}, 10.0, 4.5, 1.8};
+  const auto crossing = make_track(3, {60, -12}, 4.5, 1.8, kPi / 2, {0, 10}, now);
+  const Plan a = planner.plan(now, ego, {crossing}, {});
+  ASSERT_TRUE(a.conflict.has_value());
+  EXPECT_TRUE(a.committed);
+  EXPECT_EQ(a.trajectory, a.nominal);
+  // Far from the crossing (40 m ahead) at the same speed: it stops.
+  auto far_planner = *Planner::create(net, *ReferencePath::from_lanes(net, {"E0_0"}), pp);
+  EgoState far = ego;
+  far.pose.x_m = 20;
+  const auto early = make_track(3, {60, -40}, 4.5, 1.8, kPi / 2, {0, 10}, now);
+  const Plan b = far_planner.plan(now, far, {early}, {});
+  ASSERT_TRUE(b.conflict.has_value());
+  EXPECT_FALSE(b.committed);
+  ASSERT_TRUE(b.stop_s_m.has_value());
+  EXPECT_LT(b.trajectory.waypoints.back().speed_mps, 1e-6);
+}
+
 enum class Source { kOwnTrack, kSharedTrack, kReceivedTrajectory };
 
 struct CrossCase {
@@ -87,11 +141,6 @@ TEST_P(CrossingObject, StopsBeforeConflictPointAndGoesOn) {
     }
     agent.step(Time::from_ms(20));
     const auto& st = agent.state();
-    VehicleState truth;
-    truth.id = VehicleId{7};
-    truth.pose = Pose2{obj.x(), obj.y(), kPi / 2};
-    truth.speed_mps = v_obj;
-    agent.observe_collider(now + Time::from_ms(20), truth);
     // "Blocking": the crossing car's box is within the conflict margin of the ego's lane strip
     // (ego box y in [-2.5, -0.7]), i.e. its centre y in (-2.5 - 0.8 - 2.25, -0.7 + 0.8 + 2.25).
     const double oy = y0 + v_obj * (t + 0.02);
@@ -121,10 +170,13 @@ TEST_P(CrossingObject, StopsBeforeConflictPointAndGoesOn) {
     ASSERT_TRUE(rec.first_aware_shared.has_value());
     EXPECT_FALSE(rec.first_aware_own.has_value());
   }
-  ASSERT_TRUE(rec.last_brake_time.has_value());
+  agent.set_last_brake_time(Time::from_seconds(3.0));
+  ASSERT_TRUE(agent.record().last_brake_time.has_value());
   if (rec.first_aware()) {
     EXPECT_EQ(*rec.first_aware(), Time{});
-    EXPECT_NEAR(*rec.reaction_time_s(), (*rec.last_brake_time - *rec.first_aware()).seconds(), 1e-12);
+    EXPECT_NEAR(*rec.reaction_time_s(), 3.0, 1e-12);
+    agent.set_last_brake_time(Time::from_seconds(-1.0));  // the deadline passed before awareness
+    EXPECT_EQ(*rec.reaction_time_s(), 0.0);
   }
 }
 
