@@ -8,14 +8,16 @@ add_library(autocast_perception
   fusion.cc
   truth.cc
   render.cc
+  bev_canvas.cc
+  visible_area.cc
   synthetic.cc)
 target_link_libraries(autocast_perception
   PUBLIC autocast_core Threads::Threads
-  PRIVATE embree opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE embree opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_include_directories(autocast_perception PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 autocast_test(autocast_perception_tests
   SOURCES test/scene_test.cc test/lidar_test.cc test/objects_test.cc test/tracking_test.cc
-          test/spatial_test.cc test/fusion_test.cc
+          test/spatial_test.cc test/fusion_test.cc test/bev_canvas_test.cc
   LIBS autocast_perception
   LABELS unit)

@@ -10,6 +10,7 @@
 #include "perception/scene.h"
 #include "perception/spatial.h"
 #include "perception/tracking.h"
+#include "perception/visible_area.h"
 #include "planner/agent.h"
 #include "radio_models/link_budget.h"
 #include "radio_models/medium.h"
@@ -564,6 +565,35 @@ void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>&
   if (stats_.fused > 0) r.staleness_ms = stats_.staleness_ms_sum / static_cast<double>(stats_.fused);
   schedules = m.schedule_rows;
   deliveries = m.delivery_rows;
+}
+
+CooperationFrame Cooperation::frame() const {
+  const Impl& m = *impl_;
+  CooperationFrame f;
+  f.time = m.last_decision;
+  for (std::size_t k = 0; k < m.agents.size(); ++k) {
+    const AgentSlot& a = m.agents[k];
+    const Sensor& s = m.sensors[a.sensor];
+    if (!s.present) continue;
+    PlanningAgentView v;
+    v.actor = s.name;
+    v.role = m.plan->actors[a.actor].role;
+    v.sensor = s.pose.translation().head<2>();
+    v.visible_area = perception::visible_area(s.cloud, m.lidar_range_m);
+    for (const auto& w : a.agent.trajectory().waypoints) v.planned_path.push_back(w.pose.position());
+    for (const auto& t : s.tracks) v.own_tracks.push_back(t.box);
+    // Only the ego fuses (plan_agents), and only outside mode single.
+    v.fuses_shared = m.ego_agent && k == *m.ego_agent && m.mode != Mode::kSingle;
+    if (v.fuses_shared)
+      for (const auto& [key, obj] : s.inbox) {
+        const auto world = perception::transform_points(obj.points_sender, obj.sender_pose, Eigen::Isometry3d::Identity());
+        if (world.empty()) continue;
+        v.received.push_back({perception::fit_box(world), m.sensors[static_cast<std::size_t>(key.first)].name,
+                              (f.time - obj.capture_time).seconds()});
+      }
+    f.agents.push_back(std::move(v));
+  }
+  return f;
 }
 
 }  // namespace autocast::sim

@@ -45,6 +45,30 @@ struct CooperationStats {
   double staleness_ms_sum = 0.0;
 };
 
+// A plain-data look inside the cooperation loop at the latest decision interval, for pictures
+// (autocast render). Map frame throughout.
+struct ReceivedObjectView {
+  OrientedBox2 box;         // fitted to the received points
+  std::string sender;       // actor id of the sender
+  double age_s = 0.0;       // now - the sender's capture time
+};
+
+struct PlanningAgentView {
+  std::string actor;                           // actor id ("ego", "collider")
+  Role role = Role::kBackground;
+  Eigen::Vector2d sensor{0, 0};                // LiDAR position
+  std::vector<Eigen::Vector2d> visible_area;   // free-space polygon of its own LiDAR scan
+  std::vector<Eigen::Vector2d> planned_path;   // planned trajectory, waypoint positions
+  std::vector<OrientedBox2> own_tracks;        // what its own sensor tracks
+  bool fuses_shared = false;                   // hands received objects to its planner
+  std::vector<ReceivedObjectView> received;    // objects held from other vehicles (when it fuses)
+};
+
+struct CooperationFrame {
+  Time time{-1};                               // the decision interval; negative before the first
+  std::vector<PlanningAgentView> agents;
+};
+
 class Cooperation {
  public:
   static Expected<std::unique_ptr<Cooperation>> create(const scenarios::Scenario& sc, const RoadNetwork& net,
@@ -61,6 +85,8 @@ class Cooperation {
   void fill(results::RunResult& result, std::vector<results::ScheduleRow>& schedules,
             std::vector<results::DeliveryRow>& deliveries) const;
   const CooperationStats& stats() const { return stats_; }
+  // What the planning vehicles saw, held and planned at the latest decision interval.
+  CooperationFrame frame() const;
 
   struct Impl;
 

@@ -79,6 +79,8 @@ ScenarioRun::~ScenarioRun() = default;
 
 const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
 
+CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : CooperationFrame{}; }
+
 Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc) {
   std::unique_ptr<ScenarioRun> r(new ScenarioRun());
   r->wall_start_s_ = wall_now_s();

@@ -40,6 +40,7 @@ results::RunRecord run_record(const scenarios::Scenario& sc);
 class SumoTraffic;
 class Cooperation;
 struct ActorCommand;
+struct CooperationFrame;  // sim/cooperation.h
 
 // A scenario run stepped from outside: tools and tests that need the world at some moment (the
 // LiDAR view, the red-light occlusion test) step it themselves; run_scenario steps it to the end.
@@ -54,6 +55,10 @@ class ScenarioRun {
   const RoadNetwork& network() const { return network_; }
   const ScenarioPlan& plan() const { return plan_; }
   const scenarios::Scenario& scenario() const { return sc_; }
+  // Inside the cooperation loop at the latest decision interval (empty agents in mode none).
+  CooperationFrame frame() const;
+  // Closest ego<->collider approach so far (distance and when), as the metrics see it.
+  const results::Metrics& metrics() const { return *metrics_; }
   // Outcome and everything the store keeps; call once, after the last step.
   RunOutput finish();
 

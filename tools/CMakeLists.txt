@@ -6,7 +6,8 @@ add_executable(autocast
   cmd_channel.cc
   cmd_bench_scheduler.cc
   cmd_results.cc
-  cmd_sweep.cc)
+  cmd_sweep.cc
+  cmd_render.cc)
 target_link_libraries(autocast PRIVATE
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
   autocast_scheduler autocast_results autocast_core
@@ -30,6 +31,11 @@ autocast_test(autocast_cli_tests SOURCES tests/cli_test.cc LIBS autocast_core LA
 target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_cli_tests autocast)
+
+autocast_test(autocast_render_tests SOURCES tests/render_test.cc
+  LIBS autocast_perception autocast_results nlohmann_json::nlohmann_json LABELS sumo)
+target_compile_definitions(autocast_render_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")
+add_dependencies(autocast_render_tests autocast)
 
 autocast_test(autocast_sweep_tests SOURCES tests/sweep_test.cc LIBS autocast_results LABELS slow)
 target_compile_definitions(autocast_sweep_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"

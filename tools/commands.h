@@ -13,5 +13,6 @@ void add_channel_commands(CLI::App& app);    // channel pathloss, channel-study 
 void add_bench_scheduler_command(CLI::App& app);  // bench-scheduler          (issue 5)
 void add_results_commands(CLI::App& app);    // runs, report, regress, merge  (issues 2, 7)
 void add_sweep_command(CLI::App& app);       // sweep                         (issue 7)
+void add_render_command(CLI::App& app);      // render                        (issue 7)
 
 }  // namespace autocast::tools

@@ -8,31 +8,14 @@
 #include <filesystem>
 #include <string>
 
+#include "tools/tests/cli_runner.h"
+
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(AUTOCAST_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
-
-fs::path temp_db(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "autocast_cli_test";
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(p.string() + ext);
-  return p;
-}
+using Result = autocast::test::CliResult;
+Result run(const std::string& args) { return autocast::test::run_cli(args); }
+fs::path temp_db(const std::string& name) { return autocast::test::fresh_temp_path("autocast_cli_test", name); }
 
 struct BadInput {
   std::string args;

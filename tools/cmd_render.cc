@@ -1,0 +1,520 @@
+// `autocast render --db FILE --run ID --out FILE.{png,mp4} [--at SECONDS] [--alone]`: a bird's-eye view
+// of a stored run like the chapter's Fig. 4.6-4.8. Runs are deterministic, so the stored configuration
+// is run again step by step and every 100 ms decision interval is recorded: roads, vehicles by role,
+// each planning vehicle's visible area and planned path, and the objects the ego holds from others.
+// When the database holds the same configuration in the other of Single / AutoCast, both are drawn
+// side by side. A PNG shows one moment (closest approach, or --at); an MP4 every decision interval.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "perception/bev_canvas.h"
+#include "results/params.h"
+#include "results/store.h"
+#include "scenarios/scenario.h"
+#include "sim/cooperation.h"
+#include "sim/run.h"
+#include "tools/cli_util.h"
+#include "tools/commands.h"
+
+namespace autocast::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using perception::BevCanvas;
+using perception::Colour;
+using perception::Image;
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
+}
+
+template <class T>
+T take(Expected<T> e, int code = 2) {
+  if (!e.ok()) fail(e.error(), code);
+  return std::move(e).value();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Re-running a stored run.
+
+// One decision interval of a run.
+struct Frame {
+  WorldSnapshot world;
+  sim::CooperationFrame coop;
+};
+
+struct Replay {
+  results::RunRecord record;
+  results::RunResult result;  // as stored (and reproduced)
+  std::vector<Frame> frames;
+  RoadNetwork network;
+  double closest_time_s = 0.0;
+};
+
+// The scenario a stored run ran: the named scenario with every stored parameter applied, checked
+// against the stored run id (which hashes exactly these).
+scenarios::Scenario rebuild_scenario(const results::RunRecord& rec) {
+  auto sc = scenarios::load_scenario(rec.scenario);
+  if (!sc) fail(Error{"run " + rec.run_id + ": scenario '" + rec.scenario + "' cannot be loaded: " + sc.error().message});
+  const auto params = take(results::flatten_params(rec.params_json));
+  const std::string where = "params_json of run " + rec.run_id;
+  for (const auto& [key, value] : params)
+    if (auto st = sc->params.set_text(key, value.text, where); !st) fail(st.error());
+  if (sim::run_id(*sc) != rec.run_id)
+    fail(Error{"run " + rec.run_id + ": its stored parameters rebuild run id " + sim::run_id(*sc) +
+               "; the scenario files or the parameter schema changed since it ran"});
+  return std::move(*sc);
+}
+
+bool same_distance(double a, double b) {
+  if (std::isinf(a) || std::isinf(b)) return std::isinf(a) && std::isinf(b);
+  return std::abs(a - b) <= 1e-6;
+}
+
+Replay replay(const results::RunRecord& rec, const results::RunResult& stored) {
+  const scenarios::Scenario sc = rebuild_scenario(rec);
+  Replay r;
+  r.record = rec;
+  r.result = stored;
+  auto run = sim::ScenarioRun::start(sc);
+  if (!run) fail(run.error(), 1);
+  sim::ScenarioRun& sr = **run;
+  r.network = sr.network();
+  // A frame per decision interval; mode none has no cooperation loop and is sampled every 100 ms.
+  constexpr std::int64_t kSampleNs = 100'000'000;
+  while (!sr.finished()) {
+    if (auto st = sr.step(); !st) fail(st.error(), 1);
+    sim::CooperationFrame f = sr.frame();
+    const bool decided = f.time.ns >= 0 ? (r.frames.empty() || f.time != r.frames.back().coop.time)
+                                        : sr.world().time.ns % kSampleNs == 0;
+    if (decided) r.frames.push_back({sr.world(), std::move(f)});
+  }
+  if (r.frames.empty() || r.frames.back().world.time != sr.world().time) r.frames.push_back({sr.world(), sr.frame()});
+  const sim::RunOutput out = sr.finish();
+  r.closest_time_s = sr.metrics().closest_time_s().value_or(r.frames.back().world.time.seconds());
+  if (out.result.outcome != stored.outcome || !same_distance(out.result.closest_distance_m, stored.closest_distance_m)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "run %s does not reproduce: stored %s, closest %.3f m; re-run gives %s, closest %.3f m",
+                  rec.run_id.c_str(), results::outcome_name(stored.outcome), stored.closest_distance_m,
+                  results::outcome_name(out.result.outcome), out.result.closest_distance_m);
+    fail(Error{buf}, 1);
+  }
+  return r;
+}
+
+// The run of the same configuration in the counterpart mode (Single <-> AutoCast, or Oracle -> Single).
+std::optional<results::OutcomeRow> find_partner(const std::vector<results::OutcomeRow>& rows, const results::RunRecord& rec) {
+  const std::string key = take(results::canonical_params(rec.params_json, {"mode"}));
+  const std::vector<std::string> wanted =
+      rec.mode == "single" ? std::vector<std::string>{"autocast", "oracle"} : std::vector<std::string>{"single"};
+  for (const auto& mode : wanted)
+    for (const auto& row : rows) {
+      if (row.run.mode != mode || row.run.scenario != rec.scenario || row.run.status != results::RunStatus::kOk) continue;
+      auto other = results::canonical_params(row.run.params_json, {"mode"});
+      if (other && *other == key) return row;
+    }
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Drawing.
+
+namespace palette {
+constexpr Colour kBackground{236, 236, 230};
+constexpr Colour kRoad{150, 150, 152};
+constexpr Colour kLaneEdge{205, 205, 205};
+constexpr Colour kBuilding{196, 170, 132};
+constexpr Colour kEgo{20, 20, 20};
+constexpr Colour kCollider{215, 30, 30};
+constexpr Colour kOccluder{240, 140, 20};
+constexpr Colour kBackgroundCar{90, 120, 170};
+constexpr Colour kEgoArea{60, 190, 80};
+constexpr Colour kColliderArea{240, 110, 110};
+constexpr Colour kEgoPath{0, 110, 255};
+constexpr Colour kColliderPath{200, 0, 60};
+constexpr Colour kTrack{0, 120, 40};
+constexpr Colour kShared{190, 0, 210};
+constexpr Colour kText{25, 25, 25};
+constexpr Colour kHeader{250, 250, 248};
+constexpr Colour kGap{255, 255, 255};
+}  // namespace palette
+
+Colour role_colour(Role r) {
+  switch (r) {
+    case Role::kEgo: return palette::kEgo;
+    case Role::kCollider: return palette::kCollider;
+    case Role::kOccluder: return palette::kOccluder;
+    case Role::kBackground: return palette::kBackgroundCar;
+  }
+  return palette::kBackgroundCar;
+}
+
+std::string mode_title(const results::RunRecord& rec) {
+  if (rec.mode == "single") return "Single (own sensors only)";
+  if (rec.mode == "autocast") {
+    const auto p = take(results::flatten_params(rec.params_json));
+    const auto it = p.find("scheduler");
+    return "AutoCast (" + (it != p.end() ? it->second.text : std::string("default")) + " scheduler)";
+  }
+  if (rec.mode == "oracle") return "Oracle (every relevant object, instantly)";
+  return "None (scripted actors, no perception)";
+}
+
+struct View {
+  Eigen::Vector2d min_xy, max_xy;
+  double mpp = 0.2;
+};
+
+// The rectangle around every scenario actor (not the background stream) over both runs, padded.
+View choose_view(const std::vector<const Replay*>& replays) {
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const Replay* r : replays)
+    for (const Frame& f : r->frames)
+      for (const auto& v : f.world.vehicles) {
+        if (v.role == Role::kBackground) continue;
+        for (const auto& c : v.box().corners()) {
+          lo = lo.cwiseMin(c);
+          hi = hi.cwiseMax(c);
+        }
+      }
+  if (lo.x() > hi.x()) lo = hi = Eigen::Vector2d(0, 0);
+  constexpr double kPadM = 15.0, kMinSideM = 70.0;
+  lo -= Eigen::Vector2d(kPadM, kPadM);
+  hi += Eigen::Vector2d(kPadM, kPadM);
+  for (int k = 0; k < 2; ++k)
+    if (hi[k] - lo[k] < kMinSideM) {
+      const double mid = (hi[k] + lo[k]) / 2;
+      lo[k] = mid - kMinSideM / 2;
+      hi[k] = mid + kMinSideM / 2;
+    }
+  constexpr double kLongSidePx = 860.0;
+  View v{lo, hi, std::max((hi - lo).maxCoeff() / kLongSidePx, 0.05)};
+  return v;
+}
+
+void draw_roads(BevCanvas& c, const RoadNetwork& net) {
+  for (const auto& j : net.junctions) c.fill_polygon(j.outline, palette::kRoad);
+  for (const auto& l : net.lanes)
+    for (std::size_t i = 0; i + 1 < l.shape.size(); ++i) {
+      const Eigen::Vector2d p = l.shape[i].head<2>(), q = l.shape[i + 1].head<2>();
+      if ((q - p).norm() < 1e-9) continue;
+      const Eigen::Vector2d d = (q - p).normalized();
+      const Eigen::Vector2d n(-d.y() * l.width_m / 2, d.x() * l.width_m / 2);
+      const std::vector<Eigen::Vector2d> quad = {p + n, p - n, q - n, q + n};
+      c.fill_polygon(quad, palette::kRoad);
+    }
+  // Lane edges after all fills, so neighbouring lanes do not paint over them: solid at the sides of
+  // an edge, dashed between its lanes; junction lanes have none (the outline is enough).
+  std::map<std::string, int> lanes_of_edge;
+  for (const auto& l : net.lanes) lanes_of_edge[l.edge] = std::max(lanes_of_edge[l.edge], l.index + 1);
+  for (const auto& l : net.lanes) {
+    if (l.internal || l.shape.size() < 2) continue;
+    std::vector<Eigen::Vector2d> left, right;
+    for (std::size_t i = 0; i < l.shape.size(); ++i) {
+      const Eigen::Vector2d o = l.shape[i == 0 ? 0 : i - 1].head<2>();
+      const Eigen::Vector2d q = l.shape[std::min(i + 1, l.shape.size() - 1)].head<2>();
+      const Eigen::Vector2d d = (q - o).norm() > 1e-9 ? (q - o).normalized() : Eigen::Vector2d(1, 0);
+      const Eigen::Vector2d n(-d.y() * l.width_m / 2, d.x() * l.width_m / 2);
+      left.push_back(l.shape[i].head<2>() + n);
+      right.push_back(l.shape[i].head<2>() - n);
+    }
+    const bool leftmost = l.index + 1 == lanes_of_edge[l.edge];
+    c.polyline(left, palette::kLaneEdge, leftmost ? 2 : 1, false, leftmost ? perception::Stroke::kSolid : perception::Stroke::kDashed);
+    if (l.index == 0) c.polyline(right, palette::kLaneEdge, 2);
+  }
+  for (const auto& b : net.buildings) c.fill_polygon(b.footprint, palette::kBuilding);
+}
+
+const VehicleState* find_actor(const WorldSnapshot& w, const std::string& name) {
+  for (const auto& v : w.vehicles)
+    if (v.name == name) return &v;
+  return nullptr;
+}
+
+double gap_now_m(const WorldSnapshot& w) {
+  const VehicleState* e = find_actor(w, "ego");
+  const VehicleState* c = find_actor(w, "collider");
+  return e && c ? box_distance(e->box(), c->box()) : std::numeric_limits<double>::infinity();
+}
+
+std::string outcome_line(const results::RunResult& r) {
+  char buf[160];
+  const int n = r.crash_time_s ? std::snprintf(buf, sizeof buf, "outcome: %s at %.2f s", results::outcome_name(r.outcome), *r.crash_time_s)
+                               : std::snprintf(buf, sizeof buf, "outcome: %s", results::outcome_name(r.outcome));
+  if (std::isfinite(r.closest_distance_m))
+    std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ",  closest %.2f m", r.closest_distance_m);
+  return buf;
+}
+
+constexpr int kHeaderPx = 62;
+
+Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_frame) {
+  BevCanvas map = take(BevCanvas::map(view.min_xy, view.max_xy, view.mpp, palette::kBackground));
+  draw_roads(map, r.network);
+  // Visible areas: the collider's under the ego's.
+  for (Role role : {Role::kCollider, Role::kEgo})
+    for (const auto& a : f.coop.agents) {
+      if (a.role != role) continue;
+      const bool ego = role == Role::kEgo;
+      map.fill_polygon(a.visible_area, ego ? palette::kEgoArea : palette::kColliderArea, ego ? 0.35 : 0.22);
+      map.polyline(a.visible_area, ego ? palette::kEgoArea : palette::kColliderArea, 1, true);
+    }
+  for (const auto& a : f.coop.agents) {
+    const bool ego = a.role == Role::kEgo;
+    map.polyline(a.planned_path, ego ? palette::kEgoPath : palette::kColliderPath, 2, false,
+                 ego ? perception::Stroke::kSolid : perception::Stroke::kDashed);
+  }
+  for (const auto& v : f.world.vehicles) {
+    map.fill_box(v.box(), role_colour(v.role));
+    map.outline_box(v.box(), {255, 255, 255}, 1);
+    // Heading: a light bar across the front quarter.
+    const Eigen::Vector2d fwd(std::cos(v.pose.heading_rad), std::sin(v.pose.heading_rad));
+    const Eigen::Vector2d side(-fwd.y(), fwd.x());
+    const Eigen::Vector2d front = v.pose.position() + fwd * (v.length_m * 0.3);
+    const std::vector<Eigen::Vector2d> bar = {front + side * (v.width_m * 0.35), front - side * (v.width_m * 0.35)};
+    map.polyline(bar, {235, 235, 235}, 2);
+    if (v.role != Role::kBackground) map.label(v.pose.position(), v.name, palette::kText, 0.42, {9, -9});
+  }
+  for (const auto& a : f.coop.agents) {
+    if (a.role != Role::kEgo) continue;
+    for (const auto& b : a.own_tracks) map.outline_box(b, palette::kTrack, 1);
+    for (const auto& o : a.received) {
+      map.fill_box(o.box, palette::kShared, 0.45);
+      map.outline_box(o.box, palette::kShared, 2);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "from %s, %.0f ms", o.sender.c_str(), o.age_s * 1e3);
+      map.label(o.box.center, buf, palette::kShared, 0.38, {8, 16});
+      // Arrived in this interval: a line from the sender to what it sent.
+      if (o.age_s < 0.05)
+        if (const VehicleState* s = find_actor(f.world, o.sender)) {
+          const std::vector<Eigen::Vector2d> link = {s->pose.position(), o.box.center};
+          map.polyline(link, palette::kShared, 1, false, perception::Stroke::kDashed);
+        }
+    }
+  }
+  map.rect(8, map.height() - 30, 190, map.height() - 6, palette::kHeader, true, 0.8);
+  map.scale_bar(16, map.height() - 12, 80, palette::kText);
+
+  BevCanvas header = take(BevCanvas::pixels(map.width(), kHeaderPx, palette::kHeader));
+  header.text(10, 24, mode_title(r.record) + "   " + r.record.scenario, palette::kText, 0.62, 2);
+  char line[200];
+  const double gap = gap_now_m(f.world);
+  const int n = std::snprintf(line, sizeof line, "t = %5.2f s", f.world.time.seconds());
+  if (std::isfinite(gap)) std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "   ego-collider gap %.1f m", gap);
+  header.text(10, 46, line, palette::kText, 0.5, 1);
+  const std::string outcome = outcome_line(r.result) + (last_frame ? "   (run ended)" : "");
+  header.text(std::max(10, map.width() - 10 - perception::text_width_px(outcome, 0.5)), 46, outcome,
+              r.result.outcome == results::Outcome::kSafe ? Colour{0, 110, 40} : Colour{190, 0, 0}, 0.5, 1);
+  return perception::stacked({header.image(), map.image()}, 0, palette::kGap);
+}
+
+enum class Swatch { kBox, kArea, kLine, kDashed, kOutline };
+struct LegendEntry {
+  Swatch swatch;
+  Colour colour;
+  std::string text;
+};
+
+Image draw_legend(int width) {
+  const std::vector<LegendEntry> entries = {
+      {Swatch::kBox, palette::kEgo, "ego"},
+      {Swatch::kBox, palette::kCollider, "collider"},
+      {Swatch::kBox, palette::kOccluder, "occluder / parked"},
+      {Swatch::kBox, palette::kBackgroundCar, "background traffic"},
+      {Swatch::kArea, palette::kEgoArea, "ego's visible area (own LiDAR)"},
+      {Swatch::kArea, palette::kColliderArea, "collider's visible area"},
+      {Swatch::kOutline, palette::kTrack, "ego's own tracks"},
+      {Swatch::kBox, palette::kShared, "shared object held by the ego (sender, age)"},
+      {Swatch::kLine, palette::kEgoPath, "ego's planned path"},
+      {Swatch::kDashed, palette::kColliderPath, "collider's planned path"},
+  };
+  constexpr int kRowPx = 24, kSwatchPx = 26, kPadPx = 10, kSpacingPx = 22;
+  constexpr double kScale = 0.45;
+  // Lay out left to right, wrapping rows.
+  std::vector<std::pair<int, int>> at;
+  int x = kPadPx, row = 0;
+  for (const auto& e : entries) {
+    const int w = kSwatchPx + 6 + perception::text_width_px(e.text, kScale);
+    if (x + w > width - kPadPx && x > kPadPx) {
+      x = kPadPx;
+      ++row;
+    }
+    at.emplace_back(x, row);
+    x += w + kSpacingPx;
+  }
+  BevCanvas c = take(BevCanvas::pixels(width, (row + 1) * kRowPx + 2 * 6, palette::kHeader));
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto& e = entries[i];
+    const int x0 = at[i].first, y = 6 + at[i].second * kRowPx + kRowPx / 2;
+    switch (e.swatch) {
+      case Swatch::kBox: c.rect(x0, y - 6, x0 + kSwatchPx, y + 6, e.colour); break;
+      case Swatch::kArea: c.rect(x0, y - 7, x0 + kSwatchPx, y + 7, e.colour, true, 0.45); break;
+      case Swatch::kOutline: c.rect(x0, y - 6, x0 + kSwatchPx, y + 6, e.colour, false); break;
+      case Swatch::kLine:
+      case Swatch::kDashed: {
+        const std::vector<Eigen::Vector2d> seg = {Eigen::Vector2d(x0, y), Eigen::Vector2d(x0 + kSwatchPx, y)};
+        if (e.swatch == Swatch::kLine) {
+          c.polyline(seg, e.colour, 2);
+        } else {
+          const std::vector<Eigen::Vector2d> a = {Eigen::Vector2d(x0, y), Eigen::Vector2d(x0 + 10, y)};
+          const std::vector<Eigen::Vector2d> b = {Eigen::Vector2d(x0 + 16, y), Eigen::Vector2d(x0 + kSwatchPx, y)};
+          c.polyline(a, e.colour, 2);
+          c.polyline(b, e.colour, 2);
+        }
+        break;
+      }
+    }
+    c.text(x0 + kSwatchPx + 6, y + 5, e.text, palette::kText, kScale);
+  }
+  return c.image();
+}
+
+// Panels next to each other, or one above the other when the view is much wider than tall.
+Image compose(const std::vector<Image>& panels, const View& view) {
+  const Eigen::Vector2d size = view.max_xy - view.min_xy;
+  const bool wide = size.x() > 1.6 * size.y();
+  Image row = wide ? perception::stacked(panels, 6, palette::kGap) : perception::side_by_side(panels, 6, palette::kGap);
+  return perception::even_sized(perception::stacked({row, draw_legend(row.width)}, 2, palette::kGap), palette::kGap);
+}
+
+std::size_t nearest_frame(const Replay& r, double t_s) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < r.frames.size(); ++i)
+    if (std::abs(r.frames[i].world.time.seconds() - t_s) < std::abs(r.frames[best].world.time.seconds() - t_s)) best = i;
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command.
+
+struct RenderArgs {
+  std::string db;
+  std::string run;
+  std::string out;
+  double at_s = -1.0;
+  bool at_given = false;
+  bool alone = false;
+};
+
+// The output is written under a temporary name in the same directory (same extension, so OpenCV
+// picks the format) and renamed at the end; an error on the way removes it.
+class TempOutput {
+ public:
+  explicit TempOutput(const fs::path& out)
+      : out_(out), tmp_(out.parent_path() / ("." + out.stem().string() + ".partial" + out.extension().string())) {}
+  ~TempOutput() {
+    std::error_code ec;
+    if (!committed_) fs::remove(tmp_, ec);
+  }
+  std::string path() const { return tmp_.string(); }
+  void commit() {
+    std::error_code ec;
+    fs::rename(tmp_, out_, ec);
+    if (ec) fail(Error{"--out '" + out_.string() + "': cannot rename the finished file into place: " + ec.message()}, 1);
+    committed_ = true;
+  }
+
+ private:
+  fs::path out_, tmp_;
+  bool committed_ = false;
+};
+
+void render_command(const RenderArgs& a) {
+  const fs::path out(a.out);
+  const std::string ext = out.extension().string();
+  if (ext != ".png" && ext != ".mp4")
+    fail(Error{"--out '" + a.out + "': unsupported extension '" + ext + "'; expected .png or .mp4"});
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(dir)) fail(Error{"--out '" + a.out + "': directory '" + dir.string() + "' does not exist"});
+  if (a.at_given && ext == ".mp4") fail(Error{"--at " + seconds_text(a.at_s) + ": only for a .png (an .mp4 shows the whole run)"});
+  if (a.at_given && !(a.at_s >= 0)) fail(Error{"--at " + seconds_text(a.at_s) + ": expected seconds >= 0"});
+
+  auto store = take(results::Store::open(a.db, results::Store::Mode::kExisting));
+  const results::RunRecord rec = take(store.load_run(a.run));
+  if (rec.status != results::RunStatus::kOk) fail(Error{"run " + rec.run_id + " failed (" + rec.error + "): nothing to render"});
+  const auto outcomes = take(store.load_outcomes());
+  const auto row = std::find_if(outcomes.begin(), outcomes.end(), [&](const auto& o) { return o.run.run_id == rec.run_id; });
+  if (row == outcomes.end()) fail(Error{"run " + rec.run_id + " in '" + a.db + "' has no outcome"});
+  std::vector<results::OutcomeRow> runs = {*row};
+  if (!a.alone)
+    if (auto partner = find_partner(outcomes, rec)) runs.push_back(*partner);
+  for (const auto& r : runs)
+    if (r.run.program_version != sim::program_version())
+      fail(Error{"run " + r.run.run_id + " was stored by autocast " + r.run.program_version + "; this is " +
+                 sim::program_version() + ": re-run it with this version to render it"});
+  // Single on the left.
+  std::stable_sort(runs.begin(), runs.end(), [](const auto& x, const auto& y) { return (x.run.mode == "single") > (y.run.mode == "single"); });
+
+  TempOutput tmp(out);
+  // libsumo runs one simulation per process: one replay after the other.
+  std::vector<Replay> replays;
+  for (const auto& r : runs) replays.push_back(replay(r.run, r.result));
+  const Replay& primary = *std::find_if(replays.begin(), replays.end(), [&](const Replay& r) { return r.record.run_id == rec.run_id; });
+  std::vector<const Replay*> all;
+  for (const auto& r : replays) all.push_back(&r);
+  const View view = choose_view(all);
+
+  if (ext == ".png") {
+    const double end_s = primary.frames.back().world.time.seconds();
+    if (a.at_given && a.at_s > end_s + 0.05)
+      fail(Error{"--at " + seconds_text(a.at_s) + ": run " + rec.run_id + " ends at " + seconds_text(end_s) + " s"});
+    const double t = a.at_given ? a.at_s : primary.closest_time_s;
+    std::vector<Image> panels;
+    for (const auto& r : replays) {
+      const std::size_t i = nearest_frame(r, t);
+      panels.push_back(draw_panel(r, r.frames[i], view, i + 1 == r.frames.size()));
+    }
+    const Image img = compose(panels, view);
+    if (auto st = perception::write_png(tmp.path(), img); !st) fail(st.error(), 1);
+    tmp.commit();
+    std::printf("wrote %s: %d x %d, %zu panel(s), t = %.2f s (%s)\n", a.out.c_str(), img.width, img.height, panels.size(), t,
+                a.at_given ? "--at" : "closest approach");
+    return;
+  }
+  std::size_t frames = 0;
+  for (const auto& r : replays) frames = std::max(frames, r.frames.size());
+  std::optional<perception::Mp4Writer> video;
+  for (std::size_t i = 0; i < frames; ++i) {
+    std::vector<Image> panels;
+    for (const auto& r : replays) {
+      const std::size_t k = std::min(i, r.frames.size() - 1);
+      panels.push_back(draw_panel(r, r.frames[k], view, k + 1 == r.frames.size()));
+    }
+    const Image img = compose(panels, view);
+    if (!video) video.emplace(take(perception::Mp4Writer::open(tmp.path(), img.width, img.height, 10.0), 1));
+    if (auto st = video->add(img); !st) fail(st.error(), 1);
+  }
+  if (auto st = video->close(); !st) fail(st.error(), 1);
+  tmp.commit();
+  std::printf("wrote %s: %zu frames at 10 fps (one per 100 ms decision interval, codec %s), %zu panel(s)\n", a.out.c_str(),
+              frames, video->codec().c_str(), replays.size());
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  static RenderArgs args;
+  auto* cmd = app.add_subcommand("render", "Bird's-eye PNG or MP4 of a stored run (Single and AutoCast side by side when both exist)");
+  cmd->add_option("--db", args.db, "SQLite results file")->required();
+  cmd->add_option("--run", args.run, "run id (see `autocast runs`)")->required();
+  cmd->add_option("--out", args.out, "output file: .png (one moment) or .mp4 (one frame per 100 ms)")->required();
+  cmd->add_option("--at", args.at_s, "PNG: the moment in seconds (default: closest ego-collider approach)");
+  cmd->add_flag("--alone", args.alone, "draw only this run, even when its Single/AutoCast counterpart is stored");
+  cmd->callback([cmd] {
+    args.at_given = cmd->count("--at") > 0;
+    render_command(args);
+  });
+}
+
+}  // namespace autocast::tools
