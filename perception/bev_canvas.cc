@@ -106,7 +106,7 @@ double BevCanvas::metres_per_pixel() const { return impl_->mpp; }
 void BevCanvas::fill_polygon(std::span<const Eigen::Vector2d> polygon, Colour c, double opacity) {
   if (polygon.size() < 3) return;
   const auto poly = impl_->pts(polygon);
-  blended(impl_->img, cv::boundingRect(poly), opacity, [&](cv::Mat& m, cv::Point origin) {
+  blended(impl_->img, cv::boundingRect(poly) + cv::Size(2, 2) - cv::Point(1, 1), opacity, [&](cv::Mat& m, cv::Point origin) {
     std::vector<cv::Point> local = poly;
     for (auto& p : local) p -= origin;
     cv::fillPoly(m, std::vector<std::vector<cv::Point>>{local}, bgr(c), cv::LINE_AA);
@@ -156,12 +156,14 @@ void BevCanvas::dot(const Eigen::Vector2d& at, int radius_px, Colour c) {
   cv::circle(impl_->img, impl_->px(at), radius_px, bgr(c), cv::FILLED, cv::LINE_AA);
 }
 
-void BevCanvas::label(const Eigen::Vector2d& at, const std::string& s, Colour c, double scale, Eigen::Vector2i offset) {
+void BevCanvas::label(const Eigen::Vector2d& at, const std::string& s, Colour c, double scale, Eigen::Vector2i offset,
+                      Colour halo) {
   const cv::Point p = impl_->px(at) + cv::Point(offset.x(), offset.y());
-  text(p.x, p.y, s, c, scale, 1);
+  text(p.x, p.y, s, c, scale, 1, halo);
 }
 
-void BevCanvas::text(int x, int y, const std::string& s, Colour c, double scale, int weight) {
+void BevCanvas::text(int x, int y, const std::string& s, Colour c, double scale, int weight, std::optional<Colour> halo) {
+  if (halo) cv::putText(impl_->img, s, {x, y}, kFont, scale, bgr(*halo), weight + 3, cv::LINE_AA);
   cv::putText(impl_->img, s, {x, y}, kFont, scale, bgr(c), weight, cv::LINE_AA);
 }
 

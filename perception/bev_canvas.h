@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -52,12 +53,14 @@ class BevCanvas {
   void fill_box(const OrientedBox2& box, Colour c, double opacity = 1.0);
   void outline_box(const OrientedBox2& box, Colour c, int width_px = 1);
   void dot(const Eigen::Vector2d& at, int radius_px, Colour c);
-  // Text whose left end sits offset_px from the map point (pixel offset, y down).
+  // Text whose left end sits offset_px from the map point (pixel offset, y down), on a halo of
+  // `halo` so it stays legible over any fill.
   void label(const Eigen::Vector2d& at, const std::string& text, Colour c, double scale = 0.4,
-             Eigen::Vector2i offset_px = {6, -6});
+             Eigen::Vector2i offset_px = {6, -6}, Colour halo = {255, 255, 255});
 
   // Pixel frame (origin top left, y down); y is the text baseline.
-  void text(int x, int y, const std::string& text, Colour c, double scale = 0.5, int weight = 1);
+  void text(int x, int y, const std::string& text, Colour c, double scale = 0.5, int weight = 1,
+            std::optional<Colour> halo = std::nullopt);
   void rect(int x0, int y0, int x1, int y1, Colour c, bool filled = true, double opacity = 1.0);
   // A bar of a round length (1, 2, 5 x 10^k metres) near target_px long, labelled, left end at (x, y).
   void scale_bar(int x, int y, int target_px, Colour c);

@@ -32,6 +32,7 @@ namespace fs = std::filesystem;
 using perception::BevCanvas;
 using perception::Colour;
 using perception::Image;
+using sim::PlanningAgentView;
 
 std::string seconds_text(double s) {
   char buf[32];
@@ -192,12 +193,17 @@ View choose_view(const std::vector<const Replay*>& replays) {
   constexpr double kPadM = 15.0, kMinSideM = 70.0;
   lo -= Eigen::Vector2d(kPadM, kPadM);
   hi += Eigen::Vector2d(kPadM, kPadM);
-  for (int k = 0; k < 2; ++k)
-    if (hi[k] - lo[k] < kMinSideM) {
-      const double mid = (hi[k] + lo[k]) / 2;
-      lo[k] = mid - kMinSideM / 2;
-      hi[k] = mid + kMinSideM / 2;
-    }
+  // Sides of at least kMinSideM, and a panel no narrower than 0.9 of its height (room for the header)
+  // nor flatter than a third of its width.
+  auto widen = [&](int k, double side) {
+    if (hi[k] - lo[k] >= side) return;
+    const double mid = (hi[k] + lo[k]) / 2;
+    lo[k] = mid - side / 2;
+    hi[k] = mid + side / 2;
+  };
+  for (int k = 0; k < 2; ++k) widen(k, kMinSideM);
+  widen(0, 0.9 * (hi.y() - lo.y()));
+  widen(1, (hi.x() - lo.x()) / 3);
   constexpr double kLongSidePx = 860.0;
   View v{lo, hi, std::max((hi - lo).maxCoeff() / kLongSidePx, 0.05)};
   return v;
@@ -257,7 +263,7 @@ std::string outcome_line(const results::RunResult& r) {
   return buf;
 }
 
-constexpr int kHeaderPx = 62;
+constexpr int kHeaderPx = 78;
 
 Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_frame) {
   BevCanvas map = take(BevCanvas::map(view.min_xy, view.max_xy, view.mpp, palette::kBackground));
@@ -267,14 +273,22 @@ Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_fr
     for (const auto& a : f.coop.agents) {
       if (a.role != role) continue;
       const bool ego = role == Role::kEgo;
-      map.fill_polygon(a.visible_area, ego ? palette::kEgoArea : palette::kColliderArea, ego ? 0.35 : 0.22);
-      map.polyline(a.visible_area, ego ? palette::kEgoArea : palette::kColliderArea, 1, true);
+      map.fill_polygon(a.visible_area, ego ? palette::kEgoArea : palette::kColliderArea, ego ? 0.3 : 0.16);
+      map.polyline(a.visible_area, ego ? palette::kEgoArea : palette::kColliderArea, 1, true,
+                   ego ? perception::Stroke::kSolid : perception::Stroke::kDashed);
     }
   for (const auto& a : f.coop.agents) {
     const bool ego = a.role == Role::kEgo;
     map.polyline(a.planned_path, ego ? palette::kEgoPath : palette::kColliderPath, 2, false,
                  ego ? perception::Stroke::kSolid : perception::Stroke::kDashed);
   }
+  // Shared objects held by the ego: filled under the vehicles, outlined over them, so a received
+  // copy of a vehicle shows around the vehicle itself.
+  const PlanningAgentView* ego = nullptr;
+  for (const auto& a : f.coop.agents)
+    if (a.role == Role::kEgo) ego = &a;
+  if (ego)
+    for (const auto& o : ego->received) map.fill_box(o.box, palette::kShared, 0.4);
   for (const auto& v : f.world.vehicles) {
     map.fill_box(v.box(), role_colour(v.role));
     map.outline_box(v.box(), {255, 255, 255}, 1);
@@ -284,17 +298,11 @@ Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_fr
     const Eigen::Vector2d front = v.pose.position() + fwd * (v.length_m * 0.3);
     const std::vector<Eigen::Vector2d> bar = {front + side * (v.width_m * 0.35), front - side * (v.width_m * 0.35)};
     map.polyline(bar, {235, 235, 235}, 2);
-    if (v.role != Role::kBackground) map.label(v.pose.position(), v.name, palette::kText, 0.42, {9, -9});
   }
-  for (const auto& a : f.coop.agents) {
-    if (a.role != Role::kEgo) continue;
-    for (const auto& b : a.own_tracks) map.outline_box(b, palette::kTrack, 1);
-    for (const auto& o : a.received) {
-      map.fill_box(o.box, palette::kShared, 0.45);
+  if (ego) {
+    for (const auto& b : ego->own_tracks) map.outline_box(b, palette::kTrack, 1);
+    for (const auto& o : ego->received) {
       map.outline_box(o.box, palette::kShared, 2);
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "from %s, %.0f ms", o.sender.c_str(), o.age_s * 1e3);
-      map.label(o.box.center, buf, palette::kShared, 0.38, {8, 16});
       // Arrived in this interval: a line from the sender to what it sent.
       if (o.age_s < 0.05)
         if (const VehicleState* s = find_actor(f.world, o.sender)) {
@@ -303,6 +311,18 @@ Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_fr
         }
     }
   }
+  // Names: the ego's to its left, the others' to their right (the ego often stops beside an occluder).
+  for (const auto& v : f.world.vehicles) {
+    if (v.role == Role::kBackground) continue;
+    const int left = -9 - perception::text_width_px(v.name, 0.42);
+    map.label(v.pose.position(), v.name, palette::kText, 0.42, {v.role == Role::kEgo ? left : 9, -9});
+  }
+  if (ego)
+    for (const auto& o : ego->received) {
+      char buf[80];
+      std::snprintf(buf, sizeof buf, "from %s (%.0f ms)", o.sender.c_str(), o.age_s * 1e3);
+      map.label(o.box.center, buf, palette::kShared, 0.4, {8, 18});
+    }
   map.rect(8, map.height() - 30, 190, map.height() - 6, palette::kHeader, true, 0.8);
   map.scale_bar(16, map.height() - 12, 80, palette::kText);
 
@@ -314,8 +334,7 @@ Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_fr
   if (std::isfinite(gap)) std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "   ego-collider gap %.1f m", gap);
   header.text(10, 46, line, palette::kText, 0.5, 1);
   const std::string outcome = outcome_line(r.result) + (last_frame ? "   (run ended)" : "");
-  header.text(std::max(10, map.width() - 10 - perception::text_width_px(outcome, 0.5)), 46, outcome,
-              r.result.outcome == results::Outcome::kSafe ? Colour{0, 110, 40} : Colour{190, 0, 0}, 0.5, 1);
+  header.text(10, 68, outcome, r.result.outcome == results::Outcome::kSafe ? Colour{0, 110, 40} : Colour{190, 0, 0}, 0.5, 1);
   return perception::stacked({header.image(), map.image()}, 0, palette::kGap);
 }
 

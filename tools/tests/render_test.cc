@@ -71,9 +71,10 @@ TEST_F(Render, PngShowsSingleAndAutocastSideBySide) {
   auto one = autocast::perception::read_image(alone.string());
   ASSERT_TRUE(two.ok()) << two.error().message;
   ASSERT_TRUE(one.ok()) << one.error().message;
-  // The red-light view is about square, so the panels go side by side: twice as wide, as tall.
+  // The red-light view is about square, so the panels go side by side: twice as wide, and no taller
+  // (the legend below wraps into fewer rows).
   EXPECT_GT(two->width, one->width * 19 / 10);
-  EXPECT_EQ(two->height, one->height);
+  EXPECT_LE(two->height, one->height);
   EXPECT_GT(one->width, 400);
 }
 
