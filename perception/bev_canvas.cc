@@ -103,6 +103,11 @@ int BevCanvas::width() const { return impl_->img.cols; }
 int BevCanvas::height() const { return impl_->img.rows; }
 double BevCanvas::metres_per_pixel() const { return impl_->mpp; }
 
+Eigen::Vector2i BevCanvas::to_pixel(const Eigen::Vector2d& map_xy) const {
+  const cv::Point p = impl_->px(map_xy);
+  return {p.x, p.y};
+}
+
 void BevCanvas::fill_polygon(std::span<const Eigen::Vector2d> polygon, Colour c, double opacity) {
   if (polygon.size() < 3) return;
   const auto poly = impl_->pts(polygon);
@@ -156,12 +161,6 @@ void BevCanvas::dot(const Eigen::Vector2d& at, int radius_px, Colour c) {
   cv::circle(impl_->img, impl_->px(at), radius_px, bgr(c), cv::FILLED, cv::LINE_AA);
 }
 
-void BevCanvas::label(const Eigen::Vector2d& at, const std::string& s, Colour c, double scale, Eigen::Vector2i offset,
-                      Colour halo) {
-  const cv::Point p = impl_->px(at) + cv::Point(offset.x(), offset.y());
-  text(p.x, p.y, s, c, scale, 1, halo);
-}
-
 void BevCanvas::text(int x, int y, const std::string& s, Colour c, double scale, int weight, std::optional<Colour> halo) {
   if (halo) cv::putText(impl_->img, s, {x, y}, kFont, scale, bgr(*halo), weight + 3, cv::LINE_AA);
   cv::putText(impl_->img, s, {x, y}, kFont, scale, bgr(c), weight, cv::LINE_AA);
@@ -196,6 +195,11 @@ Image BevCanvas::image() const { return from_mat(impl_->img); }
 int text_width_px(const std::string& s, double scale, int weight) {
   int baseline = 0;
   return cv::getTextSize(s, kFont, scale, weight, &baseline).width;
+}
+
+int text_height_px(const std::string& s, double scale, int weight) {
+  int baseline = 0;
+  return cv::getTextSize(s, kFont, scale, weight, &baseline).height;
 }
 
 namespace {

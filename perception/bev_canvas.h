@@ -45,6 +45,8 @@ class BevCanvas {
   int width() const;
   int height() const;
   double metres_per_pixel() const;
+  // Where a map point lands (pixel frame, y down).
+  Eigen::Vector2i to_pixel(const Eigen::Vector2d& map_xy) const;
 
   // Map frame. opacity < 1 blends the fill over what is already drawn.
   void fill_polygon(std::span<const Eigen::Vector2d> polygon, Colour c, double opacity = 1.0);
@@ -53,12 +55,8 @@ class BevCanvas {
   void fill_box(const OrientedBox2& box, Colour c, double opacity = 1.0);
   void outline_box(const OrientedBox2& box, Colour c, int width_px = 1);
   void dot(const Eigen::Vector2d& at, int radius_px, Colour c);
-  // Text whose left end sits offset_px from the map point (pixel offset, y down), on a halo of
-  // `halo` so it stays legible over any fill.
-  void label(const Eigen::Vector2d& at, const std::string& text, Colour c, double scale = 0.4,
-             Eigen::Vector2i offset_px = {6, -6}, Colour halo = {255, 255, 255});
-
-  // Pixel frame (origin top left, y down); y is the text baseline.
+  // Pixel frame (origin top left, y down); y is the text baseline. A halo (the text drawn thicker in
+  // that colour underneath) keeps it legible over any fill.
   void text(int x, int y, const std::string& text, Colour c, double scale = 0.5, int weight = 1,
             std::optional<Colour> halo = std::nullopt);
   void rect(int x0, int y0, int x1, int y1, Colour c, bool filled = true, double opacity = 1.0);
@@ -74,8 +72,9 @@ class BevCanvas {
   std::unique_ptr<Impl> impl_;
 };
 
-// Width in pixels of `text` drawn at `scale` (to lay out legends).
+// Width and height above the baseline, in pixels, of `text` drawn at `scale` (to lay out labels).
 int text_width_px(const std::string& text, double scale = 0.5, int weight = 1);
+int text_height_px(const std::string& text, double scale = 0.5, int weight = 1);
 
 // Images left to right (tops aligned) or top to bottom (left aligned), gap_px of `gap` between them;
 // the rest of the bounding rectangle is `gap` too.

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -299,6 +300,8 @@ Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_fr
     const std::vector<Eigen::Vector2d> bar = {front + side * (v.width_m * 0.35), front - side * (v.width_m * 0.35)};
     map.polyline(bar, {235, 235, 235}, 2);
   }
+  // Each planning vehicle's LiDAR: the origin of its visible area.
+  for (const auto& a : f.coop.agents) map.dot(a.sensor, 3, a.role == Role::kEgo ? palette::kEgoArea : palette::kColliderArea);
   if (ego) {
     for (const auto& b : ego->own_tracks) map.outline_box(b, palette::kTrack, 1);
     for (const auto& o : ego->received) {
@@ -311,18 +314,40 @@ Image draw_panel(const Replay& r, const Frame& f, const View& view, bool last_fr
         }
     }
   }
-  // Names: the ego's to its left, the others' to their right (the ego often stops beside an occluder).
-  for (const auto& v : f.world.vehicles) {
-    if (v.role == Role::kBackground) continue;
-    const int left = -9 - perception::text_width_px(v.name, 0.42);
-    map.label(v.pose.position(), v.name, palette::kText, 0.42, {v.role == Role::kEgo ? left : 9, -9});
-  }
+  // Names (the ego's to its left, the others' to their right) and shared-object captions, each moved
+  // down a line until it overlaps no earlier one (vehicles often stop side by side).
+  struct Caption {
+    Eigen::Vector2d at;
+    std::string text;
+    Colour colour;
+    bool left;
+  };
+  std::vector<Caption> captions;
+  for (const auto& v : f.world.vehicles)
+    if (v.role != Role::kBackground) captions.push_back({v.pose.position(), v.name, palette::kText, v.role == Role::kEgo});
   if (ego)
     for (const auto& o : ego->received) {
       char buf[80];
       std::snprintf(buf, sizeof buf, "from %s (%.0f ms)", o.sender.c_str(), o.age_s * 1e3);
-      map.label(o.box.center, buf, palette::kShared, 0.4, {8, 18});
+      captions.push_back({o.box.center, buf, palette::kShared, false});
     }
+  constexpr double kCaptionScale = 0.42;
+  std::vector<std::array<int, 4>> taken;  // x0, y0, x1, y1
+  for (const auto& c : captions) {
+    const int w = perception::text_width_px(c.text, kCaptionScale), h = perception::text_height_px(c.text, kCaptionScale) + 4;
+    const Eigen::Vector2i p = map.to_pixel(c.at);
+    const int x = c.left ? p.x() - 9 - w : p.x() + 9;
+    int y = p.y() - 9;
+    for (int tries = 0; tries < 6; ++tries) {
+      const bool overlaps = std::any_of(taken.begin(), taken.end(), [&](const auto& r) {
+        return x < r[2] && r[0] < x + w && y - h < r[3] && r[1] < y;
+      });
+      if (!overlaps) break;
+      y += h;
+    }
+    taken.push_back({x, y - h, x + w, y});
+    map.text(x, y, c.text, c.colour, kCaptionScale, 1, Colour{255, 255, 255});
+  }
   map.rect(8, map.height() - 30, 190, map.height() - 6, palette::kHeader, true, 0.8);
   map.scale_bar(16, map.height() - 12, 80, palette::kText);
 
