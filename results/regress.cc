@@ -104,9 +104,9 @@ Expected<RegressReport> compare_stores(const StoreContents& baseline, const Stor
 
 Expected<RegressReport> regress_files(const std::string& baseline_path, const std::string& candidate_path,
                                       const RegressOptions& options) {
-  auto b = Store::open(baseline_path, Store::Mode::kExisting);
+  auto b = Store::open(baseline_path, Store::Mode::kReadOnly);
   if (!b.ok()) return Error{"baseline: " + b.error().message};
-  auto c = Store::open(candidate_path, Store::Mode::kExisting);
+  auto c = Store::open(candidate_path, Store::Mode::kReadOnly);
   if (!c.ok()) return Error{"candidate: " + c.error().message};
   auto bc = load_contents(*b);
   if (!bc.ok()) return bc.error();

@@ -269,7 +269,8 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const bool exists = fs::exists(path, ec);
-  if (mode == Mode::kExisting && !exists)
+  const bool must_exist = mode != Mode::kCreate;
+  if (must_exist && !exists)
     return Error{"results database '" + path + "' does not exist"};
   if (exists && !fs::is_regular_file(path, ec))
     return Error{"results database '" + path + "' is not a regular file"};
@@ -277,8 +278,9 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
   int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
   if (mode == Mode::kCreate) flags |= SQLITE_OPEN_CREATE;
   sqlite3* raw = nullptr;
-  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
-  bool read_only = false;
+  bool read_only = mode == Mode::kReadOnly;
+  int rc = read_only ? sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr)
+                     : sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
   if (rc != SQLITE_OK && mode == Mode::kExisting) {
     // A store we may only read (e.g. a committed baseline on a read-only mount).
     sqlite3_close(raw);
@@ -291,7 +293,7 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
   // Sweep workers are separate processes writing the same file: wait for the lock, do not fail.
   sqlite3_busy_timeout(raw, 30000);
 
-  if (mode == Mode::kExisting) {
+  if (must_exist) {
     auto has = table_exists(path, raw, "schema_version");
     if (!has.ok()) return has.error();
     if (!*has) return Error{"results database '" + path + "' is not an autocast results store (no schema_version table)"};

@@ -77,7 +77,8 @@ class Store {
  public:
   enum class Mode {
     kCreate,         // create the file if missing (run, sweep, merge output)
-    kExisting,       // the file must exist and be an autocast store; never created (runs, report, regress)
+    kExisting,       // the file must exist and be an autocast store; never created (runs, report)
+    kReadOnly,       // as kExisting, opened read-only: the file is never touched (regress's committed baseline)
   };
 
   // Opens (and in kCreate mode creates) the store, switches to WAL and applies pending migrations.

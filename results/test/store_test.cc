@@ -45,6 +45,36 @@ std::vector<SeriesRow> sample_series(double x0) {
   return {{0.0, "ego", x0, 1.0, 0.1, 10.0}, {0.0, "collider", 50.0, -1.0, kPi, 11.0}, {0.1, "ego", x0 + 1.0, 1.0, 0.1, 10.0}};
 }
 
+// A committed baseline (journal mode DELETE) opened by regress must stay byte for byte as it was.
+TEST(Store, ReadOnlyOpenLeavesTheFileUntouched) {
+  const std::string path = temp_path("ro.sqlite");
+  {
+    auto store = Store::open(path);
+    ASSERT_TRUE(store.ok()) << store.error().message;
+    ASSERT_TRUE(store->write_run(sample_run("r1"), sample_result(Outcome::kSafe, 3.0)).ok());
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  const auto bytes = [&] {
+    std::ifstream f(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  const std::string before = bytes();
+  {
+    auto store = Store::open(path, Store::Mode::kReadOnly);
+    ASSERT_TRUE(store.ok()) << store.error().message;
+    auto runs = store->list_runs();
+    ASSERT_TRUE(runs.ok());
+    EXPECT_EQ(runs->size(), 1u);
+    EXPECT_EQ(*store->journal_mode(), "delete");
+  }
+  EXPECT_EQ(bytes(), before);
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+  EXPECT_FALSE(Store::open(temp_path("missing.sqlite"), Store::Mode::kReadOnly).ok());
+}
+
 TEST(Store, RoundTrip) {
   const std::string path = temp_path("rt.sqlite");
   auto store = Store::open(path);
