@@ -9,6 +9,8 @@
 #include <map>
 #include <string>
 
+#include "perception/spatial.h"
+
 namespace autocast::perception {
 
 Expected<DrivableMap> DrivableMap::build(const RoadNetwork& net, double cell_m, double margin_m) {
@@ -105,8 +107,9 @@ Status validate(const ExtractionConfig& c) {
   if (!(c.ground_clearance_m < c.max_height_m)) return Error{"perception.ground_clearance_m must be below max_height_m"};
   if (c.merge_gap_cells < 0 || c.merge_gap_cells > 8)
     return Error{"perception.merge_gap_cells: " + std::to_string(c.merge_gap_cells) + "; expected 0..8"};
-  if (c.fragment_points < 0 || !(c.fragment_gap_m >= 0))
-    return Error{"perception.fragment_points / fragment_gap_m: expected >= 0"};
+  if (c.fragment_points < 0 || !(c.fragment_gap_m >= 0) || !(c.along_gap_m >= 0))
+    return Error{"perception.fragment_points / fragment_gap_m / along_gap_m: expected >= 0"};
+  if (!(c.min_width_m >= 0)) return Error{"perception.min_width_m: " + std::to_string(c.min_width_m) + "; expected >= 0"};
   if (c.min_points < 1) return Error{"perception.min_points: " + std::to_string(c.min_points) + "; expected >= 1"};
   if (c.bytes_per_point < 1) return Error{"perception.bytes_per_point: " + std::to_string(c.bytes_per_point) + "; expected >= 1"};
   return ok_status();
@@ -116,22 +119,68 @@ ObjectExtractor::ObjectExtractor(const DrivableMap* map, ExtractionConfig config
   AC_CHECK(validate(config_).ok());
 }
 
+namespace {
+
+// Closeness criterion of L-shape fitting (Zhang, Xu, Dolan, "Efficient L-shape fitting for vehicle
+// detection using laser scanners", IEEE IV 2017, Alg. 4): with the points projected on the axes at
+// angle theta, each point's distance to the nearer of the two nearest box edges, d, scores
+// 1 / max(d, d0). The best theta puts the points on two edges, as a LiDAR sees a vehicle.
+double closeness(std::span<const Eigen::Vector2d> xy, double theta) {
+  constexpr double kD0 = 0.01;  // the paper's d0, metres
+  const Eigen::Vector2d e1(std::cos(theta), std::sin(theta)), e2(-e1.y(), e1.x());
+  double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = hi1;
+  for (const auto& p : xy) {
+    const double c1 = p.dot(e1), c2 = p.dot(e2);
+    lo1 = std::min(lo1, c1); hi1 = std::max(hi1, c1);
+    lo2 = std::min(lo2, c2); hi2 = std::max(hi2, c2);
+  }
+  double score = 0;
+  for (const auto& p : xy) {
+    const double c1 = p.dot(e1), c2 = p.dot(e2);
+    const double d1 = std::min(hi1 - c1, c1 - lo1), d2 = std::min(hi2 - c2, c2 - lo2);
+    score += 1.0 / std::max(std::min(d1, d2), kD0);
+  }
+  return score;
+}
+
+}  // namespace
+
 OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
   OrientedBox2 box;
   if (points.empty()) return box;
-  std::vector<cv::Point2f> xy;
-  xy.reserve(points.size());
   Eigen::Vector2d mean(0, 0);
-  for (const auto& p : points) {
-    xy.emplace_back(p.x(), p.y());
-    mean += p.head<2>().cast<double>();
-  }
+  for (const auto& p : points) mean += p.head<2>().cast<double>();
   mean /= static_cast<double>(points.size());
   if (points.size() < 3) { box.center = mean; return box; }
-  const cv::RotatedRect rr = cv::minAreaRect(xy);
-  box.center = {rr.center.x, rr.center.y};
-  double a = rr.angle * kPi / 180.0;  // angle of the "width" side in OpenCV's convention
-  double len = rr.size.width, wid = rr.size.height;
+  // Orientation: the closeness search over at most 256 evenly strided points (relative to the mean, for
+  // precision), 1 degree steps over [0, 90) plus OpenCV's minimum-area angle, refined in 0.1 degree steps.
+  // minAreaRect alone is ambiguous on an L: the rectangle along the L's hypotenuse has the same area.
+  constexpr std::size_t kMaxSearchPoints = 256;
+  const std::size_t stride = (points.size() + kMaxSearchPoints - 1) / kMaxSearchPoints;
+  std::vector<Eigen::Vector2d> xy;
+  std::vector<cv::Point2f> cv_xy;
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    xy.push_back(points[i].head<2>().cast<double>() - mean);
+    cv_xy.emplace_back(static_cast<float>(xy.back().x()), static_cast<float>(xy.back().y()));
+  }
+  const double step = kPi / 180;
+  double best_theta = cv::minAreaRect(cv_xy).angle * kPi / 180.0;
+  double best = closeness(xy, best_theta);
+  for (int k = 0; k < 90; ++k)
+    if (const double c = closeness(xy, k * step); c > best) { best = c; best_theta = k * step; }
+  const double coarse = best_theta;
+  for (int k = -10; k <= 10; ++k)
+    if (const double c = closeness(xy, coarse + k * step / 10); c > best) { best = c; best_theta = coarse + k * step / 10; }
+  // Extents from every point along the chosen axes.
+  const Eigen::Vector2d e1(std::cos(best_theta), std::sin(best_theta)), e2(-e1.y(), e1.x());
+  double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = hi1;
+  for (const auto& p : points) {
+    const Eigen::Vector2d q = p.head<2>().cast<double>() - mean;
+    lo1 = std::min(lo1, q.dot(e1)); hi1 = std::max(hi1, q.dot(e1));
+    lo2 = std::min(lo2, q.dot(e2)); hi2 = std::max(hi2, q.dot(e2));
+  }
+  box.center = mean + e1 * (lo1 + hi1) / 2 + e2 * (lo2 + hi2) / 2;
+  double len = hi1 - lo1, wid = hi2 - lo2, a = best_theta;
   if (len < wid) { std::swap(len, wid); a += kPi / 2; }
   box.length_m = len;
   box.width_m = wid;
@@ -139,6 +188,15 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
   // A box has no front: keep headings in (-pi/2, pi/2] so equal boxes compare equal.
   if (box.heading_rad > kPi / 2) box.heading_rad -= kPi;
   if (box.heading_rad <= -kPi / 2) box.heading_rad += kPi;
+  return box;
+}
+
+OrientedBox2 complete_box(OrientedBox2 box, const Eigen::Vector2d& sensor_xy, double min_width_m) {
+  if (box.width_m >= min_width_m) return box;
+  const Eigen::Vector2d lat(-std::sin(box.heading_rad), std::cos(box.heading_rad));
+  const double side = (box.center - sensor_xy).dot(lat) >= 0 ? 1.0 : -1.0;
+  box.center += lat * side * (min_width_m - box.width_m) / 2;
+  box.width_m = min_width_m;
   return box;
 }
 
@@ -190,7 +248,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   cv::Mat labels;
   if (c.merge_gap_cells > 0) {
     const int k = 2 * c.merge_gap_cells + 1;
-    cv::morphologyEx(occ, occ, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+    cv::morphologyEx(occ, occ, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(k, k)));
   }
   const int n = cv::connectedComponents(occ, labels, 8, CV_32S);
   // Label order from OpenCV is raster order of first pixel: deterministic ids.
@@ -200,25 +258,50 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     const int l = labels.at<std::int32_t>(point_cell[i] / g.size, point_cell[i] % g.size);
     if (l > 0) members[l].push_back(i);
   }
-  // Fragments (few points) join the nearest larger component within fragment_gap_m.
-  std::vector<OrientedBox2> boxes(members.size());
-  for (int l = 1; l < n; ++l) {
-    std::vector<Eigen::Vector3f> pts;
+  // Fragments of one vehicle join (ExtractionConfig: fragment_points / fragment_gap_m, along_gap_m).
+  std::vector<OrientedBox2> raw(members.size()), boxes(members.size());
+  std::vector<Eigen::Vector3f> pts;
+  auto refit = [&](int l) {
+    pts.clear();
     for (std::size_t i : members[l]) pts.push_back(cloud.points_world[i]);
-    boxes[l] = fit_box(pts);
-  }
-  for (int l = 1; l < n; ++l) {
-    if (members[l].empty() || static_cast<int>(members[l].size()) > c.fragment_points) continue;
-    int best = -1;
-    double best_d = c.fragment_gap_m;
-    for (int m = 1; m < n; ++m) {
-      if (m == l || members[m].size() <= members[l].size()) continue;
-      const double d = box_distance(boxes[l], boxes[m]);
-      if (d <= best_d) { best_d = d; best = m; }
+    raw[l] = fit_box(pts);
+    boxes[l] = complete_box(raw[l], s, c.min_width_m);
+  };
+  for (int l = 1; l < n; ++l) refit(l);
+  // One of a, b is elongated (length >= 2 x width) and the other lies beyond one of its ends, within
+  // along_gap_m and overlapping the strip along its axis (its half width plus a cell either side).
+  auto beyond_end = [&](const OrientedBox2& A, const OrientedBox2& B) {
+    if (A.length_m < 2 * A.width_m) return false;
+    const Eigen::Vector2d f(std::cos(A.heading_rad), std::sin(A.heading_rad)), l(-f.y(), f.x());
+    double lat_lo = std::numeric_limits<double>::infinity(), lat_hi = -lat_lo, along = 0;
+    for (const auto& corner : B.corners()) {
+      const Eigen::Vector2d d = corner - A.center;
+      lat_lo = std::min(lat_lo, d.dot(l));
+      lat_hi = std::max(lat_hi, d.dot(l));
+      along = std::max(along, std::abs(d.dot(f)));
     }
-    if (best < 0) continue;
-    members[best].insert(members[best].end(), members[l].begin(), members[l].end());
-    members[l].clear();
+    const double strip = A.width_m / 2 + c.cell_m;
+    return lat_hi >= -strip && lat_lo <= strip && along > A.length_m / 2;
+  };
+  auto in_line = [&](int a, int b) {
+    return box_distance(raw[a], raw[b]) <= c.along_gap_m && (beyond_end(raw[a], raw[b]) || beyond_end(raw[b], raw[a]));
+  };
+  for (bool joined = true; joined;) {  // until no pair joins; a joined component is refitted at once
+    joined = false;
+    for (int a = 1; a < n; ++a)
+      for (int b = 1; b < n && !members[a].empty(); ++b) {
+        if (a == b || members[b].empty() || members[b].size() > members[a].size()) continue;
+        if (members[b].size() == members[a].size() && b < a) continue;  // equal sizes: the lower label keeps
+        // A small piece near a, or seen through a gap of a (in a's 2-D shadow) near a's completed body.
+        const bool fragment = static_cast<int>(members[b].size()) <= c.fragment_points &&
+                              (box_distance(raw[a], raw[b]) <= c.fragment_gap_m ||
+                               (segment_hits_box(s, raw[b].center, raw[a]) && box_distance(boxes[a], raw[b]) <= c.fragment_gap_m));
+        if (!fragment && !in_line(a, b)) continue;
+        members[a].insert(members[a].end(), members[b].begin(), members[b].end());
+        members[b].clear();
+        refit(a);
+        joined = true;
+      }
   }
   std::vector<DetectedObject> out;
   for (int l = 1; l < n; ++l) {
@@ -241,7 +324,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     int best = 0;
     for (const auto& [v, k] : votes)
       if (k > best) { best = k; o.truth_vehicle = VehicleId{v}; }
-    o.box = fit_box(o.points_world);
+    o.box = complete_box(fit_box(o.points_world), s, c.min_width_m);
     o.payload_bytes = static_cast<std::int64_t>(o.points_world.size()) * c.bytes_per_point;
     out.push_back(std::move(o));
   }

@@ -1,7 +1,7 @@
 // Roadway-object extraction as AutoCast §4.3.1 describes it: a fine bird's-eye occupancy grid over the
 // LiDAR frame, each cell labelled empty / ground only / above ground, cells restricted to drivable space
 // from the lanes; contiguous above-ground cells form one object (OpenCV connected components, oriented
-// box by minAreaRect), which keeps its points and payload size (points x bytes per point).
+// box by L-shape fitting, fit_box), which keeps its points and payload size (points x bytes per point).
 #pragma once
 
 #include <cstdint>
@@ -68,7 +68,16 @@ struct ExtractionConfig {
   // A component with at most fragment_points points within fragment_gap_m of a larger one joins it: a
   // face seen at grazing incidence gets one column of points per ~1-2 m and would stand apart.
   int fragment_points = 30;
-  double fragment_gap_m = 1.5;
+  double fragment_gap_m = 1.0;
+  // A component beyond an end of an elongated one (length >= 2 x width), on its axis and at most
+  // along_gap_m away, joins it: at grazing incidence consecutive LiDAR columns land 2 az / sin(incidence)
+  // apart along a vehicle's side (0.4 deg at 60 m and 16 deg incidence: 1.5 m) and split the side into
+  // pieces in a line. Vehicles queued bumper to bumper closer than this merge (the red-light trucks
+  // keep 2 m); vehicles side by side are not on each other's axis and stay apart.
+  double along_gap_m = 1.5;
+  // A box thinner than this (one face seen) is widened to it away from the sensor, where the unseen
+  // body must be: its centre then moves towards the vehicle's (1.5 m: narrower than any car).
+  double min_width_m = 1.5;
   bool drivable_only = true;         // keep only cells over drivable space
   int bytes_per_point = kBytesPerPoint;
   bool operator==(const ExtractionConfig&) const = default;
@@ -90,8 +99,12 @@ class ObjectExtractor {
   ExtractionConfig config_;
 };
 
-// The minimum-area oriented rectangle around the points' (x, y) (OpenCV minAreaRect); length >= width
-// and heading along the length. Degenerate input gives a box of size zero at the mean.
+// The oriented rectangle around the points' (x, y) whose orientation best puts them on its edges (the
+// closeness criterion of L-shape fitting, Zhang et al. 2017; OpenCV's minimum-area rectangle is one
+// candidate, but on an L-shaped view it ties with the rectangle along the L's hypotenuse); length >=
+// width and heading along the length. Degenerate input gives a box of size zero at the mean.
 OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points);
+// `box` widened to min_width_m on the side away from `sensor_xy` when it is thinner (a face seen alone).
+OrientedBox2 complete_box(OrientedBox2 box, const Eigen::Vector2d& sensor_xy, double min_width_m);
 
 }  // namespace autocast::perception

@@ -4,17 +4,23 @@
 #include <cmath>
 #include <limits>
 
+#include "perception/objects.h"
 #include "sim/core/check.h"
 
 namespace autocast::perception {
 
-bool segment_hits_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const OrientedBox2& b) {
-  // Slab test in the box frame (Kay & Kajiya), segment parameter s in [0, 1].
+namespace {
+
+// The part [s0, s1] of segment p + s (q - p), s in [0, 1], inside box b (slab test in the box frame,
+// Kay & Kajiya); false when the segment misses b.
+bool segment_box_interval(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const OrientedBox2& b, double& s0,
+                          double& s1) {
   const Eigen::Vector2d f(std::cos(b.heading_rad), std::sin(b.heading_rad)), l(-f.y(), f.x());
   const Eigen::Vector2d o = p - b.center, d = q - p;
   const double org[2] = {o.dot(f), o.dot(l)}, dir[2] = {d.dot(f), d.dot(l)};
   const double half[2] = {b.length_m / 2, b.width_m / 2};
-  double s0 = 0.0, s1 = 1.0;
+  s0 = 0.0;
+  s1 = 1.0;
   for (int a = 0; a < 2; ++a) {
     if (std::abs(dir[a]) < 1e-12) {
       if (std::abs(org[a]) > half[a]) return false;
@@ -29,22 +35,37 @@ bool segment_hits_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const 
   return true;
 }
 
-KnownBox known_box(const DetectedObject& o, const Eigen::Vector2d& observer, double min_width_m) {
-  KnownBox k{o.box, o.z_max_m};
-  if (k.box.width_m < min_width_m) {
-    const Eigen::Vector2d lat(-std::sin(k.box.heading_rad), std::cos(k.box.heading_rad));
-    const double side = (k.box.center - observer).dot(lat) >= 0 ? 1.0 : -1.0;
-    k.box.center += lat * side * (min_width_m - k.box.width_m) / 2;
-    k.box.width_m = min_width_m;
-  }
-  return k;
+}  // namespace
+
+bool segment_hits_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const OrientedBox2& b) {
+  double s0, s1;
+  return segment_box_interval(p, q, b, s0, s1);
 }
 
-bool in_shadow(const OrientedBox2& target, const OrientedBox2& occluder, const Eigen::Vector2d& p) {
-  if (occluder.contains(p)) return false;
-  for (const auto& c : target.corners())
-    if (!segment_hits_box(p, c, occluder)) return false;
-  return true;
+namespace {
+
+KnownBox completed(const OrientedBox2& box, double z_top_m, const Eigen::Vector2d& observer, double min_width_m) {
+  return KnownBox{complete_box(box, observer, min_width_m), z_top_m};
+}
+
+}  // namespace
+
+KnownBox known_box(const DetectedObject& o, const Eigen::Vector2d& observer, double min_width_m) {
+  return completed(o.box, o.z_max_m, observer, min_width_m);
+}
+
+KnownBox known_box(const Track& t, const Eigen::Vector2d& observer, double min_width_m) {
+  double z_top = t.points_world.empty() ? 1.5 : -std::numeric_limits<double>::infinity();
+  for (const auto& p : t.points_world) z_top = std::max<double>(z_top, p.z());
+  return completed(t.box, z_top, observer, min_width_m);
+}
+
+std::vector<KnownBox> known_boxes(std::span<const Track> tracks, const VehicleState& self, const Eigen::Vector2d& sensor_xy) {
+  std::vector<KnownBox> out;
+  out.reserve(tracks.size() + 1);
+  for (const auto& t : tracks) out.push_back(known_box(t, sensor_xy));
+  out.push_back(KnownBox{self.box(), self.z_m + self.height_m});
+  return out;
 }
 
 namespace {
@@ -58,29 +79,6 @@ bool point_in_polygon(const Eigen::Vector2d& q, const std::vector<Eigen::Vector2
   }
   return in;
 }
-
-bool segments_cross(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  auto orient = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v, const Eigen::Vector2d& w) {
-    return (v - u).x() * (w - u).y() - (v - u).y() * (w - u).x();
-  };
-  const double d1 = orient(p, q, a), d2 = orient(p, q, b), d3 = orient(a, b, p), d4 = orient(a, b, q);
-  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
-}
-
-}  // namespace
-
-bool in_shadow(const OrientedBox2& target, const MapOccluder& occ, const Eigen::Vector2d& p) {
-  const auto& poly = occ.footprint;
-  if (poly.size() < 3 || point_in_polygon(p, poly)) return false;
-  for (const auto& c : target.corners()) {
-    bool hit = point_in_polygon(c, poly);
-    for (std::size_t i = 0; !hit && i < poly.size(); ++i) hit = segments_cross(p, c, poly[i], poly[(i + 1) % poly.size()]);
-    if (!hit) return false;
-  }
-  return true;
-}
-
-namespace {
 
 double nearest_distance(const OrientedBox2& b, const Eigen::Vector2d& p) {
   if (b.contains(p)) return 0.0;
@@ -96,37 +94,108 @@ double farthest_distance(const OrientedBox2& b, const Eigen::Vector2d& p) {
   return d;
 }
 
+// The part [s0, s1] of segment p-q inside the polygon: from its first to its last crossing of the
+// boundary (q inside: to q). False when the segment stays outside.
+bool segment_polygon_interval(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const std::vector<Eigen::Vector2d>& poly,
+                              double& s0, double& s1) {
+  s0 = 2.0;
+  s1 = -1.0;
+  const Eigen::Vector2d d = q - p;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - a;
+    const double den = d.x() * e.y() - d.y() * e.x();
+    if (std::abs(den) < 1e-12) continue;
+    const Eigen::Vector2d w = a - p;
+    const double s = (w.x() * e.y() - w.y() * e.x()) / den, u = (w.x() * d.y() - w.y() * d.x()) / den;
+    if (s < 0 || s > 1 || u < 0 || u > 1) continue;
+    s0 = std::min(s0, s);
+    s1 = std::max(s1, s);
+  }
+  if (point_in_polygon(q, poly)) {
+    s0 = std::min(s0, 1.0);
+    s1 = 1.0;
+  }
+  return s0 <= s1;
+}
+
+// With heights, the sight line from j's sensor to an aim at z_aim, crossing an occluder's footprint
+// over [s0, s1], is blocked only when its lowest point there is below the occluder's top.
+bool below_top(const ViewerSensor& j, double z_aim, double s0, double s1, double z_top, bool heights) {
+  if (!heights) return true;
+  const double z0 = j.z_m + (z_aim - j.z_m) * s0, z1 = j.z_m + (z_aim - j.z_m) * s1;
+  return std::min(z0, z1) < z_top;
+}
+
+// The angular interval box b subtends at p, relative to direction `axis` (radians, in (-pi, pi]).
+std::pair<double, double> angular_interval(const OrientedBox2& b, const Eigen::Vector2d& p, const Eigen::Vector2d& axis) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& c : b.corners()) {
+    const Eigen::Vector2d v = c - p;
+    const double a = std::atan2(axis.x() * v.y() - axis.y() * v.x(), axis.dot(v));
+    lo = std::min(lo, a);
+    hi = std::max(hi, a);
+  }
+  return {lo, hi};
+}
+
 }  // namespace
 
 bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor& j, const VisibilityConfig& config,
              std::span<const MapOccluder> map_occluders) {
   AC_CHECK_LT(k, known.size());
   const KnownBox& target = known[k];
-  const double dk = nearest_distance(target.box, j.position);
-  if (dk > j.range_m) return false;
+  const Eigen::Vector2d& p = j.position;
+  if (nearest_distance(target.box, p) > j.range_m) return false;
+  // Occluders that can matter: not k, not j itself, no farther than k's far side, and overlapping the
+  // angles k subtends (an occluder across the +-pi seam of the interval keeps a wide interval: kept).
+  const double far = farthest_distance(target.box, p);
+  Eigen::Vector2d axis = target.box.center - p;
+  if (axis.norm() < 1e-9) axis = {1, 0};
+  const auto [t_lo, t_hi] = angular_interval(target.box, p, axis.normalized());
+  std::vector<const KnownBox*> boxes;
   for (std::size_t o = 0; o < known.size(); ++o) {
     if (o == k) continue;
-    const KnownBox& occ = known[o];
-    if (!in_shadow(target.box, occ.box, j.position)) continue;
-    if (config.use_heights && dk > 0) {
-      // Height of the sight line to k's top, where it leaves the occluder's footprint.
-      const double dof = farthest_distance(occ.box, j.position);
-      const double line_z = j.z_m + (target.z_top_m - j.z_m) * std::min(1.0, dof / dk);
-      if (line_z > occ.z_top_m) continue;  // j looks over the occluder
-    }
-    return false;
+    const OrientedBox2& b = known[o].box;
+    const double near = nearest_distance(b, p);
+    if (near <= config.viewer_body_m || near > far) continue;  // near == 0: b contains p
+    const auto [lo, hi] = angular_interval(b, p, axis.normalized());
+    if (hi < t_lo || lo > t_hi) continue;
+    boxes.push_back(&known[o]);
   }
-  for (const auto& occ : map_occluders) {
-    if (!in_shadow(target.box, occ, j.position)) continue;
-    if (config.use_heights && dk > 0) {
-      double dof = 0;
-      for (const auto& v : occ.footprint) dof = std::max(dof, (v - j.position).norm());
-      const double line_z = j.z_m + (target.z_top_m - j.z_m) * std::min(1.0, dof / dk);
-      if (line_z > occ.z_top_m) continue;
-    }
-    return false;
+  if (boxes.empty() && map_occluders.empty()) return true;
+
+  std::vector<Eigen::Vector2d> aims;
+  const auto corners = target.box.corners();
+  for (int e = 0; e < 4; ++e) {
+    const Eigen::Vector2d a = corners[e], b = corners[(e + 1) % 4];
+    const int n = config.combine_occluders ? std::max(1, static_cast<int>(std::ceil((b - a).norm() / config.aim_spacing_m))) : 1;
+    for (int s = 0; s < n; ++s) aims.push_back(a + (b - a) * (static_cast<double>(s) / n));
   }
-  return true;
+  auto box_blocks = [&](const KnownBox& occ, const Eigen::Vector2d& aim) {
+    double s0, s1;
+    return segment_box_interval(p, aim, occ.box, s0, s1) && below_top(j, target.z_top_m, s0, s1, occ.z_top_m, config.use_heights);
+  };
+  auto map_blocks = [&](const MapOccluder& occ, const Eigen::Vector2d& aim) {
+    double s0, s1;
+    return occ.footprint.size() >= 3 && !point_in_polygon(p, occ.footprint) &&
+           segment_polygon_interval(p, aim, occ.footprint, s0, s1) &&
+           below_top(j, target.z_top_m, s0, s1, occ.z_top_m, config.use_heights);
+  };
+  if (!config.combine_occluders) {  // the chapter: one occluder whose shadow holds all of k
+    for (const KnownBox* occ : boxes)
+      if (std::all_of(aims.begin(), aims.end(), [&](const auto& aim) { return box_blocks(*occ, aim); })) return false;
+    for (const auto& occ : map_occluders)
+      if (std::all_of(aims.begin(), aims.end(), [&](const auto& aim) { return map_blocks(occ, aim); })) return false;
+    return true;
+  }
+  for (const auto& aim : aims) {
+    bool blocked = false;
+    for (std::size_t o = 0; o < boxes.size() && !blocked; ++o) blocked = box_blocks(*boxes[o], aim);
+    for (std::size_t o = 0; o < map_occluders.size() && !blocked; ++o) blocked = map_blocks(map_occluders[o], aim);
+    if (!blocked) return true;
+  }
+  return false;
 }
 
 std::vector<bool> visibility(std::span<const KnownBox> known, const ViewerSensor& j, const VisibilityConfig& config,

@@ -6,16 +6,25 @@
 // around every object o(i,k') in its own view (o(i,k') includes vehicle i itself). If o(i,k) falls into
 // the shadow of o(i,k'), v(i,k),j is false. If no such o(i,k') exists, and if o(i,k) is within the LiDAR
 // range of j, v(i,k),j is true."
-//   Implementation: the shadow of box B from point p is S = B + cone(B - p), the region whose segment to
-//   p crosses B: exactly the angular interval B subtends at p, beyond B's near boundary. S is convex, so
-//   k "falls into" S iff all four corners of k's box do (corner c is in S iff segment p-c meets B). One
-//   occluder must cover k on its own (the chapter's "such o(i,k')"); k partly shadowed stays visible.
-//   Occluders whose box contains p (j itself, as i sees it) and k itself are skipped. "Within the LiDAR
-//   range": the nearest point of k's box is within range_m of p.
-//   Extension, used only when the caller passes them: map occluders (building footprints of the 3-D map
-//   AutoCast assumes) cast shadows too, with the same corner test against the polygon.
-//   Extension, off by default: with use_heights, B only occludes k if the sight line from j's sensor
-//   height to k's top at k's nearest distance passes below B's top at B's farthest distance.
+//   Implementation (VisibilityConfig::chapter()): the shadow of box B from point p is S = B + cone(B - p),
+//   the region whose segment to p crosses B: exactly the angular interval B subtends at p, beyond B's
+//   near boundary. S is convex, so k "falls into" S iff all four corners of k's box do (corner c is in S
+//   iff segment p-c meets B). One occluder must cover k on its own (the chapter's "such o(i,k')"); k
+//   partly shadowed stays visible. Occluders that are j itself (their box contains p, or comes within
+//   viewer_body_m of it) and k itself are skipped. "Within the LiDAR range": the nearest point of k's box
+//   is within range_m of p.
+// Extensions (VisibilityConfig::extended(), what the run loop uses; each can be switched on alone):
+//   use_heights: a sight line goes from j's sensor (x, y, z) to the top of k (k's z_top) and B blocks it
+//     only where the line, inside B's footprint, is below B's top (B is a vertical prism from the ground
+//     to z_top: the line's lowest point over B is at one end of its crossing). The line to k's top is
+//     the highest line at that (x, y), so if it is blocked every lower point of k is too. Roof sensors
+//     see over cars; LiDAR rays from 2 m do.
+//   combine_occluders: k is hidden when every sight line to it is blocked by SOME occluder (the union of
+//     the shadows), not necessarily one: LiDAR extraction often splits a long truck into fragments, and
+//     two fragments together hide what neither hides alone. Sight lines go to points along k's outline,
+//     aim_spacing_m apart (corners included), which samples the angular interval k subtends at j.
+//   map occluders: building footprints of the 3-D map AutoCast assumes cast shadows too (same tests
+//     against the polygon; with use_heights the polygon is a prism up to its roof height).
 //
 // Relevance: "r(i,k),j assesses whether vehicle j's trajectory can collide with o(i,k) ... by
 // extrapolating these trajectories" (j's from its control message, k's from heading and velocity
@@ -34,6 +43,7 @@
 #include "perception/types.h"
 #include "sim/core/geometry.h"
 #include "sim/core/trajectory.h"
+#include "sim/core/world.h"
 
 namespace autocast::perception {
 
@@ -55,6 +65,11 @@ struct MapOccluder {
 // is widened to it on the side away from i's sensor (where the unseen part of a vehicle must be), so
 // the object casts the shadow of a vehicle rather than of a sheet. z_top from the object's points.
 KnownBox known_box(const DetectedObject& object, const Eigen::Vector2d& observer_xy, double min_width_m = 1.5);
+// The same for a track (z_top from the points of its latest association; 1.5 m when it has none).
+KnownBox known_box(const Track& track, const Eigen::Vector2d& observer_xy, double min_width_m = 1.5);
+// Everything vehicle i knows for visibility: known_box() of each of its tracks, in their order (index k
+// of a track is index k here), then i's own body last (the chapter: "o(i,k') includes vehicle i").
+std::vector<KnownBox> known_boxes(std::span<const Track> tracks, const VehicleState& self, const Eigen::Vector2d& self_sensor_xy);
 
 struct ViewerSensor {
   Eigen::Vector2d position{0, 0};  // j's sensor (map frame)
@@ -65,13 +80,19 @@ struct ViewerSensor {
 
 struct VisibilityConfig {
   bool use_heights = false;        // the height extension above; false = the chapter's 2-D rule
+  bool combine_occluders = false;  // union of shadows; false = one occluder must hide k alone
+  double aim_spacing_m = 0.5;      // sight-line targets along k's outline (combine_occluders)
+  double viewer_body_m = 0.0;      // boxes within this of j's position are j itself (0: containing it)
+  // The chapter's rule as written: 2-D, one occluder at a time.
+  static VisibilityConfig chapter() { return {}; }
+  // The run loop's rule: heights, combined occluders, and i's fragments of j (within 1 m of j's centre,
+  // which lies >= half a vehicle width inside j's body) not taken as occluders of j's own view.
+  static VisibilityConfig extended() { return {true, true, 0.5, 1.0}; }
   bool operator==(const VisibilityConfig&) const = default;
 };
 
 // True when some point of `b` lies on the segment from p to q (p outside b).
 bool segment_hits_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const OrientedBox2& b);
-// True when `target` lies entirely in the shadow `occluder` casts from p.
-bool in_shadow(const OrientedBox2& target, const OrientedBox2& occluder, const Eigen::Vector2d& p);
 
 // v(i,k),j for target index k within `known` (i's tracks and i's own box); the others are occluders.
 bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor& j, const VisibilityConfig& config = {},
@@ -79,9 +100,6 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
 // v(i,k),j for every k in `known`.
 std::vector<bool> visibility(std::span<const KnownBox> known, const ViewerSensor& j, const VisibilityConfig& config = {},
                              std::span<const MapOccluder> map_occluders = {});
-// True when `target` lies entirely in the shadow the polygon casts from p (every corner's segment to p
-// crosses or ends in the polygon); false when p is inside the polygon.
-bool in_shadow(const OrientedBox2& target, const MapOccluder& occluder, const Eigen::Vector2d& p);
 
 struct RelevanceConfig {
   double horizon_s = 5.0;   // how far ahead trajectories are extrapolated

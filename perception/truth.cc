@@ -4,14 +4,16 @@
 
 namespace autocast::perception {
 
-bool truth_visible(const Scene& scene, const Eigen::Vector3d& sensor, VehicleId viewer, VehicleId target,
-                   std::span<const Eigen::Vector3f> points, double range_m, const TruthVisibilityConfig& c) {
-  if (points.empty()) return false;
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / static_cast<std::size_t>(std::max(1, c.max_points)));
-  for (std::size_t i = 0; i < points.size(); i += stride) {
-    const Eigen::Vector3d p = points[i].cast<double>();
+TruthView truth_view(const Scene& scene, const Eigen::Vector3d& sensor, VehicleId viewer, const VehicleState& target,
+                     double range_m, const TruthVisibilityConfig& c) {
+  TruthView view;
+  const Eigen::Vector3d scale(target.length_m, target.width_m, target.height_m);
+  const Eigen::Isometry3d body = make_pose3(target.pose.x_m, target.pose.y_m, target.z_m, target.pose.heading_rad);
+  const Eigen::Vector3d s_body = body.inverse() * sensor;  // the sensor in the target's body frame
+  auto trace_to = [&](const Eigen::Vector3d& p) {
     const double dist = (p - sensor).norm();
-    if (dist > range_m || dist <= c.end_slack_m) continue;
+    if (dist > range_m || dist <= c.end_slack_m) return;
+    ++view.samples;
     Ray r;
     r.origin = sensor.cast<float>();
     r.dir = ((p - sensor) / dist).cast<float>();
@@ -19,16 +21,56 @@ bool truth_visible(const Scene& scene, const Eigen::Vector3d& sensor, VehicleId 
     for (int step = 0; step < 8; ++step) {
       Hit h;
       scene.trace(std::span<const Ray>(&r, 1), std::span<Hit>(&h, 1), TraceOptions{TraceMode::kSingle, true});
-      if (!h.hit) return true;
-      if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == target) return true;
-      if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == viewer) {  // j's own roof: look past it
-        r.tnear = h.t + 0.01f;
-        continue;
+      const bool on_vehicle = h.hit && h.tag.kind == HitKind::kVehicle;
+      if (!h.hit || (on_vehicle && h.tag.vehicle == target.id)) {
+        ++view.reached;
+        return;
       }
-      break;  // blocked by a building, another vehicle or the ground
+      if (!on_vehicle || h.tag.vehicle != viewer) return;  // blocked by the ground, a building, another vehicle
+      r.tnear = h.t + 0.01f;                                // j's own body: look past it
     }
+  };
+  for (const MeshBox& mb : prototype_boxes(target.vclass)) {
+    const Eigen::Vector3d lo = mb.min.cast<double>().cwiseProduct(scale), hi = mb.max.cast<double>().cwiseProduct(scale);
+    // Five faces (never the bottom): axis a, side lo/hi; a face faces the sensor when the sensor is beyond it.
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) {
+        if (a == 2 && side == 0) continue;
+        const double plane = side ? hi[a] : lo[a];
+        if (side ? s_body[a] <= plane : s_body[a] >= plane) continue;
+        const int u = (a + 1) % 3, v = (a + 2) % 3;
+        const int nu = std::max(2, static_cast<int>(std::ceil((hi[u] - lo[u]) / c.spacing_m)));
+        const int nv = std::max(2, static_cast<int>(std::ceil((hi[v] - lo[v]) / c.spacing_m)));
+        for (int iu = 0; iu < nu; ++iu)
+          for (int iv = 0; iv < nv; ++iv) {
+            Eigen::Vector3d q;
+            q[a] = plane;
+            q[u] = lo[u] + (hi[u] - lo[u]) * (iu + 0.5) / nu;
+            q[v] = lo[v] + (hi[v] - lo[v]) * (iv + 0.5) / nv;
+            trace_to(body * q);
+          }
+      }
   }
-  return false;
+  return view;
+}
+
+void VisibilityAgreement::add(bool rule, bool truth) {
+  pairs += 1;
+  agree += rule == truth;
+  rule_visible += rule;
+  truth_visible += truth;
+  false_visible += rule && !truth;
+  false_hidden += !rule && truth;
+}
+
+VisibilityAgreement& VisibilityAgreement::operator+=(const VisibilityAgreement& o) {
+  pairs += o.pairs;
+  agree += o.agree;
+  rule_visible += o.rule_visible;
+  truth_visible += o.truth_visible;
+  false_visible += o.false_visible;
+  false_hidden += o.false_hidden;
+  return *this;
 }
 
 VisibilityAgreement measure_visibility_agreement(const Scene& scene, const RoadNetwork& net, const WorldSnapshot& world,
@@ -61,14 +103,10 @@ VisibilityAgreement measure_visibility_agreement(const Scene& scene, const RoadN
       const ViewerSensor viewer{sj.head<2>(), sj.z(), sensors[j].max_range_m()};
       for (std::size_t k = 0; k < objs.size(); ++k) {
         if (!objs[k].truth_vehicle.valid() || objs[k].truth_vehicle == vj.id) continue;
+        const VehicleState* target = world.find(objs[k].truth_vehicle);
+        if (!target) continue;
         const bool rule = visible(known, k, viewer, visibility, buildings);
-        const bool truth = truth_visible(scene, sj, vj.id, objs[k].truth_vehicle, objs[k].points_world, viewer.range_m);
-        out.pairs += 1;
-        out.agree += rule == truth;
-        out.rule_visible += rule;
-        out.truth_visible += truth;
-        out.false_visible += rule && !truth;
-        out.false_hidden += !rule && truth;
+        out.add(rule, truth_view(scene, sj, vj.id, *target, viewer.range_m).visible());
       }
     }
   }

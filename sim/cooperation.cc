@@ -60,27 +60,13 @@ struct MapEntry {
   std::vector<std::pair<int, double>> rewards;  // (receiver sensor, y = (1 - v) * r)
 };
 
-// v(i,k),j by the chapter's ray test: i traces rays from j's sensor to k and k is invisible to j when
-// every ray is blocked by some other object i knows. Rays go to k's four corners and its centre; one
-// blocker per ray suffices, so a truck that i sees as two fragments still hides what is behind it
-// (perception::visible requires a single box to shadow k whole). Boxes containing j's sensor are j.
+// v(i,k),j: perception::visible with the run's extensions (heights, occluders combined, i's fragments
+// of j not blocking j), against the boxes i knows (its tracks, itself) from j's position on its heard
+// trajectory at j's sensor height. Ground truth agreement: sim/test/visibility_agreement_test.cc.
 bool visible_to(const std::vector<perception::KnownBox>& known, std::size_t k, const Eigen::Vector2d& viewer,
-                double range_m) {
-  const OrientedBox2& target = known[k].box;
-  const auto corners = target.corners();
-  double nearest = (target.center - viewer).norm();
-  for (const auto& c : corners) nearest = std::min(nearest, (c - viewer).norm());
-  if (nearest > range_m) return false;
-  std::array<Eigen::Vector2d, 5> aims = {corners[0], corners[1], corners[2], corners[3], target.center};
-  for (const auto& aim : aims) {
-    bool blocked = false;
-    for (std::size_t o = 0; o < known.size() && !blocked; ++o) {
-      if (o == k || known[o].box.contains(viewer)) continue;
-      blocked = perception::segment_hits_box(viewer, aim, known[o].box);
-    }
-    if (!blocked) return true;
-  }
-  return false;
+                double sensor_z_m, double range_m) {
+  return perception::visible(known, k, perception::ViewerSensor{viewer, sensor_z_m, range_m},
+                             perception::VisibilityConfig::extended());
 }
 
 }  // namespace
@@ -314,9 +300,7 @@ void Cooperation::Impl::control_plane(Time now, std::vector<std::vector<MapEntry
   for (int i = 0; i < n; ++i) {
     const Sensor& si = sensors[i];
     if (!si.present) continue;
-    std::vector<perception::KnownBox> known;
-    for (const auto& t : si.tracks) known.push_back({t.box, 2.0});
-    known.push_back({si.state.box(), si.state.height_m});
+    const std::vector<perception::KnownBox> known = perception::known_boxes(si.tracks, si.state, si.pose.translation().head<2>());
     for (std::size_t k = 0; k < si.tracks.size(); ++k) {
       const perception::Track& tr = si.tracks[k];
       MapEntry e{i, tr.id.value, tr.payload_bytes, {}};
@@ -324,7 +308,7 @@ void Cooperation::Impl::control_plane(Time now, std::vector<std::vector<MapEntry
         if (j == i || !si.heard[j]) continue;
         if (tr.truth_vehicle == sensors[j].id) continue;  // j itself: it needs no picture of itself
         const Trajectory& tj = *si.heard[j];
-        const bool v = visible_to(known, k, tj.at(now).position(), lidar_range_m);
+        const bool v = visible_to(known, k, tj.at(now).position(), sensors[j].pose.translation().z(), lidar_range_m);
         const auto r = perception::relevance(tj, sensors[j].state.length_m, sensors[j].state.width_m, tr, now, relevance);
         const double y = (v ? 0.0 : 1.0) * (r.can_collide ? 1.0 : 0.0);
         if (y > 0) e.rewards.emplace_back(j, y);

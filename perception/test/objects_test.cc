@@ -158,5 +158,115 @@ TEST(Objects, BadConfig) {
   EXPECT_FALSE(DrivableMap::build(plaza(), 0.0).ok());
 }
 
+// One vehicle, one object: a parked truck (12 x 2.5 x 3.5 m) and a car (4.5 x 1.8 x 1.5 m) seen from a
+// car-roof HDL-64E (0.5 m above a 1.5 m roof, the runs' 0.4 deg azimuth step and the datasheet's) at
+// 5..60 m from the sensor to the target's near side, bearings all around, headings relative to the
+// line of sight from 30 to 150 deg: exactly one object, its centre within one cell + 0.5 m of the
+// vehicle's and its heading within 10 deg. End-on views (0 deg: only the rear face is seen, a truck's
+// length is then unknowable) must still give exactly one object. Measured: 1 of 896 views fails (a car
+// at 60 m, 30 deg, 0.4 deg azimuth step: one object, centre 1.00 m off); asserted: at most 1%.
+TEST(Objects, OneVehicleGivesOneObject) {
+  const RoadNetwork net = plaza(120);
+  auto map = DrivableMap::build(net, 0.25);
+  ASSERT_TRUE(map.ok());
+  const ExtractionConfig config;  // the runs' 0.4 m cells
+  const ObjectExtractor ex(&*map, config);
+  struct Body { const char* name; VehicleClass c; double L, W, H; };
+  const Body bodies[] = {{"truck", VehicleClass::kTruck, 12, 2.5, 3.5}, {"car", VehicleClass::kCar, 4.5, 1.8, 1.5}};
+  int cases = 0, failures = 0;
+  for (double az_deg : {0.4, 0.0}) {
+    LidarConfig lc;
+    lc.azimuth_resolution_deg = az_deg;
+    lc.mount_above_roof_m = 0.5;
+    for (const Body& b : bodies)
+      for (double gap : {5.0, 10.0, 15.0, 20.0, 30.0, 40.0, 50.0, 60.0})
+        for (double bearing_deg : {0.0, 70.0, 155.0, 250.0})
+          for (double rel_deg : {0.0, 30.0, 45.0, 60.0, 90.0, 120.0, 150.0}) {
+            const double bearing = bearing_deg * kPi / 180, heading = bearing + rel_deg * kPi / 180;
+            // Centre distance so that the target's near side is `gap` from the sensor (along the bearing).
+            const double half_along = std::abs(std::cos(rel_deg * kPi / 180)) * b.L / 2 + std::abs(std::sin(rel_deg * kPi / 180)) * b.W / 2;
+            const double d = gap + half_along;
+            WorldSnapshot w;
+            w.vehicles = {vehicle(0, VehicleClass::kCar, 0, 0, 0.3, 4.5, 1.8, 1.5),
+                          vehicle(1, b.c, d * std::cos(bearing), d * std::sin(bearing), heading, b.L, b.W, b.H)};
+            auto scene = make_scene(net, w);
+            auto lidar = Lidar::create(lc, 3, VehicleId{0});
+            ASSERT_TRUE(lidar.ok());
+            const auto objs = ex.extract(lidar->scan(*scene, w.vehicles[0], Time{}));
+            ++cases;
+            const bool end_on = rel_deg == 0.0;
+            bool ok = objs.size() == 1;
+            double centre_err = -1, heading_err_deg = -1;
+            if (ok) {
+              centre_err = (objs[0].box.center - w.vehicles[1].pose.position()).norm();
+              heading_err_deg = std::abs(wrap_angle(2 * (objs[0].box.heading_rad - heading))) / 2 * 180 / kPi;
+              if (!end_on) ok = centre_err <= config.cell_m + 0.5 && heading_err_deg <= 10;
+            }
+            if (!ok) {
+              ++failures;
+              std::printf("%s az %.1f gap %4.0f m bearing %3.0f rel heading %3.0f: %zu objects, centre error %.2f m, heading error %.1f deg\n",
+                          b.name, az_deg, gap, bearing_deg, rel_deg, objs.size(), centre_err, heading_err_deg);
+            }
+          }
+  }
+  std::printf("%d of %d views failed\n", failures, cases);
+  EXPECT_LE(failures, cases / 100);
+}
+
+// Two cars side by side (parallel, `gap` between their sides) stay two objects, seen from a car roof at
+// 5..60 m, bearings all around, headings relative to the line of sight 0..150 deg. Measured: 2.0 m gap
+// never merges; the 1.5 m of adjacent lanes merges in 4 of 144 views (at 5 m and at 60 m: a piece of
+// the far car next to the near car's end joins it); below 1 m most views merge. Asserted: none at
+// 2 m, at most 5% at 1.5 m; narrower gaps are printed.
+TEST(Objects, CarsSideBySideStayTwoObjects) {
+  const RoadNetwork net = plaza(120);
+  auto map = DrivableMap::build(net, 0.25);
+  ASSERT_TRUE(map.ok());
+  const ObjectExtractor ex(&*map, ExtractionConfig{});
+  LidarConfig lc;
+  lc.azimuth_resolution_deg = 0.4;
+  lc.mount_above_roof_m = 0.5;
+  for (double gap : {0.4, 0.8, 1.0, 1.5, 2.0}) {
+    int cases = 0, merged = 0;
+    for (double dist : {5.0, 10.0, 20.0, 30.0, 45.0, 60.0})
+      for (double bearing_deg : {0.0, 70.0, 155.0, 250.0})
+        for (double rel_deg : {0.0, 30.0, 60.0, 90.0, 120.0, 150.0}) {
+          const double bearing = bearing_deg * kPi / 180, heading = bearing + rel_deg * kPi / 180;
+          // The pair's midpoint `dist` + 4 m from the sensor; the cars' centres 1.8 + gap apart across heading.
+          const Eigen::Vector2d mid = (dist + 4.0) * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+          const Eigen::Vector2d lat = (1.8 + gap) / 2 * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
+          WorldSnapshot w;
+          w.vehicles = {vehicle(0, VehicleClass::kCar, 0, 0, 0.3, 4.5, 1.8, 1.5),
+                        vehicle(1, VehicleClass::kCar, (mid + lat).x(), (mid + lat).y(), heading, 4.5, 1.8, 1.5),
+                        vehicle(2, VehicleClass::kCar, (mid - lat).x(), (mid - lat).y(), heading, 4.5, 1.8, 1.5)};
+          auto scene = make_scene(net, w);
+          auto lidar = Lidar::create(lc, 3, VehicleId{0});
+          ASSERT_TRUE(lidar.ok());
+          const auto objs = ex.extract(lidar->scan(*scene, w.vehicles[0], Time{}));
+          // Merged: one object holds at least 5 points of each car.
+          bool both = false;
+          for (const auto& o : objs) {
+            int n1 = 0, n2 = 0;
+            for (const auto& p : o.points_world) {
+              n1 += w.vehicles[1].box().contains(p.head<2>().cast<double>());
+              n2 += w.vehicles[2].box().contains(p.head<2>().cast<double>());
+            }
+            both = both || (n1 >= 5 && n2 >= 5);
+          }
+          ++cases;
+          if (both) {
+            ++merged;
+            if (gap >= 1.5) std::printf("  gap %.1f dist %.0f bearing %.0f rel %.0f: one object on both cars\n", gap, dist, bearing_deg, rel_deg);
+          }
+        }
+    std::printf("side gap %.1f m: %d of %d views merged the two cars\n", gap, merged, cases);
+    if (gap >= 2.0) {
+      EXPECT_EQ(merged, 0);
+    } else if (gap >= 1.5) {
+      EXPECT_LE(merged, cases / 20);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace autocast::perception

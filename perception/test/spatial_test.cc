@@ -60,9 +60,10 @@ TEST(Spatial, HeightExtensionLooksOverLowOccluders) {
 }
 
 // Shadow-casting visibility against Embree ground truth on synthetic multi-vehicle worlds, the map's
-// buildings included as occluders. With the height extension: >= 95% of (object, receiver) pairs
-// (measured 95.8% overall). The chapter's plain 2-D rule calls low objects behind low cars hidden
-// although roof sensors see over them: measured 90.6%, asserted >= 85% so a regression shows.
+// buildings included as occluders, truth by truth.h (>= 10% of k's facing surface reached). Measured:
+// chapter 2-D rule 90.2%, chapter + heights 94.7%, the run's extended rule 94.6% (per-frame objects, no
+// tracks: the scenario-world figure is sim/test/visibility_agreement_test.cc). Asserted >= 85% / 94%
+// so a regression shows.
 TEST(Spatial, VisibilityAgreesWithRayTruth) {
   struct World { const char* name; synthetic::Scene s; };
   std::vector<World> worlds;
@@ -71,21 +72,23 @@ TEST(Spatial, VisibilityAgreesWithRayTruth) {
   worlds.push_back({"cross25_seed2", {synthetic::cross_network(100, true), {}}});
   worlds.back().s.world = synthetic::place_vehicles(worlds.back().s.net, 25, 2);
   worlds.push_back({"red_light", synthetic::red_light(40)});
-  for (bool heights : {false, true}) {
+  for (int rule = 0; rule < 3; ++rule) {
+    const VisibilityConfig config = rule == 0 ? VisibilityConfig::chapter() : rule == 1 ? VisibilityConfig{true} : VisibilityConfig::extended();
+    const bool heights = rule > 0;
     VisibilityAgreement total;
     for (const auto& w : worlds) {
       auto scene = testing::make_scene(w.s.net, w.s.world);
       const auto a = measure_visibility_agreement(*scene, w.s.net, w.s.world, LidarConfig{}, ExtractionConfig{},
-                                                  VisibilityConfig{heights}, 7, true);
-      std::printf("%-14s heights=%d: %d pairs, agreement %.4f (rule visible %d, truth visible %d, false visible %d, "
-                  "false hidden %d)\n", w.name, heights, a.pairs, a.ratio(), a.rule_visible, a.truth_visible,
+                                                  config, 7, true);
+      std::printf("%-14s rule=%d: %d pairs, agreement %.4f (rule visible %d, truth visible %d, false visible %d, "
+                  "false hidden %d)\n", w.name, rule, a.pairs, a.ratio(), a.rule_visible, a.truth_visible,
                   a.false_visible, a.false_hidden);
       total.pairs += a.pairs;
       total.agree += a.agree;
     }
     EXPECT_GT(total.pairs, 500);
-    std::printf("overall heights=%d: %d pairs, agreement %.4f\n", heights, total.pairs, total.ratio());
-    EXPECT_GE(total.ratio(), heights ? 0.95 : 0.85) << "heights=" << heights;
+    std::printf("overall rule=%d: %d pairs, agreement %.4f\n", rule, total.pairs, total.ratio());
+    EXPECT_GE(total.ratio(), heights ? 0.94 : 0.85) << "rule=" << rule;
   }
 }
 

@@ -156,8 +156,8 @@ int main(int argc, char** argv) {
   std::printf("ratio raw packets / raw single:        %.2f by CPU time\n", ratio(raw16, raw1, true));
 
   // Extraction + tracking + visibility per vehicle and frame (one thread; frames + 1 frames of a static
-  // world so tracks exist; visibility of every track for every other vehicle within 240 m, with heights
-  // and the map's buildings as occluders).
+  // world so tracks exist; visibility of every track for every other vehicle within 240 m, by the run
+  // loop's rule (VisibilityConfig::extended()) with the map's buildings as occluders).
   auto map = DrivableMap::build(net, 0.25);
   if (!map) { std::fprintf(stderr, "%s\n", map.error().message.c_str()); return 1; }
   const ObjectExtractor extractor(&*map, ExtractionConfig{});
@@ -178,14 +178,12 @@ int main(int argc, char** argv) {
       double t1 = thread_cpu_s();
       const auto& tracks = tracker.update(states[i], objs, world.time);
       double t2 = thread_cpu_s();
-      std::vector<KnownBox> known;
-      for (const auto& tr : tracks) known.push_back(KnownBox{tr.box, 1.5});
-      known.push_back(KnownBox{world.vehicles[i].box(), world.vehicles[i].height_m});
+      const auto known = known_boxes(tracks, world.vehicles[i], clouds[i].sensor_pose.translation().head<2>());
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
         const Eigen::Vector3d sj = lidars[j].sensor_pose(world.vehicles[j]).translation();
         if ((sj.head<2>() - world.vehicles[i].pose.position()).norm() > 240) continue;
-        const auto v = visibility(known, ViewerSensor{sj.head<2>(), sj.z(), lidars[j].max_range_m()}, VisibilityConfig{true}, buildings);
+        const auto v = visibility(known, ViewerSensor{sj.head<2>(), sj.z(), lidars[j].max_range_m()}, VisibilityConfig::extended(), buildings);
         judged += static_cast<long>(v.size());
       }
       double t3 = thread_cpu_s();
