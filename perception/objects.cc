@@ -152,10 +152,10 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
   for (const auto& p : points) mean += p.head<2>().cast<double>();
   mean /= static_cast<double>(points.size());
   if (points.size() < 3) { box.center = mean; return box; }
-  // Orientation: the closeness search over at most 256 evenly strided points (relative to the mean, for
-  // precision), 1 degree steps over [0, 90) plus OpenCV's minimum-area angle, refined in 0.1 degree steps.
+  // Orientation: the closeness search over at most 64 evenly strided points (relative to the mean, for
+  // precision), 2 degree steps over [0, 90) plus OpenCV's minimum-area angle, refined in 0.2 degree steps.
   // minAreaRect alone is ambiguous on an L: the rectangle along the L's hypotenuse has the same area.
-  constexpr std::size_t kMaxSearchPoints = 256;
+  constexpr std::size_t kMaxSearchPoints = 64;
   const std::size_t stride = (points.size() + kMaxSearchPoints - 1) / kMaxSearchPoints;
   std::vector<Eigen::Vector2d> xy;
   std::vector<cv::Point2f> cv_xy;
@@ -163,10 +163,10 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
     xy.push_back(points[i].head<2>().cast<double>() - mean);
     cv_xy.emplace_back(static_cast<float>(xy.back().x()), static_cast<float>(xy.back().y()));
   }
-  const double step = kPi / 180;
+  const double step = 2 * kPi / 180;
   double best_theta = cv::minAreaRect(cv_xy).angle * kPi / 180.0;
   double best = closeness(xy, best_theta);
-  for (int k = 0; k < 90; ++k)
+  for (int k = 0; k < 45; ++k)
     if (const double c = closeness(xy, k * step); c > best) { best = c; best_theta = k * step; }
   const double coarse = best_theta;
   for (int k = -10; k <= 10; ++k)

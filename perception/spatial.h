@@ -13,7 +13,7 @@
 //   partly shadowed stays visible. Occluders that are j itself (their box contains p, or comes within
 //   viewer_body_m of it) and k itself are skipped. "Within the LiDAR range": the nearest point of k's box
 //   is within range_m of p.
-// Extensions (VisibilityConfig::extended(), what the run loop uses; each can be switched on alone):
+// Extensions (VisibilityConfig::extended() is what the run loop uses; each can be switched on alone):
 //   use_heights: a sight line goes from j's sensor (x, y, z) to the top of k (k's z_top) and B blocks it
 //     only where the line, inside B's footprint, is below B's top (B is a vertical prism from the ground
 //     to z_top: the line's lowest point over B is at one end of its crossing). The line to k's top is
@@ -85,9 +85,11 @@ struct VisibilityConfig {
   double viewer_body_m = 0.0;      // boxes within this of j's position are j itself (0: containing it)
   // The chapter's rule as written: 2-D, one occluder at a time.
   static VisibilityConfig chapter() { return {}; }
-  // The run loop's rule: heights, combined occluders, and i's fragments of j (within 1 m of j's centre,
-  // which lies >= half a vehicle width inside j's body) not taken as occluders of j's own view.
-  static VisibilityConfig extended() { return {true, true, 0.5, 1.0}; }
+  // The run loop's rule: heights, and i's fragments of j (within 1 m of j's centre, which lies >= half
+  // a vehicle width inside j's body) not taken as occluders of j's own view. Combined occluders are
+  // off: on the scenario worlds they agree less with the ray truth (91.8% against 93.5%,
+  // sim/test/visibility_agreement_test.cc), as i's partial boxes of one truck then hide its other parts.
+  static VisibilityConfig extended() { return {true, false, 0.5, 1.0}; }
   bool operator==(const VisibilityConfig&) const = default;
 };
 

@@ -60,8 +60,8 @@ struct MapEntry {
   std::vector<std::pair<int, double>> rewards;  // (receiver sensor, y = (1 - v) * r)
 };
 
-// v(i,k),j: perception::visible with the run's extensions (heights, occluders combined, i's fragments
-// of j not blocking j), against the boxes i knows (its tracks, itself) from j's position on its heard
+// v(i,k),j: perception::visible with the run's extensions (heights, i's fragments of j not blocking
+// j), against the boxes i knows (its tracks, itself) from j's position on its heard
 // trajectory at j's sensor height. Ground truth agreement: sim/test/visibility_agreement_test.cc.
 bool visible_to(const std::vector<perception::KnownBox>& known, std::size_t k, const Eigen::Vector2d& viewer,
                 double sensor_z_m, double range_m) {

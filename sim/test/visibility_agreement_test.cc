@@ -9,7 +9,6 @@
 // with a ground-truth vehicle K, other vehicle j != K) where some face sample of K is within j's range.
 // j's position is its true one (the run uses j's heard trajectory at the same moment).
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,7 +38,7 @@ const std::vector<Rule>& rules() {
   static const std::vector<Rule> r = {
       {"run rule (extended)", VisibilityConfig::extended()},
       {"chapter 2-D rule", VisibilityConfig::chapter()},
-      {"chapter + heights", VisibilityConfig{true, false, 0.5, 1.0}},
+      {"heights + combined occluders", VisibilityConfig{true, true, 0.5, 1.0}},
       {"chapter + combined occluders", VisibilityConfig{false, true, 0.5, 1.0}},
   };
   return r;
@@ -122,35 +121,6 @@ Tally measure_run(const std::string& scenario, double delta_s, double collider_k
           for (std::size_t r = 0; r < rules().size(); ++r)
             tally.by_rule[r].add(perception::visible(known, k, viewer, rules()[r].config), view.visible(truth_config));
           const bool run_rule = perception::visible(known, k, viewer, rules()[0].config);
-          if (!run_rule && view.visible(truth_config)) {
-            auto without = [&](auto pred) {
-              std::vector<perception::KnownBox> kn;
-              std::size_t kk = 0;
-              for (std::size_t o = 0; o < known.size(); ++o) {
-                if (o != k && pred(o)) continue;
-                if (o == k) kk = kn.size();
-                kn.push_back(known[o]);
-              }
-              return perception::visible(kn, kk, viewer, rules()[0].config);
-            };
-            auto truth_of = [&](std::size_t o) { return o < tracks[i].size() ? tracks[i][o].truth_vehicle : vi->id; };
-            const char* cause = "other";
-            if (without([&](std::size_t o) { return truth_of(o) == t.truth_vehicle; })) cause = "fragment of K";
-            else if (without([&](std::size_t o) { return truth_of(o) == vj->id; })) cause = "j body";
-            else if (without([&](std::size_t o) { return o == known.size() - 1; })) cause = "i body";
-            else if (without([&](std::size_t o) { return !truth_of(o).valid(); })) cause = "ghost";
-            static std::map<std::string, int> causes;
-            static std::map<int, int> fr;
-            causes[cause]++;
-            fr[static_cast<int>(view.fraction() * 10)]++;
-            static int count = 0;
-            if (++count % 2000 == 0) {
-              for (auto& [c, n] : causes) std::printf("cause %s: %d\n", c.c_str(), n);
-              for (auto& [c, n] : fr) std::printf("fraction %d0%%: %d\n", c, n);
-            }
-            if (count % 500 == 0)
-              std::printf("FH %s t=%.1f i=%s j=%s K=%s frac=%.2f cause=%s box %.1f x %.1f at (%.1f,%.1f) true (%.1f,%.1f) ztop %.2f\n", scenario.c_str(), w.time.seconds(), vi->name.c_str(), vj->name.c_str(), target->name.c_str(), view.fraction(), cause, known[k].box.length_m, known[k].box.width_m, known[k].box.center.x(), known[k].box.center.y(), target->pose.x_m, target->pose.y_m, known[k].z_top_m);
-          }
           for (int f = 0; f < kFractions; ++f)
             tally.by_fraction[f].add(run_rule, view.samples > 0 && view.fraction() >= kTruthFractions[f]);
         }
