@@ -22,11 +22,22 @@ PredictedObject predict_track(const perception::Track& t, Time now, const Confli
   const double stale_s = std::max(0.0, t.shared ? t.age.seconds() : (now - t.last_update).seconds());
   const double speed = t.velocity_mps.norm();
   OrientedBox2 b = t.box;
-  if (speed > 1e-6) b.heading_rad = std::atan2(t.velocity_mps.y(), t.velocity_mps.x());
+  Eigen::Vector2d velocity = t.velocity_mps;
+  if (speed > 1e-6) {
+    // A vehicle moves along its body axis: when the estimated velocity is within 45 degrees of the
+    // box's axis (either way), it is taken along that axis. A partly seen car's centre drifts
+    // sideways while more of it comes into view, and that sideways velocity would otherwise predict
+    // it cutting diagonally across the ego's lane.
+    const double v_heading = std::atan2(velocity.y(), velocity.x());
+    double axis = t.box.heading_rad;
+    if (std::abs(wrap_angle(v_heading - axis)) > kPi / 2) axis += kPi;
+    if (std::abs(wrap_angle(v_heading - axis)) < kPi / 4) velocity = speed * Eigen::Vector2d(std::cos(axis), std::sin(axis));
+    b.heading_rad = std::atan2(velocity.y(), velocity.x());
+  }
   for (int k = 0; k <= steps(p); ++k) {
     const double dt = stale_s + k * p.step_s;
     OrientedBox2 bk = b;
-    bk.center = t.box.center + t.velocity_mps * dt;
+    bk.center = t.box.center + velocity * dt;
     o.boxes.push_back(bk);
     o.times.push_back(now + Time::from_seconds(k * p.step_s));
     o.speeds_mps.push_back(speed);

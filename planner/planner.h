@@ -34,6 +34,7 @@ struct PlannerParams {
   double plan_time_s = 6.0;
   double self_filter_margin_m = 1.0;   // objects whose centre is inside the own box grown by this are the ego itself
   bool ignore_following = true;        // ignore same-direction objects behind the ego in conflict prediction
+  double conflict_hold_s = 0.0;        // a conflict no longer predicted is kept this long at its place on the route
   bool operator==(const PlannerParams&) const = default;
 };
 
@@ -92,6 +93,13 @@ class Planner {
   RouteField field_;
   std::optional<double> last_s_;
   std::optional<double> commit_until_s_;  // route progress until which a committed crossing holds
+  struct HeldConflict {
+    Conflict conflict;
+    double route_s_m = 0.0;  // its onset along the route
+    Time until;
+    bool operator==(const HeldConflict&) const = default;
+  };
+  std::optional<HeldConflict> held_;
 };
 
 }  // namespace autocast::planner

@@ -220,6 +220,7 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
     // Predict others as far ahead as relevance looks (the chapter's 8 s horizon), so a fast collider
     // is a conflict before the ego reaches the junction, not once it is in it.
     ap.planner.conflict.horizon_s = p.get_double("relevance_horizon_s");
+    ap.planner.conflict_hold_s = 1.0;
     // Past the scenario lanes' end the route is done: the planner stops there.
     auto agent = planner::Agent::create(net, spec->lanes, init, ap);
     if (!agent) return Error{sc.file.string() + ": actor " + a.id + ": planner: " + agent.error().message};

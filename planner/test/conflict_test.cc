@@ -68,9 +68,15 @@ TEST(Planner, CommitsWhenItCannotStopShortOfTheOthersPath) {
   const Time now = Time::from_seconds(1);
   // A car crossing northward at x = 60, 0.5 s from the ego's lane; the ego at 10 m/s needs 8.3 m at
   // the braking limit and its box is 1 m from the car's lane: committed.
-  EgoState ego{VehicleId{0}, Pose2{60 - 0.9 - 2.25 - 1.0, -1.6, 0}, 10.0, 4.5, 1.8};
-  const auto crossing = make_track(3, {60, -12}, 4.5, 1.8, kPi / 2, {0, 10}, now);
-  const Plan a = planner.plan(now, ego, {crossing}, {});
+  // A first sighting never commits (a fresh track's onset is not trusted): it brakes; the same onset
+  // 100 ms later (ego and car 1 m on) commits.
+  EgoState ego{VehicleId{0}, Pose2{60 - 0.9 - 2.25 - 2.0, -1.6, 0}, 10.0, 4.5, 1.8};
+  const Plan first = planner.plan(now, ego, {make_track(3, {60, -13}, 4.5, 1.8, kPi / 2, {0, 10}, now)}, {});
+  ASSERT_TRUE(first.conflict.has_value());
+  EXPECT_FALSE(first.committed);
+  ego.pose.x_m += 1.0;
+  const Time next = now + Time::from_ms(100);
+  const Plan a = planner.plan(next, ego, {make_track(3, {60, -12}, 4.5, 1.8, kPi / 2, {0, 10}, next)}, {});
   ASSERT_TRUE(a.conflict.has_value());
   EXPECT_TRUE(a.committed);
   EXPECT_EQ(a.trajectory, a.nominal);
