@@ -133,7 +133,6 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   // intervals, a track re-created under a new id whose velocity is not yet trusted) is held at the
   // same place along the route for conflict_hold_s; otherwise the ego sets off toward it and, when
   // it reappears, is too close to stop short of the other's path.
-  const std::optional<double> previous_onset = held_ ? std::optional<double>(held_->route_s_m) : std::nullopt;
   if (out.conflict) {
     held_ = HeldConflict{*out.conflict, pr.s_m + out.conflict->s_m, now + Time::from_seconds(P.conflict_hold_s)};
   } else if (held_ && now <= held_->until && held_->route_s_m > pr.s_m) {
@@ -142,22 +141,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   } else {
     held_.reset();
   }
-  // Committed: even a stop at the braking limit would end with the body inside the other's path (past
-  // the onset by more than the conflict margin). Standing there is the worst place to be; clearing
-  // the path at speed is the lesser risk, so the ego keeps its nominal trajectory.
-  // The commitment holds until the ego's body is past the onset by its length plus the passing
-  // length: the profile slows on the turn's curve, and a second look at lower speed would otherwise
-  // stop it halfway through the other's path.
-  const double brake_limit_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2);
-  if (commit_until_s_ && pr.s_m > *commit_until_s_) commit_until_s_.reset();
-  // Only a conflict predicted at about the same place in the previous interval commits: an onset
-  // that jumps toward the ego comes from a fresh, poor track (a car just out of occlusion, its
-  // centre still drifting), and braking is then the safer reading.
-  const bool onset_steady = previous_onset && std::abs(*previous_onset - (pr.s_m + (out.conflict ? out.conflict->s_m : 0.0))) < 2.0;
-  if (out.conflict && !commit_until_s_ && onset_steady && brake_limit_m > out.conflict->s_m + P.conflict.margin_m)
-    commit_until_s_ = pr.s_m + out.conflict->s_m + ego.length_m + P.conflict.pass_length_m;
-  out.committed = out.conflict && commit_until_s_.has_value();
-  if (out.conflict && !out.committed) {
+  if (out.conflict) {
     out.stop_s_m = std::max(0.0, out.conflict->s_m - P.stop_margin_m);
     insert_waypoint_at(rs, *out.stop_s_m);  // the trajectory ends exactly at the stop, not at the next station
     // Too close to stop there: the profile brakes at the limit; end it where that brake ends.

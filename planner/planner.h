@@ -63,7 +63,6 @@ struct Plan {
   Trajectory trajectory;              // what to follow and broadcast
   std::optional<Conflict> conflict;   // first predicted conflict on the nominal trajectory
   std::optional<double> stop_s_m;     // planned stop (along the path), when stopping
-  bool committed = false;             // a conflict it can no longer stop short of: it drives through
   double route_s_m = 0.0;             // ego progress along the route
   double goal_s_m = 0.0;
   int blocked_cells = 0;
@@ -92,7 +91,6 @@ class Planner {
   DrivableGrid grid_;
   RouteField field_;
   std::optional<double> last_s_;
-  std::optional<double> commit_until_s_;  // route progress until which a committed crossing holds
   struct HeldConflict {
     Conflict conflict;
     double route_s_m = 0.0;  // its onset along the route

@@ -58,38 +58,37 @@ TEST(Conflict, OnsetIsTheEntryOfTheCrossingZone) {
   EXPECT_FALSE(first_conflict(ego, s, 4.5, 1.8, {car}, p).has_value());
 }
 
-// Too close to stop short of the other's path: the ego keeps its nominal trajectory through it
-// rather than braking to a stand inside it, and stays committed while the profile slows it.
-TEST(Planner, CommitsWhenItCannotStopShortOfTheOthersPath) {
+// A conflict that is no longer predicted for a moment (the object missing from one interval's
+// tracks) is held at its place on the route for conflict_hold_s: the ego keeps planning its stop.
+TEST(Planner, HoldsAVanishedConflictAtItsPlace) {
   const RoadNetwork net = two_lane_road(200);
   PlannerParams pp;
   pp.speed.target_speed_mps = 10.0;
+  pp.conflict_hold_s = 1.0;
   auto planner = *Planner::create(net, *ReferencePath::from_lanes(net, {"E0_0"}), pp);
   const Time now = Time::from_seconds(1);
-  // A car crossing northward at x = 60, 0.5 s from the ego's lane; the ego at 10 m/s needs 8.3 m at
-  // the braking limit and its box is 1 m from the car's lane: committed.
-  // A first sighting never commits (a fresh track's onset is not trusted): it brakes; the same onset
-  // 100 ms later (ego and car 1 m on) commits.
-  EgoState ego{VehicleId{0}, Pose2{60 - 0.9 - 2.25 - 2.0, -1.6, 0}, 10.0, 4.5, 1.8};
-  const Plan first = planner.plan(now, ego, {make_track(3, {60, -13}, 4.5, 1.8, kPi / 2, {0, 10}, now)}, {});
-  ASSERT_TRUE(first.conflict.has_value());
-  EXPECT_FALSE(first.committed);
+  EgoState ego{VehicleId{0}, Pose2{20, -1.6, 0}, 10.0, 4.5, 1.8};
+  const Plan seen = planner.plan(now, ego, {make_track(3, {60, -40}, 4.5, 1.8, kPi / 2, {0, 10}, now)}, {});
+  ASSERT_TRUE(seen.conflict.has_value());
+  ASSERT_TRUE(seen.stop_s_m.has_value());
+  // 0.5 s later, 5 m on, nothing in view: the stop stays at the same place along the road.
+  ego.pose.x_m += 5.0;
+  const Plan held = planner.plan(now + Time::from_ms(500), ego, {}, {});
+  ASSERT_TRUE(held.conflict.has_value());
+  ASSERT_TRUE(held.stop_s_m.has_value());
+  EXPECT_NEAR(*held.stop_s_m, *seen.stop_s_m - 5.0, 0.3);
+  EXPECT_LT(held.trajectory.waypoints.back().speed_mps, 1e-6);
+  // After the hold (1 s since it was last predicted), the road is clear again.
   ego.pose.x_m += 1.0;
-  const Time next = now + Time::from_ms(100);
-  const Plan a = planner.plan(next, ego, {make_track(3, {60, -12}, 4.5, 1.8, kPi / 2, {0, 10}, next)}, {});
-  ASSERT_TRUE(a.conflict.has_value());
-  EXPECT_TRUE(a.committed);
-  EXPECT_EQ(a.trajectory, a.nominal);
-  // Far from the crossing (40 m ahead) at the same speed: it stops.
-  auto far_planner = *Planner::create(net, *ReferencePath::from_lanes(net, {"E0_0"}), pp);
-  EgoState far = ego;
-  far.pose.x_m = 20;
-  const auto early = make_track(3, {60, -40}, 4.5, 1.8, kPi / 2, {0, 10}, now);
-  const Plan b = far_planner.plan(now, far, {early}, {});
-  ASSERT_TRUE(b.conflict.has_value());
-  EXPECT_FALSE(b.committed);
-  ASSERT_TRUE(b.stop_s_m.has_value());
-  EXPECT_LT(b.trajectory.waypoints.back().speed_mps, 1e-6);
+  const Plan clear = planner.plan(now + Time::from_ms(1600), ego, {}, {});
+  EXPECT_FALSE(clear.conflict.has_value());
+  // Without a hold it is forgotten at once.
+  pp.conflict_hold_s = 0.0;
+  auto forgetful = *Planner::create(net, *ReferencePath::from_lanes(net, {"E0_0"}), pp);
+  ego.pose.x_m = 20;
+  ASSERT_TRUE(forgetful.plan(now, ego, {make_track(3, {60, -40}, 4.5, 1.8, kPi / 2, {0, 10}, now)}, {}).conflict);
+  ego.pose.x_m += 5.0;
+  EXPECT_FALSE(forgetful.plan(now + Time::from_ms(500), ego, {}, {}).conflict.has_value());
 }
 
 enum class Source { kOwnTrack, kSharedTrack, kReceivedTrajectory };
