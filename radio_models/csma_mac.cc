@@ -1,6 +1,7 @@
 #include "radio_models/csma_mac.h"
 
 #include <algorithm>
+#include <string>
 
 #include "radio_models/link_budget.h"
 #include "sim/core/check.h"
@@ -10,9 +11,12 @@ namespace autocast::radio {
 CsmaMac::CsmaMac(Medium& medium, EventQueue& q, CsmaParams p, PerModel per, RxSink sink)
     : medium_(medium), q_(q), p_(p), mode_(ieee80211p_mode(p.mcs).value()), per_(per), sink_(std::move(sink)),
       nodes_(static_cast<std::size_t>(medium.n_nodes())) {
-  for (int n = 0; n < medium.n_nodes(); ++n) rng_.emplace_back(medium.config().seed, "radio.csma", n);
-  medium_.add_listener([this](const TxRecord& t, bool on_air) { on_medium(t, on_air); });
+  const std::string stream = p.epoch == 0 ? "radio.csma" : "radio.csma." + std::to_string(p.epoch);
+  for (int n = 0; n < medium.n_nodes(); ++n) rng_.emplace_back(medium.config().seed, stream, n);
+  listener_ = medium_.add_listener([this](const TxRecord& t, bool on_air) { on_medium(t, on_air); });
 }
+
+CsmaMac::~CsmaMac() { medium_.remove_listener(listener_); }
 
 void CsmaMac::enqueue(int node, Time at, int bytes, std::int64_t packet_id) {
   AC_CHECK(node >= 0 && node < static_cast<int>(nodes_.size()));
@@ -113,7 +117,8 @@ void CsmaMac::transmit(int n) {
   TxRequest r;
   r.sender = n;
   r.start = q_.now();
-  r.duration = ieee80211p_duration(pk.bytes, mode_);
+  r.duration = p_.rate_bps > 0.0 ? Time::from_us(40) + Time::from_seconds(8.0 * pk.bytes / p_.rate_bps)
+                                  : ieee80211p_duration(pk.bytes, mode_);
   r.tx_power_dbm = p_.tx_power_dbm;
   r.bandwidth_hz = p_.bandwidth_hz;
   r.bytes = pk.bytes;

@@ -27,6 +27,12 @@ struct CsmaParams {
   double cca_preamble_dbm = -85.0;  // a frame received above this marks the medium busy
   double cca_energy_dbm = -65.0;    // total energy above this marks it busy
   int queue_limit = 1;              // waiting packets; a newer beacon replaces the oldest waiting one
+  // > 0: a frame lasts the 802.11p preamble and SIGNAL (40 us) plus its bits at this rate (a data
+  // plane that sets the PHY rate itself); 0: the OFDM timing of `mcs` (channel.md §5).
+  double rate_bps = 0.0;
+  // Which run of the MAC this is: a user that builds one MAC per decision interval passes the interval
+  // number, so backoff draws differ between intervals. Streams (seed, "radio.csma", node) at 0.
+  std::uint64_t epoch = 0;
 };
 
 class CsmaMac {
@@ -34,6 +40,9 @@ class CsmaMac {
   // `per` decides reception (e.g. PerModel::logistic(kIeee80211p, mcs)); p.mcs must be 0..7 (checked:
   // validate user input with ieee80211p_mode first).
   CsmaMac(Medium& medium, EventQueue& q, CsmaParams p, PerModel per, RxSink sink);
+  ~CsmaMac();  // stops listening to the medium
+  CsmaMac(const CsmaMac&) = delete;
+  CsmaMac& operator=(const CsmaMac&) = delete;
 
   // A packet for `node` arrives at the MAC at time `at` (schedules the arrival event).
   void enqueue(int node, Time at, int bytes, std::int64_t packet_id);
@@ -73,6 +82,7 @@ class CsmaMac {
   RxSink sink_;
   std::vector<Node> nodes_;
   std::vector<RngStream> rng_;
+  int listener_ = -1;
   std::int64_t dropped_ = 0;
   std::int64_t transmissions_ = 0;
 };

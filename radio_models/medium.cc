@@ -19,13 +19,65 @@ Medium::Medium(int n_nodes, MediumConfig cfg)
       link_rng_(cfg.seed, "radio.links"),
       rx_rng_(cfg.seed, "radio.reception") {}
 
+void Medium::resize(int n_nodes) {
+  AC_CHECK_GE(n_nodes, n_);
+  AC_CHECK(active_.empty());
+  if (n_nodes == n_) return;
+  ShadowingState shadow(n_nodes);
+  std::vector<Link> links(static_cast<std::size_t>(n_nodes) * static_cast<std::size_t>(n_nodes - 1) / 2);
+  std::vector<double> gain_db(links.size(), 0.0), gain_lin(links.size(), 0.0);
+  for (int i = 0; i < n_; ++i)
+    for (int j = i + 1; j < n_; ++j) {
+      const std::size_t from = idx(i, j), to = shadow.link_index(i, j);
+      links[to] = links_[from];
+      gain_db[to] = link_gain_db_[from];
+      gain_lin[to] = link_gain_lin_[from];
+    }
+  shadow.copy_links_from(shadow_);
+  fresh_.resize(static_cast<std::size_t>(n_), 0);
+  fresh_.resize(static_cast<std::size_t>(n_nodes), 1);
+  n_ = n_nodes;
+  links_ = std::move(links);
+  link_gain_db_ = std::move(gain_db);
+  link_gain_lin_ = std::move(gain_lin);
+  shadow_ = std::move(shadow);
+}
+
+void Medium::reset_node(int i) {
+  AC_CHECK(i >= 0 && i < n_);
+  for (int j = 0; j < n_; ++j) {
+    if (j == i) continue;
+    links_[idx(i, j)] = Link{};
+    link_gain_db_[idx(i, j)] = 0.0;
+    link_gain_lin_[idx(i, j)] = 0.0;
+  }
+  shadow_.reset_node(i);
+  fresh_.resize(static_cast<std::size_t>(n_), 0);
+  fresh_[static_cast<std::size_t>(i)] = 1;
+}
+
+int Medium::add_listener(Listener l) {
+  listeners_.emplace_back(next_listener_, std::move(l));
+  return next_listener_++;
+}
+
+void Medium::remove_listener(int id) {
+  std::erase_if(listeners_, [id](const auto& l) { return l.first == id; });
+}
+
 double Medium::noise_dbm(double bandwidth_hz) const { return thermal_noise_dbm(bandwidth_hz, cfg_.noise_figure_db); }
 
 void Medium::update_links(std::span<const Eigen::Vector3d> pos, const LineOfSightQuery* los) {
   AC_CHECK_EQ(static_cast<int>(pos.size()), n_);
   const PathLossParams& p = cfg_.pathloss;
+  fresh_.resize(static_cast<std::size_t>(n_), 0);
+  // A node that is new (resized, reset) has moved nothing yet: its links are drawn fresh.
+  const auto moved = [&](int k) {
+    return have_pos_ && k < static_cast<int>(last_pos_.size()) && !fresh_[static_cast<std::size_t>(k)]
+               ? (pos[k] - last_pos_[k]).norm() : 0.0;
+  };
   for (int i = 0; i < n_; ++i) {
-    const double moved_i = have_pos_ ? (pos[i] - last_pos_[i]).norm() : 0.0;
+    const double moved_i = moved(i);
     for (int j = i + 1; j < n_; ++j) {
       Link& l = links_[idx(i, j)];
       Eigen::Vector3d d = pos[j] - pos[i];
@@ -58,8 +110,7 @@ void Medium::update_links(std::span<const Eigen::Vector3d> pos, const LineOfSigh
       }
       l.pathloss_db = radio::pathloss_db(cfg_.model, l.state, l.distance_m, p, blocker_db);
       if (cfg_.shadowing) {
-        const double moved = moved_i + (have_pos_ ? (pos[j] - last_pos_[j]).norm() : 0.0);
-        l.shadowing_db = shadow_.update(i, j, moved, shadowing_params(cfg_.model, l.state), link_rng_);
+        l.shadowing_db = shadow_.update(i, j, moved_i + moved(j), shadowing_params(cfg_.model, l.state), link_rng_);
       } else {
         l.shadowing_db = 0.0;
       }
@@ -70,6 +121,7 @@ void Medium::update_links(std::span<const Eigen::Vector3d> pos, const LineOfSigh
   }
   last_pos_.assign(pos.begin(), pos.end());
   have_pos_ = true;
+  std::fill(fresh_.begin(), fresh_.end(), 0);
 }
 
 std::int64_t Medium::begin(const TxRequest& r) {
@@ -77,7 +129,7 @@ std::int64_t Medium::begin(const TxRequest& r) {
   AC_CHECK(r.per != nullptr);
   TxRecord rec{next_id_++, r};
   active_.push_back(rec);
-  for (auto& l : listeners_) l(rec, true);
+  for (auto& [id, l] : listeners_) l(rec, true);
   return rec.id;
 }
 
@@ -142,7 +194,7 @@ void Medium::finish(std::int64_t id, std::vector<RxOutcome>& out) {
   Time min_start{std::numeric_limits<std::int64_t>::max()};
   for (const auto& a : active_) min_start = std::min(min_start, a.req.start);
   std::erase_if(recent_, [&](const TxRecord& t) { return t.end() <= min_start; });
-  for (auto& l : listeners_) l(rec, false);
+  for (auto& [id, l] : listeners_) l(rec, false);
 }
 
 void schedule_transmission(EventQueue& q, Medium& m, const TxRequest& r,

@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -92,6 +93,12 @@ class Medium {
  public:
   Medium(int n_nodes, MediumConfig cfg);
   int n_nodes() const { return n_; }
+  // Vehicles come and go: grow to n nodes keeping every existing link's state (shadowing memory,
+  // drawn LOS uniform and blocker loss); new links start fresh. Not while something is on air.
+  void resize(int n_nodes);
+  // Node i is a different vehicle from now on: its links forget their state (drawn again on the next
+  // update_links) and its last position, so no shadowing correlation carries over.
+  void reset_node(int i);
   const MediumConfig& config() const { return cfg_; }
 
   // New antenna positions (map frame, m): distances, link states, path loss, and the shadowing AR(1)
@@ -114,7 +121,9 @@ class Medium {
   std::span<const TxRecord> active() const { return active_; }
 
   using Listener = std::function<void(const TxRecord&, bool on_air)>;
-  void add_listener(Listener l) { listeners_.push_back(std::move(l)); }
+  // Returns an id for remove_listener: a MAC that lives shorter than the medium removes itself.
+  int add_listener(Listener l);
+  void remove_listener(int id);
 
  private:
   struct Link {
@@ -134,12 +143,14 @@ class Medium {
   std::vector<double> link_gain_lin_;  // the same in linear scale: SINR sums need no pow per reception
   ShadowingState shadow_;
   std::vector<Eigen::Vector3d> last_pos_;
+  std::vector<std::uint8_t> fresh_;  // per node: new since the last update_links (no movement to count)
   bool have_pos_ = false;
   RngStream link_rng_;
   RngStream rx_rng_;
   std::vector<TxRecord> active_;
   std::vector<TxRecord> recent_;  // ended, but overlapping something still on air
-  std::vector<Listener> listeners_;
+  std::vector<std::pair<int, Listener>> listeners_;
+  int next_listener_ = 0;
   std::int64_t next_id_ = 0;
 };
 

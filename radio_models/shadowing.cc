@@ -37,6 +37,23 @@ std::size_t ShadowingState::link_index(int i, int j) const {
   return a * (2 * static_cast<std::size_t>(n_) - a - 1) / 2 + (b - a - 1);
 }
 
+void ShadowingState::copy_links_from(const ShadowingState& other) {
+  const int n = std::min(n_, other.n_);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      z_[link_index(i, j)] = other.z_[other.link_index(i, j)];
+      init_[link_index(i, j)] = other.init_[other.link_index(i, j)];
+    }
+}
+
+void ShadowingState::reset_node(int i) {
+  for (int j = 0; j < n_; ++j) {
+    if (j == i) continue;
+    z_[link_index(i, j)] = 0.0;
+    init_[link_index(i, j)] = 0;
+  }
+}
+
 // Gudmundson AR(1), WiLabV2Xsim computeChannelGain.m (channel.md §1a), on the unit-variance process.
 double ShadowingState::update(int i, int j, double moved_m, const ShadowingParams& p, RngStream& rng) {
   const std::size_t k = link_index(i, j);

@@ -35,6 +35,10 @@ class ShadowingState {
 
   // AR(1) step of link {i, j} over `moved_m` and returns S in dB; draws z ~ N(0,1) on first use.
   double update(int i, int j, double moved_m, const ShadowingParams& p, RngStream& rng);
+  // Copies the links {i, j} that both states have (i, j < min of the two sizes).
+  void copy_links_from(const ShadowingState& other);
+  // Node i is another vehicle now: its links draw z afresh on their next update.
+  void reset_node(int i);
   // Current value in dB without advancing (0 before the first update).
   double value_db(int i, int j, const ShadowingParams& p) const { return p.sigma_db * z(i, j); }
 

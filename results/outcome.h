@@ -35,7 +35,8 @@ struct RunResult {
   std::optional<double> aware_own_s;            // first time the ego's own sensors saw the collider
   std::optional<double> aware_shared_s;         // first time a shared object of the collider arrived
   std::optional<AwarenessSource> awareness_source;  // which of the two came first
-  std::optional<double> reward_ratio;           // scheduled reward / reward of everything requested
+  std::optional<double> reward_ratio;           // delivered reward / reward of everything requested (chapter 4)
+  std::optional<double> delivered_scheduled_ratio;  // delivered reward / scheduled reward
   std::optional<double> object_loss_rate;       // scheduled object transmissions lost by the channel
   std::optional<double> scheduled_latency_ms;   // mean decision-to-delivery time of delivered objects
   std::optional<double> staleness_ms;           // mean age of shared objects when fused

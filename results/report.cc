@@ -152,7 +152,7 @@ Expected<Report> build_report(const StoreContents& contents) {
     struct Group {
       ChannelPoint point;
       int crash = 0, near = 0;
-      Acc reward;
+      Acc reward, delivered_scheduled, loss;
     };
     // Sort numerically when the value is a number: 2 < 10, not "10" < "2".
     using CKey = std::tuple<int, double, std::string, Key>;
@@ -172,11 +172,15 @@ Expected<Report> build_report(const StoreContents& contents) {
       if (row.result.outcome == Outcome::kCrash) ++g.crash;
       if (row.result.outcome == Outcome::kNearMiss) ++g.near;
       if (row.result.reward_ratio) g.reward.add(*row.result.reward_ratio);
+      if (row.result.delivered_scheduled_ratio) g.delivered_scheduled.add(*row.result.delivered_scheduled_ratio);
+      if (row.result.object_loss_rate) g.loss.add(*row.result.object_loss_rate);
     }
     for (auto& [k, g] : groups) {
       g.point.crash_rate = static_cast<double>(g.crash) / g.point.runs;
       g.point.near_miss_rate = static_cast<double>(g.near) / g.point.runs;
       g.point.reward_ratio_mean = g.reward.mean();
+      g.point.delivered_scheduled_mean = g.delivered_scheduled.mean();
+      g.point.object_loss_mean = g.loss.mean();
       rep.channel.push_back(g.point);
     }
   }
@@ -211,12 +215,15 @@ std::string format_report_text(const Report& rep) {
   for (const auto& param : rep.radio_params) {
     os << "\nChannel study: " << param << "\n";
     os << pad("value", 12) << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false)
-       << pad("crash", 9, false) << pad("near_miss", 11, false) << pad("reward_ratio", 14, false) << "\n";
+       << pad("crash", 9, false) << pad("near_miss", 11, false) << pad("reward_ratio", 14, false)
+       << pad("deliv/sched", 13, false) << pad("object_loss", 13, false) << "\n";
     for (const auto& p : rep.channel) {
       if (p.param != param) continue;
       os << pad(p.value, 12) << pad(p.scenario, 22) << pad(p.mode, 10) << pad(std::to_string(p.runs), 6, false)
          << pad(pct(p.crash_rate), 9, false) << pad(pct(p.near_miss_rate), 11, false)
-         << pad(p.reward_ratio_mean ? fmt(*p.reward_ratio_mean, 3) : "-", 14, false) << "\n";
+         << pad(p.reward_ratio_mean ? fmt(*p.reward_ratio_mean, 3) : "-", 14, false)
+         << pad(p.delivered_scheduled_mean ? fmt(*p.delivered_scheduled_mean, 3) : "-", 13, false)
+         << pad(p.object_loss_mean ? fmt(*p.object_loss_mean, 3) : "-", 13, false) << "\n";
     }
   }
   return os.str();
@@ -259,11 +266,13 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
   if (auto s = write("by_speed.csv", os.str()); !s.ok()) return s.error();
 
   std::ostringstream ch;
-  ch << "param,value,numeric,scenario,mode,runs,crash_rate,near_miss_rate,reward_ratio_mean\n";
+  ch << "param,value,numeric,scenario,mode,runs,crash_rate,near_miss_rate,reward_ratio_mean,"
+        "delivered_scheduled_mean,object_loss_mean\n";
   for (const auto& p : rep.channel)
     ch << csv_field(p.param) << ',' << csv_field(p.value) << ',' << fmt(p.numeric, 6) << ',' << csv_field(p.scenario)
        << ',' << csv_field(p.mode) << ',' << p.runs << ',' << fmt(p.crash_rate, 6) << ',' << fmt(p.near_miss_rate, 6)
-       << ',' << fmt(p.reward_ratio_mean, 6) << '\n';
+       << ',' << fmt(p.reward_ratio_mean, 6) << ',' << fmt(p.delivered_scheduled_mean, 6) << ','
+       << fmt(p.object_loss_mean, 6) << '\n';
   if (auto s = write("channel.csv", ch.str()); !s.ok()) return s.error();
 
   // One row per run with every parameter as a param.<key> column: what the box plots and pandas read.
@@ -277,7 +286,8 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
   }
   std::ostringstream orun;
   orun << "run_id,scenario,mode,seed,outcome,closest_distance_m,crash_time_s,reaction_time_s,aware_own_s,"
-          "aware_shared_s,awareness_source,reward_ratio,object_loss_rate,scheduled_latency_ms,staleness_ms,wall_s,sim_s";
+          "aware_shared_s,awareness_source,reward_ratio,object_loss_rate,scheduled_latency_ms,staleness_ms,wall_s,sim_s,"
+          "delivered_scheduled_ratio";
   for (const auto& k : keys) orun << ',' << csv_field("param." + k);
   orun << '\n';
   for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
@@ -289,7 +299,8 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
          << fmt(r.crash_time_s, 6) << ',' << fmt(r.reaction_time_s, 6) << ',' << fmt(r.aware_own_s, 6) << ','
          << fmt(r.aware_shared_s, 6) << ',' << (r.awareness_source ? awareness_source_name(*r.awareness_source) : "")
          << ',' << fmt(r.reward_ratio, 6) << ',' << fmt(r.object_loss_rate, 6) << ',' << fmt(r.scheduled_latency_ms, 6)
-         << ',' << fmt(r.staleness_ms, 6) << ',' << fmt(run.wall_s, 6) << ',' << fmt(run.sim_s, 6);
+         << ',' << fmt(r.staleness_ms, 6) << ',' << fmt(run.wall_s, 6) << ',' << fmt(run.sim_s, 6) << ','
+         << fmt(r.delivered_scheduled_ratio, 6);
     for (const auto& k : keys) {
       const auto it = params[i].find(k);
       orun << ',' << (it == params[i].end() ? std::string() : csv_field(it->second.text));

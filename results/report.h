@@ -59,7 +59,9 @@ struct ChannelPoint {
   int runs = 0;
   double crash_rate = 0.0;
   double near_miss_rate = 0.0;
-  std::optional<double> reward_ratio_mean;
+  std::optional<double> reward_ratio_mean;               // delivered / requested reward
+  std::optional<double> delivered_scheduled_mean;        // delivered / scheduled reward
+  std::optional<double> object_loss_mean;                // scheduled (object, receiver) pairs lost
   bool operator==(const ChannelPoint&) const = default;
 };
 

@@ -84,6 +84,9 @@ CREATE INDEX schedules_run ON schedules (run_id);
 CREATE INDEX deliveries_run ON deliveries (run_id);
 CREATE INDEX runs_created ON runs (created);
 )sql"},
+    {3, "outcomes.delivered_scheduled_ratio: delivered / scheduled reward (reward_ratio is delivered / requested)", R"sql(
+ALTER TABLE outcomes ADD COLUMN delivered_scheduled_ratio REAL;
+)sql"},
 };
 
 Error sql_error(const std::string& path, sqlite3* db, const std::string& what) {
@@ -359,7 +362,8 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     Stmt s(db_,
            "INSERT INTO outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
            "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
-           "scheduled_latency_ms, staleness_ms) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+           "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio) "
+           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
     s.bind(1, run.run_id);
     s.bind(2, std::string(outcome_name(result->outcome)));
     s.bind(3, finite_or_null(result->closest_distance_m));
@@ -376,6 +380,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(10, result->object_loss_rate);
     s.bind(11, result->scheduled_latency_ms);
     s.bind(12, result->staleness_ms);
+    s.bind(13, result->delivered_scheduled_ratio);
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write the outcome of " + where);
   }
@@ -470,7 +475,8 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
   Stmt s(db_, (std::string("SELECT ") + kRunColumns +
                ", o.outcome, o.closest_distance_m, o.crash_time_s, o.reaction_time_s, o.aware_own_s, "
                "o.aware_shared_s, o.awareness_source, o.reward_ratio, o.object_loss_rate, "
-               "o.scheduled_latency_ms, o.staleness_ms FROM runs r JOIN outcomes o ON o.run_id = r.run_id "
+               "o.scheduled_latency_ms, o.staleness_ms, o.delivered_scheduled_ratio FROM runs r "
+               "JOIN outcomes o ON o.run_id = r.run_id "
                "ORDER BY r.created, r.run_id")
                   .c_str());
   std::vector<OutcomeRow> out;
@@ -496,6 +502,7 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
     r.object_loss_rate = s.opt_real(19);
     r.scheduled_latency_ms = s.opt_real(20);
     r.staleness_ms = s.opt_real(21);
+    r.delivered_scheduled_ratio = s.opt_real(22);
     out.push_back(std::move(row));
   }
   if (!s.ok()) return sql_error(path_, db_, "cannot read outcomes");
@@ -589,9 +596,9 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs ORDER BY created",
           "INSERT INTO main.outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
           "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, "
-          "staleness_ms) SELECT run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, aware_own_s, "
-          "aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, staleness_ms "
-          "FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "staleness_ms, delivered_scheduled_ratio) SELECT run_id, outcome, closest_distance_m, crash_time_s, "
+          "reaction_time_s, aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
+          "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT INTO main.series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) SELECT run_id, t_s, "
           "actor, x_m, y_m, heading_rad, speed_mps FROM src.series WHERE run_id IN (SELECT run_id FROM src.runs) "
           "ORDER BY rowid",

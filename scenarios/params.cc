@@ -73,6 +73,8 @@ const std::vector<ParamSpec>& param_schema() {
       choice("radio.link_state", "geometry", {"geometry", "probability", "los"}, "LOS/NLOSv/NLOS from the scene's geometry, the 3GPP probabilities, or always LOS"),
       boolean("radio.shadowing", true, "correlated log-normal shadowing"),
       boolean("radio.fading", false, "Rayleigh fading per packet"),
+      choice("radio.mac", "tdma", {"tdma", "csma", "sps"},
+             "data-plane MAC: central TDMA in the RSU's frames (AutoCast), 802.11p CSMA/CA, or LTE-V2X mode 4 sensing-based SPS"),
       integer("radio.mcs", 7, 0, 28, "LTE-V2X MCS of the PER curve (table has 4, 5, 7, 9, 11)"),
       dbl("radio.domain_radius_m", 150.0, 0.0, 5000.0, "RSU scheduling domain radius R/2 (plus the speed-limit guard band)", true),
       choice("rsu", "auto", {"auto", "junction", "cluster_head"}, "where the scheduler runs: the junction's RSU, or the ego as cluster head; auto = junction when there is one near the conflict point"),

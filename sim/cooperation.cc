@@ -14,6 +14,8 @@
 #include "radio_models/link_budget.h"
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
+#include "radio_models/csma_mac.h"
+#include "radio_models/sps_bulk.h"
 #include "radio_models/tdma_mac.h"
 #include "scheduler/algorithms.h"
 #include "scheduler/problem.h"
@@ -28,6 +30,7 @@ constexpr Time kInboxLifetime = Time::from_ms(500);
 constexpr int kControlBytes = 300;               // trajectory (compressed waypoints) + object map
 
 enum class Mode { kSingle, kAutocast, kOracle };
+enum class Mac { kTdma, kCsma, kSps };
 
 struct Sensor {
   std::size_t actor = 0;
@@ -40,6 +43,7 @@ struct Sensor {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   VehicleState state;
   bool present = false;
+  bool background = false;  // a SUMO-driven background vehicle (senses and shares; never plans)
   // Control plane: what this vehicle last heard of every other vehicle's trajectory (index = sensor).
   std::vector<std::optional<Trajectory>> heard;
   // Data plane: received objects keyed by (sender, sender's track id).
@@ -94,14 +98,24 @@ struct Cooperation::Impl {
   std::unique_ptr<perception::DrivableMap> map;
   std::unique_ptr<perception::ObjectExtractor> extractor;
   perception::Tracker tracker;
+  // Sensor slots: the scenario actors first (fixed), then background vehicles while they are in the
+  // world; a slot a vehicle left is taken by the next one to enter (lowest first).
   std::vector<Sensor> sensors;
+  std::size_t actor_sensors = 0;
+  std::map<int, std::size_t> background_slot;  // vehicle id -> sensor slot
+  std::vector<std::size_t> free_slots;         // ascending
+  perception::LidarConfig lidar_config;
   std::vector<AgentSlot> agents;
   std::optional<std::size_t> ego_agent;
   std::size_t ego_sensor = 0, collider_sensor = 0;
   double lidar_range_m = 100.0;
   perception::RelevanceConfig relevance;
   // Radio.
+  // Medium nodes: actor sensors 0..A-1, the RSU at A, background slot s at s + 1.
   std::unique_ptr<radio::Medium> medium;
+  Mac mac = Mac::kTdma;
+  std::unique_ptr<radio::SpsBulkMac> sps;  // mode-4 reservations persist from interval to interval
+  std::uint64_t intervals = 0;
   std::optional<radio::PerModel> per;
   double rate_bps = 7.2e6;
   int frames = 4;
@@ -116,8 +130,15 @@ struct Cooperation::Impl {
   std::vector<results::DeliveryRow> delivery_rows;
   Time last_decision{-1};
 
-  int rsu_node() const { return static_cast<int>(sensors.size()); }
-  double delivery_probability(int tx, int rx) const;
+  int rsu_node() const { return static_cast<int>(actor_sensors); }
+  int node_of(std::size_t sensor) const { return static_cast<int>(sensor < actor_sensors ? sensor : sensor + 1); }
+  // The sensor of a medium node; -1 for the RSU.
+  int sensor_of(int node) const {
+    return node < rsu_node() ? node : node == rsu_node() ? -1 : node - 1;
+  }
+  double delivery_probability(int tx_node, int rx_node) const;
+  Status track_background(const WorldSnapshot& world);
+  void release(std::size_t slot);
   Status sense(const WorldSnapshot& world);
   Trajectory trajectory_of(std::size_t sensor, Time now) const;
   void control_plane(Time now, std::vector<std::vector<MapEntry>>& maps);
@@ -158,16 +179,18 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   lc.mount_above_roof_m = p.get_double("lidar.mount_m");
   m.relevance.horizon_s = p.get_double("relevance_horizon_s");
   m.lidar_range_m = lc.max_range_m;
+  m.lidar_config = lc;
   for (std::size_t k = 0; k < plan.actors.size(); ++k) {
     const ActorPlan& a = plan.actors[k];
     auto lidar = perception::Lidar::create(lc, m.seed, VehicleId{static_cast<int>(k)});
     if (!lidar) return lidar.error();
     Sensor s{k, VehicleId{static_cast<int>(k)}, a.id, std::move(*lidar), {}, {}, {}, Eigen::Isometry3d::Identity(), {}, false,
-             std::vector<std::optional<Trajectory>>(plan.actors.size()), {}};
+             false, std::vector<std::optional<Trajectory>>(plan.actors.size()), {}};
     if (a.id == "ego") m.ego_sensor = m.sensors.size();
     if (a.id == "collider") m.collider_sensor = m.sensors.size();
     m.sensors.push_back(std::move(s));
   }
+  m.actor_sensors = m.sensors.size();
 
   // Ego and collider plan and drive; parked actors stay put.
   for (std::size_t k = 0; k < plan.actors.size(); ++k) {
@@ -230,6 +253,14 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.frames = static_cast<int>(p.get_int("radio.frames"));
   m.tx_power_dbm = p.get_double("radio.tx_power_dbm");
   m.domain_radius_m = p.get_double("radio.domain_radius_m");
+  const std::string mac = p.get_string("radio.mac");
+  m.mac = mac == "csma" ? Mac::kCsma : mac == "sps" ? Mac::kSps : Mac::kTdma;
+  if (m.mac == Mac::kSps) {
+    radio::SpsBulkParams sp;
+    sp.rate_bps = m.rate_bps;
+    sp.tx_power_dbm = m.tx_power_dbm;
+    m.sps = std::make_unique<radio::SpsBulkMac>(m.medium->n_nodes(), sp, m.seed);
+  }
 
   // The RSU: at the junction nearest the conflict point, or the ego as cluster head.
   const std::string rsu = p.get_string("rsu");
@@ -261,30 +292,86 @@ void Cooperation::commands(Time dt, std::vector<ActorCommand>& out) {
   }
 }
 
+// The link's chance without interference: what the RSU plans with and what decides control messages
+// (the chapter's schedule is interference-free; under CSMA/SPS the data plane's real SINR differs).
 double Cooperation::Impl::delivery_probability(int tx, int rx) const {
   const double signal = medium->rx_power_dbm(tx, rx, tx_power_dbm);
-  const double sinr = radio::sinr_db(signal, 0.0, medium->noise_dbm(10e6));  // TDMA: one sender at a time
+  const double sinr = radio::sinr_db(signal, 0.0, medium->noise_dbm(10e6));
   return 1.0 - per->per(sinr);
+}
+
+// A background vehicle left: its slot is free, and nobody keeps what it sent or heard.
+void Cooperation::Impl::release(std::size_t slot) {
+  Sensor& gone = sensors[slot];
+  background_slot.erase(gone.id.value);
+  gone.present = false;
+  gone.tracks.clear();
+  gone.tracker = {};
+  gone.cloud = {};
+  gone.inbox.clear();
+  for (auto& h : gone.heard) h.reset();
+  for (auto& s : sensors) {
+    s.heard[slot].reset();
+    std::erase_if(s.inbox, [&](const auto& kv) { return kv.first.first == static_cast<int>(slot); });
+  }
+  rsu_maps.erase(static_cast<int>(slot));
+  for (auto& [owner, entries] : rsu_maps)
+    for (auto& e : entries) std::erase_if(e.rewards, [&](const auto& r) { return r.first == static_cast<int>(slot); });
+  free_slots.insert(std::lower_bound(free_slots.begin(), free_slots.end(), slot), slot);
+}
+
+// Background vehicles that entered get a sensor and a radio node, those that left lose them; in
+// vehicle-id order, so the same run gives the same slots. A vehicle's LiDAR noise draws from
+// (seed, "lidar", its vehicle id), whichever slot it takes.
+Status Cooperation::Impl::track_background(const WorldSnapshot& world) {
+  std::vector<std::size_t> gone;
+  for (const auto& [id, slot] : background_slot)
+    if (!world.find(VehicleId{id})) gone.push_back(slot);
+  for (std::size_t slot : gone) release(slot);
+  for (const VehicleState& v : world.vehicles) {
+    if (v.role != Role::kBackground || background_slot.contains(v.id.value)) continue;
+    if (static_cast<std::size_t>(v.id.value) < actor_sensors) continue;  // an actor
+    auto lidar = perception::Lidar::create(lidar_config, seed, v.id);
+    if (!lidar) return lidar.error();
+    Sensor s{0, v.id, v.name, std::move(*lidar), {}, {}, {}, Eigen::Isometry3d::Identity(), v, false, true, {}, {}};
+    std::size_t slot;
+    if (!free_slots.empty()) {
+      slot = free_slots.front();
+      free_slots.erase(free_slots.begin());
+      s.heard.resize(sensors.size());
+      sensors[slot] = std::move(s);
+      medium->reset_node(node_of(slot));
+      if (sps) sps->reset_node(node_of(slot));
+    } else {
+      slot = sensors.size();
+      sensors.push_back(std::move(s));
+      for (auto& other : sensors) other.heard.resize(sensors.size());
+      medium->resize(node_of(slot) + 1);
+      if (sps) sps->resize(node_of(slot) + 1);
+    }
+    background_slot[v.id.value] = slot;
+  }
+  return ok_status();
 }
 
 Status Cooperation::Impl::sense(const WorldSnapshot& world) {
   if (auto st = scene->update(world); !st) return st;
-  std::vector<Eigen::Vector3d> antennas;
-  for (auto& s : sensors) {
+  if (auto st = track_background(world); !st) return st;
+  std::vector<Eigen::Vector3d> antennas(static_cast<std::size_t>(medium->n_nodes()), Eigen::Vector3d(1e6, 1e6, 0));
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
+    Sensor& s = sensors[k];
     const VehicleState* v = world.find(s.id);
-    s.present = v != nullptr;
-    if (!v) {
-      antennas.emplace_back(1e6, 1e6, 0);  // gone: far away, never heard
-      continue;
-    }
+    s.present = v != nullptr && (!s.background || background_slot.contains(s.id.value));
+    if (!s.present) continue;  // gone (or a free slot): far away, never heard
     s.state = *v;
     s.lidar.scan(*scene, *v, world.time, s.cloud);
     s.pose = s.cloud.sensor_pose;
     const auto objects = extractor->extract(s.cloud);
     s.tracks = tracker.update(s.tracker, objects, world.time);
-    antennas.push_back(s.pose.translation());
+    antennas[static_cast<std::size_t>(node_of(k))] = s.pose.translation();
   }
-  antennas.emplace_back(rsu_is_ego ? antennas[ego_sensor] : Eigen::Vector3d(rsu.x(), rsu.y(), 5.0));
+  antennas[static_cast<std::size_t>(rsu_node())] =
+      rsu_is_ego ? antennas[ego_sensor] : Eigen::Vector3d(rsu.x(), rsu.y(), 5.0);
   medium->update_links(antennas, scene.get());
   return ok_status();
 }
@@ -292,10 +379,18 @@ Status Cooperation::Impl::sense(const WorldSnapshot& world) {
 Trajectory Cooperation::Impl::trajectory_of(std::size_t k, Time now) const {
   for (const auto& a : agents)
     if (a.sensor == k && !a.agent.trajectory().empty()) return a.agent.trajectory();
-  // A parked vehicle's trajectory: where it is, held for the relevance horizon.
   Trajectory t;
-  const Pose2 p = sensors[k].state.pose;
-  t.waypoints = {{p, now, 0.0}, {p, now + Time::from_seconds(5.0), 0.0}};
+  const VehicleState& v = sensors[k].state;
+  const Pose2 p = v.pose;
+  if (!sensors[k].background || v.speed_mps <= 0.0) {
+    // A parked vehicle's trajectory: where it is, held for the relevance horizon.
+    t.waypoints = {{p, now, 0.0}, {p, now + Time::from_seconds(5.0), 0.0}};
+    return t;
+  }
+  // A background vehicle broadcasts constant velocity along its heading (SUMO drives it; we do not
+  // know its plan), over the relevance horizon.
+  const Eigen::Vector2d ahead = p.position() + v.speed_mps * relevance.horizon_s * p.forward();
+  t.waypoints = {{p, now, v.speed_mps}, {{ahead.x(), ahead.y(), p.heading_rad}, now + Time::from_seconds(relevance.horizon_s), v.speed_mps}};
   return t;
 }
 
@@ -306,7 +401,7 @@ void Cooperation::Impl::control_plane(Time now, std::vector<std::vector<MapEntry
     if (!sensors[i].present) continue;
     for (int j = 0; j < n; ++j) {
       if (i == j || !sensors[j].present) continue;
-      if (control_rng.bernoulli(delivery_probability(j, i))) sensors[i].heard[j] = trajectory_of(j, now);
+      if (control_rng.bernoulli(delivery_probability(node_of(j), node_of(i)))) sensors[i].heard[j] = trajectory_of(j, now);
     }
   }
   // Object maps: v(i,k),j by shadow casting against what i knows, r(i,k),j from j's trajectory.
@@ -344,7 +439,7 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
       continue;
     }
     const bool own = rsu_is_ego && i == static_cast<int>(ego_sensor);
-    if (own || control_rng.bernoulli(delivery_probability(i, rsu_node()))) rsu_maps[i] = maps[i];
+    if (own || control_rng.bernoulli(delivery_probability(node_of(i), rsu_node()))) rsu_maps[i] = maps[i];
   }
   // Scheduling domain: within R/2 of the RSU plus the guard band (speed limit x T_d, 40 mph -> 1.8 m).
   const double guard_m = 17.9 * kInterval.seconds();
@@ -376,11 +471,13 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
   const int c = static_cast<int>(domain.size());
   problem.p.assign(static_cast<std::size_t>(c) * c, 0.0);
   for (int a = 0; a < c; ++a)
-    for (int b = 0; b < c; ++b) problem.p[a * c + b] = a == b ? 1.0 : delivery_probability(domain[a], domain[b]);
+    for (int b = 0; b < c; ++b) problem.p[a * c + b] = a == b ? 1.0 : delivery_probability(node_of(domain[a]), node_of(domain[b]));
   auto made = scheduler::make_frames(rate_bps, kInterval, frames);
   if (!made) return made.error();
   problem.frames = *made;
   if (problem.objects.empty()) return ok_status();
+  for (const auto& o : problem.objects)
+    for (const auto& in : o.interests) stats.requested_reward += in.reward;
   auto alg = scheduler::parse_algorithm(algorithm);
   if (!alg) return alg.error();
   scheduler::SchedulerOptions opt;
@@ -392,12 +489,13 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
   std::vector<bool> has_schedule(n, false);
   for (int i : domain) {
     const bool own = rsu_is_ego && i == static_cast<int>(ego_sensor);
-    has_schedule[i] = own || control_rng.bernoulli(delivery_probability(rsu_node(), i));
+    has_schedule[i] = own || control_rng.bernoulli(delivery_probability(rsu_node(), node_of(i)));
   }
-  // Central TDMA: frame by frame, scheduled objects back to back.
-  radio::TdmaSchedule tdma;
-  tdma.interval = kInterval;
-  std::vector<std::pair<int, int>> packet_object;  // packet id -> (frame, problem object)
+  // The scheduled objects as packets: frame by frame, in schedule order. Under central TDMA they go
+  // back to back in their frame; under CSMA/CA a sender queues its frame's objects at the frame start
+  // and contends; under SPS each sender sends its objects, in order, on the subframes it reserved.
+  struct Packet { int frame; int object; int sender_node; Time frame_start; Time offset; Time duration; };
+  std::vector<Packet> packets;  // packet id = index
   Time frame_start{};
   for (std::size_t f = 0; f < schedule->frames.size(); ++f) {
     Time offset = frame_start;
@@ -416,41 +514,71 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
       schedule_rows.push_back(row);
       stats.scheduled_reward += row.reward;
       stats.intended += static_cast<long long>(obj.interests.size());
-      if (has_schedule[domain[obj.owner]] && offset + dur <= kInterval) {
-        tdma.slots.push_back({domain[obj.owner], offset, dur, static_cast<int>(obj.size_bytes),
-                              static_cast<std::int64_t>(packet_object.size())});
-        packet_object.emplace_back(static_cast<int>(f), tx.object);
-      }
+      if (has_schedule[domain[obj.owner]])
+        packets.push_back({static_cast<int>(f), tx.object, node_of(domain[obj.owner]), frame_start, offset, dur});
       offset = offset + dur;
     }
     frame_start = frame_start + problem.frames[f].duration;
   }
   EventQueue q;
   std::vector<radio::RxOutcome> outcomes;
-  radio::TdmaParams tp;
-  tp.tx_power_dbm = tx_power_dbm;
-  tp.rate_bps = rate_bps;
-  radio::TdmaMac mac(*medium, q, tp, *per, [&](const radio::RxOutcome& o) { outcomes.push_back(o); });
-  // The MAC's clock starts at 0 for each interval: it only orders the transmissions of this one.
-  if (auto st = mac.execute(tdma, Time{}); !st) return st;
-  q.run_until(kInterval);
+  const auto sink = [&](const radio::RxOutcome& o) { outcomes.push_back(o); };
+  const auto bytes_of = [&](const Packet& pk) { return static_cast<int>(problem.objects[pk.object].size_bytes); };
+  ++intervals;
+  // Each MAC's clock starts at 0 for each interval: it only orders the transmissions of this one.
+  switch (mac) {
+    case Mac::kTdma: {
+      radio::TdmaSchedule tdma;
+      tdma.interval = kInterval;
+      for (std::size_t k = 0; k < packets.size(); ++k)
+        if (packets[k].offset + packets[k].duration <= kInterval)
+          tdma.slots.push_back({packets[k].sender_node, packets[k].offset, packets[k].duration, bytes_of(packets[k]),
+                                static_cast<std::int64_t>(k)});
+      radio::TdmaParams tp;
+      tp.tx_power_dbm = tx_power_dbm;
+      tp.rate_bps = rate_bps;
+      radio::TdmaMac tdma_mac(*medium, q, tp, *per, sink);
+      if (auto st = tdma_mac.execute(tdma, Time{}); !st) return st;
+      while (q.run_next()) {}
+      break;
+    }
+    case Mac::kCsma: {
+      radio::CsmaParams cp;
+      cp.tx_power_dbm = tx_power_dbm;
+      cp.rate_bps = rate_bps;
+      cp.queue_limit = static_cast<int>(packets.size()) + 1;  // the schedule is the queue: nothing replaced
+      cp.epoch = intervals;
+      radio::CsmaMac csma(*medium, q, cp, *per, sink);
+      for (std::size_t k = 0; k < packets.size(); ++k)
+        csma.enqueue(packets[k].sender_node, packets[k].frame_start, bytes_of(packets[k]), static_cast<std::int64_t>(k));
+      while (q.run_next()) {}  // backlog past the interval runs out, but only what ends within it counts
+      break;
+    }
+    case Mac::kSps: {
+      std::vector<radio::SpsBulkPacket> sp;
+      for (std::size_t k = 0; k < packets.size(); ++k)
+        sp.push_back({packets[k].sender_node, bytes_of(packets[k]), static_cast<std::int64_t>(k)});
+      sps->run_interval(*medium, sp, *per, sink);
+      break;
+    }
+  }
   for (const auto& o : outcomes) {
-    if (o.receiver >= n || o.packet_id < 0) continue;
-    const auto [frame, oi] = packet_object[static_cast<std::size_t>(o.packet_id)];
-    const auto& obj = problem.objects[oi];
+    const int receiver = sensor_of(o.receiver);
+    if (receiver < 0 || o.packet_id < 0) continue;
+    const auto& obj = problem.objects[packets[static_cast<std::size_t>(o.packet_id)].object];
     double y = 0;
     for (const auto& in : obj.interests)
-      if (domain[in.receiver] == o.receiver) y = in.reward;
+      if (domain[in.receiver] == receiver) y = in.reward;
     if (y <= 0) continue;  // log the receivers the object was scheduled for
     const int sender = domain[obj.owner];
     results::DeliveryRow d;
     d.t_s = now.seconds();
     d.sender = sensors[sender].name;
-    d.receiver = sensors[o.receiver].name;
+    d.receiver = sensors[receiver].name;
     d.object = obj.id.value;
     d.bytes = obj.size_bytes;
-    d.delivered = o.delivered;
-    if (o.delivered) {
+    d.delivered = o.delivered && o.end <= kInterval;  // later is too late: the next interval's schedule rules
+    if (d.delivered) {
       d.latency_ms = o.end.seconds() * 1e3;
       stats.delivered += 1;
       stats.delivered_reward += y;
@@ -458,7 +586,7 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
       // The receiver gets the sender's current cloud of that track, in the sender's frame.
       for (const auto& tr : sensors[sender].tracks)
         if (tr.id.value == obj.id.value)
-          sensors[o.receiver].inbox[{sender, tr.id.value}] =
+          sensors[receiver].inbox[{sender, tr.id.value}] =
               perception::make_shared(tr, sensors[sender].id, sensors[sender].pose, now);
     }
     delivery_rows.push_back(std::move(d));
@@ -557,7 +685,10 @@ void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>&
     }
   }
   if (m.mode == Mode::kAutocast) {
-    if (stats_.scheduled_reward > 0) r.reward_ratio = stats_.delivered_reward / stats_.scheduled_reward;
+    // Chapter 4: "the percentage of the object reward [that] is received", of everything the RSU
+    // knew was useful (so bandwidth limits show, Fig. 4.14); of the scheduled reward as a second figure.
+    if (stats_.requested_reward > 0) r.reward_ratio = stats_.delivered_reward / stats_.requested_reward;
+    if (stats_.scheduled_reward > 0) r.delivered_scheduled_ratio = stats_.delivered_reward / stats_.scheduled_reward;
     if (stats_.intended > 0) r.object_loss_rate = 1.0 - static_cast<double>(stats_.delivered) / static_cast<double>(stats_.intended);
     if (stats_.delivered > 0) r.scheduled_latency_ms = stats_.latency_ms_sum / static_cast<double>(stats_.delivered);
   }

@@ -1,7 +1,8 @@
-// Modes single, autocast and oracle: every scenario actor senses (Embree LiDAR -> objects -> tracks);
-// ego and collider plan and drive (planner::Agent); in autocast mode the AutoCast control plane
-// (trajectories and object maps with v(i,k),j and r(i,k),j, the RSU's scheduler) and data plane
-// (scheduled object clouds over central TDMA through the 3GPP channel, fused at the receiver) run
+// Modes single, autocast and oracle: every scenario actor and every background vehicle present
+// senses (Embree LiDAR -> objects -> tracks); ego and collider plan and drive (planner::Agent),
+// SUMO drives the background; in autocast mode the AutoCast control plane (trajectories and object
+// maps with v(i,k),j and r(i,k),j, the RSU's scheduler) and data plane (scheduled object clouds over
+// the chosen MAC, radio.mac = tdma | csma | sps, through the 3GPP channel, fused at the receiver) run
 // every 100 ms decision interval. `sim` owns the order of these stages; each stage is its module's.
 //
 // Choices of ours, where the chapter is silent:
@@ -10,6 +11,12 @@
 // - Planners do not use other vehicles' broadcast trajectories for conflict prediction, so a benefit
 //   comes from shared perception, not from cooperative awareness; the trajectories feed relevance.
 // - A received object is kept until a fresher copy arrives or it is older than 0.5 s.
+// - Background vehicles broadcast a constant-velocity trajectory (we do not know SUMO's plan) and
+//   are senders and receivers like the actors; they get a sensor and a radio node when they enter
+//   and lose both when they leave.
+// - Control messages and the schedule are decided per link without interference (as the chapter's
+//   schedule assumes), whatever the data-plane MAC; only the object clouds contend under CSMA/SPS.
+// - What a MAC does not deliver within the 100 ms interval is lost.
 #pragma once
 
 #include <map>
@@ -36,6 +43,7 @@ struct ActorCommand {
 
 // Figures of the V2X planes over a run (autocast mode).
 struct CooperationStats {
+  double requested_reward = 0.0;   // every (object, interested receiver) the RSU knew of
   double scheduled_reward = 0.0;
   double delivered_reward = 0.0;
   long long intended = 0;          // (object, interested receiver) pairs scheduled

@@ -84,6 +84,7 @@ void run_command(const RunArgs& a) {
     opt("aware_shared_s", r.aware_shared_s);
     if (r.awareness_source) j["awareness_source"] = results::awareness_source_name(*r.awareness_source);
     opt("reward_ratio", r.reward_ratio);
+    opt("delivered_scheduled_ratio", r.delivered_scheduled_ratio);
     opt("object_loss_rate", r.object_loss_rate);
     opt("scheduled_latency_ms", r.scheduled_latency_ms);
     opt("staleness_ms", r.staleness_ms);

@@ -116,14 +116,14 @@ def plot_by_speed(runs, out):
 
 
 def plot_channel(rows, out):
-    """Channel studies: crash / near-miss rate and reward ratio against each varying radio parameter."""
+    """Channel studies: crash / near-miss rate, reward ratio and object loss against each varying radio parameter."""
     paths = []
     for param in sorted({r["param"] for r in rows}):
         mine = [r for r in rows if r["param"] == param]
         numeric = all(num(r["numeric"]) is not None for r in mine)
         values = sorted({r["value"] for r in mine}, key=(lambda v: float(v)) if numeric else None)
         xs = {v: (float(v) if numeric else i) for i, v in enumerate(values)}
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.6))
+        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 3.8))
         groups = sorted({(r["scenario"], r["mode"]) for r in mine}, key=lambda g: (g[0], mode_key(g[1])))
         for k, (sc, mode) in enumerate(groups):
             g = sorted((r for r in mine if r["scenario"] == sc and r["mode"] == mode), key=lambda r: xs[r["value"]])
@@ -135,7 +135,14 @@ def plot_channel(rows, out):
             rr = [(xi, num(r["reward_ratio_mean"])) for xi, r in zip(x, g) if num(r["reward_ratio_mean"]) is not None]
             if rr:
                 a2.plot([p[0] for p in rr], [p[1] for p in rr], "-o", color=colour, label="%s/%s" % (sc, mode))
-        for ax in (a1, a2):
+            ds = [(xi, num(r.get("delivered_scheduled_mean"))) for xi, r in zip(x, g)
+                  if num(r.get("delivered_scheduled_mean")) is not None]
+            if ds:
+                a2.plot([p[0] for p in ds], [p[1] for p in ds], ":^", color=colour)
+            ol = [(xi, num(r.get("object_loss_mean"))) for xi, r in zip(x, g) if num(r.get("object_loss_mean")) is not None]
+            if ol:
+                a3.plot([p[0] for p in ol], [p[1] for p in ol], "-o", color=colour)
+        for ax in (a1, a2, a3):
             ax.set_xlabel(param)
             if not numeric:
                 ax.set_xticks(range(len(values)))
@@ -143,7 +150,9 @@ def plot_channel(rows, out):
         a1.set_ylabel("runs (%)")
         a1.set_title("crash / near-miss rate", fontsize=9)
         a2.set_ylabel("reward ratio")
-        a2.set_title("mean reward ratio", fontsize=9)
+        a2.set_title("reward ratio: delivered / requested (solid), / scheduled (dotted)", fontsize=8)
+        a3.set_ylabel("object loss rate")
+        a3.set_title("scheduled (object, receiver) pairs lost", fontsize=9)
         handles, labels = a1.get_legend_handles_labels()
         fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=6)
         if a2.get_legend_handles_labels()[0]:
