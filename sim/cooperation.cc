@@ -494,7 +494,7 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
   // The scheduled objects as packets: frame by frame, in schedule order. Under central TDMA they go
   // back to back in their frame; under CSMA/CA a sender queues its frame's objects at the frame start
   // and contends; under SPS each sender sends its objects, in order, on the subframes it reserved.
-  struct Packet { int frame; int object; int sender_node; Time frame_start; Time offset; Time duration; };
+  struct Packet { int frame; int object; int sender_node; Time frame_start; Time frame_end; Time offset; Time duration; };
   std::vector<Packet> packets;  // packet id = index
   Time frame_start{};
   for (std::size_t f = 0; f < schedule->frames.size(); ++f) {
@@ -515,7 +515,8 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
       stats.scheduled_reward += row.reward;
       stats.intended += static_cast<long long>(obj.interests.size());
       if (has_schedule[domain[obj.owner]])
-        packets.push_back({static_cast<int>(f), tx.object, node_of(domain[obj.owner]), frame_start, offset, dur});
+        packets.push_back({static_cast<int>(f), tx.object, node_of(domain[obj.owner]), frame_start,
+                           frame_start + problem.frames[f].duration, offset, dur});
       offset = offset + dur;
     }
     frame_start = frame_start + problem.frames[f].duration;
@@ -531,7 +532,8 @@ Status Cooperation::Impl::data_plane(Time now, const std::vector<std::vector<Map
       radio::TdmaSchedule tdma;
       tdma.interval = kInterval;
       for (std::size_t k = 0; k < packets.size(); ++k)
-        if (packets[k].offset + packets[k].duration <= kInterval)
+        // A slot must end in its frame (microsecond rounding can overrun a full frame): else it is lost.
+        if (packets[k].offset + packets[k].duration <= std::min(packets[k].frame_end, kInterval))
           tdma.slots.push_back({packets[k].sender_node, packets[k].offset, packets[k].duration, bytes_of(packets[k]),
                                 static_cast<std::int64_t>(k)});
       radio::TdmaParams tp;
