@@ -113,6 +113,25 @@ TEST(Report, ChannelStudyAgainstEachVaryingRadioParameter) {
   EXPECT_NE(format_report_text(*rep).find("Channel study: radio.bandwidth_mbps"), std::string::npos);
 }
 
+TEST(Report, ChannelStudyAveragesObjectLossAndDeliveredOfScheduled) {
+  StoreContents c;
+  add(c, "lo_a", "red_light", "autocast", R"({"radio.mac": "csma"})", Outcome::kSafe, 5, {}, 0.5);
+  add(c, "lo_b", "red_light", "autocast", R"({"radio.mac": "csma"})", Outcome::kSafe, 5, {}, 0.7);
+  add(c, "hi", "red_light", "autocast", R"({"radio.mac": "tdma"})", Outcome::kSafe, 5, {}, 0.9);
+  c.outcomes[0].result.object_loss_rate = 0.2;
+  c.outcomes[1].result.object_loss_rate = 0.4;
+  c.outcomes[0].result.delivered_scheduled_ratio = 0.6;
+  c.outcomes[2].result.object_loss_rate = 0.0;
+  auto rep = build_report(c);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  ASSERT_EQ(rep->channel.size(), 2u);
+  EXPECT_EQ(rep->channel[0].value, "csma");
+  EXPECT_NEAR(*rep->channel[0].object_loss_mean, 0.3, kTol);
+  EXPECT_NEAR(*rep->channel[0].delivered_scheduled_mean, 0.6, kTol);  // runs without it do not count
+  EXPECT_NEAR(*rep->channel[1].object_loss_mean, 0.0, kTol);
+  EXPECT_FALSE(rep->channel[1].delivered_scheduled_mean);
+}
+
 TEST(Report, BadParamsNameTheRun) {
   StoreContents c;
   add(c, "broken", "left_turn", "single", "[1, 2]", Outcome::kSafe, 5);

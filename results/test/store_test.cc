@@ -59,6 +59,7 @@ TEST(Store, RoundTrip) {
   res.aware_shared_s = 3.0;
   res.awareness_source = AwarenessSource::kShared;
   res.reward_ratio = 0.97;
+  res.delivered_scheduled_ratio = 0.99;
   res.object_loss_rate = 0.05;
   res.scheduled_latency_ms = 42.0;
   res.staleness_ms = 80.0;
@@ -139,6 +140,36 @@ TEST(Store, MigrationsAreAppliedOnce) {
   EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM schema_version"), Store::latest_schema_version());
   EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'runs'"), 1);
   EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name = 'series_run'"), 1);
+}
+
+// A store written before migration 3 (no delivered_scheduled_ratio) gets the column on open and
+// keeps its rows; the old runs read back with the figure empty.
+TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
+  const std::string path = temp_path("v2.sqlite");
+  {
+    auto store = Store::open(path);
+    ASSERT_TRUE(store.ok());
+    ASSERT_TRUE(store->write_run(sample_run("old"), sample_result()).ok());
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
+                               "DELETE FROM schema_version WHERE version = 3;", nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok()) << store.error().message;
+  EXPECT_EQ(*store->schema_version(), 3);
+  auto rows = store->load_outcomes();
+  ASSERT_TRUE(rows.ok()) << rows.error().message;
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_FALSE((*rows)[0].result.delivered_scheduled_ratio);
+  RunResult r = sample_result();
+  r.delivered_scheduled_ratio = 0.5;
+  ASSERT_TRUE(store->write_run(sample_run("new"), r).ok());
+  EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM outcomes WHERE delivered_scheduled_ratio = 0.5"), 1);
 }
 
 TEST(Store, AFailureMidwayLeavesNoRow) {
