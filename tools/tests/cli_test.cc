@@ -60,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
     BadInput{"run --scenario red_light --set delta_s=soon", "delta_s = 'soon': expected a number"},
     BadInput{"run --scenario red_light --set ego_speed_kmh=-10", "ego_speed_kmh = -10: expected a number > 0"},
     BadInput{"run --scenario red_light --set step_ms=0", "step_ms = 0: expected an integer > 0"},
-    BadInput{"run --scenario red_light --set radio.mac=aloha", "radio.mac = 'aloha': expected one of tdma, csma, sps"},
+    BadInput{"run --scenario red_light --set radio.mac=aloha", "radio.mac = aloha: expected one of tdma, csma, sps"},
     BadInput{"run --scenario " AUTOCAST_SOURCE_DIR "/tools/tests/data/malformed.toml", "malformed.toml:3:"},
     BadInput{"run --scenario " AUTOCAST_SOURCE_DIR "/tools/tests/data/missing_net.toml", "missing SUMO file"},
     BadInput{"run --sumocfg /nonexistent/user.sumocfg", "/nonexistent/user.sumocfg: file not found"}));
