@@ -12,8 +12,8 @@ namespace autocast::sim {
 namespace {
 
 std::vector<std::string> busy_left_turn(std::vector<std::string> extra) {
-  std::vector<std::string> sets = {"mode=autocast", "background=true", "background_veh_per_h=1800", "delta_s=1",
-                                   "timeout_s=12"};
+  // 4800 veh/h: 10-20 background vehicles in the RSU's domain while ego and collider meet.
+  std::vector<std::string> sets = {"mode=autocast", "background=true", "background_veh_per_h=4800", "delta_s=0"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return sets;
 }
