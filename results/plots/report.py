@@ -148,6 +148,7 @@ def plot_channel(rows, out):
                 ax.set_xticks(range(len(values)))
                 ax.set_xticklabels(values)
         a1.set_ylabel("runs (%)")
+        a1.set_ylim(-2, 102)  # a rate: a flat 0 must not be drawn as the middle of a +-0.04 axis
         a1.set_title("crash / near-miss rate", fontsize=9)
         a2.set_ylabel("reward ratio")
         a2.set_title("reward ratio: delivered / requested (solid), / scheduled (dotted)", fontsize=8)
