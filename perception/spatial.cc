@@ -57,7 +57,9 @@ KnownBox known_box(const DetectedObject& o, const Eigen::Vector2d& observer, dou
 KnownBox known_box(const Track& t, const Eigen::Vector2d& observer, double min_width_m) {
   double z_top = t.points_world.empty() ? 1.5 : -std::numeric_limits<double>::infinity();
   for (const auto& p : t.points_world) z_top = std::max<double>(z_top, p.z());
-  return completed(t.box, z_top, observer, min_width_m);
+  KnownBox b = completed(t.box, z_top, observer, min_width_m);
+  b.class_top_m = t.box.length_m >= 6.5 || t.box.width_m >= 2.3 ? 3.5 : 1.5;
+  return b;
 }
 
 std::vector<KnownBox> known_boxes(std::span<const Track> tracks, const VehicleState& self, const Eigen::Vector2d& sensor_xy) {
@@ -145,6 +147,7 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
              std::span<const MapOccluder> map_occluders) {
   AC_CHECK_LT(k, known.size());
   const KnownBox& target = known[k];
+  const double target_top = std::max(target.z_top_m, target.class_top_m);
   const Eigen::Vector2d& p = j.position;
   if (nearest_distance(target.box, p) > j.range_m) return false;
   // Occluders that can matter: not k, not j itself, no farther than k's far side, and overlapping the
@@ -159,6 +162,7 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
     const OrientedBox2& b = known[o].box;
     const double near = nearest_distance(b, p);
     if (near <= config.viewer_body_m || near > far) continue;  // near == 0: b contains p
+    if (config.same_vehicle_gap_m > 0 && box_distance(b, target.box) < config.same_vehicle_gap_m) continue;
     const auto [lo, hi] = angular_interval(b, p, axis.normalized());
     if (hi < t_lo || lo > t_hi) continue;
     boxes.push_back(&known[o]);
@@ -174,13 +178,13 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
   }
   auto box_blocks = [&](const KnownBox& occ, const Eigen::Vector2d& aim) {
     double s0, s1;
-    return segment_box_interval(p, aim, occ.box, s0, s1) && below_top(j, target.z_top_m, s0, s1, occ.z_top_m, config.use_heights);
+    return segment_box_interval(p, aim, occ.box, s0, s1) && below_top(j, target_top, s0, s1, occ.z_top_m, config.use_heights);
   };
   auto map_blocks = [&](const MapOccluder& occ, const Eigen::Vector2d& aim) {
     double s0, s1;
     return occ.footprint.size() >= 3 && !point_in_polygon(p, occ.footprint) &&
            segment_polygon_interval(p, aim, occ.footprint, s0, s1) &&
-           below_top(j, target.z_top_m, s0, s1, occ.z_top_m, config.use_heights);
+           below_top(j, target_top, s0, s1, occ.z_top_m, config.use_heights);
   };
   if (!config.combine_occluders) {  // the chapter: one occluder whose shadow holds all of k
     for (const KnownBox* occ : boxes)

@@ -53,6 +53,10 @@ namespace autocast::perception {
 struct KnownBox {
   OrientedBox2 box;
   double z_top_m = 1.5;
+  // As a target only: the roof its size class implies (a car 1.5 m; a footprint beyond a car's is a
+  // truck or bus, 3.5 m), since a low or partial view often misses the roof. Occluders keep the
+  // measured top, so this never hides anything.
+  double class_top_m = 0.0;
   bool operator==(const KnownBox&) const = default;
 };
 
@@ -85,13 +89,16 @@ struct VisibilityConfig {
   bool combine_occluders = false;  // union of shadows; false = one occluder must hide k alone
   double aim_spacing_m = 0.5;      // sight-line targets along k's outline (combine_occluders)
   double viewer_body_m = 0.0;      // boxes within this of j's position are j itself (0: containing it)
+  double same_vehicle_gap_m = 0.0; // occluders closer than this to k are parts of k (fragments), not occluders
   // The chapter's rule as written: 2-D, one occluder at a time.
   static VisibilityConfig chapter() { return {}; }
-  // The run loop's rule: heights, and i's fragments of j (within 1 m of j's centre, which lies >= half
-  // a vehicle width inside j's body) not taken as occluders of j's own view. Combined occluders are
-  // off: on the scenario worlds they agree less with the ray truth (91.8% against 93.5%,
-  // sim/test/visibility_agreement_test.cc), as i's partial boxes of one truck then hide its other parts.
-  static VisibilityConfig extended() { return {true, false, 0.5, 1.0}; }
+  // The run loop's rule: heights (targets at least their size class's roof, KnownBox::class_top_m),
+  // i's fragments of j (within 1 m of j's centre, which lies >= half a vehicle width inside j's body)
+  // not taken as occluders of j's own view, and boxes within 1.5 m of k taken as fragments of k (queued
+  // vehicles stand >= 2 m apart). On the scenario worlds (sim/test/visibility_agreement_test.cc) this
+  // agrees with the ray truth on 94.7% of pairs (93.6% without the last two). Combined occluders are
+  // off: they agree less (i's partial boxes of one truck then hide its other parts).
+  static VisibilityConfig extended() { return {true, false, 0.5, 1.0, 1.5}; }
   bool operator==(const VisibilityConfig&) const = default;
 };
 

@@ -151,9 +151,9 @@ TEST(VisibilityAgreement, RunRuleAgreesWithRayTruthOnTheScenarioWorlds) {
   std::printf("run rule against other truth thresholds:\n");
   const char* names[kFractions] = {"truth >= 10% of k (definition)", "truth: any ray arrives", "truth >= 50% of k"};
   for (int f = 0; f < kFractions; ++f) print(names[f], overall.by_fraction[f]);
-  // The target (issue 3) is 0.95; the run rule measures 0.935 (partly seen trucks' tops are
-  // underestimated, so roof-to-roof sight lines look blocked). This bound guards what is reached.
-  EXPECT_GE(overall.by_rule[0].ratio(), 0.93);
+  // The target (issue 3) is 0.95; the run rule measures 0.947 (most misses: "hidden" by the rule,
+  // visible by the rays, in the red-light truck row). This bound guards what is reached.
+  EXPECT_GE(overall.by_rule[0].ratio(), 0.94);
 }
 
 }  // namespace
