@@ -56,8 +56,6 @@ const Plan& Agent::plan(Time now, const std::vector<perception::Track>& tracks,
   }
   // avoid = false: the actor drives its route as if alone (the reference's left-turn collider).
   plan_ = params_.avoid ? planner_.plan(now, ego(), tracks, received) : planner_.plan(now, ego(), {}, {});
-  if (collider_.valid() && plan_.conflict && plan_.conflict->truth_vehicle == collider_ && !record_.first_reaction)
-    record_.first_reaction = now;
   return plan_;
 }
 

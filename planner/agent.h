@@ -34,7 +34,6 @@ struct AgentRecord {
   std::optional<Time> first_aware_own;     // first plan() with an own-sensor track of the collider
   std::optional<Time> first_aware_shared;  // first plan() with a received track of the collider
   std::optional<Time> last_brake_time;     // latest moment a brake_limit stop before the conflict point was possible
-  std::optional<Time> first_reaction;      // first plan() that stopped for a conflict with the collider
   std::optional<Time> first_aware() const;
   // last_brake_time - first_aware, clamped at 0 (aware too late); empty if either is unknown.
   std::optional<double> reaction_time_s() const;

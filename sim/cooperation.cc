@@ -70,16 +70,14 @@ struct MapEntry {
   std::vector<std::pair<int, double>> rewards;  // (receiver sensor, y = (1 - v) * r)
 };
 
-// v(i,k),j: perception::visible with the run's extensions (heights, i's fragments of j not blocking
-// j), against the boxes i knows (its tracks, itself) from j's position on its heard
+// v(i,k),j: perception::visible with the run's extensions (VisibilityConfig::extended: heights,
+// fragments), against the boxes i knows (its tracks, itself) from j's position on its heard
 // trajectory at j's sensor height. Ground truth agreement: sim/test/visibility_agreement_test.cc.
 bool visible_to(const std::vector<perception::KnownBox>& known, std::size_t k, const Eigen::Vector2d& viewer,
                 double sensor_z_m, double range_m) {
   return perception::visible(known, k, perception::ViewerSensor{viewer, sensor_z_m, range_m},
                              perception::VisibilityConfig::extended());
 }
-
-}  // namespace
 
 // What counts as moving: a track seen in at least kMinHits frames whose velocity is known to better
 // than half its magnitude and whose centre has actually covered at least half the distance that
@@ -103,6 +101,8 @@ void keep_steady_velocities(std::vector<perception::Track>& tracks, std::map<int
   }
   first_seen = std::move(live);
 }
+
+}  // namespace
 
 struct Cooperation::Impl {
   Mode mode = Mode::kSingle;
@@ -411,7 +411,6 @@ Trajectory Cooperation::Impl::trajectory_of(std::size_t k, Time now) const {
   // vehicle sets off again toward it.
   for (const auto& a : agents)
     if (a.sensor == k && !a.agent.last_plan().nominal.empty()) return a.agent.last_plan().nominal;
-  // A parked vehicle's trajectory: where it is, held for the relevance horizon.
   Trajectory t;
   const VehicleState& v = sensors[k].state;
   const Pose2 p = v.pose;

@@ -92,14 +92,27 @@ TEST(Spatial, VisibilityAgreesWithRayTruth) {
   }
 }
 
+// j's trajectory for the relevance tests: east along y = 0 at 10 m/s from the origin, one waypoint
+// every 0.1 s (1 m).
+Trajectory east_at_10mps(int waypoints) {
+  Trajectory tj;
+  for (int i = 0; i < waypoints; ++i) tj.waypoints.push_back(Waypoint{Pose2{i * 1.0, 0, 0}, Time::from_ms(100 * i), 10});
+  return tj;
+}
+
+// k for the relevance tests: a 4.5 x 1.8 m car at `centre` driving north at 10 m/s.
+Track north_at_10mps(Eigen::Vector2d centre) {
+  Track k;
+  k.box = OrientedBox2{centre, 4.5, 1.8, kPi / 2};
+  k.velocity_mps = {0, 10};
+  return k;
+}
+
 TEST(Relevance, TimeSlackCoversEarlyAndLateArrivals) {
   // j drives east at 10 m/s and passes x = 20 at t = 2 s; k drives north at 10 m/s on x = 20 and
   // reaches j's lane 3 s late (y0 = -50): boxes never meet at the same moment.
-  Trajectory tj;
-  for (int i = 0; i <= 80; ++i) tj.waypoints.push_back(Waypoint{Pose2{i * 1.0, 0, 0}, Time::from_ms(100 * i), 10});
-  Track k;
-  k.box = OrientedBox2{{20, -50}, 4.5, 1.8, kPi / 2};
-  k.velocity_mps = {0, 10};
+  const Trajectory tj = east_at_10mps(81);
+  const Track k = north_at_10mps({20, -50});
   RelevanceConfig c;
   c.horizon_s = 8.0;
   EXPECT_FALSE(relevance(tj, 4.5, 1.8, k, Time{}, c).can_collide);
@@ -119,11 +132,8 @@ TEST(Relevance, TimeSlackCoversEarlyAndLateArrivals) {
 
 TEST(Relevance, CrossingPathsCollide) {
   // j drives east at 10 m/s from the origin; k drives north at 10 m/s and reaches j's lane at t = 2 s.
-  Trajectory tj;
-  for (int i = 0; i <= 60; ++i) tj.waypoints.push_back(Waypoint{Pose2{i * 1.0, 0, 0}, Time::from_ms(100 * i), 10});
-  Track k;
-  k.box = OrientedBox2{{20, -20}, 4.5, 1.8, kPi / 2};
-  k.velocity_mps = {0, 10};
+  const Trajectory tj = east_at_10mps(61);
+  const Track k = north_at_10mps({20, -20});
   const Relevance r = relevance(tj, 4.5, 1.8, k, Time{});
   EXPECT_TRUE(r.can_collide);
   // Contact when the boxes first touch: k's front (y = -20 + 2.25 + 10 t) meets j's inflated side
