@@ -429,11 +429,14 @@ Trajectory Cooperation::Impl::trajectory_of(std::size_t k, Time now) const {
 void Cooperation::Impl::control_plane(Time now, std::vector<std::vector<MapEntry>>& maps) {
   const int n = static_cast<int>(sensors.size());
   // Trajectories first: each vehicle hears the others' broadcasts, or keeps the last one it heard.
+  std::vector<Trajectory> broadcast(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j)
+    if (sensors[j].present) broadcast[j] = trajectory_of(j, now);
   for (int i = 0; i < n; ++i) {
     if (!sensors[i].present) continue;
     for (int j = 0; j < n; ++j) {
       if (i == j || !sensors[j].present) continue;
-      if (control_rng.bernoulli(delivery_probability(node_of(j), node_of(i)))) sensors[i].heard[j] = trajectory_of(j, now);
+      if (control_rng.bernoulli(delivery_probability(node_of(j), node_of(i)))) sensors[i].heard[j] = broadcast[j];
     }
   }
   // Object maps: v(i,k),j by shadow casting against what i knows, r(i,k),j from j's trajectory.
