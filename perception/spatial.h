@@ -53,8 +53,9 @@ namespace autocast::perception {
 struct KnownBox {
   OrientedBox2 box;
   double z_top_m = 1.5;
-  // As a target only: the roof its size class implies (a car 1.5 m; a footprint beyond a car's is a
-  // truck or bus, 3.5 m), since a low or partial view often misses the roof. Occluders keep the
+  // As a target only: the roof its size class implies (a car 1.5 m; a truck or bus 3.5 m, known by a
+  // footprint beyond a car's or points spanning >= 2 m of height), since a low or partial view often
+  // misses the roof: a car's LiDAR sees a truck 20 m away only up to ~2.6 m. Occluders keep the
   // measured top, so this never hides anything.
   double class_top_m = 0.0;
   bool operator==(const KnownBox&) const = default;
@@ -96,8 +97,9 @@ struct VisibilityConfig {
   // i's fragments of j (within 1 m of j's centre, which lies >= half a vehicle width inside j's body)
   // not taken as occluders of j's own view, and boxes within 1.5 m of k taken as fragments of k (queued
   // vehicles stand >= 2 m apart). On the scenario worlds (sim/test/visibility_agreement_test.cc) this
-  // agrees with the ray truth on 94.7% of pairs (93.6% without the last two). Combined occluders are
-  // off: they agree less (i's partial boxes of one truck then hide its other parts).
+  // agrees with the ray truth on 96.3% of pairs (94.7% when only a truck's footprint made it tall, not
+  // also the height its points span; 93.6% without the size-class roof and the fragment gap). Combined
+  // occluders are off: they agree less (i's partial boxes of one truck then hide its other parts).
   static VisibilityConfig extended() { return {true, false, 0.5, 1.0, 1.5}; }
   bool operator==(const VisibilityConfig&) const = default;
 };

@@ -59,9 +59,38 @@ TEST(Spatial, HeightExtensionLooksOverLowOccluders) {
   EXPECT_FALSE(visible(tall, 0, j, VisibilityConfig{true}));
 }
 
+// A track's roof as a target: the highest point seen, at least its size class's roof. A thin slice of
+// a truck's side (one face seen, 0.2 m deep) that spans 2.4 m of height is tall (3.5 m) though its
+// footprint is a car's; a car's points (0.2 to 1.45 m) keep the car roof.
+TEST(Spatial, KnownBoxTakesTheRoofOfItsSizeClass) {
+  auto track_with = [](double z_low, double z_high) {
+    Track t;
+    t.box = OrientedBox2{{20, 5}, 0.2, 1.2, 0};
+    for (int s = 0; s <= 10; ++s) t.points_world.emplace_back(20.0f, 5.0f, static_cast<float>(z_low + (z_high - z_low) * s / 10));
+    return t;
+  };
+  const Eigen::Vector2d observer{0, 0};
+  const KnownBox truck_side = known_box(track_with(0.6, 3.0), observer);
+  EXPECT_NEAR(truck_side.z_top_m, 3.0, 1e-6);
+  EXPECT_DOUBLE_EQ(truck_side.class_top_m, 3.5);
+  const KnownBox car = known_box(track_with(0.2, 1.45), observer);
+  EXPECT_NEAR(car.z_top_m, 1.45, 1e-6);
+  EXPECT_DOUBLE_EQ(car.class_top_m, 1.5);
+  Track long_low = track_with(1.0, 1.5);  // a long footprint is tall whatever its points show
+  long_low.box.length_m = 8.0;
+  EXPECT_DOUBLE_EQ(known_box(long_low, observer).class_top_m, 3.5);
+  // As a target, the slice is seen over a 3.3 m occluder 2 m before it by a sensor at 4.3 m: the line
+  // to the class roof (3.5 m) clears the occluder, the line to the highest point seen (3.0 m) does not.
+  std::vector<KnownBox> known = {truck_side, KnownBox{OrientedBox2{{18, 4.5}, 0.5, 3.0, 0}, 3.3}};
+  const ViewerSensor j{{0, 0}, 4.3, 100};
+  EXPECT_TRUE(visible(known, 0, j, VisibilityConfig::extended()));
+  known[0].class_top_m = 0.0;
+  EXPECT_FALSE(visible(known, 0, j, VisibilityConfig::extended()));
+}
+
 // Shadow-casting visibility against Embree ground truth on synthetic multi-vehicle worlds, the map's
 // buildings included as occluders, truth by truth.h (>= 10% of k's facing surface reached). Measured:
-// chapter 2-D rule 90.2%, chapter + heights 94.7%, the run's extended rule 94.6% (per-frame objects, no
+// chapter 2-D rule 90.1%, chapter + heights 94.8%, the run's extended rule 95.0% (per-frame objects, no
 // tracks: the scenario-world figure is sim/test/visibility_agreement_test.cc). Asserted >= 85% / 94%
 // so a regression shows.
 TEST(Spatial, VisibilityAgreesWithRayTruth) {

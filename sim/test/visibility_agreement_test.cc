@@ -151,9 +151,11 @@ TEST(VisibilityAgreement, RunRuleAgreesWithRayTruthOnTheScenarioWorlds) {
   std::printf("run rule against other truth thresholds:\n");
   const char* names[kFractions] = {"truth >= 10% of k (definition)", "truth: any ray arrives", "truth >= 50% of k"};
   for (int f = 0; f < kFractions; ++f) print(names[f], overall.by_fraction[f]);
-  // The target (issue 3) is 0.95; the run rule measures 0.947 (most misses: "hidden" by the rule,
-  // visible by the rays, in the red-light truck row). This bound guards what is reached.
-  EXPECT_GE(overall.by_rule[0].ratio(), 0.94);
+  // Target (issue 3): 0.95. Measured 0.963 (overtaking 0.966, left turn 0.984, red light 0.962); the
+  // same on held-out runs (delta 0 and 2 s at 30 km/h: 0.963). Of the misses there, 41% are trucks
+  // whose 3.8 m roof the 3.5 m class roof underestimates and 24% fragments of one truck that i sees
+  // apart and takes as occluding each other.
+  EXPECT_GE(overall.by_rule[0].ratio(), 0.95);
 }
 
 }  // namespace
