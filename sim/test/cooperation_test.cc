@@ -3,7 +3,10 @@
 // same configuration twice gives identical rows under every MAC.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "sim/run.h"
@@ -28,10 +31,19 @@ RunOutput run(const std::vector<std::string>& sets) {
 
 bool is_background(const std::string& name) { return name.rfind("bg_", 0) == 0; }
 
-int delivered(const RunOutput& out) {
-  int n = 0;
-  for (const auto& d : out.deliveries) n += d.delivered;
-  return n;
+// Bytes sent per decision interval: each delivered (sender, object) once, however many receivers got it.
+std::map<double, std::int64_t> bytes_per_interval(const RunOutput& out) {
+  std::set<std::tuple<double, std::string, std::int64_t>> sent;
+  std::map<double, std::int64_t> bytes;
+  for (const auto& d : out.deliveries)
+    if (d.delivered && sent.emplace(d.t_s, d.sender, d.object).second) bytes[d.t_s] += d.bytes;
+  return bytes;
+}
+
+double mean(const std::map<double, std::int64_t>& per_interval) {
+  double sum = 0;
+  for (const auto& [t, b] : per_interval) sum += static_cast<double>(b);
+  return per_interval.empty() ? 0.0 : sum / static_cast<double>(per_interval.size());
 }
 
 TEST(Background, VehiclesAreScheduledAndDeliverToTheEgo) {
@@ -45,11 +57,17 @@ TEST(Background, VehiclesAreScheduledAndDeliverToTheEgo) {
   EXPECT_LE(*out.result.reward_ratio, *out.result.delivered_scheduled_ratio + 1e-12);
 }
 
-TEST(Background, LowRateDeliversFewerObjects) {
+// The scheduler fits each interval's data plane into rate x 100 ms: at 1 Mbps at most 12,500 bytes leave
+// per interval (TDMA loses nothing it schedules), on average fewer than at 20 Mbps, and fewer of the
+// useful (object, receiver) pairs are served. (Object counts are not compared: short of bandwidth the
+// scheduler favours small objects, so 1 Mbps can deliver more, smaller, clouds.)
+TEST(Background, LowRateDeliversFewerBytes) {
   const RunOutput slow = run(busy_left_turn({"radio.rate_mbps=1"}));
   const RunOutput fast = run(busy_left_turn({"radio.rate_mbps=20"}));
-  EXPECT_LT(delivered(slow), delivered(fast));
-  EXPECT_LT(slow.schedules.size(), fast.schedules.size());
+  const auto slow_bytes = bytes_per_interval(slow), fast_bytes = bytes_per_interval(fast);
+  ASSERT_FALSE(slow_bytes.empty());
+  for (const auto& [t, b] : slow_bytes) EXPECT_LE(b, 1'000'000 / 8 / 10) << "interval at " << t << " s";
+  EXPECT_LT(mean(slow_bytes), mean(fast_bytes));
   ASSERT_TRUE(slow.result.reward_ratio && fast.result.reward_ratio);
   EXPECT_LT(*slow.result.reward_ratio, *fast.result.reward_ratio);
 }
