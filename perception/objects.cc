@@ -18,6 +18,7 @@ Expected<DrivableMap> DrivableMap::build(const RoadNetwork& net, double cell_m, 
   if (!(margin_m >= 0)) return Error{"drivable map: margin_m=" + std::to_string(margin_m) + "; expected >= 0"};
   DrivableMap m;
   m.cell_m_ = cell_m;
+  m.inv_cell_ = 1.0 / cell_m;
   Eigen::Vector2d lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()), hi = -lo;
   double zmin = std::numeric_limits<double>::infinity();
   for (const auto& lane : net.lanes) {
@@ -75,16 +76,21 @@ Expected<DrivableMap> DrivableMap::build(const RoadNetwork& net, double cell_m, 
   return m;
 }
 
-bool DrivableMap::drivable(double x, double y) const {
-  const int c = static_cast<int>(std::floor((x - origin_.x()) / cell_m_)), r = static_cast<int>(std::floor((y - origin_.y()) / cell_m_));
-  if (c < 0 || r < 0 || c >= w_ || r >= h_) return false;
-  return mask_[static_cast<std::size_t>(r) * w_ + c] != 0;
+namespace {
+
+// floor(v) as an int for |v| < 2^31: a truncating cast corrected for negatives (std::floor is a libm
+// call on baseline x86-64, and extraction takes three per LiDAR point).
+int floor_int(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i);
 }
 
-double DrivableMap::ground_z(double x, double y) const {
-  const int c = static_cast<int>(std::floor((x - origin_.x()) / cell_m_)), r = static_cast<int>(std::floor((y - origin_.y()) / cell_m_));
-  if (c < 0 || r < 0 || c >= w_ || r >= h_) return base_z_;
-  return z_[static_cast<std::size_t>(r) * w_ + c];
+}  // namespace
+
+std::ptrdiff_t DrivableMap::cell(double x, double y) const {
+  const int c = floor_int((x - origin_.x()) * inv_cell_), r = floor_int((y - origin_.y()) * inv_cell_);
+  if (c < 0 || r < 0 || c >= w_ || r >= h_) return -1;
+  return static_cast<std::ptrdiff_t>(r) * w_ + c;
 }
 
 bool OccupancyGrid::index(const Eigen::Vector2d& p, int& col, int& row) const {
@@ -229,17 +235,18 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   const double inv_cell = 1.0 / c.cell_m;
   for (std::size_t i = 0; i < cloud.points_world.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_world[i];
-    const int col = static_cast<int>(std::floor((p.x() - g.origin.x()) * inv_cell));
-    const int row = static_cast<int>(std::floor((p.y() - g.origin.y()) * inv_cell));
+    const int col = floor_int((p.x() - g.origin.x()) * inv_cell);
+    const int row = floor_int((p.y() - g.origin.y()) * inv_cell);
     if (col < 0 || row < 0 || col >= g.size || row >= g.size) continue;
     const std::size_t k = static_cast<std::size_t>(row) * g.size + col;
-    const double h = p.z() - (map_ ? map_->ground_z(p.x(), p.y()) : 0.0);
+    const std::ptrdiff_t map_cell = map_ ? map_->cell(p.x(), p.y()) : -1;
+    const double h = p.z() - (map_ ? map_->ground_z_at(map_cell) : 0.0);
     if (h < c.ground_clearance_m) {
       if (g.cells[k] == CellState::kUnknown) g.cells[k] = CellState::kGround;
       continue;
     }
     if (h > c.max_height_m) continue;
-    if (c.drivable_only && map_ && !map_->drivable(p.x(), p.y())) continue;
+    if (c.drivable_only && map_ && !map_->drivable_at(map_cell)) continue;
     g.cells[k] = CellState::kObject;
     occ.at<std::uint8_t>(row, col) = 255;
     point_cell[i] = static_cast<std::int32_t>(k);

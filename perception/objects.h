@@ -21,9 +21,13 @@ class DrivableMap {
  public:
   // cell_m: raster resolution; margin_m widens every lane on both sides (kerb tolerance).
   static Expected<DrivableMap> build(const RoadNetwork& net, double cell_m = 0.25, double margin_m = 0.3);
-  bool drivable(double x_m, double y_m) const;
+  bool drivable(double x_m, double y_m) const { return drivable_at(cell(x_m, y_m)); }
   // Road surface height at (x, y): the lane's z where drivable, the network's lowest z elsewhere.
-  double ground_z(double x_m, double y_m) const;
+  double ground_z(double x_m, double y_m) const { return ground_z_at(cell(x_m, y_m)); }
+  // The raster cell holding (x, y), -1 outside; one look-up serves both queries of a point.
+  std::ptrdiff_t cell(double x_m, double y_m) const;
+  bool drivable_at(std::ptrdiff_t cell) const { return cell >= 0 && mask_[static_cast<std::size_t>(cell)] != 0; }
+  double ground_z_at(std::ptrdiff_t cell) const { return cell >= 0 ? z_[static_cast<std::size_t>(cell)] : base_z_; }
   double cell_m() const { return cell_m_; }
   Eigen::Vector2d origin() const { return origin_; }
   int width() const { return w_; }
@@ -31,7 +35,7 @@ class DrivableMap {
   const std::vector<std::uint8_t>& mask() const { return mask_; }  // row-major, row = y
 
  private:
-  double cell_m_ = 0.25;
+  double cell_m_ = 0.25, inv_cell_ = 4.0;
   Eigen::Vector2d origin_{0, 0};
   int w_ = 0, h_ = 0;
   double base_z_ = 0.0;
