@@ -48,3 +48,20 @@ using Status = Expected<Ok>;
 inline Status ok_status() { return Ok{}; }
 
 }  // namespace autocast
+
+// Error propagation: the enclosing function (returning Status or any Expected<U>) returns the error
+// of `expr` when it failed.
+//   AC_TRY(store.write_run(...));                 // a Status or an Expected whose value is not needed
+//   AC_ASSIGN_OR_RETURN(auto net, read_network());  // declares `net` from an Expected's value
+#define AC_CONCAT_INNER(a, b) a##b
+#define AC_CONCAT(a, b) AC_CONCAT_INNER(a, b)
+#define AC_TRY(expr)                                        \
+  do {                                                      \
+    auto&& ac_try_result_ = (expr);                         \
+    if (!ac_try_result_) return ac_try_result_.error();     \
+  } while (0)
+#define AC_ASSIGN_OR_RETURN(lhs, expr) AC_ASSIGN_OR_RETURN_IMPL(AC_CONCAT(ac_expected_, __LINE__), lhs, expr)
+#define AC_ASSIGN_OR_RETURN_IMPL(tmp, lhs, expr) \
+  auto tmp = (expr);                              \
+  if (!tmp) return tmp.error();                   \
+  lhs = std::move(*tmp)
