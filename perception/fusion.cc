@@ -32,7 +32,9 @@ FusedView fuse(const std::vector<Track>& own, std::span<const SharedObject> rece
   FusedView v;
   v.tracks = own;
   for (const auto& t : own) v.points_receiver.push_back(transform_points(t.points_world, Eigen::Isometry3d::Identity(), tr));
-  for (const auto& s : received) {
+  v.source.assign(own.size(), -1);
+  for (std::size_t r = 0; r < received.size(); ++r) {
+    const SharedObject& s = received[r];
     std::vector<Eigen::Vector3f> vr = transform_points(s.points_sender, s.sender_pose, tr);
     std::vector<Eigen::Vector3f> world = transform_points(vr, tr, Eigen::Isometry3d::Identity());
     if (grid) grid->mark_objects(world);
@@ -56,6 +58,7 @@ FusedView fuse(const std::vector<Track>& own, std::span<const SharedObject> rece
     t.age = now - s.capture_time;
     v.tracks.push_back(std::move(t));
     v.points_receiver.push_back(std::move(vr));
+    v.source.push_back(static_cast<int>(r));
   }
   return v;
 }

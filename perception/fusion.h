@@ -40,6 +40,7 @@ struct FusionConfig {
 struct FusedView {
   std::vector<Track> tracks;                               // own tracks first, then received ones
   std::vector<std::vector<Eigen::Vector3f>> points_receiver;  // per track, in the receiver's sensor frame
+  std::vector<int> source;                                 // per track: index into `received`, -1 for own
 };
 
 // Merges received objects into the receiver's own tracks (and its grid when given). Received objects

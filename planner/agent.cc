@@ -5,17 +5,6 @@
 
 namespace autocast::planner {
 
-std::optional<Time> AgentRecord::first_aware() const {
-  if (first_aware_own && first_aware_shared) return std::min(*first_aware_own, *first_aware_shared);
-  return first_aware_own ? first_aware_own : first_aware_shared;
-}
-
-std::optional<double> AgentRecord::reaction_time_s() const {
-  const auto a = first_aware();
-  if (!a || !last_brake_time) return std::nullopt;
-  return std::max(0.0, (*last_brake_time - *a).seconds());
-}
-
 Expected<Agent> Agent::create(const RoadNetwork& net, const std::vector<std::string>& route_lanes,
                               const VehicleState& initial, const AgentParams& params) {
   auto ref = ReferencePath::from_lanes(net, route_lanes);
@@ -47,13 +36,6 @@ EgoState Agent::ego() const { return EgoState{id_, state_.pose, state_.speed_mps
 
 const Plan& Agent::plan(Time now, const std::vector<perception::Track>& tracks,
                         const std::vector<ReceivedTrajectory>& received) {
-  if (collider_.valid()) {
-    for (const auto& t : tracks) {
-      if (t.truth_vehicle != collider_) continue;
-      auto& slot = t.shared ? record_.first_aware_shared : record_.first_aware_own;
-      if (!slot) slot = now;
-    }
-  }
   // avoid = false: the actor drives its route as if alone (the reference's left-turn collider).
   plan_ = params_.avoid ? planner_.plan(now, ego(), tracks, received) : planner_.plan(now, ego(), {}, {});
   return plan_;

@@ -18,13 +18,13 @@
 namespace autocast::planner {
 
 struct ConflictParams {
-  double horizon_s = 5.0;          // prediction horizon
+  double horizon_s = 8.0;          // prediction horizon (the run: relevance_horizon_s)
   double step_s = 0.1;             // prediction step
   double margin_m = 0.8;           // box-to-box distance that counts as a conflict
   double max_pass_time_s = 2.0;    // pass-time window: min(max_pass_time_s, pass_length_m / speed)
   double pass_length_m = 6.0;
-  double time_margin_s = 0.0;      // extra slack added to the window overlap test
-  double moving_speed_mps = 1.0;   // slower tracks are static obstacles (the grid's job), not predicted
+  double time_margin_s = 1.0;      // extra slack added to the window overlap test (the run: planner.time_margin_s)
+  double moving_speed_mps = 2.5;   // slower tracks are static obstacles (the grid's job), not predicted (planner.moving_speed_mps)
   bool operator==(const ConflictParams&) const = default;
 };
 

@@ -29,10 +29,10 @@ enum class Travel : std::uint8_t {
 // How objects are turned into blocked cells.
 struct ObstacleParams {
   double ego_half_width_m = 0.9;        // dilation so the planner can treat the ego as its centre point
-  double clearance_m = 0.0;             // hard clearance beyond the half width (the controller's tracking error)
+  double clearance_m = 0.3;             // hard clearance beyond the half width (the controller's tracking error; planner.clearance_m)
   double margin_m = 0.5;                // clearance zone beyond the half width: drivable only at a cost
   double speed_uncertainty_mps = 2.0;   // received objects: unknown motion since capture grows the box by age * this
-  double moving_speed_mps = 1.0;        // faster objects are left to conflict prediction instead of the grid
+  double moving_speed_mps = 2.5;        // faster objects are left to conflict prediction instead of the grid (planner.moving_speed_mps)
   bool operator==(const ObstacleParams&) const = default;
 };
 

@@ -34,7 +34,7 @@ struct PlannerParams {
   double plan_time_s = 6.0;
   double self_filter_margin_m = 1.0;   // objects whose centre is inside the own box grown by this are the ego itself
   bool ignore_following = true;        // ignore same-direction objects behind the ego in conflict prediction
-  double conflict_hold_s = 0.0;        // a conflict no longer predicted is kept this long at its place on the route
+  double conflict_hold_s = 1.0;        // a conflict no longer predicted is kept this long at its place on the route (planner.conflict_hold_s)
   bool operator==(const PlannerParams&) const = default;
 };
 

@@ -7,6 +7,7 @@ add_library(autocast_radio
   link_budget.cc
   per.cc
   phy.cc
+  mac_kind.cc
   medium.cc
   tdma_mac.cc
   csma_mac.cc

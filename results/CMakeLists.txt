@@ -1,12 +1,14 @@
 # Results: metrics and outcome classification, the SQLite store, reports and regression compare.
 add_library(autocast_results
+  awareness.cc
   channel_log.cc
   outcome.cc
   params.cc
   metrics.cc
   store.cc
   report.cc
-  regress.cc)
+  regress.cc
+  v2x_stats.cc)
 target_link_libraries(autocast_results
   PUBLIC autocast_core
   PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
@@ -15,6 +17,6 @@ target_compile_definitions(autocast_results PRIVATE
   AUTOCAST_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/results/plots/report.py")
 
 autocast_test(autocast_results_tests
-  SOURCES test/outcome_test.cc test/metrics_test.cc test/store_test.cc test/report_test.cc test/regress_test.cc
+  SOURCES test/awareness_test.cc test/outcome_test.cc test/metrics_test.cc test/store_test.cc test/report_test.cc test/regress_test.cc test/v2x_stats_test.cc
   LIBS autocast_results SQLite::SQLite3
   LABELS unit)

@@ -1,5 +1,6 @@
-add_library(autocast_scenarios params.cc scenario.cc sweep.cc)
-target_link_libraries(autocast_scenarios PUBLIC autocast_core PRIVATE tomlplusplus::tomlplusplus)
+add_library(autocast_scenarios params.cc run_config.cc scenario.cc sweep.cc)
+# radio_models and scheduler (core-only libraries) for their enums in RunConfig.
+target_link_libraries(autocast_scenarios PUBLIC autocast_core autocast_radio autocast_scheduler PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(autocast_scenarios PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 autocast_test(autocast_scenarios_tests

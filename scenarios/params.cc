@@ -11,16 +11,18 @@ namespace autocast::scenarios {
 namespace {
 
 ParamSpec dbl(std::string key, double def, double lo, double hi, std::string help, bool lo_excl = false) {
-  return ParamSpec{std::move(key), ParamType::kDouble, def, lo, hi, lo_excl, {}, std::move(help)};
+  std::string unit = unit_of_key(key);
+  return ParamSpec{std::move(key), ParamType::kDouble, def, lo, hi, lo_excl, {}, std::move(help), std::move(unit)};
 }
 ParamSpec integer(std::string key, std::int64_t def, double lo, double hi, std::string help, bool lo_excl = false) {
-  return ParamSpec{std::move(key), ParamType::kInt, def, lo, hi, lo_excl, {}, std::move(help)};
+  std::string unit = unit_of_key(key);
+  return ParamSpec{std::move(key), ParamType::kInt, def, lo, hi, lo_excl, {}, std::move(help), std::move(unit)};
 }
 ParamSpec boolean(std::string key, bool def, std::string help) {
-  return ParamSpec{std::move(key), ParamType::kBool, def, 0, 1, false, {}, std::move(help)};
+  return ParamSpec{std::move(key), ParamType::kBool, def, 0, 1, false, {}, std::move(help), ""};
 }
 ParamSpec choice(std::string key, std::string def, std::vector<std::string> choices, std::string help) {
-  return ParamSpec{std::move(key), ParamType::kString, std::move(def), 0, 0, false, std::move(choices), std::move(help)};
+  return ParamSpec{std::move(key), ParamType::kString, std::move(def), 0, 0, false, std::move(choices), std::move(help), ""};
 }
 
 const char* type_name(ParamType t) {
@@ -41,6 +43,15 @@ std::string range_text(const ParamSpec& s) {
 }
 
 }  // namespace
+
+std::string unit_of_key(const std::string& key) {
+  static const std::pair<const char*, const char*> suffixes[] = {
+      {"_veh_per_h", "veh/h"}, {"_mps2", "m/s^2"}, {"_mps", "m/s"}, {"_kmh", "km/h"}, {"_mbps", "Mbps"},
+      {"_mhz", "MHz"}, {"_hz", "Hz"}, {"_dbm", "dBm"}, {"_deg", "deg"}, {"_ms", "ms"}, {"_m", "m"}, {"_s", "s"}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (key.ends_with(suffix)) return unit;
+  return "";
+}
 
 const std::vector<ParamSpec>& param_schema() {
   static const std::vector<ParamSpec> schema = {
@@ -78,6 +89,39 @@ const std::vector<ParamSpec>& param_schema() {
       integer("radio.mcs", 7, 0, 28, "LTE-V2X MCS of the PER curve (table has 4, 5, 7, 9, 11)"),
       dbl("radio.domain_radius_m", 150.0, 0.0, 5000.0, "RSU scheduling domain radius R/2 (plus the speed-limit guard band)", true),
       choice("rsu", "auto", {"auto", "junction", "cluster_head"}, "where the scheduler runs: the junction's RSU, or the ego as cluster head; auto = junction when there is one near the conflict point"),
+      // Constants that change results, named (defaults: the values the code had inline).
+      integer("interval_ms", 100, 10, 1000, "AutoCast decision interval T_d: control plane, schedule, data plane and planning run this often"),
+      dbl("overtake.clearance_m", 2.0, 0.0, 20.0, "overtaking: gap to the parked vehicle at both ends of the pass"),
+      dbl("overtake.ramp_s", 1.2, 0.0, 10.0, "overtaking: duration of each lane change (at the ego's speed)"),
+      dbl("overtake.min_ramp_m", 12.0, 0.0, 200.0, "overtaking: shortest lane-change length"),
+      dbl("outcome.settle_after_crash_s", 1.0, 0.0, 60.0, "the run goes on this long after a crash, then stops"),
+      dbl("outcome.clear_past_conflict_m", 20.0, 0.0, 500.0, "ego and collider both this far past the conflict point: the run stops"),
+      dbl("outcome.route_end_margin_m", 1.0, 0.0, 100.0, "a driven actor this close to its route's end has arrived"),
+      dbl("background_min_gap_m", 2.0, 0.0, 50.0, "SUMO minGap of every vType (matters for the SUMO-driven background)"),
+      dbl("lidar.rotation_hz", 10.0, 0.0, 50.0, "LiDAR frames per second (one frame per revolution)", true),
+      dbl("lidar.noise_m", 0.02, 0.0, 5.0, "Gaussian range noise sigma (datasheet ~2 cm)"),
+      dbl("lidar.dropout", 0.0, 0.0, 0.99, "probability that a return is lost"),
+      choice("lidar.phase", "aligned", {"aligned", "random"},
+             "aligned = every LiDAR completes a frame at t = 0, T, 2T, ...; random = each offset by a uniform draw in [0, T) (seed, vehicle)"),
+      dbl("perception.drivable_cell_m", 0.25, 0.05, 2.0, "drivable-map raster cell"),
+      dbl("perception.drivable_margin_m", 0.5, 0.0, 5.0, "lanes widened by this on both sides in the drivable map (kerbs)"),
+      integer("perception.steady_min_hits", 4, 1, 100, "a track's velocity counts only after this many frames"),
+      dbl("perception.steady_sigma_ratio", 0.5, 0.0, 10.0, "... and when its sigma is below this share of its magnitude"),
+      dbl("perception.steady_covered_ratio", 0.5, 0.0, 10.0, "... and when the track covered this share of the distance it implies"),
+      dbl("relevance_slack_s", 3.0, 0.0, 60.0, "timing slack of r(i,k),j: k may be this much early or late"),
+      dbl("cooperation.parked_trajectory_s", 5.0, 0.0, 60.0, "a parked vehicle broadcasts its pose held this long", true),
+      dbl("fusion.inbox_lifetime_s", 1.5, 0.0, 60.0, "a received object is dropped when older than this"),
+      dbl("fusion.duplicate_gate_m", 1.5, 0.0, 20.0, "a received object this close to an own track is that track"),
+      dbl("rsu.height_m", 5.0, 0.0, 100.0, "RSU antenna height"),
+      dbl("rsu.max_offset_m", 60.0, 0.0, 5000.0, "a junction farther than this from the conflict point gets no RSU"),
+      dbl("radio.bandwidth_mhz", 10.0, 0.0, 1000.0, "noise bandwidth of the link budget (LTE-V2X 10 MHz)", true),
+      dbl("radio.guard_speed_mps", 17.9, 0.0, 100.0, "speed limit behind the domain's guard band (speed x T_d; 40 mph)"),
+      dbl("planner.moving_speed_mps", 2.5, 0.0, 50.0, "slower objects are static obstacles, not movers (parked trucks seen as fragments jitter)"),
+      dbl("planner.clearance_m", 0.3, 0.0, 5.0, "hard clearance around obstacles beyond half the body width (controller tracking error)"),
+      dbl("planner.time_margin_s", 1.0, 0.0, 20.0, "yield at a conflict unless first by this much"),
+      dbl("planner.conflict_hold_s", 1.0, 0.0, 20.0, "a conflict that stops being predicted is held this long at its place"),
+      boolean("planner.use_trajectories", false, "planners also yield to the trajectories other vehicles broadcast (cooperative awareness), not only to objects"),
+      dbl("planner.max_brake_mps2", 6.0, 0.0, 20.0, "braking limit of the controller and of the reaction-time bookkeeping", true),
   };
   return schema;
 }

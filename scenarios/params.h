@@ -25,7 +25,11 @@ struct ParamSpec {
   bool min_exclusive = false;
   std::vector<std::string> choices;    // for strings; empty = any
   std::string help;
+  std::string unit;                    // from the key's suffix (_m, _s, _kmh, ...); "" = dimensionless
 };
+
+// The unit a key's suffix names ("m" for "near_miss_m"), or "" when it has none.
+std::string unit_of_key(const std::string& key);
 
 // The schema of every parameter of a scenario run.
 const std::vector<ParamSpec>& param_schema();

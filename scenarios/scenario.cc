@@ -253,11 +253,8 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
 }
 
 Status apply_assignments(Scenario& sc, const std::vector<std::string>& assignments) {
-  for (const auto& a : assignments)
-    if (auto st = sc.params.apply_assignment(a, "--set"); !st) return st;
-  if (100 % sc.params.get_int("step_ms") != 0)
-    return Error{"--set: step_ms = " + std::to_string(sc.params.get_int("step_ms")) + ": expected a divisor of 100"};
-  return ok_status();
+  for (const auto& a : assignments) AC_TRY(sc.params.apply_assignment(a, "--set"));
+  return sc.resolve("--set");
 }
 
 fs::path cache_dir() {
@@ -280,6 +277,12 @@ const VTypeSpec* Scenario::find_vtype(const std::string& id) const {
   for (const auto& v : vtypes)
     if (v.id == id) return &v;
   return nullptr;
+}
+
+Status Scenario::resolve(const std::string& where) {
+  AC_ASSIGN_OR_RETURN(config, resolve_config(params, where));
+  for (auto& a : actors) a.speed_kmh = a.speed_param.empty() ? 0.0 : params.get_double(a.speed_param);
+  return ok_status();
 }
 
 const ActorSpec* Scenario::find_actor(const std::string& id) const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "scenarios/params.h"
+#include "scenarios/run_config.h"
 #include "sim/core/status.h"
 #include "sim/core/world.h"
 
@@ -36,6 +37,7 @@ struct ActorSpec {
   std::vector<std::string> lanes;  // SUMO lane ids in driving order; junction lanes are found by the run
   Placement placement = Placement::kStatic;
   std::string speed_param;      // parameter holding the speed in km/h (moving actors)
+  double speed_kmh = 0.0;       // its resolved value (0 for static actors)
   double position_m = 0.0;      // static: front bumper along the first lane; negative = from its end
   std::string overtake;         // id of an actor to pass through the lane to the left
   bool avoid = true;            // whether the actor reacts to what it perceives (modes single/autocast)
@@ -65,6 +67,10 @@ struct Scenario {
   std::vector<ActorSpec> actors;         // occluder rows already expanded
   BackgroundSpec background;
   Params params;                         // resolved: schema defaults < file [params] < --set
+  RunConfig config;                      // the same, typed: what the run reads
+
+  // Re-derives `config` (and the actors' speeds) after `params` changed.
+  Status resolve(const std::string& where = "--set");
 
   const VTypeSpec* find_vtype(const std::string& id) const;
   const ActorSpec* find_actor(const std::string& id) const;

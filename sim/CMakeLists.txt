@@ -1,4 +1,16 @@
-add_library(autocast_sim actor_plan.cc bare_traffic.cc cooperation.cc path.cc run.cc sumo_traffic.cc)
+add_library(autocast_sim
+  actor_plan.cc
+  bare_traffic.cc
+  control_plane.cc
+  cooperation.cc
+  data_plane.cc
+  fleet.cc
+  path.cc
+  planning.cc
+  rsu.cc
+  run.cc
+  sensing.cc
+  sumo_traffic.cc)
 target_link_libraries(autocast_sim
   PUBLIC autocast_core autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler
   PRIVATE ${SUMOCPP_LIBRARY})

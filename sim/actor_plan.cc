@@ -59,7 +59,7 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
         return Error{file + ": actor " + spec.id + ": position_m = " + std::to_string(spec.position_m) +
                      " puts it off its lane (length " + std::to_string(a.path.length_m()) + " m)"};
     } else {
-      a.speed_mps = sc.params.get_double(spec.speed_param) * kKmh;
+      a.speed_mps = spec.speed_kmh * kKmh;
     }
     plan.actors.push_back(std::move(a));
   }
@@ -74,8 +74,9 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     const Eigen::Vector2d centre = obstacle->path.point_at(obstacle->start_s_m);
     const double s_obstacle = a.path.project(centre);
     PassManoeuvre m;
-    m.ramp_m = std::max(12.0, 1.2 * a.speed_mps);  // ~1.2 s per lane change, at least 12 m
-    const double clearance = 2.0;
+    const scenarios::ActorTiming& timing = sc.config.actors;
+    m.ramp_m = std::max(timing.overtake_min_ramp_m, timing.overtake_ramp_s * a.speed_mps);
+    const double clearance = timing.overtake_clearance_m;
     m.s_start_m = s_obstacle - obstacle_len / 2 - own_len / 2 - clearance - m.ramp_m;
     m.s_end_m = s_obstacle + obstacle_len / 2 + own_len / 2 + clearance + m.ramp_m;
     m.offset_m = neighbour_lane_offset(net, spec.lanes.front(), a.path.point_at(s_obstacle));
@@ -88,8 +89,8 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
   ActorPlan* ego = nullptr;
   ActorPlan* collider = nullptr;
   for (auto& a : plan.actors) {
-    if (a.id == "ego") ego = &a;
-    if (a.id == "collider") collider = &a;
+    if (a.role == Role::kEgo) ego = &a;
+    if (a.role == Role::kCollider) collider = &a;
   }
   if (sc.conflict == scenarios::ConflictKind::kCrossing) {
     if (!ego->path.first_crossing(collider->path, ego->conflict_s_m, collider->conflict_s_m))
@@ -98,7 +99,7 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     // Where the ego's body first enters the collider's lane: its left edge crosses the lane boundary,
     // halfway between the two lane centres.
     const double width = sc.find_vtype(ego->vtype)->width_m;
-    const double lane_gap = neighbour_lane_offset(net, sc.find_actor("ego")->lanes.front(), ego->path.point_at(0));
+    const double lane_gap = neighbour_lane_offset(net, sc.find_actor(ego->id)->lanes.front(), ego->path.point_at(0));
     const double enter_offset = (lane_gap - width) / 2;
     const Path& p = ego->path;
     bool found = false;
@@ -117,8 +118,8 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
   plan.conflict_point = ego->path.point_at(ego->conflict_s_m);
 
   // Timing: start positions follow from speeds, ego_lead_s and delta_s.
-  const double lead = sc.params.get_double("ego_lead_s");
-  const double delta = sc.params.get_double("delta_s");
+  const double lead = sc.config.actors.ego_lead_s;
+  const double delta = sc.config.actors.delta_s;
   plan.ego_conflict_time_s = lead;
   plan.collider_conflict_time_s = lead + delta;
   for (ActorPlan* a : {ego, collider}) {

@@ -1,22 +1,22 @@
-// Modes single, autocast and oracle: every scenario actor and every background vehicle present
-// senses (Embree LiDAR -> objects -> tracks); ego and collider plan and drive (planner::Agent),
-// SUMO drives the background; in autocast mode the AutoCast control plane (trajectories and object
-// maps with v(i,k),j and r(i,k),j, the RSU's scheduler) and data plane (scheduled object clouds over
-// the chosen MAC, radio.mac = tdma | csma | sps, through the 3GPP channel, fused at the receiver) run
-// every 100 ms decision interval. `sim` owns the order of these stages; each stage is its module's.
+// Modes single, autocast and oracle: the stages of one decision interval wired together. Every
+// scenario actor and every background vehicle present senses (sim/sensing.h); ego and collider plan
+// and drive (planner::Agent), SUMO drives the background; in autocast mode the control plane
+// (sim/control_plane.h), the RSU (sim/rsu.h), the scheduler and the data plane (sim/data_plane.h)
+// run every decision interval and the ego fuses what arrives (sim/planning.h). The run loop
+// (sim/run.cc) puts each call on its event queue; this class owns the stages' state.
 //
 // Choices of ours, where the chapter is silent:
 // - Only the ego fuses received objects (the collider "only uses its own sensors"); every actor
 //   shares, and deliveries to every receiver are logged.
-// - Planners do not use other vehicles' broadcast trajectories for conflict prediction, so a benefit
-//   comes from shared perception, not from cooperative awareness; the trajectories feed relevance.
-// - A received object is kept until a fresher copy arrives or it is older than 1.5 s.
+// - Planners do not use other vehicles' broadcast trajectories for conflict prediction unless
+//   planner.use_trajectories is set, so by default a benefit comes from shared perception, not from
+//   cooperative awareness; the trajectories feed relevance.
+// - A received object is kept until a fresher copy arrives or it is older than fusion.inbox_lifetime_s.
 // - Background vehicles broadcast a constant-velocity trajectory (we do not know SUMO's plan) and
-//   are senders and receivers like the actors; they get a sensor and a radio node when they enter
-//   and lose both when they leave.
-// - Control messages and the schedule are decided per link without interference (as the chapter's
-//   schedule assumes), whatever the data-plane MAC; only the object clouds contend under CSMA/SPS.
-// - What a MAC does not deliver within the 100 ms interval is lost.
+//   are senders and receivers like the actors; they get a sensor and a radio node at the first
+//   decision interval they are in the world and lose both when they leave.
+// - Objects delivered in an interval reach the receiver at that interval's planning (the chapter's
+//   delivery within T_d); a MAC's events run on a queue of the interval's own.
 #pragma once
 
 #include <map>
@@ -32,6 +32,7 @@
 #include "sim/core/road_network.h"
 #include "sim/core/status.h"
 #include "sim/core/world.h"
+#include "sim/fleet.h"
 
 namespace autocast::sim {
 
@@ -40,19 +41,6 @@ struct ActorCommand {
   Pose2 pose;
   double speed_mps = 0.0;
 };
-
-// Figures of the V2X planes over a run (autocast mode).
-struct CooperationStats {
-  double requested_reward = 0.0;   // every (object, interested receiver) the RSU knew of
-  double scheduled_reward = 0.0;
-  double delivered_reward = 0.0;
-  long long intended = 0;          // (object, interested receiver) pairs scheduled
-  long long delivered = 0;
-  double latency_ms_sum = 0.0;     // scheduled latency of delivered objects
-  long long fused = 0;             // shared tracks handed to the ego's planner
-  double staleness_ms_sum = 0.0;
-};
-
 // A plain-data look inside the cooperation loop at the latest decision interval, for pictures
 // (autocast render). Map frame throughout.
 struct ReceivedObjectView {
@@ -87,12 +75,24 @@ class Cooperation {
   bool drives(std::size_t actor) const;
   // Commands for the driven actors over the next traffic step of length dt.
   void commands(Time dt, std::vector<ActorCommand>& out);
-  // After each traffic step: bookkeeping; on decision-interval boundaries: sense, share, plan.
-  Status after_step(const WorldSnapshot& world);
+
+  // The stages, in the order the run loop calls them at a decision interval:
+  // vehicles join and leave the fleet; returns the slots that joined (their frames start now).
+  Expected<std::vector<SensorSlot>> update_fleet(const WorldSnapshot& world);
+  // Time of slot's first frame at or after t (its LiDAR's phase and period).
+  Time next_frame(SensorSlot slot, Time t) const;
+  Time frame_period() const;
+  // Who holds the slot now (a frame event of an earlier holder is dropped), and its name.
+  std::uint64_t tenure(SensorSlot slot) const;
+  const std::string& vehicle_name(SensorSlot slot) const;
+  // One LiDAR frame of slot, on the latest traffic snapshot; false when the vehicle is gone.
+  bool sense(SensorSlot slot, const WorldSnapshot& world);
+  // Control plane, RSU, data plane, fusion and planning.
+  Status decide(const WorldSnapshot& world);
+
   // Awareness, reaction time and V2X figures into the result; schedules and deliveries into rows.
   void fill(results::RunResult& result, std::vector<results::ScheduleRow>& schedules,
             std::vector<results::DeliveryRow>& deliveries) const;
-  const CooperationStats& stats() const { return stats_; }
   // What the planning vehicles saw, held and planned at the latest decision interval.
   CooperationFrame frame() const;
 
@@ -101,7 +101,6 @@ class Cooperation {
  private:
   explicit Cooperation(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
-  CooperationStats stats_;
 };
 
 }  // namespace autocast::sim

@@ -31,26 +31,33 @@ results::RunRecord run_record(const scenarios::Scenario& sc) {
   results::RunRecord rec;
   rec.run_id = run_id(sc);
   rec.scenario = sc.name;
-  rec.mode = sc.params.get_string("mode");
+  rec.mode = scenarios::mode_name(sc.config.mode);
   rec.params_json = sc.params.to_json();
-  rec.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
+  rec.seed = sc.config.run.seed;
   rec.program_version = program_version();
   return rec;
 }
 
 namespace {
 
+results::MetricsParams metrics_params(const scenarios::OutcomeConfig& o) {
+  results::MetricsParams mp;
+  mp.near_miss_m = o.near_miss_m;
+  mp.deadlock_after_s = o.deadlock_s;
+  return mp;
+}
+
 Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
   SumoOptions opt;
   opt.sumocfg = sc.sumocfg;
-  opt.step = Time::from_ms(sc.params.get_int("step_ms"));
-  opt.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
+  opt.step = sc.config.run.traffic_step;
+  opt.seed = sc.config.run.seed;
   auto traffic = SumoTraffic::start(opt);
   if (!traffic) return traffic.error();
   auto net = (*traffic)->read_network();
   if (!net) return net.error();
-  const Time end = Time::from_seconds(sc.params.get_double("timeout_s"));
-  results::Metrics metrics;
+  const Time end = sc.config.run.timeout;
+  results::Metrics metrics(metrics_params(sc.config.outcome));
   std::set<std::string> seen;
   while ((*traffic)->now() < end) {
     if (auto st = (*traffic)->step(); !st) return st.error();
@@ -85,67 +92,66 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   std::unique_ptr<ScenarioRun> r(new ScenarioRun());
   r->wall_start_s_ = wall_now_s();
   r->sc_ = sc;
+  const scenarios::RunConfig& c = sc.config;
   RunOutput& out = r->out_;
   out.record = run_record(sc);
 
-  auto net_file = scenarios::build_network(sc.network_prefix);
-  if (!net_file) return net_file.error();
+  AC_ASSIGN_OR_RETURN(const auto net_file, scenarios::build_network(sc.network_prefix));
   SumoOptions opt;
-  opt.net_file = *net_file;
-  opt.step = Time::from_ms(sc.params.get_int("step_ms"));
-  opt.seed = out.record.seed;
-  auto started = SumoTraffic::start(opt);
-  if (!started) return started.error();
-  r->traffic_ = std::move(*started);
+  opt.net_file = net_file;
+  opt.step = c.run.traffic_step;
+  opt.seed = c.run.seed;
+  AC_ASSIGN_OR_RETURN(r->traffic_, SumoTraffic::start(opt));
   SumoTraffic& traffic = *r->traffic_;
-  auto net = traffic.read_network();
-  if (!net) return net.error();
-  r->network_ = std::move(*net);
-  auto plan = plan_scenario(sc, r->network_);
-  if (!plan) return plan.error();
-  r->plan_ = std::move(*plan);
+  AC_ASSIGN_OR_RETURN(r->network_, traffic.read_network());
+  AC_ASSIGN_OR_RETURN(r->plan_, plan_scenario(sc, r->network_));
 
   for (const auto& vt : sc.vtypes)
-    if (auto st = traffic.add_vtype(vt.id, {vt.sumo_vclass, vt.length_m, vt.width_m, vt.height_m}); !st) return st.error();
+    AC_TRY(traffic.add_vtype(vt.id, {vt.sumo_vclass, vt.length_m, vt.width_m, vt.height_m, c.background.min_gap_m}));
   for (const auto& a : r->plan_.actors) {
-    if (auto st = traffic.add_actor(a.id, a.role, a.vtype, a.edges); !st) return st.error();
+    AC_TRY(traffic.add_actor(a.id, a.role, a.vtype, a.edges));
     traffic.place_actor(a.id, a.path.pose_at(a.start_s_m), a.speed_mps);
   }
   // Background stream: Poisson arrivals from our own stream (SUMO's flows would draw from SUMO's RNG).
-  if (sc.params.get_bool("background") && !sc.background.edges.empty()) {
-    r->background_rng_.emplace(out.record.seed, "background");
-    r->background_rate_per_s_ = sc.params.get_double("background_veh_per_h") / 3600.0;
+  if (c.background.enabled && !sc.background.edges.empty()) {
+    r->background_rng_.emplace(c.run.seed, "background");
+    r->background_rate_per_s_ = c.background.veh_per_h / 3600.0;
     if (r->background_rate_per_s_ > 0) r->next_background_s_ = r->background_rng_->exponential(r->background_rate_per_s_);
   }
-  results::MetricsParams mp;
-  mp.near_miss_m = sc.params.get_double("near_miss_m");
-  mp.deadlock_after_s = sc.params.get_double("deadlock_s");
-  r->metrics_ = std::make_unique<results::Metrics>(mp);
+  r->metrics_ = std::make_unique<results::Metrics>(metrics_params(c.outcome));
   r->step_ = opt.step;
-  r->end_ = Time::from_seconds(sc.params.get_double("timeout_s"));
+  r->end_ = c.run.timeout;
   r->done_.assign(r->plan_.actors.size(), false);
-  if (out.record.mode != "none") {
-    auto coop = Cooperation::create(sc, r->network_, r->plan_);
-    if (!coop) return coop.error();
-    r->coop_ = std::move(*coop);
+  if (c.mode != scenarios::Mode::kNone) {
+    AC_ASSIGN_OR_RETURN(r->coop_, Cooperation::create(sc, r->network_, r->plan_));
   }
+  ScenarioRun* self = r.get();
+  r->queue_.schedule(r->step_, kTraffic, [self] { self->traffic_step(); });
   return r;
 }
 
-Status ScenarioRun::step() {
+void ScenarioRun::fail(Status st) {
+  if (status_ && !st) status_ = std::move(st);
+}
+
+// The traffic step that ends now: background arrivals, the driven actors' commands and the scripted
+// actors' places over the step, SUMO's step; then this time's other events.
+void ScenarioRun::traffic_step() {
   SumoTraffic& traffic = *traffic_;
-  const double next_s = (traffic.now() + step_).seconds();
+  const Time now = queue_.now();
+  const double next_s = now.seconds();
   while (next_background_s_ <= next_s) {
     const std::string name = "bg_" + std::to_string(background_count_++);
-    if (auto st = traffic.add_background(name, sc_.background.vtype, sc_.background.edges); !st) return st;
+    if (auto st = traffic.add_background(name, sc_.background.vtype, sc_.background.edges); !st) return fail(st);
     next_background_s_ += background_rng_->exponential(background_rate_per_s_);
   }
   // Driven actors (modes single, autocast, oracle) follow their controllers; the rest follow their
   // scripted paths at their scripted speeds and never react (mode none: everyone).
+  const scenarios::OutcomeConfig& oc = sc_.config.outcome;
   commands_.clear();
   if (coop_) coop_->commands(step_, commands_);
   bool moving_left = false;
-  bool both_clear = true;  // ego and collider both 20 m past the conflict point: nothing more can happen
+  bool both_clear = true;  // ego and collider both past the conflict point: nothing more can happen
   for (std::size_t k = 0; k < plan_.actors.size(); ++k) {
     const ActorPlan& a = plan_.actors[k];
     if (done_[k]) continue;
@@ -155,8 +161,8 @@ Status ScenarioRun::step() {
     if (cmd) {
       traffic.place_actor(a.id, cmd->pose, cmd->speed_mps);
       const double s = a.path.project(cmd->pose.position());
-      if (s < a.path.length_m() - 1.0) moving_left = true;
-      if (a.conflict_s_m >= 0 && s < a.conflict_s_m + 20.0) both_clear = false;
+      if (s < a.path.length_m() - oc.route_end_margin_m) moving_left = true;
+      if (a.conflict_s_m >= 0 && s < a.conflict_s_m + oc.clear_past_conflict_m) both_clear = false;
       continue;
     }
     if (coop_ && coop_->drives(k)) {  // before its first plan: where the script puts it
@@ -168,25 +174,64 @@ Status ScenarioRun::step() {
     const double s = a.start_s_m + a.speed_mps * next_s;
     if (s >= a.path.length_m()) {
       done_[k] = true;
-      if (auto st = traffic.remove_actor(a.id); !st) return st;
+      if (auto st = traffic.remove_actor(a.id); !st) return fail(st);
       continue;
     }
     if (a.speed_mps > 0) moving_left = true;
-    if (a.conflict_s_m >= 0 && s < a.conflict_s_m + 20.0) both_clear = false;
+    if (a.conflict_s_m >= 0 && s < a.conflict_s_m + oc.clear_past_conflict_m) both_clear = false;
     traffic.place_actor(a.id, a.path.pose_at(s), a.speed_mps);
   }
-  if (auto st = traffic.step(); !st) return st;
-  metrics_->observe(traffic.world());
-  if (coop_)
-    if (auto st = coop_->after_step(traffic.world()); !st) return st;
-  ++out_.traffic_steps;
-  out_.max_vehicles = std::max(out_.max_vehicles, traffic.vehicle_count());
-  // The outcome is settled one second after a crash, or once no scripted actor is still moving.
-  if (metrics_->crashed() && !stop_at_) stop_at_ = traffic.now() + Time::from_seconds(1.0);
-  if ((stop_at_ && traffic.now() >= *stop_at_) || !moving_left || both_clear || metrics_->deadlocked() ||
-      traffic.now() >= end_)
-    finished_ = true;
-  return ok_status();
+  if (auto st = traffic.step(); !st) return fail(st);
+  queue_.schedule(now, kOutcome, [this] {
+    metrics_->observe(traffic_->world());
+    ++out_.traffic_steps;
+    out_.max_vehicles = std::max(out_.max_vehicles, traffic_->vehicle_count());
+  });
+  // Decision intervals: at the first step, then every T_d.
+  if (coop_ && (first_decision_ || now.ns % sc_.config.run.decision_interval.ns == 0)) {
+    queue_.schedule(now, kFleet, [this] { join_fleet(); });
+    queue_.schedule(now, kDecision, [this] { fail(coop_->decide(traffic_->world())); });
+  }
+  // The outcome is settled a while after a crash, or once no scripted actor is still moving.
+  queue_.schedule(now, kStepEnd, [this, moving_left, both_clear] {
+    if (metrics_->crashed() && !stop_at_) stop_at_ = queue_.now() + Time::from_seconds(sc_.config.outcome.settle_after_crash_s);
+    if ((stop_at_ && queue_.now() >= *stop_at_) || !moving_left || both_clear || metrics_->deadlocked() || queue_.now() >= end_)
+      finished_ = true;
+    step_done_ = true;
+  });
+  queue_.schedule(now + step_, kTraffic, [this] { traffic_step(); });
+}
+
+// Vehicles join and leave the fleet; each one that joined gets its frames: at once at the first
+// decision interval, else from its LiDAR's next frame time on.
+void ScenarioRun::join_fleet() {
+  auto joined = coop_->update_fleet(traffic_->world());
+  if (!joined) return fail(joined.error());
+  const Time now = queue_.now();
+  for (SensorSlot s : *joined) {
+    const Time at = first_decision_ ? now : coop_->next_frame(s, now);
+    const std::uint64_t tenure = coop_->tenure(s);
+    const auto slot = static_cast<std::size_t>(s.value);
+    queue_.schedule(at, kSensorFrame, [this, slot, tenure] { sensor_frame(slot, tenure); });
+  }
+  first_decision_ = false;
+}
+
+// One LiDAR frame of the slot's current holder, and its next one on its phase grid.
+void ScenarioRun::sensor_frame(std::size_t slot, std::uint64_t tenure) {
+  const SensorSlot s{static_cast<int>(slot)};
+  if (coop_->tenure(s) != tenure) return;  // another vehicle holds the slot now
+  const WorldSnapshot& world = traffic_->world();
+  if (!coop_->sense(s, world)) return;     // the vehicle left
+  frames_.push_back({coop_->vehicle_name(s), queue_.now(), world.time});
+  const Time next = coop_->next_frame(s, queue_.now() + Time::from_ns(1));  // the first frame is off the grid
+  queue_.schedule(next, kSensorFrame, [this, slot, tenure] { sensor_frame(slot, tenure); });
+}
+
+Status ScenarioRun::step() {
+  step_done_ = false;
+  while (!step_done_ && status_.ok() && queue_.run_next()) {}
+  return status_;
 }
 
 RunOutput ScenarioRun::finish() {

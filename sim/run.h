@@ -13,6 +13,7 @@
 #include "results/store.h"
 #include "scenarios/scenario.h"
 #include "sim/actor_plan.h"
+#include "sim/core/event_queue.h"
 #include "sim/core/rng.h"
 #include "sim/core/road_network.h"
 #include "sim/core/status.h"
@@ -42,14 +43,18 @@ class Cooperation;
 struct ActorCommand;
 struct CooperationFrame;  // sim/cooperation.h
 
-// A scenario run stepped from outside: tools and tests that need the world at some moment (the
-// LiDAR view, the red-light occlusion test) step it themselves; run_scenario steps it to the end.
+// A scenario run on one event queue: traffic steps, outcome sampling, fleet updates, each LiDAR's
+// frames, the decision interval (control plane, RSU, data plane, fusion, planning) and the end-of-step
+// check are events ordered by (time, priority, insertion). Tools and tests that need the world at some
+// moment (the LiDAR view, the red-light occlusion test) step it themselves; run_scenario steps it to
+// the end.
 class ScenarioRun {
  public:
   static Expected<std::unique_ptr<ScenarioRun>> start(const scenarios::Scenario& sc);
   ~ScenarioRun();
 
-  Status step();              // one traffic step
+  // Runs the events up to and including the next traffic step's end-of-step check.
+  Status step();
   bool finished() const { return finished_; }
   const WorldSnapshot& world() const;
   const RoadNetwork& network() const { return network_; }
@@ -57,26 +62,46 @@ class ScenarioRun {
   const scenarios::Scenario& scenario() const { return sc_; }
   // Inside the cooperation loop at the latest decision interval (empty agents in mode none).
   CooperationFrame frame() const;
+  // Every LiDAR frame so far: which vehicle, when the event ran, the traffic time it captured.
+  struct SensorFrame {
+    std::string vehicle;
+    Time at;
+    Time captured;
+  };
+  const std::vector<SensorFrame>& sensor_frames() const { return frames_; }
   // Closest ego<->collider approach so far (distance and when), as the metrics see it.
   const results::Metrics& metrics() const { return *metrics_; }
   // Outcome and everything the store keeps; call once, after the last step.
   RunOutput finish();
 
  private:
+  // Same-time events run in this order.
+  enum Priority : int { kTraffic = 0, kOutcome = 1, kFleet = 2, kSensorFrame = 3, kDecision = 4, kStepEnd = 9 };
   ScenarioRun() = default;
+  void traffic_step();
+  void end_of_step();
+  void join_fleet();
+  void sensor_frame(std::size_t slot, std::uint64_t tenure);
+  void fail(Status st);
+
   scenarios::Scenario sc_;
   std::unique_ptr<SumoTraffic> traffic_;
   RoadNetwork network_;
   ScenarioPlan plan_;
   std::unique_ptr<results::Metrics> metrics_;
   std::unique_ptr<Cooperation> coop_;  // modes single, autocast, oracle
+  EventQueue queue_;
+  Status status_ = ok_status();        // the first error an event met
   RunOutput out_;
+  std::vector<SensorFrame> frames_;
   Time step_{};
   Time end_{};
   std::vector<bool> done_;
   std::vector<ActorCommand> commands_;
   std::optional<Time> stop_at_;
   bool finished_ = false;
+  bool step_done_ = false;
+  bool first_decision_ = true;
   std::optional<RngStream> background_rng_;
   double background_rate_per_s_ = 0.0;
   double next_background_s_ = 1e300;

@@ -55,7 +55,6 @@ Expected<std::unique_ptr<SumoTraffic>> SumoTraffic::start(const SumoOptions& o) 
   args.insert(args.end(), o.extra_args.begin(), o.extra_args.end());
   std::unique_ptr<SumoTraffic> t(new SumoTraffic());
   t->step_ = o.step;
-  t->read_lanes_ = o.read_lanes;
   if (auto st = guarded("start", [&] { libsumo::Simulation::start(args); }); !st) return st.error();
   g_running = true;
   return t;
@@ -126,7 +125,7 @@ Status SumoTraffic::add_vtype(const std::string& id, const VTypeDims& d) {
     libsumo::VehicleType::setLength(id, d.length_m);
     libsumo::VehicleType::setWidth(id, d.width_m);
     libsumo::VehicleType::setHeight(id, d.height_m);
-    libsumo::VehicleType::setMinGap(id, 2.0);
+    libsumo::VehicleType::setMinGap(id, d.min_gap_m);
   });
 }
 
@@ -265,7 +264,6 @@ Status SumoTraffic::read_world() {
       v.pose = {pos.x - std::cos(h) * v.length_m / 2, pos.y - std::sin(h) * v.length_m / 2, h};
       v.z_m = pos.z;
       v.speed_mps = libsumo::Vehicle::getSpeed(v.name);
-      if (read_lanes_) v.lane = libsumo::Vehicle::getLaneID(v.name);
     }
   });
 }

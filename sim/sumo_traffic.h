@@ -25,7 +25,6 @@ struct SumoOptions {
   Time step = Time::from_ms(20);    // traffic step
   std::uint64_t seed = 1;           // SUMO --seed
   std::vector<std::string> extra_args;
-  bool read_lanes = false;          // fill VehicleState::lane for background vehicles (costs a getter each step)
 };
 
 struct VTypeDims {
@@ -33,6 +32,7 @@ struct VTypeDims {
   double length_m = 4.6;
   double width_m = 1.9;
   double height_m = 1.5;
+  double min_gap_m = 2.0;  // SUMO minGap (car following of SUMO-driven vehicles)
 };
 
 class SumoTraffic {
@@ -77,7 +77,6 @@ class SumoTraffic {
   Status read_world();
 
   Time step_{};
-  bool read_lanes_ = false;
   std::map<std::string, VTypeDims> vtypes_;
   std::map<std::string, Actor> actors_;
   std::map<std::string, VehicleId> ids_;

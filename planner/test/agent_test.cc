@@ -13,7 +13,6 @@ using testing::two_lane_road;
 struct OvertakeRun {
   std::vector<Trajectory> trajectories;
   std::vector<ControlCommand> commands;
-  AgentRecord record;
   double min_truck_gap = 1e9;
   double max_y = -1e9;
 };
@@ -29,10 +28,9 @@ OvertakeRun run_overtake(bool avoid, double target_mps = 8.0) {
   ap.avoid = avoid;
   ap.planner.speed.target_speed_mps = target_mps;
   auto agent = *Agent::create(net, {"E0_0"}, init, ap);
-  agent.set_collider(VehicleId{2});
   OvertakeRun run;
   const OrientedBox2 truck{{40, -1.6}, 12, 2.5, 0};
-  for (int tick = 0; tick < 5 * 200; ++tick) {
+  for (int tick = 0; tick < 5 * 300; ++tick) {  // 30 s: with the 8 s horizon it waits ~9 s for the car
     const Time now = Time::from_ms(20 * tick);
     const Eigen::Vector2d car(140 - 8.0 * now.seconds(), 1.6);
     if (tick % 5 == 0) {
@@ -45,7 +43,6 @@ OvertakeRun run_overtake(bool avoid, double target_mps = 8.0) {
     run.min_truck_gap = std::min(run.min_truck_gap, box_distance({st.pose.position(), 4.5, 1.8, st.pose.heading_rad}, truck));
     run.max_y = std::max(run.max_y, st.pose.y_m);
   }
-  run.record = agent.record();
   return run;
 }
 
@@ -55,8 +52,6 @@ TEST(Agent, OvertakesParkedTruckWithoutTouchingIt) {
   EXPECT_GT(r.max_y, 0.85);                                    // went into the oncoming lane
   EXPECT_GT(r.commands.back().pose.x_m, 70.0);                  // and past the truck
   EXPECT_NEAR(r.commands.back().pose.y_m, -1.6, 0.4);           // back in its lane
-  ASSERT_TRUE(r.record.first_aware_own.has_value());
-  EXPECT_EQ(*r.record.first_aware_own, Time{});
 }
 
 TEST(Agent, SameInputsSameTrajectories) {
@@ -65,7 +60,6 @@ TEST(Agent, SameInputsSameTrajectories) {
   ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
   EXPECT_EQ(a.trajectories, b.trajectories);
   EXPECT_EQ(a.commands, b.commands);
-  EXPECT_EQ(a.record, b.record);
 }
 
 TEST(Agent, AvoidFalseIgnoresObjects) {

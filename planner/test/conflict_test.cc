@@ -12,7 +12,9 @@ using testing::make_track;
 using testing::two_lane_road;
 
 TEST(Conflict, ConstantVelocityPredictionAndWindows) {
-  ConflictParams p;
+  ConflictParams p;  // the windows below are worked out for a 5 s horizon and no extra time margin
+  p.horizon_s = 5.0;
+  p.time_margin_s = 0.0;
   const Time now = Time::from_seconds(1);
   const auto o = predict_track(make_track(1, {0, 0}, 4, 2, 0, {5, 0}, now), now, p);
   ASSERT_EQ(o.boxes.size(), 51u);  // 5 s in 0.1 s steps, both ends
@@ -114,7 +116,6 @@ TEST_P(CrossingObject, StopsBeforeConflictPointAndGoesOn) {
   AgentParams ap;
   ap.planner.speed.target_speed_mps = 10.0;
   auto agent = *Agent::create(net, {"E0_0"}, init, ap);
-  agent.set_collider(VehicleId{7});
 
   const double cross_x = 60.0, v_obj = 3.0, y0 = -25.0;
   const double ego_len = 4.5, obj_w = 1.8;
@@ -166,23 +167,6 @@ TEST_P(CrossingObject, StopsBeforeConflictPointAndGoesOn) {
   // Moving on only once the windows no longer overlap: never closer than the conflict margin (less 0.3 m).
   EXPECT_GE(min_gap, ap.planner.conflict.margin_m - 0.3) << c.name;
   EXPECT_GT(agent.state().pose.x_m, 100.0) << c.name << ": did not go on";
-  // Bookkeeping: aware from the first tick via the right source; the last brake moment precedes the stop.
-  const auto& rec = agent.record();
-  if (c.source == Source::kOwnTrack) {
-    ASSERT_TRUE(rec.first_aware_own.has_value());
-    EXPECT_FALSE(rec.first_aware_shared.has_value());
-  } else if (c.source == Source::kSharedTrack) {
-    ASSERT_TRUE(rec.first_aware_shared.has_value());
-    EXPECT_FALSE(rec.first_aware_own.has_value());
-  }
-  agent.set_last_brake_time(Time::from_seconds(3.0));
-  ASSERT_TRUE(agent.record().last_brake_time.has_value());
-  if (rec.first_aware()) {
-    EXPECT_EQ(*rec.first_aware(), Time{});
-    EXPECT_NEAR(*rec.reaction_time_s(), 3.0, 1e-12);
-    agent.set_last_brake_time(Time::from_seconds(-1.0));  // the deadline passed before awareness
-    EXPECT_EQ(*rec.reaction_time_s(), 0.0);
-  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sources, CrossingObject,

@@ -54,6 +54,7 @@ TEST(DrivableGrid, ParseErrorsNameTheValue) {
 TEST(DrivableGrid, ObstaclesDilatedByHalfWidthMarginAndAge) {
   DrivableGrid g = road_grid();
   ObstacleParams p;  // blocked: half width 0.9 m; margin zone 0.5 m beyond
+  p.clearance_m = 0.0;  // the figures below are for no extra clearance (the run's 0.3 m is tested after)
   const Time now = Time::from_seconds(10);
   // Parked truck 10 x 2.5 m centred at (50, -1.6).
   g.block_tracks({make_track(1, {50, -1.6}, 10, 2.5, 0, {0, 0}, now)}, now, p);
@@ -82,6 +83,11 @@ TEST(DrivableGrid, ObstaclesDilatedByHalfWidthMarginAndAge) {
     EXPECT_EQ(g.blocked(g.cell_of({53.75, -1.75})), shared);
     EXPECT_TRUE(g.blocked(g.cell_of({52.75, -1.75})));
   }
+  // The run's default 0.3 m clearance: the truck's blocked side reaches y = 0.55 + 0.3 = 0.85.
+  g.clear_obstacles();
+  g.block_tracks({make_track(1, {50, -1.6}, 10, 2.5, 0, {0, 0}, now)}, now, ObstacleParams{});
+  EXPECT_TRUE(g.blocked(g.cell_of({50.25, 0.75})));
+  EXPECT_FALSE(g.blocked(g.cell_of({50.25, 1.25})));
 }
 
 TEST(RouteField, ProgressAndOffset) {

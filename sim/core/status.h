@@ -53,6 +53,7 @@ inline Status ok_status() { return Ok{}; }
 // of `expr` when it failed.
 //   AC_TRY(store.write_run(...));                 // a Status or an Expected whose value is not needed
 //   AC_ASSIGN_OR_RETURN(auto net, read_network());  // declares `net` from an Expected's value
+// AC_ASSIGN_OR_RETURN expands to several statements: under an `if`, put it in braces.
 #define AC_CONCAT_INNER(a, b) a##b
 #define AC_CONCAT(a, b) AC_CONCAT_INNER(a, b)
 #define AC_TRY(expr)                                        \

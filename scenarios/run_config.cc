@@ -1,0 +1,125 @@
+#include "scenarios/run_config.h"
+
+#include "scenarios/params.h"
+
+namespace autocast::scenarios {
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::kNone: return "none";
+    case Mode::kSingle: return "single";
+    case Mode::kAutocast: return "autocast";
+    case Mode::kOracle: return "oracle";
+  }
+  return "?";
+}
+
+namespace {
+
+// The schema's choices are checked before this runs, so a string here is one of them.
+Mode parse_mode(const std::string& s) {
+  if (s == "single") return Mode::kSingle;
+  if (s == "autocast") return Mode::kAutocast;
+  if (s == "oracle") return Mode::kOracle;
+  AC_CHECK_MSG(s == "none", "mode " + s);
+  return Mode::kNone;
+}
+
+RsuPlacement parse_rsu(const std::string& s) {
+  if (s == "junction") return RsuPlacement::kJunction;
+  if (s == "cluster_head") return RsuPlacement::kClusterHead;
+  AC_CHECK_MSG(s == "auto", "rsu " + s);
+  return RsuPlacement::kAuto;
+}
+
+radio::LinkStateSource parse_link_state(const std::string& s) {
+  if (s == "geometry") return radio::LinkStateSource::kGeometry;
+  if (s == "probability") return radio::LinkStateSource::kProbability;
+  AC_CHECK_MSG(s == "los", "radio.link_state " + s);
+  return radio::LinkStateSource::kAlwaysLos;
+}
+
+}  // namespace
+
+Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
+  RunConfig c;
+  c.mode = parse_mode(p.get_string("mode"));
+
+  c.run.seed = static_cast<std::uint64_t>(p.get_int("seed"));
+  c.run.timeout = Time::from_seconds(p.get_double("timeout_s"));
+  c.run.traffic_step = Time::from_ms(p.get_int("step_ms"));
+  c.run.decision_interval = Time::from_ms(p.get_int("interval_ms"));
+  if (c.run.decision_interval.ns % c.run.traffic_step.ns != 0)
+    return Error{where + ": step_ms = " + std::to_string(p.get_int("step_ms")) + ": expected a divisor of " +
+                 std::to_string(p.get_int("interval_ms")) + " (interval_ms)"};
+
+  c.actors.collider_speed_kmh = p.get_double("collider_speed_kmh");
+  c.actors.ego_speed_kmh = p.get_double("ego_speed_kmh");
+  c.actors.delta_s = p.get_double("delta_s");
+  c.actors.ego_lead_s = p.get_double("ego_lead_s");
+  c.actors.overtake_clearance_m = p.get_double("overtake.clearance_m");
+  c.actors.overtake_ramp_s = p.get_double("overtake.ramp_s");
+  c.actors.overtake_min_ramp_m = p.get_double("overtake.min_ramp_m");
+
+  c.outcome.near_miss_m = p.get_double("near_miss_m");
+  c.outcome.deadlock_s = p.get_double("deadlock_s");
+  c.outcome.settle_after_crash_s = p.get_double("outcome.settle_after_crash_s");
+  c.outcome.clear_past_conflict_m = p.get_double("outcome.clear_past_conflict_m");
+  c.outcome.route_end_margin_m = p.get_double("outcome.route_end_margin_m");
+
+  c.background.enabled = p.get_bool("background");
+  c.background.veh_per_h = p.get_double("background_veh_per_h");
+  c.background.min_gap_m = p.get_double("background_min_gap_m");
+
+  PerceptionConfig& pc = c.perception;
+  pc.lidar_model = p.get_string("lidar.model");
+  pc.azimuth_deg = p.get_double("lidar.azimuth_deg");
+  pc.range_m = p.get_double("lidar.range_m");
+  pc.mount_m = p.get_double("lidar.mount_m");
+  pc.rotation_hz = p.get_double("lidar.rotation_hz");
+  pc.range_noise_m = p.get_double("lidar.noise_m");
+  pc.dropout = p.get_double("lidar.dropout");
+  pc.phase = p.get_string("lidar.phase") == "random" ? LidarPhase::kRandom : LidarPhase::kAligned;
+  pc.cell_m = p.get_double("perception.cell_m");
+  pc.drivable_cell_m = p.get_double("perception.drivable_cell_m");
+  pc.drivable_margin_m = p.get_double("perception.drivable_margin_m");
+  pc.steady_min_hits = static_cast<int>(p.get_int("perception.steady_min_hits"));
+  pc.steady_sigma_ratio = p.get_double("perception.steady_sigma_ratio");
+  pc.steady_covered_ratio = p.get_double("perception.steady_covered_ratio");
+
+  CooperationConfig& co = c.cooperation;
+  co.relevance_horizon_s = p.get_double("relevance_horizon_s");
+  co.relevance_slack_s = p.get_double("relevance_slack_s");
+  co.parked_trajectory_s = p.get_double("cooperation.parked_trajectory_s");
+  co.inbox_lifetime = Time::from_seconds(p.get_double("fusion.inbox_lifetime_s"));
+  co.duplicate_gate_m = p.get_double("fusion.duplicate_gate_m");
+  AC_ASSIGN_OR_RETURN(co.scheduler, scheduler::parse_algorithm(p.get_string("scheduler")));
+  co.rsu = parse_rsu(p.get_string("rsu"));
+  co.rsu_height_m = p.get_double("rsu.height_m");
+  co.rsu_max_offset_m = p.get_double("rsu.max_offset_m");
+
+  RadioConfig& r = c.radio;
+  r.rate_bps = p.get_double("radio.rate_mbps") * 1e6;
+  r.frames = static_cast<int>(p.get_int("radio.frames"));
+  r.tx_power_dbm = p.get_double("radio.tx_power_dbm");
+  r.bandwidth_hz = p.get_double("radio.bandwidth_mhz") * 1e6;
+  AC_ASSIGN_OR_RETURN(r.pathloss, radio::parse_pathloss_model(p.get_string("radio.pathloss")));
+  r.link_state = parse_link_state(p.get_string("radio.link_state"));
+  r.shadowing = p.get_bool("radio.shadowing");
+  r.fading = p.get_bool("radio.fading");
+  AC_ASSIGN_OR_RETURN(r.mac, radio::parse_mac_kind(p.get_string("radio.mac")));
+  r.mcs = static_cast<int>(p.get_int("radio.mcs"));
+  r.domain_radius_m = p.get_double("radio.domain_radius_m");
+  r.guard_speed_mps = p.get_double("radio.guard_speed_mps");
+
+  PlannerConfig& pl = c.planner;
+  pl.moving_speed_mps = p.get_double("planner.moving_speed_mps");
+  pl.clearance_m = p.get_double("planner.clearance_m");
+  pl.time_margin_s = p.get_double("planner.time_margin_s");
+  pl.conflict_hold_s = p.get_double("planner.conflict_hold_s");
+  pl.max_brake_mps2 = p.get_double("planner.max_brake_mps2");
+  pl.use_trajectories = p.get_bool("planner.use_trajectories");
+  return c;
+}
+
+}  // namespace autocast::scenarios

@@ -1,0 +1,145 @@
+// The typed configuration of one run: every parameter of scenarios/params.h, resolved and validated,
+// as sub-structs per concern. The rest of the code reads these fields, never a string key; the
+// parameter's key, unit, range and one-line doc are in the schema (param_schema), which `autocast
+// scenarios` lists and every stored run's params_json holds in full.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "radio_models/mac_kind.h"
+#include "radio_models/medium.h"
+#include "radio_models/pathloss.h"
+#include "scheduler/algorithms.h"
+#include "sim/core/status.h"
+#include "sim/core/time.h"
+
+namespace autocast::scenarios {
+
+class Params;
+
+enum class Mode { kNone, kSingle, kAutocast, kOracle };
+const char* mode_name(Mode m);  // "none", "single", "autocast", "oracle"
+
+// Where the AutoCast scheduler runs.
+enum class RsuPlacement { kAuto, kJunction, kClusterHead };
+
+// When each vehicle's LiDAR completes its frames.
+enum class LidarPhase {
+  kAligned,  // every sensor at t = 0, T, 2T, ... (the chapter's synchronised set-up)
+  kRandom,   // each sensor offset by a uniform draw in [0, T) from (seed, "lidar.phase", vehicle)
+};
+
+struct RunTiming {
+  std::uint64_t seed = 1;
+  Time timeout{Time::from_seconds(40.0)};
+  Time traffic_step{Time::from_ms(20)};
+  Time decision_interval{Time::from_ms(100)};  // AutoCast T_d: control plane, schedule, data plane, planning
+  bool operator==(const RunTiming&) const = default;
+};
+
+// The scenario's timing (start positions follow from it, sim/actor_plan.cc).
+struct ActorTiming {
+  double collider_speed_kmh = 30.0;
+  double ego_speed_kmh = 20.0;
+  double delta_s = 0.0;
+  double ego_lead_s = 8.0;
+  double overtake_clearance_m = 2.0;   // gap kept to the parked vehicle at the ends of the pass
+  double overtake_ramp_s = 1.2;        // duration of each lane change of the pass
+  double overtake_min_ramp_m = 12.0;
+  bool operator==(const ActorTiming&) const = default;
+};
+
+struct OutcomeConfig {
+  double near_miss_m = 2.0;
+  double deadlock_s = 5.0;
+  double settle_after_crash_s = 1.0;   // the run goes on this long after a crash, then stops
+  double clear_past_conflict_m = 20.0; // both this far past the conflict point: nothing more can happen
+  double route_end_margin_m = 1.0;     // a driven actor this close to its route's end has arrived
+  bool operator==(const OutcomeConfig&) const = default;
+};
+
+struct BackgroundConfig {
+  bool enabled = false;
+  double veh_per_h = 600.0;
+  double min_gap_m = 2.0;              // SUMO minGap of the background vType
+  bool operator==(const BackgroundConfig&) const = default;
+};
+
+struct PerceptionConfig {
+  std::string lidar_model = "HDL-64E";
+  double azimuth_deg = 0.4;
+  double range_m = 100.0;
+  double mount_m = 0.5;
+  double rotation_hz = 10.0;
+  double range_noise_m = 0.02;
+  double dropout = 0.0;
+  LidarPhase phase = LidarPhase::kAligned;
+  double cell_m = 0.4;                 // BEV occupancy cell
+  double drivable_cell_m = 0.25;       // drivable-map raster
+  double drivable_margin_m = 0.5;      // lanes widened by this on both sides (kerbs)
+  // A track's velocity counts after this many frames, when known to steady_sigma_ratio of its
+  // magnitude and the track has covered steady_covered_ratio of the distance it implies.
+  int steady_min_hits = 4;
+  double steady_sigma_ratio = 0.5;
+  double steady_covered_ratio = 0.5;
+  bool operator==(const PerceptionConfig&) const = default;
+};
+
+struct CooperationConfig {
+  double relevance_horizon_s = 8.0;
+  double relevance_slack_s = 3.0;       // timing slack of r(i,k),j
+  double parked_trajectory_s = 5.0;     // a parked vehicle broadcasts its pose held this long
+  Time inbox_lifetime{Time::from_ms(1500)};  // a received object is dropped when older
+  double duplicate_gate_m = 1.5;        // fusion: a received object this close to an own track is it
+  scheduler::Algorithm scheduler = scheduler::Algorithm::kGreedy;
+  RsuPlacement rsu = RsuPlacement::kAuto;
+  double rsu_height_m = 5.0;            // RSU antenna height
+  double rsu_max_offset_m = 60.0;       // a junction farther from the conflict point has no RSU
+  bool operator==(const CooperationConfig&) const = default;
+};
+
+struct RadioConfig {
+  double rate_bps = 7.2e6;
+  int frames = 4;
+  double tx_power_dbm = 23.0;
+  double bandwidth_hz = 10e6;           // noise bandwidth of the control-plane link budget
+  radio::PathLossModel pathloss = radio::PathLossModel::kTr37885Urban;
+  radio::LinkStateSource link_state = radio::LinkStateSource::kGeometry;
+  bool shadowing = true;
+  bool fading = false;
+  radio::MacKind mac = radio::MacKind::kTdma;
+  int mcs = 7;
+  double domain_radius_m = 150.0;
+  double guard_speed_mps = 17.9;        // speed limit for the domain's guard band (40 mph)
+  bool operator==(const RadioConfig&) const = default;
+};
+
+struct PlannerConfig {
+  double moving_speed_mps = 2.5;        // slower objects are static obstacles
+  double clearance_m = 0.3;             // hard clearance beyond half the body width
+  double time_margin_s = 1.0;           // yield unless first by this much
+  double conflict_hold_s = 1.0;         // a vanished conflict is held this long
+  double max_brake_mps2 = 6.0;          // braking limit (controller and reaction time)
+  bool use_trajectories = false;        // also yield to heard trajectories (cooperative awareness)
+  bool operator==(const PlannerConfig&) const = default;
+};
+
+struct RunConfig {
+  Mode mode = Mode::kNone;
+  RunTiming run;
+  ActorTiming actors;
+  OutcomeConfig outcome;
+  BackgroundConfig background;
+  PerceptionConfig perception;
+  CooperationConfig cooperation;
+  RadioConfig radio;
+  PlannerConfig planner;
+  bool operator==(const RunConfig&) const = default;
+};
+
+// The typed view of validated parameters. Cross-field checks (the traffic step divides the decision
+// interval) fail with a message naming the keys.
+Expected<RunConfig> resolve_config(const Params& params, const std::string& where = "--set");
+
+}  // namespace autocast::scenarios

@@ -1,0 +1,67 @@
+#include "sim/control_plane.h"
+
+namespace autocast::sim {
+
+Trajectory intended_trajectory(const FleetVehicle& v, const Trajectory* nominal, Time now, const ControlPlaneConfig& config) {
+  if (nominal && !nominal->empty()) return *nominal;
+  Trajectory t;
+  const Pose2 p = v.state.pose;
+  if (!v.background() || v.state.speed_mps <= 0.0) {
+    t.waypoints = {{p, now, 0.0}, {p, now + Time::from_seconds(config.parked_trajectory_s), 0.0}};
+    return t;
+  }
+  const double horizon_s = config.relevance.horizon_s;
+  const Eigen::Vector2d ahead = p.position() + v.state.speed_mps * horizon_s * p.forward();
+  t.waypoints = {{p, now, v.state.speed_mps},
+                 {{ahead.x(), ahead.y(), p.heading_rad}, now + Time::from_seconds(horizon_s), v.state.speed_mps}};
+  return t;
+}
+
+void exchange_trajectories(Fleet& fleet, const std::vector<Trajectory>& broadcast, const LinkChance& chance, RngStream& rng) {
+  auto& vs = fleet.vehicles();
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    if (!vs[i].present) continue;
+    for (std::size_t j = 0; j < vs.size(); ++j) {
+      if (i == j || !vs[j].present) continue;
+      if (rng.bernoulli(chance(SensorSlot{static_cast<int>(j)}, SensorSlot{static_cast<int>(i)}))) vs[i].heard[j] = broadcast[j];
+    }
+  }
+}
+
+std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time now, const ControlPlaneConfig& config) {
+  const auto& vs = fleet.vehicles();
+  const FleetVehicle& vi = fleet[i];
+  const std::vector<perception::KnownBox> known =
+      perception::known_boxes(vi.tracks, vi.state, vi.sensor_pose.translation().head<2>());
+  std::vector<ObjectMapEntry> map;
+  for (std::size_t k = 0; k < vi.tracks.size(); ++k) {
+    const perception::Track& tr = vi.tracks[k];
+    ObjectMapEntry e{tr.id.value, tr.payload_bytes, {}};
+    for (std::size_t j = 0; j < vs.size(); ++j) {
+      if (static_cast<int>(j) == i.value || !vi.heard[j]) continue;
+      if (tr.truth_vehicle == vs[j].id) continue;  // j itself: it needs no picture of itself
+      const Trajectory& tj = *vi.heard[j];
+      const perception::ViewerSensor viewer{tj.at(now).position(), vs[j].sensor_pose.translation().z(), config.lidar_range_m};
+      const bool v = perception::visible(known, k, viewer, perception::VisibilityConfig::extended());
+      const auto r = perception::relevance(tj, vs[j].state.length_m, vs[j].state.width_m, tr, now, config.relevance);
+      const double y = (v ? 0.0 : 1.0) * (r.can_collide ? 1.0 : 0.0);
+      if (y > 0) e.rewards.emplace_back(SensorSlot{static_cast<int>(j)}, y);
+    }
+    map.push_back(std::move(e));
+  }
+  return map;
+}
+
+std::vector<ControlMessage> control_plane(Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now,
+                                          const ControlPlaneConfig& config, const LinkChance& chance, RngStream& rng) {
+  exchange_trajectories(fleet, broadcast, chance, rng);
+  std::vector<ControlMessage> out;
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const SensorSlot slot{static_cast<int>(i)};
+    if (!fleet[slot].present) continue;
+    out.push_back({slot, broadcast[i], object_map(fleet, slot, now, config)});
+  }
+  return out;
+}
+
+}  // namespace autocast::sim

@@ -1,0 +1,102 @@
+// The fleet stage: which vehicles are equipped (LiDAR + V2X radio) and the slots they hold. The
+// scenario actors take the first slots for the whole run; a background vehicle takes a slot when it
+// is first seen at a decision interval and frees it when it has left (the lowest free slot is reused
+// first, so the same run gives the same slots). Radio nodes: actor slots 0..A-1, the RSU at A,
+// background slot s at s + 1. Each vehicle's state here is owned by the run loop and read by the
+// other stages; no stage reaches into another's.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "perception/fusion.h"
+#include "perception/lidar.h"
+#include "perception/tracking.h"
+#include "sim/core/ids.h"
+#include "sim/core/status.h"
+#include "sim/core/trajectory.h"
+#include "sim/core/world.h"
+
+namespace autocast::sim {
+
+struct SlotTag {};
+struct NodeTag {};
+using SensorSlot = StrongId<SlotTag>;  // index into Fleet::vehicles()
+using RadioNode = StrongId<NodeTag>;   // index of a node in the radio medium
+
+// Where and when each live track was first seen (track id), for the steady-velocity filter.
+using FirstSeen = std::map<int, std::pair<Time, Eigen::Vector2d>>;
+
+struct FleetVehicle {
+  VehicleId id;
+  std::string name;
+  std::optional<std::size_t> actor;  // index into ScenarioPlan::actors; empty for background vehicles
+  bool present = false;              // in the world at the latest decision interval
+  perception::Lidar lidar;
+  // Sensing (sim/sensing.h).
+  perception::TrackerState tracker;
+  FirstSeen first_seen;
+  std::vector<perception::Track> tracks;
+  perception::PointCloud cloud;
+  Eigen::Isometry3d sensor_pose = Eigen::Isometry3d::Identity();  // at the latest frame
+  Time captured{-1};                                              // time of the latest frame
+  Time phase{};                                                   // frames at phase + n * period
+  VehicleState state;                                             // at the latest decision interval
+  // Control plane: the last trajectory heard from each other slot.
+  std::vector<std::optional<Trajectory>> heard;
+  // Data plane: received objects keyed by (sender slot, sender's track id).
+  std::map<std::pair<int, int>, perception::SharedObject> inbox;
+
+  bool background() const { return !actor.has_value(); }
+};
+
+// Slots that changed at an update, for the radio medium's per-node state.
+struct FleetChanges {
+  std::vector<SensorSlot> released;  // left: whoever kept what it sent forgets it
+  std::vector<SensorSlot> reused;    // now a different vehicle: forget its links' state
+  int nodes = 0;                   // the medium must have this many nodes
+};
+
+class Fleet {
+ public:
+  Fleet(perception::LidarConfig lidar, std::uint64_t seed, Time frame_period, bool random_phase);
+
+  // A scenario actor, before any background vehicle. Its vehicle id is its index.
+  Status add_actor(std::size_t actor, const std::string& name);
+  // Background vehicles that entered get a slot, those that left lose theirs (and everybody forgets
+  // what they sent and heard), in vehicle-id order; then every present vehicle's state is `world`'s.
+  Expected<FleetChanges> update(const WorldSnapshot& world);
+
+  std::size_t size() const { return vehicles_.size(); }
+  std::size_t actor_slots() const { return actor_slots_; }
+  FleetVehicle& operator[](SensorSlot s) { return vehicles_.at(static_cast<std::size_t>(s.value)); }
+  const FleetVehicle& operator[](SensorSlot s) const { return vehicles_.at(static_cast<std::size_t>(s.value)); }
+  std::vector<FleetVehicle>& vehicles() { return vehicles_; }
+  const std::vector<FleetVehicle>& vehicles() const { return vehicles_; }
+  std::optional<SensorSlot> slot_of_actor(std::size_t actor) const;
+
+  RadioNode rsu_node() const { return RadioNode{static_cast<int>(actor_slots_)}; }
+  RadioNode node_of(SensorSlot s) const;
+  std::optional<SensorSlot> slot_of(RadioNode n) const;  // empty for the RSU
+  int node_count() const { return static_cast<int>(vehicles_.size()) + 1; }
+
+ private:
+  Expected<FleetVehicle> equip(VehicleId id, const std::string& name, std::optional<std::size_t> actor) const;
+  void release(std::size_t slot);
+
+  perception::LidarConfig lidar_;
+  std::uint64_t seed_;
+  Time frame_period_;
+  bool random_phase_;
+  std::vector<FleetVehicle> vehicles_;
+  std::size_t actor_slots_ = 0;
+  std::map<int, std::size_t> background_slot_;  // vehicle id -> slot
+  std::vector<std::size_t> free_slots_;         // ascending
+};
+
+}  // namespace autocast::sim
