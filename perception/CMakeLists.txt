@@ -1,4 +1,4 @@
-# Perception: Embree LiDAR scene, object extraction, tracking, visibility/relevance, fusion, BEV images.
+# Perception: Embree LiDAR scene, object extraction, tracking, visibility/relevance, fusion.
 add_library(autocast_perception
   scene.cc
   lidar.cc
@@ -7,17 +7,15 @@ add_library(autocast_perception
   spatial.cc
   fusion.cc
   truth.cc
-  render.cc
-  bev_canvas.cc
   visible_area.cc
   synthetic.cc)
 target_link_libraries(autocast_perception
   PUBLIC autocast_core Threads::Threads
-  PRIVATE embree opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+  PRIVATE embree opencv_core opencv_imgproc)
 target_include_directories(autocast_perception PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 autocast_test(autocast_perception_tests
   SOURCES test/scene_test.cc test/lidar_test.cc test/objects_test.cc test/tracking_test.cc
-          test/spatial_test.cc test/fusion_test.cc test/bev_canvas_test.cc
+          test/spatial_test.cc test/fusion_test.cc test/visible_area_test.cc
   LIBS autocast_perception
   LABELS unit)

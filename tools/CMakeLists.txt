@@ -1,3 +1,5 @@
+add_subdirectory(render)
+
 # The `autocast` CLI: one cmd_*.cc per subcommand group, registered in main.cc.
 add_executable(autocast
   main.cc
@@ -9,6 +11,7 @@ add_executable(autocast
   cmd_sweep.cc
   cmd_render.cc)
 target_link_libraries(autocast PRIVATE
+  autocast_render
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
   autocast_scheduler autocast_results autocast_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -33,7 +36,7 @@ target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FIL
 add_dependencies(autocast_cli_tests autocast)
 
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
-  LIBS autocast_perception autocast_results nlohmann_json::nlohmann_json LABELS sumo)
+  LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)
 target_compile_definitions(autocast_render_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")
 add_dependencies(autocast_render_tests autocast)
 

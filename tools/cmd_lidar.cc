@@ -12,7 +12,7 @@
 
 #include "perception/lidar.h"
 #include "perception/objects.h"
-#include "perception/render.h"
+#include "tools/render/render.h"
 #include "perception/scene.h"
 #include "perception/synthetic.h"
 #include "perception/truth.h"

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "perception/bev_canvas.h"
+#include "tools/render/bev_canvas.h"
 #include "results/params.h"
 #include "results/store.h"
 #include "scenarios/scenario.h"

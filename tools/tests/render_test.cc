@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "perception/bev_canvas.h"
+#include "tools/render/bev_canvas.h"
 #include "results/store.h"
 #include "tools/tests/cli_runner.h"
 

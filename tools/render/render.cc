@@ -1,4 +1,4 @@
-#include "perception/render.h"
+#include "tools/render/render.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>

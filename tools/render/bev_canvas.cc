@@ -1,4 +1,4 @@
-#include "perception/bev_canvas.h"
+#include "tools/render/bev_canvas.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
