@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(AUTOCAST_WERROR "Treat warnings as errors (on in CI)" OFF)
-option(AUTOCAST_SCHEDULER_RADIO_ONLY "Build only core, radio_models and scheduler (no SUMO/Embree/OpenCV)" OFF)
+option(AUTOCAST_SCHEDULER_RADIO_ONLY "Build only core, radio_models, scheduler and tools/studies (no SUMO/Embree/OpenCV)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(AUTOCAST_WERROR)
@@ -35,6 +35,7 @@ endfunction()
 add_subdirectory(sim/core)
 add_subdirectory(radio_models)
 add_subdirectory(scheduler)
+add_subdirectory(tools/studies)  # CLI studies on radio + scheduler only: built in radio-only mode too
 if(NOT AUTOCAST_SCHEDULER_RADIO_ONLY)
   find_package(embree 3 REQUIRED)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)

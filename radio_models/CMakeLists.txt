@@ -12,11 +12,10 @@ add_library(autocast_radio
   csma_mac.cc
   sps_mac.cc
   sps_bulk.cc
-  metrics.cc
-  highway_study.cc)
+  metrics.cc)
 target_link_libraries(autocast_radio PUBLIC autocast_core)
 
 autocast_test(autocast_radio_tests
-  SOURCES test/pathloss_test.cc test/shadowing_test.cc test/per_phy_test.cc test/mac_test.cc test/sps_bulk_test.cc test/study_test.cc
+  SOURCES test/pathloss_test.cc test/shadowing_test.cc test/per_phy_test.cc test/mac_test.cc test/sps_bulk_test.cc
   LIBS autocast_radio
   LABELS unit)

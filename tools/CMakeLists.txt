@@ -11,7 +11,7 @@ add_executable(autocast
   cmd_sweep.cc
   cmd_render.cc)
 target_link_libraries(autocast PRIVATE
-  autocast_render
+  autocast_render autocast_studies
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
   autocast_scheduler autocast_results autocast_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -25,7 +25,7 @@ foreach(src ${AUTOCAST_BENCH_SOURCES})
   add_executable(bench_${name} ${src})
   set_target_properties(bench_${name} PROPERTIES OUTPUT_NAME ${name} RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
   target_link_libraries(bench_${name} PRIVATE
-    autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
+    autocast_studies autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
     autocast_scheduler autocast_results autocast_core benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_${name} PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -1,5 +1,5 @@
 // `autocast bench-scheduler`: the scheduler comparison of §4.4.4 (Fig. 4.14-4.16) on generated
-// intersection instances (scheduler/generator.h). Prints a table (or JSON lines), and with --png
+// intersection instances (tools/studies/generator.h). Prints a table (or JSON lines), and with --png
 // writes the rows, the Fig. 4.16 latency data and the figures (tools/plots/scheduler.py).
 #include <cstdio>
 #include <cstdlib>
@@ -11,7 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "scheduler/sweep.h"
+#include "tools/studies/sweep.h"
 #include "tools/commands.h"
 
 namespace autocast::tools {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "radio_models/highway_study.h"
+#include "tools/studies/highway_study.h"
 #include "radio_models/pathloss.h"
 #include "results/channel_log.h"
 #include "sim/core/rng.h"

@@ -1,5 +1,5 @@
 // Google Benchmark of the AutoCast schedulers (scheduler/algorithms.h) on generated intersection
-// instances (scheduler/generator.h, default config): greedy at 5-200 vehicles (targets: <= 1 ms at
+// instances (tools/studies/generator.h, default config): greedy at 5-200 vehicles (targets: <= 1 ms at
 // 40, <= 10 ms at 200 on one core), FPTAS and the exact per-frame knapsack up to 100, the MDP
 // optimum where it applies, agnostic round-robin. Counters: expected reward and objects sent.
 #include <cstdlib>
@@ -8,7 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include "scheduler/algorithms.h"
-#include "scheduler/generator.h"
+#include "tools/studies/generator.h"
 
 namespace {
 

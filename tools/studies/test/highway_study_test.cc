@@ -2,8 +2,8 @@
 // has the expected PRR shape for each MAC.
 #include <gtest/gtest.h>
 
-#include "radio_models/highway_study.h"
 #include "radio_models/metrics.h"
+#include "tools/studies/highway_study.h"
 
 namespace autocast::radio {
 namespace {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "scheduler/algorithms.h"
-#include "scheduler/generator.h"
+#include "tools/studies/generator.h"
 
 namespace autocast::scheduler {
 

@@ -1,4 +1,4 @@
-#include "scheduler/generator.h"
+#include "tools/studies/generator.h"
 
 #include <gtest/gtest.h>
 

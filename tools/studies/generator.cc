@@ -1,4 +1,4 @@
-#include "scheduler/generator.h"
+#include "tools/studies/generator.h"
 
 #include <algorithm>
 #include <cerrno>

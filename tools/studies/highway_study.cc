@@ -1,4 +1,4 @@
-#include "radio_models/highway_study.h"
+#include "tools/studies/highway_study.h"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "scheduler/sweep.h"
+#include "tools/studies/sweep.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,14 @@
+# autocast_studies: parameter studies behind the CLI, not used by a simulation run: the highway channel
+# study (autocast channel), the intersection instance generator and the scheduler study
+# (autocast bench-scheduler). Core, radio and scheduler only (no SUMO / Embree / OpenCV / SQLite), so it
+# builds and tests with AUTOCAST_SCHEDULER_RADIO_ONLY=ON too.
+add_library(autocast_studies
+  highway_study.cc
+  generator.cc
+  sweep.cc)
+target_link_libraries(autocast_studies PUBLIC autocast_radio autocast_scheduler autocast_core)
+
+autocast_test(autocast_studies_tests
+  SOURCES test/highway_study_test.cc test/generator_test.cc test/sweep_test.cc
+  LIBS autocast_studies
+  LABELS unit)
