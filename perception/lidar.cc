@@ -56,8 +56,7 @@ Expected<BeamTable> beam_table(const LidarConfig& c) {
 }
 
 Expected<Lidar> Lidar::create(const LidarConfig& c, std::uint64_t run_seed, VehicleId vehicle) {
-  auto table = beam_table(c);
-  if (!table) return table.error();
+  AC_ASSIGN_OR_RETURN(BeamTable table, beam_table(c));
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(c.rotation_hz)) return Error{"lidar.rotation_hz: " + fmt(c.rotation_hz) + "; expected > 0"};
   if (c.azimuth_resolution_deg != 0 && !(positive(c.azimuth_resolution_deg) && c.azimuth_resolution_deg <= 360))
@@ -70,10 +69,10 @@ Expected<Lidar> Lidar::create(const LidarConfig& c, std::uint64_t run_seed, Vehi
     return Error{"lidar.range_noise_m: " + fmt(c.range_noise_m) + "; expected >= 0"};
   if (!(c.dropout >= 0 && c.dropout < 1)) return Error{"lidar.dropout: " + fmt(c.dropout) + "; expected in [0, 1)"};
   if (!std::isfinite(c.mount_above_roof_m + c.mount_forward_m)) return Error{"lidar.mount: non-finite offset"};
-  const double range = c.max_range_m > 0 ? c.max_range_m : table->max_range_m;
+  const double range = c.max_range_m > 0 ? c.max_range_m : table.max_range_m;
   if (range <= c.min_range_m)
     return Error{"lidar.max_range_m: " + fmt(range) + " is not above min_range_m " + fmt(c.min_range_m)};
-  return Lidar(c, std::move(*table), run_seed, vehicle);
+  return Lidar(c, std::move(table), run_seed, vehicle);
 }
 
 Lidar::Lidar(LidarConfig config, BeamTable table, std::uint64_t run_seed, VehicleId vehicle)

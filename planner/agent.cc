@@ -18,11 +18,9 @@ std::optional<double> AgentRecord::reaction_time_s() const {
 
 Expected<Agent> Agent::create(const RoadNetwork& net, const std::vector<std::string>& route_lanes,
                               const VehicleState& initial, const AgentParams& params) {
-  auto ref = ReferencePath::from_lanes(net, route_lanes);
-  if (!ref) return ref.error();
-  auto planner = Planner::create(net, std::move(*ref), params.planner);
-  if (!planner) return planner.error();
-  return Agent(std::move(*planner), initial, params);
+  AC_ASSIGN_OR_RETURN(ReferencePath ref, ReferencePath::from_lanes(net, route_lanes));
+  AC_ASSIGN_OR_RETURN(Planner planner, Planner::create(net, std::move(ref), params.planner));
+  return Agent(std::move(planner), initial, params);
 }
 
 Agent::Agent(Planner planner, const VehicleState& initial, const AgentParams& params)

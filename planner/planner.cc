@@ -11,9 +11,8 @@ Expected<Planner> Planner::create(const RoadNetwork& net, ReferencePath route, c
   Eigen::Vector2d lo = route.points().front(), hi = lo;
   for (const auto& p : route.points()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const Eigen::Vector2d m(params.grid_margin_m, params.grid_margin_m);
-  auto grid = DrivableGrid::from_network(net, lo - m, hi + m, params.cell_m);
-  if (!grid) return grid.error();
-  return Planner(std::move(*grid), std::move(route), params);
+  AC_ASSIGN_OR_RETURN(DrivableGrid grid, DrivableGrid::from_network(net, lo - m, hi + m, params.cell_m));
+  return Planner(std::move(grid), std::move(route), params);
 }
 
 Planner::Planner(DrivableGrid road, ReferencePath route, const PlannerParams& params)

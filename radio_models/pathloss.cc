@@ -144,7 +144,7 @@ double pathloss_db(PathLossModel model, LinkState state, double d_m, const PathL
 Expected<double> median_pathloss_db(PathLossModel model, LinkState state, double d_m, const PathLossParams& p) {
   if (!(d_m > 0.0) || !std::isfinite(d_m))
     return Error{"distance " + std::to_string(d_m) + " m must be a positive number"};
-  if (auto st = validate(p); !st) return st.error();
+  AC_TRY(validate(p));
   if (model == PathLossModel::kFreeSpace && state == LinkState::kNlos)
     return Error{"model freespace has no NLOS formula (use state los or nlosv)"};
   // Median of max(0, N(mu, sigma)) is mu for mu >= 0, so the median NLOSv loss adds the mean.

@@ -60,30 +60,29 @@ Status validate(const LteSidelinkConfig& c) {
   if (c.subchannel_size_prb <= c.pscch_prb || c.subchannel_size_prb > c.n_prb())
     return Error{"subchannel_size_prb = " + std::to_string(c.subchannel_size_prb) + " must exceed the PSCCH (" +
                  std::to_string(c.pscch_prb) + " PRB) and fit in " + std::to_string(c.n_prb()) + " PRB"};
-  if (auto it = lte_itbs(c.mcs); !it) return it.error();
+  AC_TRY(lte_itbs(c.mcs));
   return ok_status();
 }
 
 Expected<int> lte_subchannels_needed(int bytes, const LteSidelinkConfig& c) {
-  if (auto st = validate(c); !st) return st.error();
+  AC_TRY(validate(c));
   if (bytes <= 0) return Error{"packet size " + std::to_string(bytes) + " B must be > 0"};
   auto itbs = lte_itbs(c.mcs);
   for (int l = 1; l <= c.n_subchannels(); ++l) {
-    auto tbs = lte_tbs_bits(*itbs, l * c.subchannel_size_prb - c.pscch_prb);
-    if (!tbs) return tbs.error();
-    if (*tbs >= 8 * bytes) return l;
+    AC_ASSIGN_OR_RETURN(const int tbs, lte_tbs_bits(*itbs, l * c.subchannel_size_prb - c.pscch_prb));
+    if (tbs >= 8 * bytes) return l;
   }
   return Error{"packet of " + std::to_string(bytes) + " B does not fit in one subframe at LTE MCS " +
                std::to_string(c.mcs) + " with " + std::to_string(c.n_subchannels()) + " subchannels"};
 }
 
 Expected<double> lte_rate_bps(const LteSidelinkConfig& c, int n_subchannels) {
-  if (auto st = validate(c); !st) return st.error();
+  AC_TRY(validate(c));
   if (n_subchannels < 1 || n_subchannels > c.n_subchannels())
     return Error{"n_subchannels " + std::to_string(n_subchannels) + " out of range 1.." + std::to_string(c.n_subchannels())};
-  auto tbs = lte_tbs_bits(*lte_itbs(c.mcs), n_subchannels * c.subchannel_size_prb - c.pscch_prb);
-  if (!tbs) return tbs.error();
-  return *tbs * 1000.0;
+  AC_ASSIGN_OR_RETURN(const int tbs,
+                      lte_tbs_bits(*lte_itbs(c.mcs), n_subchannels * c.subchannel_size_prb - c.pscch_prb));
+  return tbs * 1000.0;
 }
 
 }  // namespace autocast::radio

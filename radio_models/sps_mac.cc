@@ -43,8 +43,7 @@ int draw_reselection_counter(const SpsParams& p, RngStream& rng) {
 }
 
 Expected<SpsParams> SpsMac::checked(SpsParams p) {
-  auto l = lte_subchannels_needed(p.packet_bytes, p.phy);
-  if (!l) return l.error();
+  AC_TRY(lte_subchannels_needed(p.packet_bytes, p.phy));
   if (p.rri_ms <= 0) return Error{"rri_ms = " + std::to_string(p.rri_ms) + " must be > 0"};
   if (p.t1_ms < 0 || p.t2_ms > p.rri_ms || p.t1_ms > p.t2_ms)
     return Error{"selection window [T1, T2] = [" + std::to_string(p.t1_ms) + ", " + std::to_string(p.t2_ms) +

@@ -93,10 +93,9 @@ Expected<Schedule> per_frame(const SchedulingProblem& problem, Schedule s, Choos
       if (w > 0.0) cand.push_back(Candidate{o, w, problem.objects[o].size_bytes});
     }
     if (cand.empty()) break;
-    Expected<std::vector<Candidate>> picked = choose(cand, cap);
-    if (!picked.ok()) return picked.error();
-    sort_by_density(problem, *picked);
-    for (const Candidate& c : *picked) {
+    AC_ASSIGN_OR_RETURN(std::vector<Candidate> picked, choose(cand, cap));
+    sort_by_density(problem, picked);
+    for (const Candidate& c : picked) {
       s.frames[n].push_back(ScheduledTx{problem.objects[c.object].owner, c.object});
       state.mark_sent(c.object);
     }
@@ -150,7 +149,7 @@ Expected<Algorithm> parse_algorithm(std::string_view name) {
 }
 
 Expected<Schedule> schedule_greedy(const SchedulingProblem& problem) {
-  if (Status st = problem.validate(); !st.ok()) return st.error();
+  AC_TRY(problem.validate());
   const auto t0 = Clock::now();
   Expected<Schedule> s = per_frame(problem, empty_schedule(problem, "greedy", "max_weight_H_over_s"),
                                    [&](std::vector<Candidate>& cand, std::int64_t cap) -> Expected<std::vector<Candidate>> {
@@ -173,7 +172,7 @@ std::int64_t fptas_cells_estimate(const SchedulingProblem& problem, double epsil
 }
 
 Expected<Schedule> schedule_fptas(const SchedulingProblem& problem, const FptasOptions& options) {
-  if (Status st = problem.validate(); !st.ok()) return st.error();
+  AC_TRY(problem.validate());
   if (!(options.epsilon > 0.0 && options.epsilon < 1.0)) {
     return Error{"fptas: epsilon = " + std::to_string(options.epsilon) + " (expected 0 < epsilon < 1)"};
   }
@@ -181,31 +180,29 @@ Expected<Schedule> schedule_fptas(const SchedulingProblem& problem, const FptasO
   Expected<Schedule> s = per_frame(problem, empty_schedule(problem, "fptas", "per_frame_knapsack_fptas"),
                                    [&](std::vector<Candidate>& cand, std::int64_t cap) -> Expected<std::vector<Candidate>> {
     const std::vector<KnapsackItem> items = to_items(cand);
-    Expected<std::vector<int>> idx = knapsack_fptas(items, cap, options.epsilon, options.max_cells);
-    if (!idx.ok()) return idx.error();
-    return select(cand, *idx);
+    AC_ASSIGN_OR_RETURN(const std::vector<int> idx, knapsack_fptas(items, cap, options.epsilon, options.max_cells));
+    return select(cand, idx);
   });
   if (s.ok()) s->compute_ms = ms_since(t0);
   return s;
 }
 
 Expected<Schedule> schedule_per_frame_knapsack(const SchedulingProblem& problem, std::int64_t max_cells) {
-  if (Status st = problem.validate(); !st.ok()) return st.error();
+  AC_TRY(problem.validate());
   const auto t0 = Clock::now();
   const char* method = problem.frames.size() == 1 ? "single_frame_knapsack" : "per_frame_knapsack";
   Expected<Schedule> s = per_frame(problem, empty_schedule(problem, "optimal", method),
                                    [&](std::vector<Candidate>& cand, std::int64_t cap) -> Expected<std::vector<Candidate>> {
     const std::vector<KnapsackItem> items = to_items(cand);
-    Expected<std::vector<int>> idx = knapsack_exact(items, cap, max_cells);
-    if (!idx.ok()) return idx.error();
-    return select(cand, *idx);
+    AC_ASSIGN_OR_RETURN(const std::vector<int> idx, knapsack_exact(items, cap, max_cells));
+    return select(cand, idx);
   });
   if (s.ok()) s->compute_ms = ms_since(t0);
   return s;
 }
 
 Expected<Schedule> schedule_optimal_mdp(const SchedulingProblem& problem, int max_items) {
-  if (Status st = problem.validate(); !st.ok()) return st.error();
+  AC_TRY(problem.validate());
   const std::vector<int> items = useful_objects(problem);
   const int k = static_cast<int>(items.size());
   if (k > max_items || k > 24) {
@@ -271,13 +268,13 @@ std::string_view optimal_method(const SchedulingProblem& problem, const OptimalO
 }
 
 Expected<Schedule> schedule_optimal(const SchedulingProblem& problem, const OptimalOptions& options) {
-  if (Status st = problem.validate(); !st.ok()) return st.error();
+  AC_TRY(problem.validate());
   if (optimal_method(problem, options) == "mdp_exact") return schedule_optimal_mdp(problem, options.max_mdp_items);
   return schedule_per_frame_knapsack(problem, options.max_knapsack_cells);
 }
 
 Expected<double> optimal_upper_bound(const SchedulingProblem& problem, std::int64_t max_cells) {
-  if (Status st = problem.validate(); !st.ok()) return st.error();
+  AC_TRY(problem.validate());
   std::int64_t total = 0;
   for (const Frame& f : problem.frames) total += f.capacity_bytes;
   std::vector<KnapsackItem> items;
@@ -290,7 +287,7 @@ Expected<double> optimal_upper_bound(const SchedulingProblem& problem, std::int6
 }
 
 Expected<Schedule> schedule_agnostic(const SchedulingProblem& problem, RngStream& rng) {
-  if (Status st = problem.validate(); !st.ok()) return st.error();
+  AC_TRY(problem.validate());
   const auto t0 = Clock::now();
   const int c = problem.num_vehicles();
   std::vector<std::vector<int>> own(static_cast<std::size_t>(c));

@@ -227,15 +227,14 @@ std::vector<std::string> generator_param_keys() {
 Status set_generator_param(IntersectionConfig& config, std::string_view key, std::string_view value) {
   for (const Param& p : kParams) {
     if (key != p.key) continue;
-    Expected<double> x = parse_set_number(key, value);
-    if (!x.ok()) return x.error();
+    AC_ASSIGN_OR_RETURN(const double x, parse_set_number(key, value));
     if (std::holds_alternative<int IntersectionConfig::*>(p.field)) {
-      if (*x != std::floor(*x) || std::abs(*x) > 1e9) {
+      if (x != std::floor(x) || std::abs(x) > 1e9) {
         return Error{"--set " + std::string(key) + "=" + std::string(value) + ": expected an integer"};
       }
-      config.*std::get<int IntersectionConfig::*>(p.field) = static_cast<int>(*x);
+      config.*std::get<int IntersectionConfig::*>(p.field) = static_cast<int>(x);
     } else {
-      config.*std::get<double IntersectionConfig::*>(p.field) = *x;
+      config.*std::get<double IntersectionConfig::*>(p.field) = x;
     }
     return validate(config);
   }
@@ -255,7 +254,7 @@ Status validate(const IntersectionConfig& c) {
                                {"points_ref_distance_m", c.points_ref_distance_m}, {"horizon_s", c.horizon_s},
                                {"conflict_distance_m", c.conflict_distance_m}, {"p_scale_m", c.p_scale_m},
                                {"bandwidth_mbps", c.bandwidth_mbps}, {"interval_ms", c.interval_ms}}) {
-    if (Status st = positive(key, v); !st.ok()) return st;
+    AC_TRY(positive(key, v));
   }
   if (c.lanes_per_direction < 1) return Error{"lanes_per_direction = " + std::to_string(c.lanes_per_direction) + " (expected >= 1)"};
   if (c.frames < 1) return Error{"frames = " + std::to_string(c.frames) + " (expected >= 1)"};

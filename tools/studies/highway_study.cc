@@ -56,33 +56,30 @@ struct Key {
 template <class T>
 Key dbl(T HighwayStudyConfig::*m, double lo, bool lo_open) {
   return {[m, lo, lo_open](HighwayStudyConfig& c, std::string_view k, std::string_view v) -> Status {
-            auto x = parse_double(k, v);
-            if (!x) return x.error();
-            if (lo_open ? !(*x > lo) : !(*x >= lo))
+            AC_ASSIGN_OR_RETURN(const double x, parse_double(k, v));
+            if (lo_open ? !(x > lo) : !(x >= lo))
               return Error{"--set " + std::string(k) + "=" + std::string(v) + ": expected a value " +
                            (lo_open ? "> " : ">= ") + fmt(lo)};
-            c.*m = *x;
+            c.*m = x;
             return ok_status();
           },
           [m](const HighwayStudyConfig& c) { return fmt(c.*m); }};
 }
 Key integer(int HighwayStudyConfig::*m, long long lo, long long hi) {
   return {[m, lo, hi](HighwayStudyConfig& c, std::string_view k, std::string_view v) -> Status {
-            auto x = parse_int(k, v);
-            if (!x) return x.error();
-            if (*x < lo || *x > hi)
+            AC_ASSIGN_OR_RETURN(const long long x, parse_int(k, v));
+            if (x < lo || x > hi)
               return Error{"--set " + std::string(k) + "=" + std::string(v) + ": expected an integer in [" +
                            std::to_string(lo) + ", " + std::to_string(hi) + "]"};
-            c.*m = static_cast<int>(*x);
+            c.*m = static_cast<int>(x);
             return ok_status();
           },
           [m](const HighwayStudyConfig& c) { return std::to_string(c.*m); }};
 }
 Key boolean(bool HighwayStudyConfig::*m) {
   return {[m](HighwayStudyConfig& c, std::string_view k, std::string_view v) -> Status {
-            auto x = parse_bool(k, v);
-            if (!x) return x.error();
-            c.*m = *x;
+            AC_ASSIGN_OR_RETURN(const bool x, parse_bool(k, v));
+            c.*m = x;
             return ok_status();
           },
           [m](const HighwayStudyConfig& c) { return std::string(c.*m ? "true" : "false"); }};
@@ -111,10 +108,9 @@ const std::map<std::string, Key, std::less<>>& keys() {
       {"duration_s", dbl(&C::duration_s, 0.0, true)},
       {"warmup_s", dbl(&C::warmup_s, 0.0, false)},
       {"seed", {[](C& c, std::string_view k, std::string_view v) -> Status {
-                  auto x = parse_int(k, v);
-                  if (!x) return x.error();
-                  if (*x < 0) return Error{"--set seed=" + std::string(v) + ": expected an integer >= 0"};
-                  c.seed = static_cast<std::uint64_t>(*x);
+                  AC_ASSIGN_OR_RETURN(const long long x, parse_int(k, v));
+                  if (x < 0) return Error{"--set seed=" + std::string(v) + ": expected an integer >= 0"};
+                  c.seed = static_cast<std::uint64_t>(x);
                   return ok_status();
                 },
                 [](const C& c) { return std::to_string(c.seed); }}},
@@ -205,7 +201,7 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
   mc.pathloss.tx_antenna_height_m = mc.pathloss.rx_antenna_height_m = c.antenna_height_m;
   mc.pathloss.b1_environment_height_m = c.b1_environment_height_m;
   mc.pathloss.b1_free_space_floor = c.b1_free_space_floor;
-  if (auto st = validate(mc.pathloss); !st) return st.error();
+  AC_TRY(validate(mc.pathloss));
   mc.state_source = c.probabilistic_state ? LinkStateSource::kProbability : LinkStateSource::kAlwaysLos;
   mc.environment = LosEnvironment::kHighway;
   mc.density = c.los_density;
@@ -285,16 +281,15 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
     sp.rc_max = 3 * sp.rc_min;
     sp.keep_probability = c.keep_probability;
     sp.rsrp_threshold_dbm = c.rsrp_threshold_dbm;
-    auto checked = SpsMac::checked(sp);
-    if (!checked) return checked.error();
+    AC_ASSIGN_OR_RETURN(const SpsParams checked, SpsMac::checked(sp));
     const int l = lte_subchannels_needed(c.packet_bytes, sp.phy).value();
-    auto per = c.threshold_per ? PerModel::threshold_lte(c.packet_bytes, l * sp.phy.subchannel_size_prb - sp.phy.pscch_prb)
-                               : PerModel::logistic(RadioTech::kLteV2x, c.mcs);
-    if (!per) return per.error();
+    AC_ASSIGN_OR_RETURN(const PerModel per,
+                        c.threshold_per ? PerModel::threshold_lte(c.packet_bytes, l * sp.phy.subchannel_size_prb - sp.phy.pscch_prb)
+                                        : PerModel::logistic(RadioTech::kLteV2x, c.mcs));
     RngStream ph(c.seed, "study.phase");
     std::vector<int> phase(static_cast<std::size_t>(n));
     for (auto& p : phase) p = static_cast<int>(ph.uniform_int(0, sp.rri_ms - 1));
-    sps = std::make_unique<SpsMac>(medium, q, *checked, *per, phase, sink);
+    sps = std::make_unique<SpsMac>(medium, q, checked, per, phase, sink);
     res.subchannels_per_packet = sps->subchannels_per_packet();
     sps->start(until);
     for (Time t = warm + Time::from_ms(100); t <= until; t += Time::from_ms(100)) {
@@ -305,13 +300,13 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
   } else if (c.mac == MacKind::kCsma) {
     auto mode = ieee80211p_mode(c.mcs);
     if (!mode) return Error{"--set mcs: " + mode.error().message};
-    auto per = c.threshold_per ? PerModel::threshold_80211p(c.mcs) : PerModel::logistic(RadioTech::kIeee80211p, c.mcs);
-    if (!per) return per.error();
+    AC_ASSIGN_OR_RETURN(const PerModel per, c.threshold_per ? PerModel::threshold_80211p(c.mcs)
+                                                             : PerModel::logistic(RadioTech::kIeee80211p, c.mcs));
     CsmaParams cp;
     cp.mcs = c.mcs;
     cp.tx_power_dbm = c.tx_power_dbm;
     cp.bandwidth_hz = c.bandwidth_mhz * 1e6;
-    csma = std::make_unique<CsmaMac>(medium, q, cp, *per, sink);
+    csma = std::make_unique<CsmaMac>(medium, q, cp, per, sink);
     RngStream ph(c.seed, "study.phase");
     std::int64_t id = 0;
     for (int v = 0; v < n; ++v) {
@@ -328,14 +323,14 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
     phy.mcs = c.mcs;
     auto rate = lte_rate_bps(phy, phy.n_subchannels());
     if (!rate) return Error{"--set mcs/bandwidth: " + rate.error().message};
-    auto per = c.threshold_per ? PerModel::threshold_lte(c.packet_bytes, phy.n_subchannels() * phy.subchannel_size_prb - phy.pscch_prb)
-                               : PerModel::logistic(RadioTech::kLteV2x, c.mcs);
-    if (!per) return per.error();
+    AC_ASSIGN_OR_RETURN(const PerModel per,
+                        c.threshold_per ? PerModel::threshold_lte(c.packet_bytes, phy.n_subchannels() * phy.subchannel_size_prb - phy.pscch_prb)
+                                        : PerModel::logistic(RadioTech::kLteV2x, c.mcs));
     TdmaParams tp;
     tp.tx_power_dbm = c.tx_power_dbm;
     tp.bandwidth_hz = c.bandwidth_mhz * 1e6;
     tp.rate_bps = *rate;
-    tdma = std::make_unique<TdmaMac>(medium, q, tp, *per, sink);
+    tdma = std::make_unique<TdmaMac>(medium, q, tp, per, sink);
     std::vector<int> all(static_cast<std::size_t>(n));
     for (int v = 0; v < n; ++v) all[v] = v;
     const Time interval = Time::from_seconds(period_s);

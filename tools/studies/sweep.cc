@@ -11,12 +11,11 @@ namespace autocast::scheduler {
 namespace {
 
 Expected<std::int64_t> positive_int(std::string_view key, std::string_view value) {
-  Expected<double> x = parse_set_number(key, value);
-  if (!x.ok()) return x.error();
-  if (*x < 1 || *x != std::floor(*x) || *x > 9e18) {
+  AC_ASSIGN_OR_RETURN(const double x, parse_set_number(key, value));
+  if (x < 1 || x != std::floor(x) || x > 9e18) {
     return Error{"--set " + std::string(key) + "=" + std::string(value) + ": expected a positive integer"};
   }
-  return static_cast<std::int64_t>(*x);
+  return static_cast<std::int64_t>(x);
 }
 
 double median(std::vector<double> v) {
@@ -30,16 +29,14 @@ double median(std::vector<double> v) {
 
 Status set_sweep_param(SweepConfig& c, std::string_view key, std::string_view value) {
   if (key == "fptas_epsilon") {
-    Expected<double> x = parse_set_number(key, value);
-    if (!x.ok()) return x.error();
-    if (!(*x > 0.0 && *x < 1.0)) return Error{"--set fptas_epsilon=" + std::string(value) + ": expected 0 < eps < 1"};
-    c.scheduler.fptas.epsilon = *x;
+    AC_ASSIGN_OR_RETURN(const double x, parse_set_number(key, value));
+    if (!(x > 0.0 && x < 1.0)) return Error{"--set fptas_epsilon=" + std::string(value) + ": expected 0 < eps < 1"};
+    c.scheduler.fptas.epsilon = x;
     return ok_status();
   }
   auto set_int = [&](auto& field) -> Status {
-    Expected<std::int64_t> x = positive_int(key, value);
-    if (!x.ok()) return x.error();
-    field = static_cast<std::remove_reference_t<decltype(field)>>(*x);
+    AC_ASSIGN_OR_RETURN(const std::int64_t x, positive_int(key, value));
+    field = static_cast<std::remove_reference_t<decltype(field)>>(x);
     return ok_status();
   };
   if (key == "fptas_max_cells") return set_int(c.fptas_max_cells);
@@ -68,10 +65,9 @@ Expected<SweepResult> run_sweep(const SweepConfig& cfg, const std::function<void
     if (vehicles < 1) return Error{"sweep: vehicle count " + std::to_string(vehicles) + " (expected >= 1)"};
     std::vector<GeneratedInstance> inst;
     for (int k = 0; k < cfg.instances; ++k) {
-      Expected<GeneratedInstance> g =
-          generate_intersection(cfg.generator, vehicles, cfg.seed, static_cast<std::uint64_t>(vehicles) * 1000 + k);
-      if (!g.ok()) return g.error();
-      inst.push_back(std::move(*g));
+      AC_ASSIGN_OR_RETURN(GeneratedInstance g, generate_intersection(cfg.generator, vehicles, cfg.seed,
+                                                                     static_cast<std::uint64_t>(vehicles) * 1000 + k));
+      inst.push_back(std::move(g));
     }
     double ub_sum = 0.0;
     bool ub_ok = true;
