@@ -1,3 +1,5 @@
+add_subdirectory(render)
+
 # The `autocast` CLI: one cmd_*.cc per subcommand group, registered in main.cc.
 add_executable(autocast
   main.cc
@@ -9,6 +11,7 @@ add_executable(autocast
   cmd_sweep.cc
   cmd_render.cc)
 target_link_libraries(autocast PRIVATE
+  autocast_render autocast_studies
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
   autocast_scheduler autocast_results autocast_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -22,7 +25,7 @@ foreach(src ${AUTOCAST_BENCH_SOURCES})
   add_executable(bench_${name} ${src})
   set_target_properties(bench_${name} PROPERTIES OUTPUT_NAME ${name} RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
   target_link_libraries(bench_${name} PRIVATE
-    autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
+    autocast_studies autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
     autocast_scheduler autocast_results autocast_core benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_${name} PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
@@ -33,7 +36,7 @@ target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FIL
 add_dependencies(autocast_cli_tests autocast)
 
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
-  LIBS autocast_perception autocast_results nlohmann_json::nlohmann_json LABELS sumo)
+  LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)
 target_compile_definitions(autocast_render_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")
 add_dependencies(autocast_render_tests autocast)
 
