@@ -18,7 +18,6 @@
 namespace autocast::radio {
 namespace {
 
-const char* mac_name(MacKind m) { return m == MacKind::kSps ? "sps" : m == MacKind::kCsma ? "csma" : "tdma"; }
 const char* density_name(VehicleDensity d) { return d == VehicleDensity::kLow ? "low" : d == VehicleDensity::kMedium ? "medium" : "high"; }
 
 Expected<double> parse_double(std::string_view key, std::string_view v) {
@@ -98,13 +97,12 @@ const std::map<std::string, Key, std::less<>>& keys() {
       {"rate_hz", dbl(&C::rate_hz, 0.0, true)},
       {"mcs", integer(&C::mcs, -1000000, 1000000)},  // range depends on the MAC: checked in run
       {"mac", {[](C& c, std::string_view k, std::string_view v) -> Status {
-                 if (v == "sps") c.mac = MacKind::kSps;
-                 else if (v == "csma") c.mac = MacKind::kCsma;
-                 else if (v == "tdma") c.mac = MacKind::kTdma;
-                 else return Error{"--set " + std::string(k) + "=" + std::string(v) + ": expected sps, csma or tdma"};
+                 auto m = parse_mac_kind(v);
+                 if (!m) return Error{"--set " + std::string(k) + "=" + std::string(v) + ": expected sps, csma or tdma"};
+                 c.mac = *m;
                  return ok_status();
                },
-               [](const C& c) { return std::string(mac_name(c.mac)); }}},
+               [](const C& c) { return std::string(mac_kind_name(c.mac)); }}},
       {"duration_s", dbl(&C::duration_s, 0.0, true)},
       {"warmup_s", dbl(&C::warmup_s, 0.0, false)},
       {"seed", {[](C& c, std::string_view k, std::string_view v) -> Status {

@@ -12,13 +12,12 @@
 #include <vector>
 
 #include "radio_models/medium.h"
+#include "radio_models/mac_kind.h"
 #include "radio_models/metrics.h"
 #include "radio_models/pathloss.h"
 #include "sim/core/status.h"
 
 namespace autocast::radio {
-
-enum class MacKind { kSps, kCsma, kTdma };
 
 struct HighwayStudyConfig {
   double length_m = 2000.0;             // ring length
