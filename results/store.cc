@@ -87,7 +87,13 @@ CREATE INDEX runs_created ON runs (created);
     {3, "outcomes.delivered_scheduled_ratio: delivered / scheduled reward (reward_ratio is delivered / requested)", R"sql(
 ALTER TABLE outcomes ADD COLUMN delivered_scheduled_ratio REAL;
 )sql"},
+    {4, "runs.build: the source the program was built from ('' for runs stored before)", R"sql(
+ALTER TABLE runs ADD COLUMN build TEXT NOT NULL DEFAULT '';
+)sql"},
 };
+
+// The oldest schema a read-only store may have: reading one without runs.build is supported.
+constexpr int kOldestReadOnlyVersion = 3;
 
 Error sql_error(const std::string& path, sqlite3* db, const std::string& what) {
   return Error{"results database '" + path + "': " + what + ": " + (db ? sqlite3_errmsg(db) : "out of memory")};
@@ -190,22 +196,19 @@ Expected<int> read_version(const std::string& path, sqlite3* db) {
 
 Status migrate(const std::string& path, sqlite3* db) {
   Transaction tx(path, db);
-  if (auto s = tx.begin(); !s.ok()) return s;
-  if (auto s = exec(path, db,
-                    "CREATE TABLE IF NOT EXISTS schema_version (version INTEGER PRIMARY KEY NOT NULL, "
-                    "description TEXT NOT NULL)",
-                    "cannot create schema_version");
-      !s.ok())
-    return s;
-  auto current = read_version(path, db);
-  if (!current.ok()) return current.error();
-  if (*current > Store::latest_schema_version())
-    return Error{"results database '" + path + "' has schema version " + std::to_string(*current) +
+  AC_TRY(tx.begin());
+  AC_TRY(exec(path, db,
+              "CREATE TABLE IF NOT EXISTS schema_version (version INTEGER PRIMARY KEY NOT NULL, "
+              "description TEXT NOT NULL)",
+              "cannot create schema_version"));
+  AC_ASSIGN_OR_RETURN(const int current, read_version(path, db));
+  if (current > Store::latest_schema_version())
+    return Error{"results database '" + path + "' has schema version " + std::to_string(current) +
                  ", newer than this program's " + std::to_string(Store::latest_schema_version()) +
                  ": use a newer autocast"};
   for (const Migration& m : kMigrations) {
-    if (m.version <= *current) continue;
-    if (auto s = exec(path, db, m.sql, "migration " + std::to_string(m.version) + " failed"); !s.ok()) return s;
+    if (m.version <= current) continue;
+    AC_TRY(exec(path, db, m.sql, "migration " + std::to_string(m.version) + " failed"));
     Stmt ins(db, "INSERT INTO schema_version (version, description) VALUES (?1, ?2)");
     ins.bind(1, static_cast<std::int64_t>(m.version));
     ins.bind(2, std::string(m.description));
@@ -219,9 +222,13 @@ std::optional<double> finite_or_null(double v) {
   return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
-constexpr const char* kRunColumns =
-    "r.run_id, r.scenario, r.mode, r.params_json, r.seed, r.program_version, r.status, r.error, "
-    "r.wall_s, r.sim_s, r.created";
+// The columns read_run reads, in its order; a store without runs.build reads '' in its place.
+std::string run_columns(bool has_build) {
+  return std::string("r.run_id, r.scenario, r.mode, r.params_json, r.seed, r.program_version, r.status, r.error, "
+                     "r.wall_s, r.sim_s, r.created, ") +
+         (has_build ? "r.build" : "''");
+}
+constexpr int kRunColumnCount = 12;
 
 Expected<RunRecord> read_run(const std::string& path, const Stmt& s, sqlite3* db) {
   RunRecord r;
@@ -243,6 +250,7 @@ Expected<RunRecord> read_run(const std::string& path, const Stmt& s, sqlite3* db
   r.wall_s = s.real(8);
   r.sim_s = s.real(9);
   r.created = s.int64(10);
+  r.build = s.text(11);
   return r;
 }
 
@@ -253,12 +261,14 @@ const char* run_status_name(RunStatus s) { return s == RunStatus::kOk ? "ok" : "
 int Store::latest_schema_version() { return kMigrations[std::size(kMigrations) - 1].version; }
 
 Store::Store(std::string path, sqlite3* db) : path_(std::move(path)), db_(db) {}
-Store::Store(Store&& o) noexcept : path_(std::move(o.path_)), db_(std::exchange(o.db_, nullptr)) {}
+Store::Store(Store&& o) noexcept
+    : path_(std::move(o.path_)), db_(std::exchange(o.db_, nullptr)), has_build_column_(o.has_build_column_) {}
 Store& Store::operator=(Store&& o) noexcept {
   if (this != &o) {
     close();
     path_ = std::move(o.path_);
     db_ = std::exchange(o.db_, nullptr);
+    has_build_column_ = o.has_build_column_;
   }
   return *this;
 }
@@ -297,9 +307,8 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
   sqlite3_busy_timeout(raw, 30000);
 
   if (must_exist) {
-    auto has = table_exists(path, raw, "schema_version");
-    if (!has.ok()) return has.error();
-    if (!*has) return Error{"results database '" + path + "' is not an autocast results store (no schema_version table)"};
+    AC_ASSIGN_OR_RETURN(const bool has, table_exists(path, raw, "schema_version"));
+    if (!has) return Error{"results database '" + path + "' is not an autocast results store (no schema_version table)"};
   }
   if (!read_only) {
     {
@@ -307,14 +316,15 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
       if (!wal.step()) return sql_error(path, raw, "cannot switch to WAL mode");
     }
     // WAL + NORMAL survives a killed process (only power loss may drop the last commit).
-    if (auto s = exec(path, raw, "PRAGMA synchronous = NORMAL", "cannot set synchronous"); !s.ok()) return s.error();
-    if (auto s = migrate(path, raw); !s.ok()) return s.error();
+    AC_TRY(exec(path, raw, "PRAGMA synchronous = NORMAL", "cannot set synchronous"));
+    AC_TRY(migrate(path, raw));
   } else {
-    auto v = read_version(path, raw);
-    if (!v.ok()) return v.error();
-    if (*v != latest_schema_version())
-      return Error{"results database '" + path + "' is read-only with schema version " + std::to_string(*v) +
-                   ", expected " + std::to_string(latest_schema_version())};
+    AC_ASSIGN_OR_RETURN(const int v, read_version(path, raw));
+    if (v < kOldestReadOnlyVersion || v > latest_schema_version())
+      return Error{"results database '" + path + "' is read-only with schema version " + std::to_string(v) +
+                   ", expected " + std::to_string(kOldestReadOnlyVersion) + ".." +
+                   std::to_string(latest_schema_version())};
+    store.has_build_column_ = v >= 4;
   }
   return store;
 }
@@ -332,7 +342,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
                         const std::vector<DeliveryRow>& deliveries) {
   if (run.run_id.empty()) return Error{"results database '" + path_ + "': a run needs a non-empty run_id"};
   Transaction tx(path_, db_);
-  if (auto s = tx.begin(); !s.ok()) return s;
+  AC_TRY(tx.begin());
   const std::string where = "run '" + run.run_id + "'";
 
   for (const char* sql : {"DELETE FROM outcomes WHERE run_id = ?1", "DELETE FROM series WHERE run_id = ?1",
@@ -345,7 +355,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
   {
     Stmt s(db_,
            "INSERT OR REPLACE INTO runs (run_id, scenario, mode, params_json, seed, program_version, status, "
-           "error, wall_s, sim_s, created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+           "error, wall_s, sim_s, build, created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
            "(SELECT COALESCE(MAX(created), 0) + 1 FROM runs))");
     s.bind(1, run.run_id);
     s.bind(2, run.scenario);
@@ -357,6 +367,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(8, run.error);
     s.bind(9, run.wall_s);
     s.bind(10, run.sim_s);
+    s.bind(11, run.build);
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write " + where + " to table runs");
   }
@@ -452,7 +463,7 @@ Expected<bool> Store::has_run(const std::string& run_id) const {
 }
 
 Expected<RunRecord> Store::load_run(const std::string& run_id) const {
-  Stmt s(db_, (std::string("SELECT ") + kRunColumns + " FROM runs r WHERE r.run_id = ?1").c_str());
+  Stmt s(db_, ("SELECT " + run_columns(has_build_column_) + " FROM runs r WHERE r.run_id = ?1").c_str());
   s.bind(1, run_id);
   if (!s.step()) {
     if (!s.ok()) return sql_error(path_, db_, "cannot read run '" + run_id + "'");
@@ -462,19 +473,18 @@ Expected<RunRecord> Store::load_run(const std::string& run_id) const {
 }
 
 Expected<std::vector<RunRecord>> Store::list_runs() const {
-  Stmt s(db_, (std::string("SELECT ") + kRunColumns + " FROM runs r ORDER BY r.created, r.run_id").c_str());
+  Stmt s(db_, ("SELECT " + run_columns(has_build_column_) + " FROM runs r ORDER BY r.created, r.run_id").c_str());
   std::vector<RunRecord> out;
   while (s.step()) {
-    auto r = read_run(path_, s, db_);
-    if (!r.ok()) return r.error();
-    out.push_back(std::move(r).value());
+    AC_ASSIGN_OR_RETURN(auto r, read_run(path_, s, db_));
+    out.push_back(std::move(r));
   }
   if (!s.ok()) return sql_error(path_, db_, "cannot list runs");
   return out;
 }
 
 Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
-  Stmt s(db_, (std::string("SELECT ") + kRunColumns +
+  Stmt s(db_, ("SELECT " + run_columns(has_build_column_) +
                ", o.outcome, o.closest_distance_m, o.crash_time_s, o.reaction_time_s, o.aware_own_s, "
                "o.aware_shared_s, o.awareness_source, o.reward_ratio, o.object_loss_rate, "
                "o.scheduled_latency_ms, o.staleness_ms, o.delivered_scheduled_ratio FROM runs r "
@@ -483,28 +493,28 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
                   .c_str());
   std::vector<OutcomeRow> out;
   while (s.step()) {
-    auto run = read_run(path_, s, db_);
-    if (!run.ok()) return run.error();
-    OutcomeRow row{std::move(run).value(), {}};
-    auto outcome = parse_outcome(s.text(11));
+    AC_ASSIGN_OR_RETURN(auto run, read_run(path_, s, db_));
+    OutcomeRow row{std::move(run), {}};
+    constexpr int k = kRunColumnCount;  // the first outcome column
+    auto outcome = parse_outcome(s.text(k));
     if (!outcome.ok()) return Error{"results database '" + path_ + "', run '" + row.run.run_id + "': " + outcome.error().message};
     RunResult& r = row.result;
     r.outcome = *outcome;
-    r.closest_distance_m = s.is_null(12) ? std::numeric_limits<double>::infinity() : s.real(12);
-    r.crash_time_s = s.opt_real(13);
-    r.reaction_time_s = s.opt_real(14);
-    r.aware_own_s = s.opt_real(15);
-    r.aware_shared_s = s.opt_real(16);
-    if (!s.is_null(17)) {
-      auto src = parse_awareness_source(s.text(17));
+    r.closest_distance_m = s.is_null(k + 1) ? std::numeric_limits<double>::infinity() : s.real(k + 1);
+    r.crash_time_s = s.opt_real(k + 2);
+    r.reaction_time_s = s.opt_real(k + 3);
+    r.aware_own_s = s.opt_real(k + 4);
+    r.aware_shared_s = s.opt_real(k + 5);
+    if (!s.is_null(k + 6)) {
+      auto src = parse_awareness_source(s.text(k + 6));
       if (!src.ok()) return Error{"results database '" + path_ + "', run '" + row.run.run_id + "': " + src.error().message};
       r.awareness_source = *src;
     }
-    r.reward_ratio = s.opt_real(18);
-    r.object_loss_rate = s.opt_real(19);
-    r.scheduled_latency_ms = s.opt_real(20);
-    r.staleness_ms = s.opt_real(21);
-    r.delivered_scheduled_ratio = s.opt_real(22);
+    r.reward_ratio = s.opt_real(k + 7);
+    r.object_loss_rate = s.opt_real(k + 8);
+    r.scheduled_latency_ms = s.opt_real(k + 9);
+    r.staleness_ms = s.opt_real(k + 10);
+    r.delivered_scheduled_ratio = s.opt_real(k + 11);
     out.push_back(std::move(row));
   }
   if (!s.ok()) return sql_error(path_, db_, "cannot read outcomes");
@@ -563,14 +573,14 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
     std::error_code ec;
     if (fs::exists(out_path, ec) && fs::exists(in, ec) && fs::equivalent(out_path, in, ec))
       return Error{"merge input '" + in + "' is the output database itself"};
-    auto probe = open(in, Mode::kExisting);
-    if (!probe.ok()) return probe.error();
-    auto v = probe->schema_version();
-    if (!v.ok()) return v.error();
+    AC_ASSIGN_OR_RETURN(const Store probe, open(in, Mode::kExisting));
+    AC_ASSIGN_OR_RETURN(const int v, probe.schema_version());
+    if (v != latest_schema_version())  // a read-only input of an older schema: it cannot be migrated
+      return Error{"merge input '" + in + "' has schema version " + std::to_string(v) + ", expected " +
+                   std::to_string(latest_schema_version()) + " (open it writable once to migrate it)"};
   }
-  auto out = open(out_path, Mode::kCreate);
-  if (!out.ok()) return out.error();
-  sqlite3* db = out->db_;
+  AC_ASSIGN_OR_RETURN(const Store out, open(out_path, Mode::kCreate));
+  sqlite3* db = out.db_;
   MergeStats stats;
   for (const auto& in : inputs) {
     {
@@ -581,7 +591,7 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
     }
     Status st = [&]() -> Status {
       Transaction tx(out_path, db);
-      if (auto s = tx.begin(); !s.ok()) return s;
+      AC_TRY(tx.begin());
       {
         Stmt n(db, "SELECT COUNT(*) FROM src.runs");
         if (!n.step()) return sql_error(out_path, db, "cannot count the runs of '" + in + "'");
@@ -593,8 +603,8 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "DELETE FROM main.schedules WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.deliveries WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
-          "status, error, wall_s, sim_s, created) SELECT run_id, scenario, mode, params_json, seed, "
-          "program_version, status, error, wall_s, sim_s, "
+          "status, error, wall_s, sim_s, build, created) SELECT run_id, scenario, mode, params_json, seed, "
+          "program_version, status, error, wall_s, sim_s, build, "
           "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs ORDER BY created",
           "INSERT INTO main.outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
           "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, "
@@ -612,7 +622,7 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "WHERE run_id IN (SELECT run_id FROM src.runs) ORDER BY rowid",
       };
       for (const char* sql : kSteps)
-        if (auto s = exec(out_path, db, sql, "cannot merge '" + in + "'"); !s.ok()) return s;
+        AC_TRY(exec(out_path, db, sql, "cannot merge '" + in + "'"));
       return tx.commit();
     }();
     (void)exec(out_path, db, "DETACH DATABASE src", "cannot detach");

@@ -28,6 +28,8 @@ struct RunRecord {
   std::string params_json = "{}";  // resolved parameters, a JSON object (flat "radio.x" keys or nested)
   std::uint64_t seed = 0;        // stored as the int64 with the same bits
   std::string program_version;
+  std::string build;             // the source the program was built from (autocast::build_source());
+                                 // "" for runs stored before the store recorded it
   RunStatus status = RunStatus::kOk;
   std::string error;             // why a failed run failed; "" when ok
   double wall_s = 0.0;           // wall-clock duration of the run
@@ -78,7 +80,8 @@ class Store {
   enum class Mode {
     kCreate,         // create the file if missing (run, sweep, merge output)
     kExisting,       // the file must exist and be an autocast store; never created (runs, report)
-    kReadOnly,       // as kExisting, opened read-only: the file is never touched (regress's committed baseline)
+    kReadOnly,       // as kExisting, opened read-only: the file is never touched (regress's committed baseline);
+                     // schema version 3 (before runs.build) is read too, its runs with build ""
   };
 
   // Opens (and in kCreate mode creates) the store, switches to WAL and applies pending migrations.
@@ -119,6 +122,7 @@ class Store {
 
   std::string path_;
   sqlite3* db_ = nullptr;
+  bool has_build_column_ = true;  // false for a read-only store of schema version 3
 };
 
 }  // namespace autocast::results

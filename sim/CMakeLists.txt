@@ -1,6 +1,6 @@
 add_library(autocast_sim actor_plan.cc bare_traffic.cc cooperation.cc path.cc run.cc sumo_traffic.cc)
 target_link_libraries(autocast_sim
-  PUBLIC autocast_core autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler
+  PUBLIC autocast_core autocast_build_info autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler
   PRIVATE ${SUMOCPP_LIBRARY})
 target_compile_definitions(autocast_sim PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}")
 

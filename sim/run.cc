@@ -7,6 +7,7 @@
 
 #include "sim/actor_plan.h"
 #include "sim/cooperation.h"
+#include "sim/core/build_info.h"
 #include "sim/core/rng.h"
 #include "sim/sumo_traffic.h"
 
@@ -35,6 +36,7 @@ results::RunRecord run_record(const scenarios::Scenario& sc) {
   rec.params_json = sc.params.to_json();
   rec.seed = static_cast<std::uint64_t>(sc.params.get_int("seed"));
   rec.program_version = program_version();
+  rec.build = build_source();
   return rec;
 }
 

@@ -34,7 +34,7 @@ struct RunOutput {
 // The run id: a hash of the scenario and its resolved parameters (the resume key of a sweep).
 std::string run_id(const scenarios::Scenario& sc);
 std::string program_version();
-// The `runs` row of a scenario before it has run: id, scenario, mode, parameters, seed, version.
+// The `runs` row of a scenario before it has run: id, scenario, mode, parameters, seed, version, build.
 results::RunRecord run_record(const scenarios::Scenario& sc);
 
 class SumoTraffic;

@@ -185,13 +185,14 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
-                               "DELETE FROM schema_version WHERE version = 3;", nullptr, nullptr, nullptr), SQLITE_OK)
+                               "ALTER TABLE runs DROP COLUMN build; "
+                               "DELETE FROM schema_version WHERE version >= 3;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
   auto store = Store::open(path);
   ASSERT_TRUE(store.ok()) << store.error().message;
-  EXPECT_EQ(*store->schema_version(), 3);
+  EXPECT_EQ(*store->schema_version(), Store::latest_schema_version());
   auto rows = store->load_outcomes();
   ASSERT_TRUE(rows.ok()) << rows.error().message;
   ASSERT_EQ(rows->size(), 1u);
@@ -200,6 +201,46 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
   r.delivered_scheduled_ratio = 0.5;
   ASSERT_TRUE(store->write_run(sample_run("new"), r).ok());
   EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM outcomes WHERE delivered_scheduled_ratio = 0.5"), 1);
+}
+
+// A store written before migration 4 (no runs.build): read-only it reads as it is, the runs' build
+// empty; opened for writing it gains the column, the old runs keep "" and new runs store theirs.
+TEST(Store, VersionThreeStoreReadsWithAnEmptyBuild) {
+  const std::string path = temp_path("v3.sqlite");
+  {
+    auto store = Store::open(path);
+    ASSERT_TRUE(store.ok());
+    ASSERT_TRUE(store->write_run(sample_run("old"), sample_result()).ok());
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; DELETE FROM schema_version WHERE version = 4; "
+                               "PRAGMA journal_mode = DELETE;", nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  {
+    auto ro = Store::open(path, Store::Mode::kReadOnly);
+    ASSERT_TRUE(ro.ok()) << ro.error().message;
+    EXPECT_EQ(*ro->schema_version(), 3);
+    auto runs = ro->list_runs();
+    ASSERT_TRUE(runs.ok()) << runs.error().message;
+    ASSERT_EQ(runs->size(), 1u);
+    EXPECT_EQ((*runs)[0].build, "");
+    EXPECT_EQ((*runs)[0].program_version, "0.1.0");
+    auto rows = ro->load_outcomes();
+    ASSERT_TRUE(rows.ok()) << rows.error().message;
+    ASSERT_EQ(rows->size(), 1u);
+    EXPECT_EQ((*rows)[0].run.build, "");
+    EXPECT_EQ(ro->load_run("old")->build, "");
+  }
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok()) << store.error().message;
+  EXPECT_EQ(*store->schema_version(), Store::latest_schema_version());
+  EXPECT_EQ(store->load_run("old")->build, "");
+  ASSERT_TRUE(store->write_run(sample_run("new"), sample_result()).ok());
+  EXPECT_EQ(store->load_run("new")->build, "3f73eb4a1b2c");
 }
 
 TEST(Store, AFailureMidwayLeavesNoRow) {
@@ -310,7 +351,9 @@ TEST(Store, MergeHasNoDuplicates) {
     ASSERT_TRUE(sb.ok());
     ASSERT_TRUE(sb->write_run(sample_run("B"), sample_result(Outcome::kNearMiss, 1.0), sample_series(2.0),
                               {{0.1, 0, "truck", 1, {"ego"}, 1.0}}, {{0.1, "truck", "ego", 1, 240, true, 5.0}}).ok());
-    ASSERT_TRUE(sb->write_run(sample_run("C"), sample_result(), sample_series(3.0)).ok());
+    RunRecord c = sample_run("C");
+    c.build = "0123456789ab-dirty";
+    ASSERT_TRUE(sb->write_run(c, sample_result(), sample_series(3.0)).ok());
   }
   for (int round = 0; round < 2; ++round) {  // merging the same shards twice changes nothing
     auto stats = Store::merge_into(out, {a, b});
@@ -334,6 +377,8 @@ TEST(Store, MergeHasNoDuplicates) {
   for (const auto& o : *outcomes) ids.push_back(o.run.run_id);
   EXPECT_EQ(ids, (std::vector<std::string>{"A", "B", "C"}));  // insertion order kept
   EXPECT_EQ(outcomes->at(1).result.outcome, Outcome::kNearMiss);
+  EXPECT_EQ(outcomes->at(0).run.build, "3f73eb4a1b2c");  // the build travels with its run
+  EXPECT_EQ(outcomes->at(2).run.build, "0123456789ab-dirty");
 }
 
 TEST(Store, MissingAndForeignFilesGiveErrorsNamingThem) {

@@ -30,6 +30,7 @@ inline RunRecord sample_run(const std::string& id, const std::string& scenario =
   r.params_json = params;
   r.seed = 7;
   r.program_version = "0.1.0";
+  r.build = "3f73eb4a1b2c";
   r.wall_s = 1.25;
   r.sim_s = 30.0;
   return r;
