@@ -57,12 +57,11 @@ Expected<Stmt> prepare(const std::string& path, sqlite3* db, const char* sql) {
 }  // namespace
 
 Status write_channel_study(const std::string& path, const ChannelStudyRecord& r) {
-  auto db = open_db(path);
-  if (!db) return db.error();
-  sqlite3* d = db->get();
-  if (auto st = exec(path, d, "PRAGMA journal_mode=WAL;"); !st) return st;
-  if (auto st = exec(path, d, kSchema); !st) return st;
-  if (auto st = exec(path, d, "BEGIN IMMEDIATE;"); !st) return st;
+  AC_ASSIGN_OR_RETURN(const auto db, open_db(path));
+  sqlite3* d = db.get();
+  AC_TRY(exec(path, d, "PRAGMA journal_mode=WAL;"));
+  AC_TRY(exec(path, d, kSchema));
+  AC_TRY(exec(path, d, "BEGIN IMMEDIATE;"));
   const auto fail = [&](Error e) -> Status {
     (void)exec(path, d, "ROLLBACK;");  // the original error is the one to report
     return e;
@@ -122,20 +121,18 @@ Status write_channel_study(const std::string& path, const ChannelStudyRecord& r)
 }
 
 Expected<std::vector<ChannelPrrRow>> read_channel_prr(const std::string& path, const std::string& study_id) {
-  auto db = open_db(path);
-  if (!db) return db.error();
-  auto s = prepare(path, db->get(),
-                   "SELECT distance_lo_m, distance_hi_m, prr, intended, received FROM prr WHERE study_id = ?1 "
-                   "ORDER BY distance_lo_m;");
-  if (!s) return s.error();
-  sqlite3_bind_text(s->get(), 1, study_id.c_str(), -1, SQLITE_TRANSIENT);
+  AC_ASSIGN_OR_RETURN(const auto db, open_db(path));
+  AC_ASSIGN_OR_RETURN(const auto s, prepare(path, db.get(),
+                                            "SELECT distance_lo_m, distance_hi_m, prr, intended, received FROM prr "
+                                            "WHERE study_id = ?1 ORDER BY distance_lo_m;"));
+  sqlite3_bind_text(s.get(), 1, study_id.c_str(), -1, SQLITE_TRANSIENT);
   std::vector<ChannelPrrRow> out;
   int rc;
-  while ((rc = sqlite3_step(s->get())) == SQLITE_ROW) {
-    out.push_back({sqlite3_column_double(s->get(), 0), sqlite3_column_double(s->get(), 1),
-                   sqlite3_column_double(s->get(), 2), sqlite3_column_int64(s->get(), 3), sqlite3_column_int64(s->get(), 4)});
+  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
+    out.push_back({sqlite3_column_double(s.get(), 0), sqlite3_column_double(s.get(), 1),
+                   sqlite3_column_double(s.get(), 2), sqlite3_column_int64(s.get(), 3), sqlite3_column_int64(s.get(), 4)});
   }
-  if (rc != SQLITE_DONE) return db_error(path, db->get(), "read prr");
+  if (rc != SQLITE_DONE) return db_error(path, db.get(), "read prr");
   return out;
 }
 

@@ -47,12 +47,6 @@ std::string pad(const std::string& s, std::size_t w, bool left = true) {
   return left ? s + std::string(w - s.size(), ' ') : std::string(w - s.size(), ' ') + s;
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 struct Acc {
   int n = 0;
   double sum = 0.0;
@@ -68,12 +62,57 @@ struct Acc {
 
 }  // namespace
 
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+Expected<std::string> find_python(const std::string& module, const std::string& preferred) {
+  std::vector<std::string> candidates;
+  if (!preferred.empty()) {
+    candidates.push_back(preferred);
+  } else {
+    if (const char* env = std::getenv("AUTOCAST_PYTHON"); env && *env) candidates.push_back(env);
+    candidates.push_back("python3");
+    candidates.push_back("/usr/bin/python3");
+  }
+  const std::string code = module.empty() ? std::string("pass") : "import " + module;
+  for (const auto& c : candidates) {
+    const std::string probe = shell_quote(c) + " -c " + shell_quote(code) + " >/dev/null 2>&1";
+    if (std::system(probe.c_str()) == 0) return c;
+  }
+  std::string tried;
+  for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c;
+  const std::string package = module.empty() ? "python3" : "python3-" + module;
+  return Error{"no python" + (module.empty() ? std::string() : " with " + module) + " found (tried " + tried +
+               "; install " + package + " or set AUTOCAST_PYTHON)"};
+}
+
 Expected<StoreContents> load_contents(const Store& store) {
-  auto runs = store.list_runs();
-  if (!runs.ok()) return runs.error();
-  auto outcomes = store.load_outcomes();
-  if (!outcomes.ok()) return outcomes.error();
-  return StoreContents{std::move(runs).value(), std::move(outcomes).value()};
+  AC_ASSIGN_OR_RETURN(auto runs, store.list_runs());
+  AC_ASSIGN_OR_RETURN(auto outcomes, store.load_outcomes());
+  return StoreContents{std::move(runs), std::move(outcomes)};
+}
+
+std::string build_label(const std::string& build) { return build.empty() ? "unknown" : build; }
+
+std::map<std::string, int> count_builds(const std::vector<RunRecord>& runs) {
+  std::map<std::string, int> out;
+  for (const auto& r : runs) ++out[build_label(r.build)];
+  return out;
+}
+
+std::string format_builds(const std::map<std::string, int>& builds) {
+  if (builds.empty()) return "no runs";
+  std::string out = builds.size() == 1 ? "build " : "builds ";
+  bool first = true;
+  for (const auto& [build, n] : builds) {
+    if (!first) out += ", ";
+    first = false;
+    out += build + " (" + std::to_string(n) + (n == 1 ? " run)" : " runs)");
+  }
+  return out;
 }
 
 double OutcomeCounts::fraction(Outcome o) const {
@@ -87,6 +126,7 @@ Expected<Report> build_report(const StoreContents& contents) {
   rep.runs_total = static_cast<int>(contents.runs.size());
   for (const auto& r : contents.runs)
     if (r.status == RunStatus::kFailed) ++rep.runs_failed;
+  rep.builds = count_builds(contents.runs);
 
   using Key = std::tuple<std::string, int, std::string>;  // scenario, mode rank, mode
   auto key_of = [](const RunRecord& r) { return Key{r.scenario, mode_rank(r.mode), r.mode}; };
@@ -103,6 +143,7 @@ Expected<Report> build_report(const StoreContents& contents) {
     auto& c = counts[key_of(row.run)];
     c.scenario = row.run.scenario;
     c.mode = row.run.mode;
+    c.builds.insert(build_label(row.run.build));
     ++c.runs;
     switch (row.result.outcome) {
       case Outcome::kCrash: ++c.crash; break;
@@ -189,7 +230,7 @@ Expected<Report> build_report(const StoreContents& contents) {
 
 std::string format_report_text(const Report& rep) {
   std::ostringstream os;
-  os << "runs: " << rep.runs_total << " (" << rep.runs_failed << " failed)\n\n";
+  os << "runs: " << rep.runs_total << " (" << rep.runs_failed << " failed) from " << format_builds(rep.builds) << "\n\n";
   os << "Outcomes per scenario x mode (fraction of runs, as chapter 4 Fig. 4.9)\n";
   os << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false) << pad("crash", 9, false)
      << pad("near_miss", 11, false) << pad("deadlock", 10, false) << pad("safe", 9, false) << "\n";
@@ -247,13 +288,16 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
   };
 
   std::ostringstream oc;
-  oc << "scenario,mode,runs,crash,near_miss,deadlock,safe,crash_frac,near_miss_frac,deadlock_frac,safe_frac\n";
-  for (const auto& c : rep.outcomes)
+  oc << "scenario,mode,runs,crash,near_miss,deadlock,safe,crash_frac,near_miss_frac,deadlock_frac,safe_frac,builds\n";
+  for (const auto& c : rep.outcomes) {
+    std::string builds;  // space separated build labels
+    for (const auto& b : c.builds) builds += (builds.empty() ? "" : " ") + b;
     oc << csv_field(c.scenario) << ',' << csv_field(c.mode) << ',' << c.runs << ',' << c.crash << ',' << c.near_miss
        << ',' << c.deadlock << ',' << c.safe << ',' << fmt(c.fraction(Outcome::kCrash), 6) << ','
        << fmt(c.fraction(Outcome::kNearMiss), 6) << ',' << fmt(c.fraction(Outcome::kDeadlock), 6) << ','
-       << fmt(c.fraction(Outcome::kSafe), 6) << '\n';
-  if (auto s = write("outcomes.csv", oc.str()); !s.ok()) return s.error();
+       << fmt(c.fraction(Outcome::kSafe), 6) << ',' << csv_field(builds) << '\n';
+  }
+  AC_TRY(write("outcomes.csv", oc.str()));
 
   std::ostringstream os;
   os << "scenario,mode,collider_speed_kmh,runs,with_reaction,reaction_mean_s,reaction_min_s,reaction_max_s,"
@@ -263,7 +307,7 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
        << ',' << s.with_reaction << ',' << fmt(s.reaction_mean_s, 6) << ',' << fmt(s.reaction_min_s, 6) << ','
        << fmt(s.reaction_max_s, 6) << ',' << s.with_closest << ',' << fmt(s.closest_mean_m, 6) << ','
        << fmt(s.closest_min_m, 6) << '\n';
-  if (auto s = write("by_speed.csv", os.str()); !s.ok()) return s.error();
+  AC_TRY(write("by_speed.csv", os.str()));
 
   std::ostringstream ch;
   ch << "param,value,numeric,scenario,mode,runs,crash_rate,near_miss_rate,reward_ratio_mean,"
@@ -273,7 +317,7 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
        << ',' << csv_field(p.mode) << ',' << p.runs << ',' << fmt(p.crash_rate, 6) << ',' << fmt(p.near_miss_rate, 6)
        << ',' << fmt(p.reward_ratio_mean, 6) << ',' << fmt(p.delivered_scheduled_mean, 6) << ','
        << fmt(p.object_loss_mean, 6) << '\n';
-  if (auto s = write("channel.csv", ch.str()); !s.ok()) return s.error();
+  AC_TRY(write("channel.csv", ch.str()));
 
   // One row per run with every parameter as a param.<key> column: what the box plots and pandas read.
   std::vector<std::map<std::string, ParamValue>> params;
@@ -287,7 +331,7 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
   std::ostringstream orun;
   orun << "run_id,scenario,mode,seed,outcome,closest_distance_m,crash_time_s,reaction_time_s,aware_own_s,"
           "aware_shared_s,awareness_source,reward_ratio,object_loss_rate,scheduled_latency_ms,staleness_ms,wall_s,sim_s,"
-          "delivered_scheduled_ratio";
+          "delivered_scheduled_ratio,build";
   for (const auto& k : keys) orun << ',' << csv_field("param." + k);
   orun << '\n';
   for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
@@ -300,14 +344,14 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
          << fmt(r.aware_shared_s, 6) << ',' << (r.awareness_source ? awareness_source_name(*r.awareness_source) : "")
          << ',' << fmt(r.reward_ratio, 6) << ',' << fmt(r.object_loss_rate, 6) << ',' << fmt(r.scheduled_latency_ms, 6)
          << ',' << fmt(r.staleness_ms, 6) << ',' << fmt(run.wall_s, 6) << ',' << fmt(run.sim_s, 6) << ','
-         << fmt(r.delivered_scheduled_ratio, 6);
+         << fmt(r.delivered_scheduled_ratio, 6) << ',' << csv_field(build_label(run.build));
     for (const auto& k : keys) {
       const auto it = params[i].find(k);
       orun << ',' << (it == params[i].end() ? std::string() : csv_field(it->second.text));
     }
     orun << '\n';
   }
-  if (auto s = write("runs.csv", orun.str()); !s.ok()) return s.error();
+  AC_TRY(write("runs.csv", orun.str()));
 
   if (!options.plots) {
     files.plot_note = "plots not requested";
@@ -322,31 +366,12 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
     files.plot_note = "plot script '" + script + "' not found (set AUTOCAST_REPORT_SCRIPT): wrote the CSVs only";
     return files;
   }
-  // The first interpreter that has matplotlib: a pyenv or venv python3 first on PATH often lacks
-  // it while Debian's /usr/bin/python3 has python3-matplotlib.
-  std::vector<std::string> candidates;
-  if (!options.python.empty()) {
-    candidates.push_back(options.python);
-  } else {
-    if (const char* env = std::getenv("AUTOCAST_PYTHON"); env && *env) candidates.push_back(env);
-    candidates.push_back("python3");
-    candidates.push_back("/usr/bin/python3");
-  }
-  std::string python;
-  for (const auto& c : candidates) {
-    const std::string probe = shell_quote(c) + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) == 0) {
-      python = c;
-      break;
-    }
-  }
-  if (python.empty()) {
-    std::string tried;
-    for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c;
-    files.plot_note = "no python with matplotlib found (tried " + tried +
-                      "; install python3-matplotlib or set AUTOCAST_PYTHON): wrote the CSVs only";
+  const auto found = find_python("matplotlib", options.python);
+  if (!found) {
+    files.plot_note = found.error().message + ": wrote the CSVs only";
     return files;
   }
+  const std::string& python = *found;
   const std::string listing = (fs::path(out_dir) / ".plots.txt").string();
   const std::string cmd = shell_quote(python) + " " + shell_quote(script) + " --csv-dir " + shell_quote(out_dir) +
                           " --out " + shell_quote(out_dir) + " --list " + shell_quote(listing);

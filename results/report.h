@@ -4,7 +4,9 @@
 // CSV, and PNG plots drawn by results/plots/report.py (python3 + matplotlib, Agg backend).
 #pragma once
 
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,14 @@ struct StoreContents {
 };
 Expected<StoreContents> load_contents(const Store& store);
 
+// The build of a run as shown to users: its RunRecord::build, "unknown" for "" (stored before
+// builds were recorded).
+std::string build_label(const std::string& build);
+// Runs per build label, e.g. {"3f73eb4a1b2c": 12, "unknown": 3}.
+std::map<std::string, int> count_builds(const std::vector<RunRecord>& runs);
+// "build 3f73eb4a1b2c (12 runs)", "builds 3f73eb4a1b2c (12 runs), unknown (3 runs)", "no runs".
+std::string format_builds(const std::map<std::string, int>& builds);
+
 struct OutcomeCounts {
   std::string scenario;
   std::string mode;
@@ -29,6 +39,7 @@ struct OutcomeCounts {
   int near_miss = 0;
   int deadlock = 0;
   int safe = 0;
+  std::set<std::string> builds;  // build labels of its runs
   double fraction(Outcome o) const;  // 0 when runs == 0
   bool operator==(const OutcomeCounts&) const = default;
 };
@@ -68,6 +79,7 @@ struct ChannelPoint {
 struct Report {
   int runs_total = 0;
   int runs_failed = 0;
+  std::map<std::string, int> builds;     // runs per build label (all runs, failed ones too)
   std::vector<OutcomeCounts> outcomes;   // sorted by scenario, then mode (none, single, autocast, oracle, others)
   std::vector<SpeedStats> by_speed;      // sorted by scenario, mode, speed
   std::vector<std::string> radio_params; // radio.* keys taking more than one value
@@ -79,8 +91,18 @@ struct Report {
 Expected<Report> build_report(const StoreContents& contents);
 std::string format_report_text(const Report& report);
 
+// The python interpreter for our scripts: `preferred` when given, else the first of $AUTOCAST_PYTHON
+// (if set), python3 on PATH and /usr/bin/python3 that can import `module` (empty: that runs at all).
+// A pyenv or venv python3 first on PATH often lacks matplotlib while Debian's /usr/bin/python3 has
+// python3-matplotlib. The Error lists what was tried, e.g. "no python with matplotlib found (tried
+// python3, /usr/bin/python3; install python3-matplotlib or set AUTOCAST_PYTHON)".
+Expected<std::string> find_python(const std::string& module = "matplotlib", const std::string& preferred = "");
+
+// A string quoted for /bin/sh: 'it'\''s'.
+std::string shell_quote(const std::string& s);
+
 struct ReportOptions {
-  // Empty: $AUTOCAST_PYTHON if set, then python3 on PATH, then /usr/bin/python3 (first with matplotlib).
+  // Empty: find_python("matplotlib").
   std::string python;
   // Empty: $AUTOCAST_REPORT_SCRIPT if set, else results/plots/report.py of the source tree.
   std::string plot_script;

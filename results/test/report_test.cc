@@ -67,6 +67,7 @@ TEST(Report, OutcomeFractionsPerScenarioAndMode) {
   const std::string text = format_report_text(*rep);
   EXPECT_NE(text.find("75.0%"), std::string::npos) << text;
   EXPECT_NE(text.find("red_light"), std::string::npos);
+  EXPECT_NE(text.find(" from build 3f73eb4a1b2c ("), std::string::npos) << text;  // the build it summarises
 }
 
 TEST(Report, ReactionAndClosestBySpeed) {
@@ -168,14 +169,14 @@ TEST(Report, WritesCsvsAndPlots) {
   ASSERT_TRUE(files.ok()) << files.error().message;
   EXPECT_EQ(files->csvs.size(), 4u);
   const std::string outcomes = read(dir + "/outcomes.csv");
-  EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000"), std::string::npos) << outcomes;
+  EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000,3f73eb4a1b2c\n"),
+            std::string::npos) << outcomes;
   const std::string runs = read(dir + "/runs.csv");
   EXPECT_NE(runs.find("param.collider_speed_kmh"), std::string::npos);
   EXPECT_NE(runs.find("s2,red_light,single,7,near_miss,1.500000"), std::string::npos) << runs;
 
   // With python3 + matplotlib present (tools/setup installs it) the script must draw the figures.
-  if (std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") != 0 &&
-      std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+  if (!find_python("matplotlib").ok()) {
     auto again = write_report_files(*rep, c, dir);
     ASSERT_TRUE(again.ok());
     EXPECT_FALSE(again->plot_note.empty());
