@@ -33,7 +33,8 @@ Expected<std::map<std::string, ParamValue>> flatten_params(std::string_view para
   return out;
 }
 
-Expected<std::string> canonical_params(std::string_view params_json, const std::set<std::string>& drop) {
+Expected<std::string> canonical_params(std::string_view params_json, const std::set<std::string>& drop,
+                                       const std::map<std::string, std::string>& defaults) {
   const auto j = nlohmann::json::parse(params_json, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object())
     return Error{"params_json must be a JSON object, got '" + std::string(params_json) + "'"};
@@ -50,6 +51,13 @@ Expected<std::string> canonical_params(std::string_view params_json, const std::
     }
   };
   walk(walk, j, "");
+  for (const auto& [key, text] : defaults) {
+    if (drop.count(key) || flat.contains(key)) continue;
+    auto value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (value.is_discarded() || value.is_object())
+      return Error{"default of parameter '" + key + "' is not a JSON value: '" + text + "'"};
+    flat[key] = std::move(value);
+  }
   return flat.dump();  // nlohmann::json objects keep keys sorted
 }
 

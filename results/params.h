@@ -22,7 +22,10 @@ struct ParamValue {
 Expected<std::map<std::string, ParamValue>> flatten_params(std::string_view params_json);
 
 // The flattened parameters minus `drop`, as one canonical JSON object (sorted keys): equal for
-// configurations that differ only in key order, nesting or the dropped keys.
-Expected<std::string> canonical_params(std::string_view params_json, const std::set<std::string>& drop = {});
+// configurations that differ only in key order, nesting or the dropped keys. A key of `defaults`
+// (flat key -> JSON value text, e.g. "40", "\"tdma\"", "false") missing from params_json takes that
+// value, so a run stored before a parameter existed equals one that sets it to its default.
+Expected<std::string> canonical_params(std::string_view params_json, const std::set<std::string>& drop = {},
+                                       const std::map<std::string, std::string>& defaults = {});
 
 }  // namespace autocast::results

@@ -24,12 +24,12 @@ std::string num(double v, const char* unit) {
   return buf;
 }
 
-Expected<std::vector<Entry>> index(const StoreContents& c, const char* which) {
+Expected<std::vector<Entry>> index(const StoreContents& c, const char* which, const RegressOptions& opt) {
   std::map<std::string, const RunResult*> results;
   for (const auto& o : c.outcomes) results[o.run.run_id] = &o.result;
   std::vector<Entry> out;
   for (const auto& r : c.runs) {
-    auto params = canonical_params(r.params_json, {"program_version"});
+    auto params = canonical_params(r.params_json, {"program_version"}, opt.param_defaults);
     if (!params.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + params.error().message};
     Entry e;
     e.run = &r;
@@ -72,32 +72,32 @@ std::vector<std::string> compare_one(const Entry& b, const Entry& c, const Regre
 
 Expected<RegressReport> compare_stores(const StoreContents& baseline, const StoreContents& candidate,
                                        const RegressOptions& options) {
-  auto base = index(baseline, "baseline");
-  if (!base.ok()) return base.error();
-  auto cand = index(candidate, "candidate");
-  if (!cand.ok()) return cand.error();
+  AC_ASSIGN_OR_RETURN(auto base, index(baseline, "baseline", options));
+  AC_ASSIGN_OR_RETURN(auto cand, index(candidate, "candidate", options));
   std::map<std::string, std::size_t> by_id, by_key;
-  for (std::size_t i = 0; i < cand->size(); ++i) {
-    by_id[(*cand)[i].run->run_id] = i;
-    by_key[(*cand)[i].key] = i;  // the latest run of a config wins (runs are in insertion order)
+  for (std::size_t i = 0; i < cand.size(); ++i) {
+    by_id[cand[i].run->run_id] = i;
+    by_key[cand[i].key] = i;  // the latest run of a config wins (runs are in insertion order)
   }
   RegressReport rep;
-  for (const Entry& b : *base) {
+  rep.baseline_builds = count_builds(baseline.runs);
+  rep.candidate_builds = count_builds(candidate.runs);
+  for (const Entry& b : base) {
     std::optional<std::size_t> hit;
-    if (auto it = by_id.find(b.run->run_id); it != by_id.end() && !(*cand)[it->second].used) hit = it->second;
+    if (auto it = by_id.find(b.run->run_id); it != by_id.end() && !cand[it->second].used) hit = it->second;
     if (!hit)
-      if (auto it = by_key.find(b.key); it != by_key.end() && !(*cand)[it->second].used) hit = it->second;
+      if (auto it = by_key.find(b.key); it != by_key.end() && !cand[it->second].used) hit = it->second;
     if (!hit) {
       rep.baseline_only.push_back(b.key);
       continue;
     }
-    Entry& c = (*cand)[*hit];
+    Entry& c = cand[*hit];
     c.used = true;
     ++rep.matched;
     auto why = compare_one(b, c, options);
     if (!why.empty()) rep.worse.push_back({b.key, b.run->run_id, c.run->run_id, std::move(why)});
   }
-  for (const Entry& c : *cand)
+  for (const Entry& c : cand)
     if (!c.used) rep.candidate_only.push_back(c.key);
   return rep;
 }
@@ -108,15 +108,15 @@ Expected<RegressReport> regress_files(const std::string& baseline_path, const st
   if (!b.ok()) return Error{"baseline: " + b.error().message};
   auto c = Store::open(candidate_path, Store::Mode::kReadOnly);
   if (!c.ok()) return Error{"candidate: " + c.error().message};
-  auto bc = load_contents(*b);
-  if (!bc.ok()) return bc.error();
-  auto cc = load_contents(*c);
-  if (!cc.ok()) return cc.error();
-  return compare_stores(*bc, *cc, options);
+  AC_ASSIGN_OR_RETURN(const auto bc, load_contents(*b));
+  AC_ASSIGN_OR_RETURN(const auto cc, load_contents(*c));
+  return compare_stores(bc, cc, options);
 }
 
 std::string format_regress_text(const RegressReport& rep) {
   std::ostringstream os;
+  os << "baseline: " << format_builds(rep.baseline_builds) << "\n";
+  os << "candidate: " << format_builds(rep.candidate_builds) << "\n";
   for (const auto& f : rep.worse) {
     os << "WORSE " << f.config << " [" << f.baseline_run_id;
     if (f.candidate_run_id != f.baseline_run_id) os << " -> " << f.candidate_run_id;

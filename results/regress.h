@@ -3,6 +3,7 @@
 // reaction time fell by more than a tolerance. The CLI exits 1 when any is worse, 0 otherwise.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,10 @@ namespace autocast::results {
 struct RegressOptions {
   double tol_distance_m = 0.5;  // closest distance may fall by this much before it counts as worse
   double tol_reaction_s = 0.5;  // same for the reaction time
+  // Parameter defaults (flat key -> JSON value text, see canonical_params), applied to both sides
+  // before configurations are compared: a baseline stored before a parameter existed still matches a
+  // candidate run with that parameter at its default. The CLI fills it from scenarios::param_schema().
+  std::map<std::string, std::string> param_defaults;
   bool operator==(const RegressOptions&) const = default;
 };
 
@@ -27,6 +32,8 @@ struct RegressFinding {
 };
 
 struct RegressReport {
+  std::map<std::string, int> baseline_builds;   // runs per build (build_label) of each side
+  std::map<std::string, int> candidate_builds;
   int matched = 0;                         // baseline runs with a candidate of the same config
   std::vector<std::string> baseline_only;  // configs the candidate did not run (listed, not failures)
   std::vector<std::string> candidate_only;
@@ -36,8 +43,8 @@ struct RegressReport {
 };
 
 // Matches a baseline run to a candidate run with the same run_id, else with the same scenario,
-// mode, seed and params_json (canonicalised, without a program_version key): a new program version
-// that changes run ids still lines up. A candidate run that failed where the baseline succeeded is
+// mode, seed and params_json (canonicalised, without a program_version key, with options.param_defaults
+// filled in): a new program version that changes run ids or adds parameters still lines up. A candidate run that failed where the baseline succeeded is
 // worse; a reaction time that disappeared (the ego never became aware) is worse.
 Expected<RegressReport> compare_stores(const StoreContents& baseline, const StoreContents& candidate,
                                        const RegressOptions& options = {});

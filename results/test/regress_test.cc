@@ -63,7 +63,7 @@ TEST(Regress, CatchesEachKindOfWorse) {
   for (const auto& c : cases) {
     StoreContents cand = baseline();
     c.mutate(cand.outcomes[0].result);
-    auto rep = compare_stores(baseline(), cand, RegressOptions{0.5, 0.5});
+    auto rep = compare_stores(baseline(), cand, RegressOptions{0.5, 0.5, {}});
     ASSERT_TRUE(rep.ok());
     ASSERT_EQ(rep->any_worse(), c.worse) << c.name << "\n" << format_regress_text(*rep);
     if (!c.worse) continue;
@@ -83,7 +83,7 @@ TEST(Regress, NearMissThresholdCrossingWithinToleranceIsNotWorse) {
     base.outcomes[0].result.closest_distance_m = from;
     cand.outcomes[0].result.outcome = Outcome::kNearMiss;
     cand.outcomes[0].result.closest_distance_m = to;
-    auto rep = compare_stores(base, cand, RegressOptions{0.5, 0.5});
+    auto rep = compare_stores(base, cand, RegressOptions{0.5, 0.5, {}});
     ASSERT_TRUE(rep.ok());
     EXPECT_EQ(rep->any_worse(), worse) << from << " -> " << to << "\n" << format_regress_text(*rep);
   }
@@ -140,6 +140,57 @@ TEST(Regress, MatchesByConfigWhenRunIdsDiffer) {
   ASSERT_TRUE(rep2.ok());
   EXPECT_EQ(rep2->matched, 0);
   EXPECT_EQ(rep2->baseline_only.size(), 3u);
+}
+
+// A parameter added after the baseline was stored: the baseline rows lack it, and its default
+// (applied to both sides) lets them match a candidate run that has it at the default, not another value.
+TEST(Regress, ParameterDefaultsFillKeysMissingOnOneSide) {
+  const auto candidate = [](const std::string& params) {
+    StoreContents c;
+    for (const auto& o : baseline().outcomes) {
+      RunRecord run = o.run;
+      run.run_id = "v2-" + run.run_id;  // run ids change with the parameter set
+      run.params_json = run.params_json.substr(0, run.params_json.size() - 1) + ", " + params + "}";
+      c.runs.push_back(run);
+      c.outcomes.push_back({run, o.result});
+    }
+    return c;
+  };
+  RegressOptions opt;
+  opt.param_defaults = {{"radio.harq_retries", "2"}, {"planner.mode", "\"astar\""}};
+  auto at_default = compare_stores(baseline(), candidate(R"("radio": {"harq_retries": 2}, "planner.mode": "astar")"), opt);
+  ASSERT_TRUE(at_default.ok()) << at_default.error().message;
+  EXPECT_EQ(at_default->matched, 3);
+  EXPECT_TRUE(at_default->baseline_only.empty());
+  EXPECT_TRUE(at_default->candidate_only.empty());
+
+  for (const char* other : {R"("radio.harq_retries": 3)", R"("planner.mode": "rrt")", R"("radio.harq_retries": 2.5)"}) {
+    auto rep = compare_stores(baseline(), candidate(other), opt);
+    ASSERT_TRUE(rep.ok()) << rep.error().message;
+    EXPECT_EQ(rep->matched, 0) << other;
+    EXPECT_EQ(rep->baseline_only.size(), 3u) << other;
+    EXPECT_EQ(rep->candidate_only.size(), 3u) << other;
+  }
+  // Without the defaults the new key alone keeps them apart.
+  auto plain = compare_stores(baseline(), candidate(R"("radio.harq_retries": 2)"));
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->matched, 0);
+  // A default that is not JSON is an error naming the key.
+  opt.param_defaults = {{"planner.mode", "astar"}};
+  auto bad = compare_stores(baseline(), baseline(), opt);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("planner.mode"), std::string::npos) << bad.error().message;
+}
+
+TEST(Regress, HeaderNamesTheBuildsOfBothSides) {
+  StoreContents cand = baseline();
+  for (auto& r : cand.runs) r.build = "0123456789ab-dirty";
+  cand.runs[0].build = "";  // stored before builds were recorded
+  auto rep = compare_stores(baseline(), cand);
+  ASSERT_TRUE(rep.ok());
+  const std::string text = format_regress_text(*rep);
+  EXPECT_EQ(text.find("baseline: build 3f73eb4a1b2c (3 runs)\n"), 0u) << text;
+  EXPECT_NE(text.find("\ncandidate: builds 0123456789ab-dirty (2 runs), unknown (1 run)\n"), std::string::npos) << text;
 }
 
 TEST(Regress, FilesRoundTripAndMissingBaseline) {
