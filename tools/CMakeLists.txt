@@ -1,6 +1,7 @@
 # The `autocast` CLI: one cmd_*.cc per subcommand group, registered in main.cc.
 add_executable(autocast
   main.cc
+  cli_util.cc
   cmd_scenarios.cc
   cmd_lidar.cc
   cmd_channel.cc
@@ -10,7 +11,7 @@ add_executable(autocast
   cmd_render.cc)
 target_link_libraries(autocast PRIVATE
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
-  autocast_scheduler autocast_results autocast_core
+  autocast_scheduler autocast_results autocast_core autocast_build_info
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(autocast PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

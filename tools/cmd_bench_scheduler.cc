@@ -11,11 +11,15 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "results/report.h"
 #include "scheduler/sweep.h"
+#include "tools/cli_util.h"
 #include "tools/commands.h"
 
 namespace autocast::tools {
 namespace {
+
+constexpr std::string_view kCommand = "bench-scheduler";
 
 struct BenchOptions {
   std::vector<int> vehicles{5, 10, 20, 40, 100, 200};
@@ -26,11 +30,6 @@ struct BenchOptions {
   int instances = 3;
   std::uint64_t seed = 1;
 };
-
-[[noreturn]] void fail(const std::string& message) {
-  std::fprintf(stderr, "autocast bench-scheduler: %s\n", message.c_str());
-  throw CLI::RuntimeError(2);
-}
 
 nlohmann::json row_json(const scheduler::SweepRow& r) {
   nlohmann::json j;
@@ -83,12 +82,12 @@ void run(const BenchOptions& o) {
   cfg.seed = o.seed;
   for (const std::string& kv : o.sets) {
     const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) fail("--set " + kv + ": expected key=value");
-    if (Status st = scheduler::set_sweep_param(cfg, kv.substr(0, eq), kv.substr(eq + 1)); !st.ok()) fail(st.error().message);
+    if (eq == std::string::npos || eq == 0) fail(kCommand, "--set " + kv + ": expected key=value");
+    if (Status st = scheduler::set_sweep_param(cfg, kv.substr(0, eq), kv.substr(eq + 1)); !st.ok()) fail(kCommand, st.error());
   }
-  if (cfg.repeats < 1 || cfg.instances < 1) fail("--repeats and --instances must be >= 1");
+  if (cfg.repeats < 1 || cfg.instances < 1) fail(kCommand, "--repeats and --instances must be >= 1");
   for (int v : cfg.vehicles) {
-    if (v < 1) fail("--vehicles " + std::to_string(v) + ": expected positive vehicle counts");
+    if (v < 1) fail(kCommand, "--vehicles " + std::to_string(v) + ": expected positive vehicle counts");
   }
   if (!o.json) {
     // ratio = delivered / scheduled; of_demand = delivered / all reward on offer; of_ub = expected
@@ -104,20 +103,20 @@ void run(const BenchOptions& o) {
       print_row(r);
     }
   });
-  if (!res.ok()) fail(res.error().message);
+  if (!res.ok()) fail(kCommand, res.error());
   if (o.png_dir.empty()) return;
 
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(o.png_dir, ec);
-  if (ec) fail("--png " + o.png_dir + ": cannot create directory (" + ec.message() + ")");
+  if (ec) fail(kCommand, "--png " + o.png_dir + ": cannot create directory (" + ec.message() + ")");
   const fs::path dir(o.png_dir);
   {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& r : res->rows) all.push_back(row_json(r));
     std::ofstream f(dir / "scheduler_rows.json");
     f << all.dump(1) << "\n";
-    if (!f) fail("cannot write " + (dir / "scheduler_rows.json").string());
+    if (!f) fail(kCommand, "cannot write " + (dir / "scheduler_rows.json").string());
   }
   {
     std::ofstream f(dir / "fig4_16_latency.csv");
@@ -126,22 +125,14 @@ void run(const BenchOptions& o) {
       f << p.vehicles << "," << p.algorithm << "," << p.latency_ms << "," << p.normalized_reward << ","
         << p.scheduled_reward << "," << p.delivered_reward << "\n";
     }
-    if (!f) fail("cannot write " + (dir / "fig4_16_latency.csv").string());
+    if (!f) fail(kCommand, "cannot write " + (dir / "fig4_16_latency.csv").string());
   }
   const std::string script = std::string(AUTOCAST_SOURCE_DIR) + "/tools/plots/scheduler.py";
-  // The Debian python3-matplotlib lives under /usr/bin/python3; a user's PATH may put another python
-  // (pyenv, venv) first. AUTOCAST_PYTHON overrides both.
-  std::string python = "python3";
-  if (const char* env = std::getenv("AUTOCAST_PYTHON"); env != nullptr && *env != '\0') {
-    python = env;
-  } else if (std::filesystem::exists("/usr/bin/python3")) {
-    python = "/usr/bin/python3";
-  }
-  const std::string cmd = "'" + python + "' '" + script + "' '" + dir.string() + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "autocast bench-scheduler: plotting failed (%s)\n", cmd.c_str());
-    throw CLI::RuntimeError(1);
-  }
+  const auto python = results::find_python("matplotlib");
+  if (!python) fail(kCommand, python.error(), 1);
+  const std::string cmd =
+      results::shell_quote(*python) + " " + results::shell_quote(script) + " " + results::shell_quote(dir.string());
+  if (std::system(cmd.c_str()) != 0) fail(kCommand, "plotting failed (" + cmd + ")", 1);
   if (!o.json) std::printf("wrote %s/{scheduler_rows.json, fig4_16_latency.csv, fig4_14_rewards.png, fig4_15_compute.png, fig4_16_latency.png}\n", o.png_dir.c_str());
 }
 

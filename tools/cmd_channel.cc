@@ -15,16 +15,13 @@
 #include "radio_models/highway_study.h"
 #include "radio_models/pathloss.h"
 #include "results/channel_log.h"
+#include "results/report.h"
 #include "sim/core/rng.h"
+#include "tools/cli_util.h"
 #include "tools/commands.h"
 
 namespace autocast::tools {
 namespace {
-
-[[noreturn]] void fail(const std::string& cmd, const std::string& msg, int code = 2) {
-  std::cerr << "autocast " << cmd << ": " << msg << "\n";
-  throw CLI::RuntimeError(code);
-}
 
 // "10,20,50" -> numbers; every entry must be a finite number.
 std::vector<double> parse_distances(const std::string& s) {
@@ -62,11 +59,11 @@ void run_pathloss(const PathlossOptions& o) {
   radio::PathLossParams p;
   p.freq_ghz = o.freq_ghz;
   p.b1_environment_height_m = o.b1_env_height_m;
-  if (auto st = radio::validate(p); !st) fail(cmd, st.error().message);
+  if (auto st = radio::validate(p); !st) fail(cmd, st.error());
   std::vector<double> pl;
   for (double x : d) {
     auto v = radio::median_pathloss_db(*model, *state, x, p);
-    if (!v) fail(cmd, v.error().message);
+    if (!v) fail(cmd, v.error());
     pl.push_back(*v);
   }
   if (o.json) {
@@ -99,7 +96,7 @@ void run_study(const StudyOptions& o) {
   const char* cmd = "channel-study";
   radio::HighwayStudyConfig cfg;
   for (const auto& s : o.sets) {
-    if (auto st = radio::apply_setting(cfg, s); !st) fail(cmd, st.error().message);
+    if (auto st = radio::apply_setting(cfg, s); !st) fail(cmd, st.error());
   }
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [k, v] : radio::study_parameters(cfg)) params[k] = v;
@@ -107,7 +104,7 @@ void run_study(const StudyOptions& o) {
   const std::string id = hex64(fnv1a64(params_text));
 
   auto res = radio::run_highway_study(cfg);
-  if (!res) fail(cmd, res.error().message);
+  if (!res) fail(cmd, res.error());
 
   nlohmann::json summary;
   summary["vehicles"] = res->vehicles;
@@ -129,7 +126,7 @@ void run_study(const StudyOptions& o) {
     for (const auto& r : res->log)
       rec.packets.push_back({r.tx_id, r.sender, r.receiver, r.distance_m, r.sinr_db, r.delivered});
     for (const auto& b : res->prr) rec.prr.push_back({b.lo_m, b.hi_m, b.prr(), b.intended, b.received});
-    if (auto st = results::write_channel_study(o.db, rec); !st) fail(cmd, st.error().message, 1);
+    if (auto st = results::write_channel_study(o.db, rec); !st) fail(cmd, st.error(), 1);
   }
   nlohmann::json out;
   out["study_id"] = id;
@@ -139,11 +136,10 @@ void run_study(const StudyOptions& o) {
 
   if (!o.png.empty()) {
     const std::string script = std::string(AUTOCAST_SOURCE_DIR) + "/tools/plots/channel.py";
-    // Debian's python3-matplotlib lives under /usr/bin/python3; a pyenv/venv python3 first on PATH
-    // may lack it. AUTOCAST_PYTHON overrides.
-    const char* env_py = std::getenv("AUTOCAST_PYTHON");
-    const std::string py = env_py ? env_py : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string command = "'" + py + "' '" + script + "' --json - --out '" + o.png + "'";
+    const auto py = results::find_python("matplotlib");
+    if (!py) fail(cmd, py.error(), 1);
+    const std::string command = results::shell_quote(*py) + " " + results::shell_quote(script) + " --json - --out " +
+                                results::shell_quote(o.png);
     FILE* p = popen(command.c_str(), "w");
     if (!p) fail(cmd, "cannot run " + command, 1);
     const std::string text = out.dump();

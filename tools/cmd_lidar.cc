@@ -18,6 +18,7 @@
 #include "perception/truth.h"
 #include "scenarios/scenario.h"
 #include "sim/run.h"
+#include "tools/cli_util.h"
 #include "tools/commands.h"
 
 namespace autocast::tools {
@@ -42,27 +43,22 @@ struct LidarArgs {
   bool check_visibility = false;
 };
 
-[[noreturn]] void fail(const std::string& msg) {
-  std::fprintf(stderr, "autocast lidar: %s\n", msg.c_str());
-  throw CLI::RuntimeError(2);
-}
-
 void run_lidar(const LidarArgs& a) {
-  if (a.scenario.empty() == a.synthetic.empty()) fail("give exactly one of --scenario NAME or --synthetic cross|grid|red_light");
-  if (a.color != "height" && a.color != "kind") fail("--color: '" + a.color + "'; expected height or kind");
+  if (a.scenario.empty() == a.synthetic.empty()) fail("lidar", "give exactly one of --scenario NAME or --synthetic cross|grid|red_light");
+  if (a.color != "height" && a.color != "kind") fail("lidar", "--color: '" + a.color + "'; expected height or kind");
   RoadNetwork net;
   WorldSnapshot world;
   std::string where;
   if (!a.synthetic.empty()) {
     auto s = perception::synthetic::by_name(a.synthetic, a.vehicles, a.seed);
-    if (!s) fail(s.error().message);
+    if (!s) fail("lidar", s.error());
     net = std::move(s->net);
     world = std::move(s->world);
     where = "synthetic " + a.synthetic;
   } else {
-    if ((a.at_s >= 0) == (a.collider_distance_m >= 0)) fail("give exactly one of --at SECONDS or --collider-distance METRES");
+    if ((a.at_s >= 0) == (a.collider_distance_m >= 0)) fail("lidar", "give exactly one of --at SECONDS or --collider-distance METRES");
     auto sc = scenarios::load_scenario(a.scenario, a.sets);
-    if (!sc) fail(sc.error().message);
+    if (!sc) fail("lidar", sc.error());
     Expected<sim::SceneAt> scene_at = Error{""};
     if (a.at_s >= 0) {
       scene_at = sim::scene_at(*sc, a.at_s);
@@ -73,7 +69,7 @@ void run_lidar(const LidarArgs& a) {
         return c && (c->pose.position() - plan.conflict_point).norm() <= d;
       });
     }
-    if (!scene_at) fail(scene_at.error().message);
+    if (!scene_at) fail("lidar", scene_at.error());
     net = std::move(scene_at->network);
     world = std::move(scene_at->world);
     where = a.scenario;
@@ -82,23 +78,23 @@ void run_lidar(const LidarArgs& a) {
   if (!self) {
     std::string names;
     for (const auto& v : world.vehicles) names += (names.empty() ? "" : ", ") + v.name;
-    fail("--vehicle: no vehicle '" + a.vehicle + "' at t=" + std::to_string(world.time.seconds()) + " s; present: " + names);
+    fail("lidar", "--vehicle: no vehicle '" + a.vehicle + "' at t=" + std::to_string(world.time.seconds()) + " s; present: " + names);
   }
   auto scene = perception::Scene::build(net);
-  if (!scene) fail(scene.error().message);
-  if (auto st = (*scene)->update(world); !st) fail(st.error().message);
+  if (!scene) fail("lidar", scene.error());
+  if (auto st = (*scene)->update(world); !st) fail("lidar", st.error());
   perception::LidarConfig lc;
   lc.model = a.model;
   lc.max_range_m = a.range_m;
   auto lidar = perception::Lidar::create(lc, a.seed, self->id);
-  if (!lidar) fail(lidar.error().message);
+  if (!lidar) fail("lidar", lidar.error());
   const perception::PointCloud cloud = lidar->scan(**scene, *self, world.time);
 
   perception::ExtractionConfig ec;
   ec.cell_m = a.cell_m;
-  if (auto st = perception::validate(ec); !st) fail(st.error().message);
+  if (auto st = perception::validate(ec); !st) fail("lidar", st.error());
   auto map = perception::DrivableMap::build(net, std::min(0.25, a.cell_m));
-  if (!map) fail(map.error().message);
+  if (!map) fail("lidar", map.error());
   const perception::ObjectExtractor extractor(&*map, ec);
   const auto objects = extractor.extract(cloud);
 
@@ -118,7 +114,7 @@ void run_lidar(const LidarArgs& a) {
   ro.half_extent_m = a.extent_m;
   ro.color = a.color == "kind" ? perception::ColorBy::kHitKind : perception::ColorBy::kHeight;
   ro.shadow_range_m = lidar->max_range_m();
-  if (auto st = perception::render_bev_png(a.png, in, ro); !st) fail(st.error().message);
+  if (auto st = perception::render_bev_png(a.png, in, ro); !st) fail("lidar", st.error());
 
   std::map<std::int32_t, int> per_vehicle;
   for (const auto& t : cloud.tags)

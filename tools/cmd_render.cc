@@ -41,12 +41,6 @@ std::string seconds_text(double s) {
   return buf;
 }
 
-template <class T>
-T take(Expected<T> e, int code = 2) {
-  if (!e.ok()) fail(e.error(), code);
-  return std::move(e).value();
-}
-
 // ---------------------------------------------------------------------------------------------
 // Re-running a stored run.
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "results/report.h"
 #include "sim/bare_traffic.h"
 
 namespace fs = std::filesystem;
@@ -28,8 +29,14 @@ int main(int argc, char** argv) {
   const fs::path dir = fs::temp_directory_path() / "autocast_bench_traffic";
   fs::create_directories(dir);
   const fs::path net = dir / "grid.net.xml", trips = dir / "trips.rou.xml";
+  const auto python = results::find_python("");  // randomTrips.py needs only the standard library and sumolib
+  if (!python) {
+    std::fprintf(stderr, "traffic bench: %s\n", python.error().message.c_str());
+    return 1;
+  }
   const std::string gen = "netgenerate --grid --grid.number 6 --grid.length 150 --default.lanenumber 2 --no-turnarounds -o " +
-                          net.string() + " > /dev/null 2>&1 && python3 /usr/share/sumo/tools/randomTrips.py -n " + net.string() +
+                          net.string() + " > /dev/null 2>&1 && " + results::shell_quote(*python) +
+                          " /usr/share/sumo/tools/randomTrips.py -n " + net.string() +
                           " -r " + trips.string() + " -o " + (dir / "trips.trips.xml").string() + " -e 400 -p " + std::to_string(period_s) +
                           " --seed 7 --fringe-factor 5 --min-distance 300 > /dev/null 2>&1";
   if (std::system(gen.c_str()) != 0) {
