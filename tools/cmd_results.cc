@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,21 +16,12 @@
 #include "results/regress.h"
 #include "results/report.h"
 #include "results/store.h"
+#include "scenarios/params.h"
+#include "tools/cli_util.h"
 #include "tools/commands.h"
 
 namespace autocast::tools {
 namespace {
-
-[[noreturn]] void fail(const std::string& message, int code = 2) {
-  std::cerr << "autocast: " << message << "\n";
-  throw CLI::RuntimeError(code);
-}
-
-template <class T>
-T take(Expected<T> e) {
-  if (!e.ok()) fail(e.error().message);
-  return std::move(e).value();
-}
 
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -42,7 +34,8 @@ void cmd_runs(const std::string& db, bool json) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& r : contents.runs) {
       nlohmann::json j = {{"run_id", r.run_id}, {"scenario", r.scenario}, {"mode", r.mode}, {"seed", r.seed},
-                          {"program_version", r.program_version}, {"status", results::run_status_name(r.status)},
+                          {"program_version", r.program_version}, {"build", results::build_label(r.build)},
+                          {"status", results::run_status_name(r.status)},
                           {"error", r.error}, {"wall_s", r.wall_s}, {"sim_s", r.sim_s}};
       const auto params = nlohmann::json::parse(r.params_json, nullptr, false);
       j["params"] = params.is_discarded() ? nlohmann::json(r.params_json) : params;
@@ -63,8 +56,8 @@ void cmd_runs(const std::string& db, bool json) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %s\n", "run_id", "scenario", "mode", "status", "outcome",
-              "closest_m", "react_s", "wall_s", "params");
+  std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %-18s  %s\n", "run_id", "scenario", "mode", "status",
+              "outcome", "closest_m", "react_s", "wall_s", "build", "params");
   for (const auto& r : contents.runs) {
     const auto it = by_id.find(r.run_id);
     std::string outcome = "-";
@@ -75,9 +68,10 @@ void cmd_runs(const std::string& db, bool json) {
         std::snprintf(closest, sizeof closest, "%.2f", it->second->closest_distance_m);
       if (it->second->reaction_time_s) std::snprintf(react, sizeof react, "%.2f", *it->second->reaction_time_s);
     }
-    std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8.2f  %s%s\n", r.run_id.c_str(), r.scenario.c_str(),
-                r.mode.c_str(), results::run_status_name(r.status), outcome.c_str(), closest, react,
-                r.wall_s, r.params_json.c_str(), r.error.empty() ? "" : ("  error: " + r.error).c_str());
+    std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8.2f  %-18s  %s%s\n", r.run_id.c_str(), r.scenario.c_str(),
+                r.mode.c_str(), results::run_status_name(r.status), outcome.c_str(), closest, react, r.wall_s,
+                results::build_label(r.build).c_str(), r.params_json.c_str(),
+                r.error.empty() ? "" : ("  error: " + r.error).c_str());
   }
   std::printf("%zu runs\n", contents.runs.size());
 }
@@ -97,7 +91,19 @@ void cmd_report(const std::string& db, const std::string& out_dir) {
   if (!files.plot_note.empty()) std::cerr << "autocast: " << files.plot_note << "\n";
 }
 
-void cmd_regress(const std::string& baseline, const std::string& candidate, const results::RegressOptions& opt) {
+// Every parameter's default as the JSON value text a run's params_json holds (scenarios::Params::to_json):
+// a baseline stored before a parameter existed matches a candidate run that has it at its default.
+std::map<std::string, std::string> param_defaults() {
+  std::map<std::string, std::string> out;
+  for (const auto& spec : scenarios::param_schema()) {
+    const std::string text = scenarios::param_to_string(spec.default_value);
+    out[spec.key] = std::holds_alternative<std::string>(spec.default_value) ? nlohmann::json(text).dump() : text;
+  }
+  return out;
+}
+
+void cmd_regress(const std::string& baseline, const std::string& candidate, results::RegressOptions opt) {
+  opt.param_defaults = param_defaults();
   const auto rep = take(results::regress_files(baseline, candidate, opt));
   std::cout << results::format_regress_text(rep);
   if (rep.any_worse()) throw CLI::RuntimeError(1);

@@ -72,6 +72,7 @@ void run_command(const RunArgs& a) {
   const auto& r = out->result;
   if (a.json) {
     nlohmann::json j = {{"run_id", out->record.run_id}, {"scenario", out->record.scenario}, {"mode", out->record.mode},
+                        {"build", out->record.build},
                         {"outcome", results::outcome_name(r.outcome)},
                         {"closest_distance_m", std::isfinite(r.closest_distance_m) ? nlohmann::json(r.closest_distance_m) : nlohmann::json()},
                         {"wall_s", out->record.wall_s}, {"sim_s", out->record.sim_s}, {"traffic_steps", out->traffic_steps}};

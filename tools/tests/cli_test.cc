@@ -57,6 +57,9 @@ TEST(Cli, RunStoresOneRowAndPrintsJson) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
   const Result runs = run("runs --db " + db.string());
   EXPECT_NE(runs.out.find("1 runs"), std::string::npos) << runs.out;
+  EXPECT_NE(runs.out.find(" build "), std::string::npos) << runs.out;  // the column header
+  const Result json = run("runs --json --db " + db.string());
+  EXPECT_NE(json.out.find("\"build\": \""), std::string::npos) << json.out;
 }
 
 TEST(Cli, ScenariosListsAllThreeWithParameters) {
