@@ -1,7 +1,8 @@
 // `autocast sweep FILE`: runs every configuration of a sweep file in worker processes (libsumo allows
 // one simulation per process, so never threads), each run stored in its own transaction. Resumable:
 // run ids already stored with status ok are skipped, so a killed sweep loses and duplicates nothing.
-// Ctrl-C stops dispatching; workers finish the run in hand and the sweep exits cleanly.
+// Ctrl-C stops dispatching; workers finish the run in hand and the sweep exits cleanly. A database
+// holding runs of another build is refused (exit 2) unless --allow-mixed-builds.
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -19,6 +20,7 @@
 #include "results/store.h"
 #include "scenarios/scenario.h"
 #include "scenarios/sweep.h"
+#include "sim/core/build_info.h"
 #include "sim/run.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
@@ -36,7 +38,28 @@ struct SweepArgs {
   std::vector<std::string> sets;
   std::string shard;
   bool quiet = false;
+  bool allow_mixed_builds = false;
 };
+
+// A resumed sweep must not mix results of different code: Error naming the database, the other
+// builds it holds (with their run counts) and this build. Runs stored before builds were recorded
+// count as build "unknown".
+Status check_builds(const results::Store& store, const std::string& db) {
+  AC_ASSIGN_OR_RETURN(const auto stored, store.list_runs());
+  auto shown = [](const std::string& b) { return b.empty() ? std::string("unknown") : b; };
+  const std::string mine = shown(build_source());
+  std::map<std::string, std::size_t> other;  // build -> runs
+  for (const auto& r : stored)
+    if (shown(r.build) != mine) ++other[shown(r.build)];
+  if (other.empty()) return ok_status();
+  std::string found;
+  for (const auto& [build, n] : other) {
+    if (!found.empty()) found += ", ";
+    found += std::to_string(n) + (n == 1 ? " run" : " runs") + " from build " + build;
+  }
+  return Error{db + " holds " + found + " (this is " + mine +
+               "): results of different code would mix; re-run into a new database, or pass --allow-mixed-builds"};
+}
 
 // Runs one configuration and stores it; a run that fails is stored as failed with its error.
 // Returns 0 for ok, 1 for a failed run, 2 if even the store write failed.
@@ -111,6 +134,8 @@ void sweep_command(const SweepArgs& a) {
   {
     auto store = results::Store::open(a.db);
     if (!store) fail(store.error());
+    if (!a.allow_mixed_builds)
+      if (auto st = check_builds(*store, a.db); !st) fail("sweep", st.error());
     for (std::size_t k = 0; k < runs.size(); ++k) {
       auto sc = scenarios::load_scenario(runs[k].scenario, runs[k].assignments);
       auto rec = store->has_run(sim::run_id(*sc));
@@ -231,6 +256,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--db", args.db, "SQLite results file");
   cmd->add_option("--set", args.sets, "override a parameter in every run: key=value (repeatable)");
   cmd->add_option("--shard", args.shard, "run only share I of N (0-based I/N), e.g. a Slurm array task");
+  cmd->add_flag("--allow-mixed-builds", args.allow_mixed_builds,
+                "resume into a database holding runs of another build (git commit) of autocast");
   cmd->callback([] { sweep_command(args); });
 }
 

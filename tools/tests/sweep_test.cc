@@ -1,10 +1,12 @@
 // `autocast sweep` end to end: same rows with one worker or two, resume after a kill without loss or
-// duplicates, shards that add up, and bad sweep files rejected before anything is written.
+// duplicates, shards that add up, bad sweep files rejected before anything is written, and no resume
+// into a database of another build without --allow-mixed-builds.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -20,6 +22,7 @@ namespace fs = std::filesystem;
 using autocast::results::Store;
 
 const std::string kSweep = AUTOCAST_SOURCE_DIR "/tools/tests/data/small_sweep.toml";
+const std::string kTinySweep = AUTOCAST_SOURCE_DIR "/tools/tests/data/tiny_sweep.toml";
 
 int sh(const std::string& args, std::string* out = nullptr) {
   FILE* p = popen((std::string(AUTOCAST_BIN) + " " + args + " 2>&1").c_str(), "r");
@@ -121,6 +124,37 @@ TEST(Sweep, BadSweepFilesWriteNothing) {
   EXPECT_FALSE(fs::exists(db));
   EXPECT_EQ(sh("sweep /nonexistent/sweep.toml --db " + db, &out), 2);
   EXPECT_NE(out.find("sweep file not found"), std::string::npos) << out;
+}
+
+// Resuming into a database that holds a run of another build is refused with one line naming both
+// builds (nothing runs); --allow-mixed-builds resumes, skipping the stored run.
+TEST(Sweep, RefusesToMixBuildsUnlessAllowed) {
+  const std::string db = fresh("mixed.sqlite");
+  std::string out;
+  ASSERT_EQ(sh("sweep " + kTinySweep + " --db " + db, &out), 0) << out;
+  std::string mine;
+  {
+    auto store = Store::open(db, Store::Mode::kExisting);
+    ASSERT_TRUE(store.ok()) << store.error().message;
+    auto rows = store->load_outcomes();
+    ASSERT_TRUE(rows.ok());
+    ASSERT_EQ(rows->size(), 1u);
+    autocast::results::OutcomeRow row = rows->at(0);
+    mine = row.run.build;
+    ASSERT_FALSE(mine.empty());
+    // The same sweep again resumes: every run has this build.
+    ASSERT_EQ(sh("sweep " + kTinySweep + " --db " + db, &out), 0) << out;
+    EXPECT_NE(out.find("1 already stored, 0 to run"), std::string::npos) << out;
+    row.run.build = mine == "0123456789ab" ? "ba9876543210" : "0123456789ab";
+    ASSERT_TRUE(store->write_run(row.run, row.result).ok());
+  }
+  const std::string other = mine == "0123456789ab" ? "ba9876543210" : "0123456789ab";
+  EXPECT_EQ(sh("sweep " + kTinySweep + " --db " + db, &out), 2) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_NE(out.find(db + " holds 1 run from build " + other + " (this is " + mine + ")"), std::string::npos) << out;
+  EXPECT_NE(out.find("--allow-mixed-builds"), std::string::npos) << out;
+  EXPECT_EQ(sh("sweep " + kTinySweep + " --allow-mixed-builds --db " + db, &out), 0) << out;
+  EXPECT_NE(out.find("1 already stored, 0 to run"), std::string::npos) << out;
 }
 
 }  // namespace
