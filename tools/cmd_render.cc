@@ -67,6 +67,7 @@ scenarios::Scenario rebuild_scenario(const results::RunRecord& rec) {
   const std::string where = "params_json of run " + rec.run_id;
   for (const auto& [key, value] : params)
     if (auto st = sc->params.set_text(key, value.text, where); !st) fail(st.error());
+  if (auto st = sc->resolve(where); !st) fail(st.error());
   if (sim::run_id(*sc) != rec.run_id)
     fail(Error{"run " + rec.run_id + ": its stored parameters rebuild run id " + sim::run_id(*sc) +
                "; the scenario files or the parameter schema changed since it ran"});
