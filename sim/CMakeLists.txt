@@ -3,6 +3,7 @@ add_library(autocast_sim
   bare_traffic.cc
   control_plane.cc
   cooperation.cc
+  cooperation_setup.cc
   data_plane.cc
   fleet.cc
   path.cc
@@ -17,5 +18,5 @@ target_link_libraries(autocast_sim
 target_compile_definitions(autocast_sim PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}")
 
 autocast_test(autocast_sim_path_tests SOURCES test/path_test.cc LIBS autocast_sim LABELS unit)
-autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test.cc test/occlusion_test.cc test/cooperation_test.cc LIBS autocast_sim LABELS sumo)
+autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test.cc test/occlusion_test.cc test/cooperation_test.cc test/sensor_phase_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_visibility_tests SOURCES test/visibility_agreement_test.cc LIBS autocast_sim LABELS sumo)

@@ -1,0 +1,86 @@
+// The state of the cooperation stages (private to sim/cooperation*.cc): sim/cooperation.cc runs the
+// decision interval, sim/cooperation_setup.cc builds it from the run's configuration and draws the
+// render view.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "perception/objects.h"
+#include "perception/scene.h"
+#include "perception/tracking.h"
+#include "planner/agent.h"
+#include "radio_models/link_budget.h"
+#include "radio_models/medium.h"
+#include "radio_models/per.h"
+#include "results/awareness.h"
+#include "results/v2x_stats.h"
+#include "sim/control_plane.h"
+#include "sim/cooperation.h"
+#include "sim/core/rng.h"
+#include "sim/data_plane.h"
+#include "sim/rsu.h"
+#include "sim/sensing.h"
+
+namespace autocast::sim {
+
+struct AgentSlot {
+  std::size_t actor = 0;
+  SensorSlot sensor;  // its own sensor
+  planner::Agent agent;
+};
+
+struct Cooperation::Impl {
+  scenarios::RunConfig config;
+  const ScenarioPlan* plan = nullptr;
+  std::unique_ptr<perception::Scene> scene;
+  Time scene_time{-1};
+  std::unique_ptr<perception::DrivableMap> map;
+  std::unique_ptr<perception::ObjectExtractor> extractor;
+  perception::Tracker tracker;
+  SteadyVelocity steady;
+  Fleet fleet;
+  std::vector<std::uint64_t> tenure;  // by slot: which holder (counts joins)
+  std::uint64_t joins = 0;
+  std::vector<AgentSlot> agents;
+  std::optional<std::size_t> ego_agent;
+  SensorSlot ego_sensor{0}, collider_sensor{0};
+  ControlPlaneConfig control;
+  // Radio.
+  std::unique_ptr<radio::Medium> medium;
+  std::unique_ptr<DataPlane> data_plane;
+  radio::PerModel per;
+  Eigen::Vector2d rsu{0, 0};
+  bool rsu_is_ego = false;
+  RsuState rsu_state;
+  RngStream control_rng{1};
+  std::uint64_t intervals = 0;
+  // Outcome bookkeeping.
+  results::Awareness awareness;
+  results::V2xStats stats;
+  std::vector<results::ScheduleRow> schedule_rows;
+  std::vector<results::DeliveryRow> delivery_rows;
+  Time last_decision{-1};
+
+  Impl(const scenarios::RunConfig& c, perception::LidarConfig lidar, Time period, radio::PerModel p)
+      : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p) {}
+
+  bool sharing() const { return config.mode == scenarios::Mode::kAutocast; }
+  bool fuses() const { return config.mode == scenarios::Mode::kAutocast || config.mode == scenarios::Mode::kOracle; }
+  // The link's chance without interference: what the RSU plans with and what decides control messages
+  // (the chapter's schedule is interference-free; under CSMA/SPS the data plane's real SINR differs).
+  double delivery_probability(RadioNode tx, RadioNode rx) const {
+    const double signal = medium->rx_power_dbm(tx.value, rx.value, config.radio.tx_power_dbm);
+    return 1.0 - per.per(radio::sinr_db(signal, 0.0, medium->noise_dbm(config.radio.bandwidth_hz)));
+  }
+  double chance(SensorSlot from, SensorSlot to) const { return delivery_probability(fleet.node_of(from), fleet.node_of(to)); }
+  void update_antennas();
+  void autocast_interval(Time now);
+  Status share_objects(Time now, const std::vector<ControlMessage>& messages);
+  void oracle(Time now);
+  void plan_agents(Time now);
+  Trajectory broadcast_of(SensorSlot s, Time now) const;
+};
+
+}  // namespace autocast::sim

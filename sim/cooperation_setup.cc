@@ -1,0 +1,168 @@
+#include <algorithm>
+
+#include "perception/fusion.h"
+#include "perception/visible_area.h"
+#include "sim/cooperation_impl.h"
+
+namespace autocast::sim {
+
+namespace {
+
+perception::LidarConfig lidar_config(const scenarios::PerceptionConfig& p) {
+  perception::LidarConfig lc;
+  lc.model = p.lidar_model;
+  lc.azimuth_resolution_deg = p.azimuth_deg;
+  lc.max_range_m = p.range_m;
+  lc.mount_above_roof_m = p.mount_m;
+  lc.rotation_hz = p.rotation_hz;
+  lc.range_noise_m = p.range_noise_m;
+  lc.dropout = p.dropout;
+  return lc;
+}
+
+planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios::ActorSpec& spec,
+                                  const scenarios::VTypeSpec& vt, double speed_mps) {
+  planner::AgentParams ap;
+  ap.avoid = spec.avoid;
+  ap.planner.speed.target_speed_mps = speed_mps;
+  ap.planner.conflict.moving_speed_mps = c.planner.moving_speed_mps;
+  ap.planner.obstacles.moving_speed_mps = c.planner.moving_speed_mps;
+  ap.planner.obstacles.clearance_m = c.planner.clearance_m;
+  ap.planner.search.body_offset_m = std::max(0.0, vt.length_m / 2 - vt.width_m / 2);
+  ap.planner.conflict.time_margin_s = c.planner.time_margin_s;
+  // Predict others as far ahead as relevance looks (the chapter's 8 s horizon), so a fast collider
+  // is a conflict before the ego reaches the junction, not once it is in it.
+  ap.planner.conflict.horizon_s = c.cooperation.relevance_horizon_s;
+  ap.planner.conflict_hold_s = c.planner.conflict_hold_s;
+  ap.controller.max_brake_mps2 = c.planner.max_brake_mps2;
+  return ap;
+}
+
+// The RSU: at the junction nearest the conflict point, or the ego as cluster head.
+Status place_rsu(Cooperation::Impl& m, const RoadNetwork& net, const ScenarioPlan& plan) {
+  const Junction* nearest = nullptr;
+  double best = 1e300;
+  for (const auto& j : net.junctions) {
+    if (j.id.empty() || j.id[0] == ':' || j.outline.size() < 3) continue;
+    const double d = (j.center - plan.conflict_point).norm();
+    if (d < best) {
+      best = d;
+      nearest = &j;
+    }
+  }
+  const auto placement = m.config.cooperation.rsu;
+  const bool junction_ok = nearest && best < m.config.cooperation.rsu_max_offset_m;
+  if (placement == scenarios::RsuPlacement::kJunction && !junction_ok)
+    return Error{"--set rsu = junction: no junction within rsu.max_offset_m = " +
+                 std::to_string(m.config.cooperation.rsu_max_offset_m) + " m of the conflict point"};
+  m.rsu_is_ego = placement == scenarios::RsuPlacement::kClusterHead || (placement == scenarios::RsuPlacement::kAuto && !junction_ok);
+  if (!m.rsu_is_ego) m.rsu = nearest->center;
+  return ok_status();
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scenario& sc, const RoadNetwork& net,
+                                                           const ScenarioPlan& plan) {
+  const scenarios::RunConfig& c = sc.config;
+  auto per = radio::PerModel::logistic(radio::RadioTech::kLteV2x, c.radio.mcs);
+  if (!per) return Error{"--set radio.mcs = " + std::to_string(c.radio.mcs) + ": " + per.error().message};
+  const Time period = Time::from_seconds(1.0 / c.perception.rotation_hz);
+  auto impl = std::make_unique<Impl>(c, lidar_config(c.perception), period, *per);
+  Impl& m = *impl;
+  m.plan = &plan;
+  m.control_rng = RngStream(c.run.seed, "control_plane");
+  m.steady = {c.perception.steady_min_hits, c.perception.steady_sigma_ratio, c.perception.steady_covered_ratio};
+  AC_ASSIGN_OR_RETURN(m.scene, perception::Scene::build(net));
+  AC_ASSIGN_OR_RETURN(perception::DrivableMap dmap,
+                      perception::DrivableMap::build(net, c.perception.drivable_cell_m, c.perception.drivable_margin_m));
+  m.map = std::make_unique<perception::DrivableMap>(std::move(dmap));
+  perception::ExtractionConfig ex;
+  ex.cell_m = c.perception.cell_m;
+  m.extractor = std::make_unique<perception::ObjectExtractor>(m.map.get(), ex);
+  m.control.lidar_range_m = c.perception.range_m;
+  m.control.relevance.horizon_s = c.cooperation.relevance_horizon_s;
+  m.control.relevance.time_slack_s = c.cooperation.relevance_slack_s;
+  m.control.parked_trajectory_s = c.cooperation.parked_trajectory_s;
+
+  for (std::size_t k = 0; k < plan.actors.size(); ++k) {
+    AC_TRY(m.fleet.add_actor(k, plan.actors[k].id));
+    m.tenure.push_back(m.joins++);
+    if (plan.actors[k].role == Role::kEgo) m.ego_sensor = SensorSlot{static_cast<int>(k)};
+    if (plan.actors[k].role == Role::kCollider) m.collider_sensor = SensorSlot{static_cast<int>(k)};
+  }
+
+  // Ego and collider plan and drive; parked actors stay put.
+  for (std::size_t k = 0; k < plan.actors.size(); ++k) {
+    const ActorPlan& a = plan.actors[k];
+    if (a.speed_mps <= 0) continue;
+    const scenarios::ActorSpec* spec = sc.find_actor(a.id);
+    const scenarios::VTypeSpec* vt = sc.find_vtype(a.vtype);
+    VehicleState init;
+    init.id = VehicleId{static_cast<int>(k)};
+    init.name = a.id;
+    init.role = a.role;
+    init.vtype = a.vtype;
+    init.length_m = vt->length_m;
+    init.width_m = vt->width_m;
+    init.height_m = vt->height_m;
+    init.pose = a.path.pose_at(a.start_s_m);
+    init.speed_mps = a.speed_mps;
+    const planner::AgentParams ap = agent_params(c, *spec, *vt, a.speed_mps);
+    // Past the scenario lanes' end the route is done: the planner stops there.
+    auto agent = planner::Agent::create(net, spec->lanes, init, ap);
+    if (!agent) return Error{sc.file.string() + ": actor " + a.id + ": planner: " + agent.error().message};
+    if (a.role == Role::kEgo) {
+      // The last moment to brake (chapter 4, reaction time): the unreacting ego reaches the conflict
+      // point at ego_conflict_time_s at constant speed v, and a stop at the braking limit b takes
+      // v^2 / 2b metres, i.e. it must begin v / 2b seconds earlier.
+      const double brake_lead_s = a.speed_mps / (2 * ap.controller.max_brake_mps2);
+      m.awareness.set_last_brake_time(Time::from_seconds(plan.ego_conflict_time_s - brake_lead_s));
+      m.ego_agent = m.agents.size();
+    }
+    m.agents.push_back(AgentSlot{k, SensorSlot{static_cast<int>(k)}, std::move(*agent)});
+  }
+
+  // Radio: one node per equipped vehicle, plus the RSU.
+  radio::MediumConfig mc;
+  mc.model = c.radio.pathloss;
+  mc.state_source = c.radio.link_state;
+  mc.environment = mc.model == radio::PathLossModel::kTr37885Highway ? radio::LosEnvironment::kHighway : radio::LosEnvironment::kUrban;
+  mc.shadowing = c.radio.shadowing;
+  mc.rayleigh_fading = c.radio.fading;
+  mc.seed = c.run.seed;
+  m.medium = std::make_unique<radio::Medium>(m.fleet.node_count(), mc);
+  DataPlaneConfig dc{c.radio.mac, c.radio.rate_bps, c.radio.tx_power_dbm, c.radio.bandwidth_hz, c.run.decision_interval};
+  m.data_plane = std::make_unique<DataPlane>(dc, *per, m.medium->n_nodes(), c.run.seed);
+  AC_TRY(place_rsu(m, net, plan));
+  return std::unique_ptr<Cooperation>(new Cooperation(std::move(impl)));
+}
+
+CooperationFrame Cooperation::frame() const {
+  const Impl& m = *impl_;
+  CooperationFrame f;
+  f.time = m.last_decision;
+  for (std::size_t k = 0; k < m.agents.size(); ++k) {
+    const AgentSlot& a = m.agents[k];
+    const FleetVehicle& s = m.fleet[a.sensor];
+    if (!s.present) continue;
+    PlanningAgentView v;
+    v.actor = s.name;
+    v.role = m.plan->actors[a.actor].role;
+    v.sensor = s.sensor_pose.translation().head<2>();
+    v.visible_area = perception::visible_area(s.cloud, m.config.perception.range_m);
+    for (const auto& w : a.agent.trajectory().waypoints) v.planned_path.push_back(w.pose.position());
+    for (const auto& t : s.tracks) v.own_tracks.push_back(t.box);
+    v.fuses_shared = m.ego_agent && k == *m.ego_agent && m.fuses();
+    if (v.fuses_shared)
+      for (const auto& [key, obj] : s.inbox) {
+        const auto world = perception::transform_points(obj.points_sender, obj.sender_pose, Eigen::Isometry3d::Identity());
+        if (world.empty()) continue;
+        v.received.push_back({perception::fit_box(world), m.fleet[SensorSlot{key.first}].name, (f.time - obj.capture_time).seconds()});
+      }
+    f.agents.push_back(std::move(v));
+  }
+  return f;
+}
+
+}  // namespace autocast::sim
