@@ -60,7 +60,7 @@ const std::vector<ParamSpec>& param_schema() {
       choice("scheduler", "greedy", {"greedy", "fptas", "optimal", "agnostic"}, "AutoCast scheduler at the RSU (mode=autocast)"),
       integer("seed", 1, 0, 9.0e18, "run seed: SUMO --seed and every random stream"),
       dbl("timeout_s", 40.0, 0.0, 3600.0, "simulated time limit", true),
-      integer("step_ms", 20, 0, 100, "traffic step; must divide the 100 ms decision interval", true),
+      integer("step_ms", 20, 0, 100, "traffic step; must divide the decision interval (interval_ms)", true),
       dbl("collider_speed_kmh", 30.0, 0.0, 200.0, "collider's base speed", true),
       dbl("ego_speed_kmh", 20.0, 0.0, 200.0, "ego's target speed", true),
       dbl("delta_s", 0.0, -30.0, 30.0, "collider reaches the conflict point delta s after the ego would (negative: before)"),
@@ -124,6 +124,30 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("planner.max_brake_mps2", 6.0, 0.0, 20.0, "braking limit of the controller and of the reaction-time bookkeeping", true),
   };
   return schema;
+}
+
+std::string param_range(const ParamSpec& spec) {
+  switch (spec.type) {
+    case ParamType::kBool: return "true|false";
+    case ParamType::kString: {
+      std::string out;
+      for (const auto& c : spec.choices) out += (out.empty() ? "" : "|") + c;
+      return out.empty() ? "any text" : out;
+    }
+    case ParamType::kInt:
+    case ParamType::kDouble: {
+      // Appended piece by piece: GCC 12 gives a false -Wrestrict on `"literal" + std::string` here.
+      std::string out = spec.max >= 1e299 ? (spec.min_exclusive ? "> " : ">= ") : (spec.min_exclusive ? "(" : "[");
+      out.append(param_to_string(ParamValue{spec.min}));
+      if (spec.max < 1e299) {
+        out.append(", ");
+        out.append(param_to_string(ParamValue{spec.max}));
+        out.append("]");
+      }
+      return out;
+    }
+  }
+  return "";
 }
 
 const ParamSpec* find_param(const std::string& key) {

@@ -40,6 +40,8 @@ const ParamSpec* find_param(const std::string& key);
 Expected<ParamValue> parse_param(const ParamSpec& spec, const std::string& text, const std::string& where);
 Status check_param(const ParamSpec& spec, const ParamValue& value, const std::string& where);
 std::string param_to_string(const ParamValue& v);
+// What values a parameter accepts: "[0, 100]", "(0, 3600]", ">= 0", "none|single|...", "true|false".
+std::string param_range(const ParamSpec& spec);
 
 // A resolved set of parameters: schema defaults, overridden by the scenario file, then by --set.
 class Params {

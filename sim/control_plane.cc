@@ -41,7 +41,9 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time no
       if (static_cast<int>(j) == i.value || !vi.heard[j]) continue;
       if (tr.truth_vehicle == vs[j].id) continue;  // j itself: it needs no picture of itself
       const Trajectory& tj = *vi.heard[j];
-      const perception::ViewerSensor viewer{tj.at(now).position(), vs[j].sensor_pose.translation().z(), config.lidar_range_m};
+      // j's sensor height from its current state: a vehicle that joined has no frame of its own yet.
+      const double sensor_z = vs[j].lidar.sensor_pose(vs[j].state).translation().z();
+      const perception::ViewerSensor viewer{tj.at(now).position(), sensor_z, config.lidar_range_m};
       const bool v = perception::visible(known, k, viewer, perception::VisibilityConfig::extended());
       const auto r = perception::relevance(tj, vs[j].state.length_m, vs[j].state.width_m, tr, now, config.relevance);
       const double y = (v ? 0.0 : 1.0) * (r.can_collide ? 1.0 : 0.0);

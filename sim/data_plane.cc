@@ -32,6 +32,7 @@ DataPlane::DataPlane(DataPlaneConfig config, radio::PerModel per, int nodes, std
     radio::SpsBulkParams sp;
     sp.rate_bps = config_.rate_bps;
     sp.tx_power_dbm = config_.tx_power_dbm;
+    sp.bandwidth_hz = config_.bandwidth_hz;
     sps_ = std::make_unique<radio::SpsBulkMac>(nodes, sp, seed);
   }
 }

@@ -24,7 +24,10 @@ void list_scenarios(bool as_json) {
     if (!sc) fail(sc.error());
     nlohmann::json params = nlohmann::json::object();
     for (const auto& spec : scenarios::param_schema())
-      params[spec.key] = {{"default", scenarios::param_to_string(sc->params.values().at(spec.key))}, {"help", spec.help}};
+      params[spec.key] = {{"default", scenarios::param_to_string(sc->params.values().at(spec.key))},
+                          {"unit", spec.unit},
+                          {"range", scenarios::param_range(spec)},
+                          {"help", spec.help}};
     all.push_back({{"name", sc->name}, {"nhtsa", sc->nhtsa_number}, {"description", sc->description}, {"params", params}});
   }
   if (as_json) {
@@ -36,13 +39,15 @@ void list_scenarios(bool as_json) {
                 s["description"].get<std::string>().c_str());
   }
   std::printf("\nparameters (--set key=value); where the scenarios differ, defaults are left_turn / overtaking / red_light:\n");
+  std::printf("  %-32s %-14s %-6s %-24s %s\n", "key", "default", "unit", "accepts", "meaning");
   for (const auto& spec : scenarios::param_schema()) {
     std::string defaults;
     for (const auto& s : all) {
       const std::string d = s["params"][spec.key]["default"].get<std::string>();
       if (defaults.find(d) == std::string::npos) defaults += (defaults.empty() ? "" : " / ") + d;
     }
-    std::printf("  %-22s %-14s %s\n", spec.key.c_str(), defaults.c_str(), spec.help.c_str());
+    std::printf("  %-32s %-14s %-6s %-24s %s\n", spec.key.c_str(), defaults.c_str(), spec.unit.c_str(),
+                scenarios::param_range(spec).c_str(), spec.help.c_str());
   }
 }
 

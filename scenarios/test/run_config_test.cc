@@ -1,0 +1,78 @@
+// The typed configuration reads every parameter: changing any one of them changes the RunConfig
+// (so no key is silently ignored), and cross-field checks name the keys.
+#include "scenarios/run_config.h"
+
+#include <gtest/gtest.h>
+
+#include "scenarios/params.h"
+
+namespace autocast::scenarios {
+namespace {
+
+// A valid value other than the default.
+std::string other_value(const ParamSpec& spec) {
+  const std::string def = param_to_string(spec.default_value);
+  if (spec.key == "step_ms") return "10";        // must divide interval_ms
+  if (spec.key == "interval_ms") return "200";   // a multiple of step_ms
+  switch (spec.type) {
+    case ParamType::kBool: return def == "true" ? "false" : "true";
+    case ParamType::kString:
+      for (const auto& c : spec.choices)
+        if (c != def) return c;
+      return def + "x";
+    case ParamType::kInt:
+    case ParamType::kDouble: {
+      const double x = spec.type == ParamType::kInt ? static_cast<double>(std::get<std::int64_t>(spec.default_value))
+                                                    : std::get<double>(spec.default_value);
+      const double candidate = x + 1.0 <= spec.max ? x + 1.0 : (x + spec.max) / 2.0;
+      return param_to_string(spec.type == ParamType::kInt ? ParamValue{static_cast<std::int64_t>(candidate)} : ParamValue{candidate});
+    }
+  }
+  return def;
+}
+
+TEST(RunConfig, DefaultsResolve) {
+  const auto c = resolve_config(Params{});
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_EQ(c->mode, Mode::kNone);
+  EXPECT_EQ(c->run.decision_interval, Time::from_ms(100));
+  EXPECT_EQ(c->radio.mac, radio::MacKind::kTdma);
+  EXPECT_DOUBLE_EQ(c->radio.rate_bps, 7.2e6);
+  EXPECT_EQ(c->cooperation.inbox_lifetime, Time::from_ms(1500));
+  EXPECT_EQ(c->perception.phase, LidarPhase::kAligned);
+}
+
+TEST(RunConfig, EveryParameterChangesTheConfig) {
+  const RunConfig base = *resolve_config(Params{});
+  for (const auto& spec : param_schema()) {
+    Params p;
+    const std::string v = other_value(spec);
+    ASSERT_TRUE(p.set_text(spec.key, v, "test").ok()) << spec.key << " = " << v;
+    const auto c = resolve_config(p);
+    ASSERT_TRUE(c.ok()) << spec.key << ": " << c.error().message;
+    EXPECT_FALSE(*c == base) << spec.key << " = " << v << " is not read into the RunConfig";
+  }
+}
+
+TEST(RunConfig, StepMustDivideTheInterval) {
+  Params p;
+  ASSERT_TRUE(p.set_text("step_ms", "30", "--set").ok());
+  const auto c = resolve_config(p);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("step_ms = 30"), std::string::npos) << c.error().message;
+  EXPECT_NE(c.error().message.find("interval_ms"), std::string::npos) << c.error().message;
+}
+
+TEST(RunConfig, EveryNumericParameterHasItsUnitOrIsDimensionless) {
+  for (const auto& spec : param_schema()) {
+    if (spec.type != ParamType::kDouble && spec.type != ParamType::kInt) continue;
+    EXPECT_EQ(spec.unit, unit_of_key(spec.key)) << spec.key;
+  }
+  EXPECT_EQ(unit_of_key("radio.rate_mbps"), "Mbps");
+  EXPECT_EQ(unit_of_key("planner.max_brake_mps2"), "m/s^2");
+  EXPECT_EQ(unit_of_key("background_veh_per_h"), "veh/h");
+  EXPECT_EQ(unit_of_key("radio.frames"), "");
+}
+
+}  // namespace
+}  // namespace autocast::scenarios
