@@ -188,14 +188,15 @@ TEST(ObjectMap, OutOfRangeCountsAsHiddenMovingAwayOrUnheardCountsNothing) {
   }
 }
 
-TEST(ObjectMap, ReceiverSeesOverACarHeightOccluderFromItsLatestSensorHeight) {
+TEST(ObjectMap, ReceiverSeesOverACarHeightOccluderFromItsSensorHeight) {
   // The truck without points is only 1.5 m tall to i: j's sensor at 1.8 m sees k over it.
   ObjectMapLayout l(/*truck_between=*/true);
   l.fleet[slot(0)].tracks[1].points_world.clear();
   EXPECT_TRUE(object_map(l.fleet, slot(0), l.now, l.cfg)[0].rewards.empty());
-  // j's height is that of its latest frame: before any frame (identity pose, z = 0) k is hidden.
+  // j's height comes from its state, not its latest frame: before j's first frame (identity pose,
+  // z = 0, as for a vehicle that joined between its LiDAR's frames) k is still seen over the truck.
   l.fleet[slot(1)].sensor_pose = Eigen::Isometry3d::Identity();
-  EXPECT_EQ(object_map(l.fleet, slot(0), l.now, l.cfg)[0].rewards.size(), 1u);
+  EXPECT_TRUE(object_map(l.fleet, slot(0), l.now, l.cfg)[0].rewards.empty());
 }
 
 TEST(ControlPlane, OneMessagePerPresentVehicleInSlotOrder) {
