@@ -246,7 +246,7 @@ Status Params::set(const std::string& key, const ParamValue& value, const std::s
   ParamValue v = value;
   if (spec->type == ParamType::kDouble)
     if (const auto* i = std::get_if<std::int64_t>(&value)) v = static_cast<double>(*i);
-  if (auto st = check_param(*spec, v, where); !st) return st;
+  AC_TRY(check_param(*spec, v, where));
   values_[key] = v;
   return ok_status();
 }
@@ -254,9 +254,7 @@ Status Params::set(const std::string& key, const ParamValue& value, const std::s
 Status Params::set_text(const std::string& key, const std::string& text, const std::string& where) {
   const ParamSpec* spec = find_param(key);
   if (!spec) return Error{where + ": unknown parameter '" + key + "' (autocast scenarios lists them)"};
-  auto v = parse_param(*spec, text, where);
-  if (!v) return v.error();
-  values_[key] = *v;
+  AC_ASSIGN_OR_RETURN(values_[key], parse_param(*spec, text, where));
   return ok_status();
 }
 

@@ -97,7 +97,7 @@ Status parse_file_params(const fs::path& file, const toml::table& t, Params& par
     else if (auto d = v.value_exact<double>()) value = *d;
     else if (auto s = v.value_exact<std::string>()) value = *s;
     else return Error{where + ": params." + key + ": expected a boolean, number or string"};
-    if (auto st = params.set(key, value, where); !st) return st;
+    AC_TRY(params.set(key, value, where));
   }
   return ok_status();
 }
@@ -118,15 +118,11 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
 
   Scenario sc;
   sc.file = fs::absolute(file);
-  auto name = required<std::string>(file, root, "name", "scenario");
-  if (!name) return name.error();
-  sc.name = *name;
+  AC_ASSIGN_OR_RETURN(sc.name, required<std::string>(file, root, "name", "scenario"));
   auto nhtsa = optional_value<std::int64_t>(file, root, "nhtsa", "scenario", 0);
   if (!nhtsa) return nhtsa.error();
   sc.nhtsa_number = static_cast<int>(*nhtsa);
-  auto desc = optional_value<std::string>(file, root, "description", "scenario", "");
-  if (!desc) return desc.error();
-  sc.description = *desc;
+  AC_ASSIGN_OR_RETURN(sc.description, optional_value<std::string>(file, root, "description", "scenario", ""));
 
   auto net = required<std::string>(file, root, "network", "scenario");
   if (!net) return net.error();
@@ -154,9 +150,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
       if (auto st = check_keys(file, *t, tname, {"vclass", "length_m", "width_m", "height_m"}); !st) return st.error();
       VTypeSpec spec;
       spec.id = std::string(k.str());
-      auto vc = optional_value<std::string>(file, *t, "vclass", tname, "passenger");
-      if (!vc) return vc.error();
-      spec.sumo_vclass = *vc;
+      AC_ASSIGN_OR_RETURN(spec.sumo_vclass, optional_value<std::string>(file, *t, "vclass", tname, "passenger"));
       for (auto [key, dst] : {std::pair{"length_m", &spec.length_m}, {"width_m", &spec.width_m}, {"height_m", &spec.height_m}}) {
         auto x = optional_value<double>(file, *t, key, tname, *dst);
         if (!x) return x.error();
@@ -178,43 +172,25 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
       return st.error();
     const std::string where = where_of(file, node);
     ActorSpec a;
-    auto id = required<std::string>(file, *t, "id", tname);
-    if (!id) return id.error();
-    a.id = *id;
+    AC_ASSIGN_OR_RETURN(a.id, required<std::string>(file, *t, "id", tname));
     auto role = required<std::string>(file, *t, "role", tname);
     if (!role) return role.error();
-    auto r = parse_role(*role, where);
-    if (!r) return r.error();
-    a.role = *r;
-    auto vtype = required<std::string>(file, *t, "vtype", tname);
-    if (!vtype) return vtype.error();
-    a.vtype = *vtype;
+    AC_ASSIGN_OR_RETURN(a.role, parse_role(*role, where));
+    AC_ASSIGN_OR_RETURN(a.vtype, required<std::string>(file, *t, "vtype", tname));
     if (!sc.find_vtype(a.vtype)) return Error{where + ": actor " + a.id + ": vtype = '" + a.vtype + "' is not defined under [vtypes]"};
-    auto lanes = string_list(file, *t, "lanes", tname);
-    if (!lanes) return lanes.error();
-    a.lanes = *lanes;
+    AC_ASSIGN_OR_RETURN(a.lanes, string_list(file, *t, "lanes", tname));
     auto place = required<std::string>(file, *t, "place", tname);
     if (!place) return place.error();
-    auto pl = parse_placement(*place, where);
-    if (!pl) return pl.error();
-    a.placement = *pl;
-    auto speed = optional_value<std::string>(file, *t, "speed", tname, "");
-    if (!speed) return speed.error();
-    a.speed_param = *speed;
+    AC_ASSIGN_OR_RETURN(a.placement, parse_placement(*place, where));
+    AC_ASSIGN_OR_RETURN(a.speed_param, optional_value<std::string>(file, *t, "speed", tname, ""));
     if (a.placement != Placement::kStatic) {
       const ParamSpec* s = find_param(a.speed_param);
       if (!s || s->type != ParamType::kDouble)
         return Error{where + ": actor " + a.id + ": speed = '" + a.speed_param + "': expected the name of a speed parameter (e.g. ego_speed_kmh)"};
     }
-    auto pos = optional_value<double>(file, *t, "position_m", tname, 0.0);
-    if (!pos) return pos.error();
-    a.position_m = *pos;
-    auto ov = optional_value<std::string>(file, *t, "overtake", tname, "");
-    if (!ov) return ov.error();
-    a.overtake = *ov;
-    auto avoid = optional_value<bool>(file, *t, "avoid", tname, true);
-    if (!avoid) return avoid.error();
-    a.avoid = *avoid;
+    AC_ASSIGN_OR_RETURN(a.position_m, optional_value<double>(file, *t, "position_m", tname, 0.0));
+    AC_ASSIGN_OR_RETURN(a.overtake, optional_value<std::string>(file, *t, "overtake", tname, ""));
+    AC_ASSIGN_OR_RETURN(a.avoid, optional_value<bool>(file, *t, "avoid", tname, true));
     auto count = optional_value<std::int64_t>(file, *t, "count", tname, 1);
     if (!count) return count.error();
     auto gap = optional_value<double>(file, *t, "gap_m", tname, 6.0);
@@ -241,9 +217,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
 
   if (const toml::table* bg = root["background"].as_table()) {
     if (auto st = check_keys(file, *bg, "background", {"edges", "vtype"}); !st) return st.error();
-    auto edges = string_list(file, *bg, "edges", "background");
-    if (!edges) return edges.error();
-    sc.background.edges = *edges;
+    AC_ASSIGN_OR_RETURN(sc.background.edges, string_list(file, *bg, "edges", "background"));
     auto vt = required<std::string>(file, *bg, "vtype", "background");
     if (!vt) return vt.error();
     if (!sc.find_vtype(*vt)) return Error{file.string() + ": background.vtype = '" + *vt + "' is not defined under [vtypes]"};

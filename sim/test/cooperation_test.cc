@@ -88,3 +88,25 @@ INSTANTIATE_TEST_SUITE_P(Macs, SameRows, ::testing::Values("tdma", "csma", "sps"
 
 }  // namespace
 }  // namespace autocast::sim
+
+namespace autocast::sim {
+namespace {
+
+// planner.use_trajectories: the ego also yields to the trajectories it hears (the collider's
+// broadcast), so it reacts before its sensors or shared objects show the collider: it behaves
+// differently from the default, and it still gets through without contact.
+TEST(Trajectories, HeardTrajectoriesReachThePlanner) {
+  const auto with = [](bool use) {
+    auto sc = scenarios::load_scenario("left_turn", {"mode=autocast", "delta_s=0", std::string("planner.use_trajectories=") + (use ? "true" : "false")});
+    EXPECT_TRUE(sc.ok());
+    auto out = run_scenario(*sc);
+    EXPECT_TRUE(out.ok());
+    return std::move(*out);
+  };
+  const RunOutput plain = with(false), cooperative = with(true);
+  EXPECT_TRUE(plain.series != cooperative.series) << "the flag changed nothing";
+  EXPECT_NE(cooperative.result.outcome, results::Outcome::kCrash);
+}
+
+}  // namespace
+}  // namespace autocast::sim
