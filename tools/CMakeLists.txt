@@ -51,3 +51,9 @@ add_dependencies(autocast_sweep_tests autocast)
 add_test(NAME autocast_ci_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/ci_regression.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
 set_tests_properties(autocast_ci_regression PROPERTIES LABELS slow ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+
+# Crash-safe storage: SIGKILL at 20 seeded moments and resume, two concurrent writers, a read-only
+# path and a full disk (tools/tests/crash_safety.sh).
+add_test(NAME autocast_crash_safety
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/crash_safety.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
+set_tests_properties(autocast_crash_safety PROPERTIES LABELS slow ENVIRONMENT "SUMO_HOME=/usr/share/sumo")

@@ -67,11 +67,21 @@ int run_one(const scenarios::SweepRun& r, results::Store& store) {
   auto sc = scenarios::load_scenario(r.scenario, r.assignments);
   if (!sc) return 2;  // validated before dispatch; cannot happen unless files changed underneath
   auto out = sim::run_scenario(*sc);
-  if (out) return store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries).ok() ? 0 : 2;
-  results::RunRecord rec = sim::run_record(*sc);
-  rec.status = results::RunStatus::kFailed;
-  rec.error = out.error().message;
-  return store.write_run(rec, std::nullopt).ok() ? 1 : 2;
+  Status written = ok_status();
+  if (out) {
+    written = store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries);
+  } else {
+    results::RunRecord rec = sim::run_record(*sc);
+    rec.status = results::RunStatus::kFailed;
+    rec.error = out.error().message;
+    written = store.write_run(rec, std::nullopt);
+  }
+  if (!written) {
+    // The transaction rolled back: the database keeps what it had. Say why (disk full, read-only, ...).
+    std::fprintf(stderr, "autocast sweep: run %s not stored: %s\n", sim::run_id(*sc).c_str(), written.error().message.c_str());
+    return 2;
+  }
+  return out ? 0 : 1;
 }
 
 struct Worker {
@@ -174,7 +184,7 @@ void sweep_command(const SweepArgs& a) {
   for (auto& w : workers) dispatch(w);
 
   const auto t0 = std::chrono::steady_clock::now();
-  std::size_t done = 0, failed = 0;
+  std::size_t done = 0, failed = 0, unstored = 0;
   const bool tty = isatty(STDERR_FILENO);
   std::size_t last_line = 0;
   auto progress = [&](bool final) {
@@ -213,7 +223,8 @@ void sweep_command(const SweepArgs& a) {
       std::int32_t msg[2];
       if (read(w.from_worker, msg, sizeof msg) == static_cast<ssize_t>(sizeof msg)) {
         ++done;
-        if (msg[1] != 0) ++failed;
+        if (msg[1] == 1) ++failed;
+        if (msg[1] == 2 && !unstored++) queue.clear();  // the store refuses writes: stop dispatching
         w.busy.reset();
         dispatch(w);
         progress(false);
@@ -244,6 +255,9 @@ void sweep_command(const SweepArgs& a) {
     throw CLI::RuntimeError(130);
   }
   if (failed) std::fprintf(stderr, "sweep: %zu runs failed (their errors are in the runs table)\n", failed);
+  if (unstored)
+    fail("sweep", a.db + ": " + std::to_string(unstored) + (unstored == 1 ? " run" : " runs") +
+                      " could not be stored (see above); every run stored before is intact; re-run to resume", 1);
 }
 
 }  // namespace
