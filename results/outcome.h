@@ -40,6 +40,9 @@ struct RunResult {
   std::optional<double> object_loss_rate;       // scheduled object transmissions lost by the channel
   std::optional<double> scheduled_latency_ms;   // mean decision-to-delivery time of delivered objects
   std::optional<double> staleness_ms;           // mean age of shared objects when fused
+  // Hash of what happened (results/fingerprint.h): actor trajectories and delivered objects. A change
+  // that moves behaviour without changing the outcome changes it. "" when not recorded.
+  std::string fingerprint;
 
   bool operator==(const RunResult&) const = default;
 };

@@ -96,6 +96,12 @@ Expected<RegressReport> compare_stores(const StoreContents& baseline, const Stor
     ++rep.matched;
     auto why = compare_one(b, c, options);
     if (!why.empty()) rep.worse.push_back({b.key, b.run->run_id, c.run->run_id, std::move(why)});
+    if (b.result && c.result && !b.result->fingerprint.empty() && !c.result->fingerprint.empty()) {
+      ++rep.fingerprints_compared;
+      if (b.result->fingerprint != c.result->fingerprint)
+        rep.fingerprint_changed.push_back({b.key, b.run->run_id, c.run->run_id,
+                                           {"fingerprint " + b.result->fingerprint + " -> " + c.result->fingerprint}});
+    }
   }
   for (const Entry& c : cand)
     if (!c.used) rep.candidate_only.push_back(c.key);
@@ -124,10 +130,13 @@ std::string format_regress_text(const RegressReport& rep) {
     for (std::size_t i = 0; i < f.reasons.size(); ++i) os << (i ? ";" : "") << " " << f.reasons[i];
     os << "\n";
   }
+  for (const auto& f : rep.fingerprint_changed)
+    os << "CHANGED " << f.config << " [" << f.baseline_run_id << "]: " << f.reasons.front() << "\n";
   for (const auto& k : rep.baseline_only) os << "missing in candidate: " << k << "\n";
   for (const auto& k : rep.candidate_only) os << "new in candidate: " << k << "\n";
   os << rep.matched << " matched, " << rep.worse.size() << " worse, " << rep.baseline_only.size()
-     << " missing in candidate, " << rep.candidate_only.size() << " new in candidate\n";
+     << " missing in candidate, " << rep.candidate_only.size() << " new in candidate; fingerprints: "
+     << rep.fingerprint_changed.size() << " of " << rep.fingerprints_compared << " compared changed\n";
   return os.str();
 }
 

@@ -38,6 +38,10 @@ struct RegressReport {
   std::vector<std::string> baseline_only;  // configs the candidate did not run (listed, not failures)
   std::vector<std::string> candidate_only;
   std::vector<RegressFinding> worse;
+  // Matched runs whose fingerprints differ (both recorded): behaviour moved, whether or not the outcome
+  // did. Reported apart from `worse`; reasons hold "fingerprint A -> B".
+  std::vector<RegressFinding> fingerprint_changed;
+  int fingerprints_compared = 0;
   bool any_worse() const { return !worse.empty(); }
   bool operator==(const RegressReport&) const = default;
 };

@@ -90,6 +90,9 @@ ALTER TABLE outcomes ADD COLUMN delivered_scheduled_ratio REAL;
     {4, "runs.build: the source the program was built from ('' for runs stored before)", R"sql(
 ALTER TABLE runs ADD COLUMN build TEXT NOT NULL DEFAULT '';
 )sql"},
+    {5, "outcomes.fingerprint: hash of the run's trajectories and deliveries ('' for runs stored before)", R"sql(
+ALTER TABLE outcomes ADD COLUMN fingerprint TEXT NOT NULL DEFAULT '';
+)sql"},
 };
 
 // The oldest schema a read-only store may have: reading one without runs.build is supported.
@@ -262,13 +265,17 @@ int Store::latest_schema_version() { return kMigrations[std::size(kMigrations) -
 
 Store::Store(std::string path, sqlite3* db) : path_(std::move(path)), db_(db) {}
 Store::Store(Store&& o) noexcept
-    : path_(std::move(o.path_)), db_(std::exchange(o.db_, nullptr)), has_build_column_(o.has_build_column_) {}
+    : path_(std::move(o.path_)),
+      db_(std::exchange(o.db_, nullptr)),
+      has_build_column_(o.has_build_column_),
+      has_fingerprint_column_(o.has_fingerprint_column_) {}
 Store& Store::operator=(Store&& o) noexcept {
   if (this != &o) {
     close();
     path_ = std::move(o.path_);
     db_ = std::exchange(o.db_, nullptr);
     has_build_column_ = o.has_build_column_;
+    has_fingerprint_column_ = o.has_fingerprint_column_;
   }
   return *this;
 }
@@ -325,6 +332,7 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
                    ", expected " + std::to_string(kOldestReadOnlyVersion) + ".." +
                    std::to_string(latest_schema_version())};
     store.has_build_column_ = v >= 4;
+    store.has_fingerprint_column_ = v >= 5;
   }
   return store;
 }
@@ -375,8 +383,8 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     Stmt s(db_,
            "INSERT INTO outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
            "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
-           "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio) "
-           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+           "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio, fingerprint) "
+           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
     s.bind(1, run.run_id);
     s.bind(2, std::string(outcome_name(result->outcome)));
     s.bind(3, finite_or_null(result->closest_distance_m));
@@ -394,6 +402,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(11, result->scheduled_latency_ms);
     s.bind(12, result->staleness_ms);
     s.bind(13, result->delivered_scheduled_ratio);
+    s.bind(14, result->fingerprint);
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write the outcome of " + where);
   }
@@ -487,7 +496,8 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
   Stmt s(db_, ("SELECT " + run_columns(has_build_column_) +
                ", o.outcome, o.closest_distance_m, o.crash_time_s, o.reaction_time_s, o.aware_own_s, "
                "o.aware_shared_s, o.awareness_source, o.reward_ratio, o.object_loss_rate, "
-               "o.scheduled_latency_ms, o.staleness_ms, o.delivered_scheduled_ratio FROM runs r "
+               "o.scheduled_latency_ms, o.staleness_ms, o.delivered_scheduled_ratio, " +
+               std::string(has_fingerprint_column_ ? "o.fingerprint" : "''") + " FROM runs r "
                "JOIN outcomes o ON o.run_id = r.run_id "
                "ORDER BY r.created, r.run_id")
                   .c_str());
@@ -515,6 +525,7 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
     r.scheduled_latency_ms = s.opt_real(k + 9);
     r.staleness_ms = s.opt_real(k + 10);
     r.delivered_scheduled_ratio = s.opt_real(k + 11);
+    r.fingerprint = s.text(k + 12);
     out.push_back(std::move(row));
   }
   if (!s.ok()) return sql_error(path_, db_, "cannot read outcomes");
@@ -608,9 +619,9 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs ORDER BY created",
           "INSERT INTO main.outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
           "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, "
-          "staleness_ms, delivered_scheduled_ratio) SELECT run_id, outcome, closest_distance_m, crash_time_s, "
+          "staleness_ms, delivered_scheduled_ratio, fingerprint) SELECT run_id, outcome, closest_distance_m, crash_time_s, "
           "reaction_time_s, aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
-          "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio, fingerprint FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT INTO main.series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) SELECT run_id, t_s, "
           "actor, x_m, y_m, heading_rad, speed_mps FROM src.series WHERE run_id IN (SELECT run_id FROM src.runs) "
           "ORDER BY rowid",

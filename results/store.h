@@ -122,7 +122,8 @@ class Store {
 
   std::string path_;
   sqlite3* db_ = nullptr;
-  bool has_build_column_ = true;  // false for a read-only store of schema version 3
+  bool has_build_column_ = true;        // false for a read-only store of schema version 3
+  bool has_fingerprint_column_ = true;  // false for a read-only store older than version 5
 };
 
 }  // namespace autocast::results

@@ -5,6 +5,7 @@
 #include <set>
 #include <cstdio>
 
+#include "results/fingerprint.h"
 #include "sim/actor_plan.h"
 #include "sim/cooperation.h"
 #include "sim/core/build_info.h"
@@ -72,6 +73,7 @@ Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
   out.departed = static_cast<int>(seen.size());
   out.result = metrics.result();
   out.series = metrics.series();
+  out.result.fingerprint = results::fingerprint(out.series, {});
   out.record.sim_s = (*traffic)->now().seconds();
   return out;
 }
@@ -241,6 +243,7 @@ RunOutput ScenarioRun::finish() {
   out_.series = metrics_->series();
   out_.contacts = metrics_->contacts();
   if (coop_) coop_->fill(out_.result, out_.schedules, out_.deliveries);
+  out_.result.fingerprint = results::fingerprint(out_.series, out_.deliveries);
   out_.record.sim_s = traffic_->now().seconds();
   out_.record.wall_s = wall_now_s() - wall_start_s_;
   return std::move(out_);

@@ -102,11 +102,12 @@ std::map<std::string, std::string> param_defaults() {
   return out;
 }
 
-void cmd_regress(const std::string& baseline, const std::string& candidate, results::RegressOptions opt) {
+void cmd_regress(const std::string& baseline, const std::string& candidate, results::RegressOptions opt,
+                 bool strict_fingerprints) {
   opt.param_defaults = param_defaults();
   const auto rep = take(results::regress_files(baseline, candidate, opt));
   std::cout << results::format_regress_text(rep);
-  if (rep.any_worse()) throw CLI::RuntimeError(1);
+  if (rep.any_worse() || (strict_fingerprints && !rep.fingerprint_changed.empty())) throw CLI::RuntimeError(1);
 }
 
 void cmd_merge(const std::string& out, const std::vector<std::string>& inputs) {
@@ -122,6 +123,7 @@ void add_results_commands(CLI::App& app) {
     std::string db, out_dir, baseline, candidate, merge_out;
     std::vector<std::string> merge_in;
     bool json = false;
+    bool strict_fingerprints = false;
     results::RegressOptions regress;
   };
   auto o = std::make_shared<Options>();  // shared: CLI11 callbacks outlive this function
@@ -147,7 +149,10 @@ void add_results_commands(CLI::App& app) {
   regress->add_option("--tol-reaction-s", o->regress.tol_reaction_s, "allowed fall of the reaction time (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1000.0));
-  regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress); });
+  regress->add_flag("--fail-on-fingerprint", o->strict_fingerprints,
+                    "also exit 1 when a matched run's fingerprint changed (behaviour moved; same binary and CPU "
+                    "give the same fingerprint)");
+  regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress, o->strict_fingerprints); });
 
   auto* merge = app.add_subcommand("merge", "Combine shard databases into one, without duplicate runs");
   merge->add_option("out", o->merge_out, "output database (created if missing)")->required();

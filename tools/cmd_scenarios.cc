@@ -94,6 +94,7 @@ void run_command(const RunArgs& a) {
     opt("object_loss_rate", r.object_loss_rate);
     opt("scheduled_latency_ms", r.scheduled_latency_ms);
     opt("staleness_ms", r.staleness_ms);
+    j["fingerprint"] = r.fingerprint;
     if (!out->contacts.empty())
       j["first_contact"] = out->contacts.front().a + "-" + out->contacts.front().b + "@" + std::to_string(out->contacts.front().t_s);
     if (!out->schedules.empty()) j["scheduled_objects"] = out->schedules.size();

@@ -42,6 +42,25 @@ TEST(Regress, IdenticalCandidatePasses) {
   EXPECT_TRUE(rep->candidate_only.empty());
 }
 
+// A change that moves behaviour without changing the outcome: reported as a fingerprint change, not
+// as worse; runs without a fingerprint (stored before it existed) are not compared.
+TEST(Regress, FingerprintChangesAreReportedApart) {
+  StoreContents b = baseline(), c = baseline();
+  for (std::size_t k = 0; k < b.outcomes.size(); ++k) b.outcomes[k].result.fingerprint = c.outcomes[k].result.fingerprint = "f" + std::to_string(k);
+  c.outcomes[1].result.fingerprint = "moved";
+  c.outcomes[2].result.fingerprint = "";
+  auto rep = compare_stores(b, c);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_FALSE(rep->any_worse());
+  EXPECT_EQ(rep->fingerprints_compared, 2);
+  ASSERT_EQ(rep->fingerprint_changed.size(), 1u);
+  EXPECT_EQ(rep->fingerprint_changed[0].baseline_run_id, "r2");
+  const std::string text = format_regress_text(*rep);
+  EXPECT_NE(text.find("CHANGED"), std::string::npos) << text;
+  EXPECT_NE(text.find("fingerprint f1 -> moved"), std::string::npos) << text;
+  EXPECT_NE(text.find("fingerprints: 1 of 2 compared changed"), std::string::npos) << text;
+}
+
 struct WorseCase {
   const char* name;
   void (*mutate)(RunResult&);

@@ -185,7 +185,7 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
-                               "ALTER TABLE runs DROP COLUMN build; "
+                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; "
                                "DELETE FROM schema_version WHERE version >= 3;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -215,7 +215,8 @@ TEST(Store, VersionThreeStoreReadsWithAnEmptyBuild) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; DELETE FROM schema_version WHERE version = 4; "
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; "
+                               "DELETE FROM schema_version WHERE version >= 4; "
                                "PRAGMA journal_mode = DELETE;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);

@@ -106,6 +106,9 @@ TEST(Trajectories, HeardTrajectoriesReachThePlanner) {
   const RunOutput plain = with(false), cooperative = with(true);
   EXPECT_TRUE(plain.series != cooperative.series) << "the flag changed nothing";
   EXPECT_NE(cooperative.result.outcome, results::Outcome::kCrash);
+  // Both are safe passage: only the fingerprint shows that behaviour moved.
+  EXPECT_EQ(plain.result.outcome, cooperative.result.outcome);
+  EXPECT_NE(plain.result.fingerprint, cooperative.result.fingerprint);
 }
 
 }  // namespace
