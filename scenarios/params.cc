@@ -120,6 +120,13 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("planner.clearance_m", 0.3, 0.0, 5.0, "hard clearance around obstacles beyond half the body width (controller tracking error)"),
       dbl("planner.time_margin_s", 1.0, 0.0, 20.0, "yield at a conflict unless first by this much"),
       dbl("planner.conflict_hold_s", 1.0, 0.0, 20.0, "a conflict that stops being predicted is held this long at its place"),
+      // Fault injection (mode autocast); every one a sweep axis. Defaults: no fault.
+      dbl("fault.control_loss", 0.0, 0.0, 1.0, "share of control messages (trajectories, object maps) lost on top of the channel"),
+      dbl("fault.schedule_loss", 0.0, 0.0, 1.0, "share of schedule broadcasts lost on top of the channel (a sender without it stays silent)"),
+      choice("fault.rsu_down_s", "", {}, "RSU outage window FROM:TO in seconds (e.g. 2:5): no maps heard, no schedule, nothing shared; empty = none"),
+      dbl("fault.lidar_failure", 0.0, 0.0, 1.0, "chance that a vehicle's LiDAR is dead for the whole run (drawn per vehicle; never the ego's)"),
+      dbl("fault.pose_sigma_m", 0.0, 0.0, 50.0, "senders' self-localisation error: Gaussian sigma of the pose they share objects with"),
+      dbl("fault.yaw_sigma_deg", 0.0, 0.0, 90.0, "... and of its heading"),
       boolean("planner.use_trajectories", false, "planners also yield to the trajectories other vehicles broadcast (cooperative awareness), not only to objects"),
       dbl("planner.max_brake_mps2", 6.0, 0.0, 20.0, "braking limit of the controller and of the reaction-time bookkeeping", true),
   };

@@ -1,5 +1,8 @@
 #include "scenarios/run_config.h"
 
+#include <charconv>
+#include <cmath>
+
 #include "scenarios/params.h"
 
 namespace autocast::scenarios {
@@ -119,6 +122,26 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   pl.conflict_hold_s = p.get_double("planner.conflict_hold_s");
   pl.max_brake_mps2 = p.get_double("planner.max_brake_mps2");
   pl.use_trajectories = p.get_bool("planner.use_trajectories");
+
+  FaultConfig& f = c.fault;
+  f.control_loss = p.get_double("fault.control_loss");
+  f.schedule_loss = p.get_double("fault.schedule_loss");
+  if (const std::string& w = p.get_string("fault.rsu_down_s"); !w.empty()) {
+    const auto colon = w.find(':');
+    double from = 0, to = 0;
+    const auto number = [](const std::string& t, double& out) {
+      auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
+      return ec == std::errc() && end == t.data() + t.size() && std::isfinite(out);
+    };
+    if (colon == std::string::npos || !number(w.substr(0, colon), from) || !number(w.substr(colon + 1), to) || from < 0 ||
+        to <= from)
+      return Error{where + ": fault.rsu_down_s = '" + w + "': expected FROM:TO in seconds with 0 <= FROM < TO (e.g. 2:5)"};
+    f.rsu_down_from = Time::from_seconds(from);
+    f.rsu_down_to = Time::from_seconds(to);
+  }
+  f.lidar_failure = p.get_double("fault.lidar_failure");
+  f.pose_sigma_m = p.get_double("fault.pose_sigma_m");
+  f.yaw_sigma_deg = p.get_double("fault.yaw_sigma_deg");
   return c;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "radio_models/mac_kind.h"
@@ -125,6 +126,18 @@ struct PlannerConfig {
   bool operator==(const PlannerConfig&) const = default;
 };
 
+// Faults injected into the AutoCast planes (all off by default).
+struct FaultConfig {
+  double control_loss = 0.0;      // extra loss of each control message
+  double schedule_loss = 0.0;     // extra loss of each schedule broadcast
+  std::optional<Time> rsu_down_from, rsu_down_to;  // RSU outage window [from, to)
+  double lidar_failure = 0.0;     // chance per vehicle (not the ego) that its LiDAR is dead all run
+  double pose_sigma_m = 0.0;      // senders' position error in the pose they share with
+  double yaw_sigma_deg = 0.0;
+  bool rsu_down(Time t) const { return rsu_down_from && t >= *rsu_down_from && t < *rsu_down_to; }
+  bool operator==(const FaultConfig&) const = default;
+};
+
 struct RunConfig {
   Mode mode = Mode::kNone;
   RunTiming run;
@@ -135,6 +148,7 @@ struct RunConfig {
   CooperationConfig cooperation;
   RadioConfig radio;
   PlannerConfig planner;
+  FaultConfig fault;
   bool operator==(const RunConfig&) const = default;
 };
 

@@ -45,6 +45,7 @@ Expected<std::vector<SensorSlot>> Cooperation::update_fleet(const WorldSnapshot&
   if (m.last_decision.ns < 0)
     for (std::size_t k = 0; k < m.fleet.actor_slots(); ++k) joined.push_back(SensorSlot{static_cast<int>(k)});
   std::sort(joined.begin(), joined.end());
+  for (SensorSlot s : joined) m.fail_lidar(s);
   return joined;
 }
 
@@ -70,6 +71,12 @@ bool Cooperation::sense(SensorSlot slot, const WorldSnapshot& world) {
   if (m.scene_time != world.time) {
     AC_CHECK(m.scene->update(world).ok());
     m.scene_time = world.time;
+  }
+  if (v.lidar_dead) {  // fault.lidar_failure: the vehicle takes part, but its sensor gives nothing
+    v.tracks.clear();
+    v.sensor_pose = v.lidar.sensor_pose(*self);
+    v.captured = world.time;
+    return true;
   }
   sim::sense(v, *self, world.time, SensingContext{*m.scene, *m.extractor, m.tracker, m.steady});
   return true;
@@ -102,7 +109,8 @@ Status Cooperation::decide(const WorldSnapshot& world) {
     std::vector<Trajectory> broadcast(m.fleet.size());
     for (std::size_t j = 0; j < m.fleet.size(); ++j)
       if (m.fleet.vehicles()[j].present) broadcast[j] = m.broadcast_of(SensorSlot{static_cast<int>(j)}, now);
-    const auto chance = [&m](SensorSlot from, SensorSlot to) { return m.chance(from, to); };
+    const double kept = 1.0 - m.config.fault.control_loss;
+    const auto chance = [&m, kept](SensorSlot from, SensorSlot to) { return m.chance(from, to) * kept; };
     const auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng);
     AC_TRY(m.share_objects(now, messages));
   } else if (m.config.mode == scenarios::Mode::kOracle) {
@@ -115,8 +123,11 @@ Status Cooperation::decide(const WorldSnapshot& world) {
 // RSU -> scheduler -> data plane -> the receivers' inboxes, with the interval's rows and figures.
 Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessage>& messages) {
   const std::optional<SensorSlot> own = rsu_is_ego ? std::optional<SensorSlot>(ego_sensor) : std::nullopt;
+  if (config.fault.rsu_down(now)) return ok_status();  // fault.rsu_down_s: nothing heard, nothing scheduled
+  const double kept = 1.0 - config.fault.control_loss;
   hear_object_maps(rsu_state, fleet, messages, own,
-                   [this](SensorSlot s) { return delivery_probability(fleet.node_of(s), fleet.rsu_node()); }, control_rng);
+                   [this, kept](SensorSlot s) { return delivery_probability(fleet.node_of(s), fleet.rsu_node()) * kept; },
+                   control_rng);
   const Eigen::Vector2d rsu_pos = rsu_is_ego ? fleet[ego_sensor].state.pose.position() : rsu;
   const RsuConfig rc{config.radio.domain_radius_m, config.radio.guard_speed_mps * config.run.decision_interval.seconds()};
   AC_ASSIGN_OR_RETURN(auto frames, scheduler::make_frames(config.radio.rate_bps, config.run.decision_interval, config.radio.frames));
@@ -136,7 +147,9 @@ Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessa
   std::vector<int> owner_node(dp.domain.size());
   for (std::size_t d = 0; d < dp.domain.size(); ++d) {
     owner_node[d] = fleet.node_of(dp.domain[d]).value;
-    sends[d] = dp.domain[d] == own || control_rng.bernoulli(delivery_probability(fleet.rsu_node(), fleet.node_of(dp.domain[d])));
+    sends[d] = dp.domain[d] == own ||
+               control_rng.bernoulli(delivery_probability(fleet.rsu_node(), fleet.node_of(dp.domain[d])) *
+                                     (1.0 - config.fault.schedule_loss));
   }
   for (std::size_t f = 0; f < schedule.frames.size(); ++f)
     for (const auto& tx : schedule.frames[f]) {
@@ -170,8 +183,12 @@ Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessa
       // The receiver gets the sender's latest cloud of that track, in the sender's frame, with its capture time.
       const FleetVehicle& s = fleet[sender];
       for (const auto& tr : s.tracks)
-        if (tr.id.value == obj.id.value)
-          fleet[*receiver].inbox[{sender.value, tr.id.value}] = perception::make_shared(tr, s.id, s.sensor_pose, s.captured);
+        if (tr.id.value == obj.id.value) {
+          // Points go out in the sender's frame as it measured them, with the pose it believes it has.
+          perception::SharedObject shared = perception::make_shared(tr, s.id, s.sensor_pose, s.captured);
+          shared.sender_pose = shared_pose(s, interval);
+          fleet[*receiver].inbox[{sender.value, tr.id.value}] = std::move(shared);
+        }
     }
     delivery_rows.push_back(std::move(d));
   }
@@ -191,6 +208,24 @@ void Cooperation::Impl::oracle(Time now) {
       ego.inbox[{static_cast<int>(i), tr.id.value}] = perception::make_shared(tr, v.id, v.sensor_pose, v.captured);
     }
   }
+}
+
+// fault.lidar_failure: whether the vehicle's LiDAR is dead, drawn once per vehicle (never the ego's).
+void Cooperation::Impl::fail_lidar(SensorSlot s) {
+  FleetVehicle& v = fleet[s];
+  v.lidar_dead = config.fault.lidar_failure > 0 && s != ego_sensor &&
+                 RngStream(config.run.seed, "fault.lidar", static_cast<std::uint64_t>(v.id.value)).bernoulli(config.fault.lidar_failure);
+}
+
+// The pose a sender shares its objects with: its sensor pose, off by its self-localisation error
+// (fault.pose_sigma_m, fault.yaw_sigma_deg), drawn per sender and interval, the same for every receiver.
+Eigen::Isometry3d Cooperation::Impl::shared_pose(const FleetVehicle& s, std::uint64_t interval) const {
+  const auto& f = config.fault;
+  if (f.pose_sigma_m <= 0 && f.yaw_sigma_deg <= 0) return s.sensor_pose;
+  RngStream rng(config.run.seed, "fault.pose", static_cast<std::uint64_t>(s.id.value) * 1'000'003ULL + interval);
+  const double dx = rng.normal(0, f.pose_sigma_m), dy = rng.normal(0, f.pose_sigma_m);
+  const double dyaw = rng.normal(0, f.yaw_sigma_deg) * kPi / 180.0;
+  return Eigen::Translation3d(dx, dy, 0) * s.sensor_pose * Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ());
 }
 
 void Cooperation::Impl::plan_agents(Time now) {

@@ -80,6 +80,8 @@ struct Cooperation::Impl {
   Status share_objects(Time now, const std::vector<ControlMessage>& messages);
   void oracle(Time now);
   void plan_agents(Time now);
+  void fail_lidar(SensorSlot s);
+  Eigen::Isometry3d shared_pose(const FleetVehicle& s, std::uint64_t interval) const;
   Trajectory broadcast_of(SensorSlot s, Time now) const;
 };
 

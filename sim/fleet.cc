@@ -13,7 +13,7 @@ Fleet::Fleet(perception::LidarConfig lidar, std::uint64_t seed, Time frame_perio
 // (seed, "lidar.phase", its vehicle id), whichever slot it takes.
 Expected<FleetVehicle> Fleet::equip(VehicleId id, const std::string& name, std::optional<std::size_t> actor) const {
   AC_ASSIGN_OR_RETURN(perception::Lidar lidar, perception::Lidar::create(lidar_, seed_, id));
-  FleetVehicle v{id, name, actor, false, std::move(lidar), {}, {}, {}, {}, Eigen::Isometry3d::Identity(), Time{-1}, Time{}, {}, {}, {}};
+  FleetVehicle v{id, name, actor, false, std::move(lidar), {}, {}, {}, {}, Eigen::Isometry3d::Identity(), Time{-1}, Time{}, {}, false, {}, {}};
   if (random_phase_) {
     RngStream phase(seed_, "lidar.phase", static_cast<std::uint64_t>(id.value));
     v.phase = Time::from_ns(phase.uniform_int(0, frame_period_.ns - 1));

@@ -47,6 +47,7 @@ struct FleetVehicle {
   Time captured{-1};                                              // time of the latest frame
   Time phase{};                                                   // frames at phase + n * period
   VehicleState state;                                             // at the latest decision interval
+  bool lidar_dead = false;                                        // fault.lidar_failure: senses nothing
   // Control plane: the last trajectory heard from each other slot.
   std::vector<std::optional<Trajectory>> heard;
   // Data plane: received objects keyed by (sender slot, sender's track id).

@@ -14,6 +14,7 @@ std::string other_value(const ParamSpec& spec) {
   const std::string def = param_to_string(spec.default_value);
   if (spec.key == "step_ms") return "10";        // must divide interval_ms
   if (spec.key == "interval_ms") return "200";   // a multiple of step_ms
+  if (spec.key == "fault.rsu_down_s") return "2:5";
   switch (spec.type) {
     case ParamType::kBool: return def == "true" ? "false" : "true";
     case ParamType::kString:
@@ -51,6 +52,23 @@ TEST(RunConfig, EveryParameterChangesTheConfig) {
     const auto c = resolve_config(p);
     ASSERT_TRUE(c.ok()) << spec.key << ": " << c.error().message;
     EXPECT_FALSE(*c == base) << spec.key << " = " << v << " is not read into the RunConfig";
+  }
+}
+
+TEST(RunConfig, RsuOutageWindow) {
+  Params p;
+  ASSERT_TRUE(p.set_text("fault.rsu_down_s", "2:5.5", "--set").ok());
+  const auto c = resolve_config(p);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_FALSE(c->fault.rsu_down(Time::from_seconds(1.99)));
+  EXPECT_TRUE(c->fault.rsu_down(Time::from_seconds(2.0)));
+  EXPECT_FALSE(c->fault.rsu_down(Time::from_seconds(5.5)));
+  for (const char* bad : {"5", "5:2", "a:3", "-1:2", "1:nan", "1:2:3"}) {
+    Params q;
+    ASSERT_TRUE(q.set_text("fault.rsu_down_s", bad, "--set").ok());
+    const auto r = resolve_config(q);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error().message.find(std::string("fault.rsu_down_s = '") + bad + "'"), std::string::npos) << r.error().message;
   }
 }
 
