@@ -17,6 +17,20 @@ if(AUTOCAST_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Sanitizers for every target of this project (tools/sanitize, preset `asan`): a comma list for
+# -fsanitize=, e.g. address,undefined. Any UBSan finding aborts (no recovery). The Debian libraries
+# (libsumo, Embree, OpenCV, TBB, GoogleTest) are not instrumented; ASan still sees their heap.
+# Keep AUTOCAST_WERROR off with it: GCC 12 gives false -Wmaybe-uninitialized in <regex> under ASan.
+set(AUTOCAST_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")
+if(AUTOCAST_SANITIZE)
+  set(AUTOCAST_SANITIZE_FLAGS -fsanitize=${AUTOCAST_SANITIZE} -fno-omit-frame-pointer)
+  if(AUTOCAST_SANITIZE MATCHES "undefined")
+    list(APPEND AUTOCAST_SANITIZE_FLAGS -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(${AUTOCAST_SANITIZE_FLAGS})
+  add_link_options(${AUTOCAST_SANITIZE_FLAGS})
+endif()
+
 include(CTest)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
