@@ -66,7 +66,12 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
         const auto from = (*r)["from"].value<double>(), to = (*r)["to"].value<double>(), step = (*r)["step"].value<double>();
         if (!from || !to || !step || *step <= 0 || *to < *from)
           return Error{at(path, v) + ": axes." + axis.key + ": expected { from = A, to = B, step = S } with S > 0 and B >= A"};
-        const long n = std::lround(std::floor((*to - *from) / *step + 1e-9));
+        // Checked before anything is allocated: a huge (or NaN) count would exhaust memory.
+        const double steps = std::floor((*to - *from) / *step + 1e-9);
+        if (!(steps < static_cast<double>(kMaxAxisValues)))
+          return Error{at(path, v) + ": axes." + axis.key + ": { from, to, step } gives more than " +
+                       std::to_string(kMaxAxisValues) + " values"};
+        const long n = std::lround(steps);
         for (long i = 0; i <= n; ++i) axis.values.push_back(param_to_string(*from + static_cast<double>(i) * *step));
       } else {
         return Error{at(path, v) + ": axes." + axis.key + ": expected a list of values or { from, to, step }"};
@@ -94,6 +99,17 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
 }
 
 Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::vector<std::string>& extra_sets) {
+  std::size_t total = 0;
+  for (std::size_t s = 0; s < spec.scenarios.size() && total <= kMaxSweepRuns; ++s) {
+    std::size_t per_scenario = 1;
+    for (const auto& a : spec.axes) {
+      if (a.values.empty()) return Error{spec.file + ": axes." + a.key + ": empty list of values"};
+      per_scenario = per_scenario > kMaxSweepRuns / a.values.size() ? kMaxSweepRuns + 1 : per_scenario * a.values.size();
+    }
+    total += per_scenario;
+  }
+  if (total > kMaxSweepRuns)
+    return Error{spec.file + ": the sweep expands to more than " + std::to_string(kMaxSweepRuns) + " runs"};
   std::vector<SweepRun> runs;
   for (const auto& scenario : spec.scenarios) {
     std::vector<std::size_t> idx(spec.axes.size(), 0);

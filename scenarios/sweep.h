@@ -12,6 +12,7 @@
 // Expansion order: scenarios in file order, then axes in file order, the last axis varying fastest.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,11 @@ struct SweepRun {
   std::string scenario;
   std::vector<std::string> assignments;
 };
+
+// Limits that keep a mistyped range from exhausting memory: values of one { from, to, step } axis,
+// runs of a whole expansion.
+inline constexpr std::size_t kMaxAxisValues = 100000;
+inline constexpr std::size_t kMaxSweepRuns = 1000000;
 
 Expected<SweepSpec> load_sweep(const std::string& path);
 // Expands and validates every run (each is loaded once, so a bad value fails before anything runs).

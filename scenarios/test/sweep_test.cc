@@ -28,6 +28,32 @@ TEST(Sweep, DefaultNhtsaSweepHas306Runs) {
   EXPECT_EQ(runs->at(16).assignments.back(), "delta_s=2");
 }
 
+TEST(Sweep, HugeRangeIsAnErrorNotAnAllocation) {  // found by tools/fuzz (sweep_toml)
+  auto spec = load_sweep(write("autocast_huge_range.toml",
+                               "scenarios = [\"red_light\"]\n[axes]\ndelta_s = { from = 0.0, to = 1e12, step = 1.0 }\n"));
+  ASSERT_FALSE(spec.ok());
+  EXPECT_NE(spec.error().message.find("more than 100000 values"), std::string::npos) << spec.error().message;
+  auto nan = load_sweep(write("autocast_nan_range.toml",
+                              "scenarios = [\"red_light\"]\n[axes]\ndelta_s = { from = -inf, to = inf, step = 1.0 }\n"));
+  EXPECT_FALSE(nan.ok());
+}
+
+TEST(Sweep, ExpansionBeyondTheRunLimitIsAnError) {
+  SweepSpec spec;
+  spec.file = "big.toml";
+  spec.scenarios = {"red_light", "left_turn"};
+  for (const char* key : {"delta_s", "collider_speed_kmh", "ego_speed_kmh", "seed"}) {
+    SweepAxis axis{key, {}};
+    for (int i = 1; i <= 40; ++i) axis.values.push_back(std::to_string(i));
+    spec.axes.push_back(axis);
+  }
+  auto runs = expand_sweep(spec);  // 2 x 40^4 = 5.12 M runs
+  ASSERT_FALSE(runs.ok());
+  EXPECT_NE(runs.error().message.find("more than 1000000 runs"), std::string::npos) << runs.error().message;
+  spec.axes.push_back(SweepAxis{"mode", {}});
+  EXPECT_FALSE(expand_sweep(spec).ok());  // an empty axis: an error, not an out-of-range read
+}
+
 TEST(Sweep, ShardsCoverEveryRunExactlyOnce) {
   auto spec = load_sweep((scenario_dir() / "sweeps" / "nhtsa.toml").string());
   ASSERT_TRUE(spec.ok());
