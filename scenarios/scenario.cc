@@ -21,6 +21,13 @@ namespace autocast::scenarios {
 namespace fs = std::filesystem;
 namespace {
 
+// fs::exists without an error code throws (e.g. ENAMETOOLONG on a long --scenario or network value):
+// an unusable path is a missing file here.
+bool exists_nothrow(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+
 std::string where_of(const fs::path& file, const toml::node& node) {
   const auto& src = node.source();
   return file.string() + ":" + std::to_string(src.begin.line) + ":" + std::to_string(src.begin.column);
@@ -103,7 +110,7 @@ Status parse_file_params(const fs::path& file, const toml::table& t, Params& par
 }
 
 Expected<Scenario> parse_scenario(const fs::path& file) {
-  if (!fs::exists(file)) return Error{file.string() + ": scenario file not found"};
+  if (!exists_nothrow(file)) return Error{file.string() + ": scenario file not found"};
   toml::table root;
   try {
     root = toml::parse_file(file.string());
@@ -130,7 +137,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
   for (const char* ext : {".nod.xml", ".edg.xml"}) {
     fs::path p = sc.network_prefix;
     p += ext;
-    if (!fs::exists(p)) return Error{file.string() + ": network = '" + *net + "': missing SUMO file " + p.string()};
+    if (!exists_nothrow(p)) return Error{file.string() + ": network = '" + *net + "': missing SUMO file " + p.string()};
   }
 
   auto conflict = optional_value<std::string>(file, root, "conflict", "scenario", "crossing");
@@ -274,7 +281,7 @@ std::vector<std::string> builtin_scenarios() {
   std::vector<std::string> out;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(scenario_dir(), ec))
-    if (e.is_directory() && fs::exists(e.path() / "scenario.toml")) out.push_back(e.path().filename().string());
+    if (e.is_directory(ec) && exists_nothrow(e.path() / "scenario.toml")) out.push_back(e.path().filename().string());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -285,7 +292,7 @@ Expected<Scenario> load_scenario(const std::string& name_or_path, const std::vec
     file = name_or_path;
   } else {
     file = scenario_dir() / name_or_path / "scenario.toml";
-    if (!fs::exists(file)) {
+    if (!exists_nothrow(file)) {
       std::string list;
       for (const auto& n : builtin_scenarios()) list += (list.empty() ? "" : ", ") + n;
       return Error{"--scenario: unknown scenario '" + name_or_path + "' (expected one of: " + list + ", or a path to a .toml)"};
@@ -298,7 +305,7 @@ Expected<Scenario> load_scenario(const std::string& name_or_path, const std::vec
 }
 
 Expected<Scenario> sumocfg_scenario(const fs::path& sumocfg, const std::vector<std::string>& assignments) {
-  if (!fs::exists(sumocfg)) return Error{"--sumocfg: " + sumocfg.string() + ": file not found"};
+  if (!exists_nothrow(sumocfg)) return Error{"--sumocfg: " + sumocfg.string() + ": file not found"};
   Scenario sc;
   sc.name = "sumocfg:" + sumocfg.filename().string();
   sc.description = "user SUMO configuration (background traffic only)";
@@ -316,7 +323,7 @@ Expected<fs::path> build_network(const fs::path& prefix) {
   for (const auto& [flag, ext] : {std::pair{"-n", ".nod.xml"}, {"-e", ".edg.xml"}, {"-x", ".con.xml"}, {"-i", ".tll.xml"}}) {
     fs::path p = prefix;
     p += ext;
-    if (fs::exists(p)) {
+    if (exists_nothrow(p)) {
       inputs.emplace_back(flag, p);
       content += std::string(ext) + "\n" + read_file(p);
     } else if (std::string(ext) == ".nod.xml" || std::string(ext) == ".edg.xml") {
@@ -329,7 +336,7 @@ Expected<fs::path> build_network(const fs::path& prefix) {
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(content)));
   const fs::path dir = cache_dir() / "nets";
   const fs::path out = dir / (prefix.filename().string() + "-" + hex + ".net.xml");
-  if (fs::exists(out)) return out;
+  if (exists_nothrow(out)) return out;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return Error{dir.string() + ": cannot create the network cache directory: " + ec.message()};

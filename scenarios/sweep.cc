@@ -26,7 +26,8 @@ Expected<std::string> scalar_text(const std::string& file, const toml::node& n, 
 }  // namespace
 
 Expected<SweepSpec> load_sweep(const std::string& path) {
-  if (!std::filesystem::exists(path)) return Error{path + ": sweep file not found"};
+  std::error_code ec;  // the throwing overload aborts on a path the OS rejects (e.g. too long)
+  if (!std::filesystem::exists(path, ec)) return Error{path + ": sweep file not found"};
   toml::table root;
   try {
     root = toml::parse_file(path);

@@ -75,6 +75,18 @@ TEST(Scenario, MissingSumoFileIsNamed) {
   EXPECT_NE(sc.error().message.find("nowhere/road.nod.xml"), std::string::npos);
 }
 
+TEST(Scenario, OverlongPathsAreErrorsNotExceptions) {  // found by tools/fuzz (sweep_toml)
+  const std::string name(5000, 'a');
+  auto by_name = load_scenario(name);
+  ASSERT_FALSE(by_name.ok());
+  EXPECT_NE(by_name.error().message.find("unknown scenario"), std::string::npos);
+  EXPECT_FALSE(load_scenario(name + ".toml").ok());
+  EXPECT_FALSE(sumocfg_scenario(name + ".sumocfg").ok());
+  auto net = load_scenario(write_temp("long_net.toml", "name = \"x\"\nnetwork = \"" + name + "\"\n").string());
+  ASSERT_FALSE(net.ok());
+  EXPECT_NE(net.error().message.find("missing SUMO file"), std::string::npos) << net.error().message;
+}
+
 TEST(Scenario, UnknownKeyInFileIsRejected) {
   const fs::path src = scenario_dir() / "overtaking" / "scenario.toml";
   std::ifstream in(src);

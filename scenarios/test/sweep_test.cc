@@ -38,6 +38,16 @@ TEST(Sweep, HugeRangeIsAnErrorNotAnAllocation) {  // found by tools/fuzz (sweep_
   EXPECT_FALSE(nan.ok());
 }
 
+TEST(Sweep, OverlongPathsAreErrorsNotExceptions) {  // found by tools/fuzz (sweep_toml)
+  const std::string name(5000, 'a');
+  EXPECT_FALSE(load_sweep(name + ".toml").ok());
+  auto spec = load_sweep(write("autocast_long_scenario.toml", "scenarios = [\"" + name + "\"]\n"));
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  auto runs = expand_sweep(*spec);
+  ASSERT_FALSE(runs.ok());
+  EXPECT_NE(runs.error().message.find("unknown scenario"), std::string::npos);
+}
+
 TEST(Sweep, ExpansionBeyondTheRunLimitIsAnError) {
   SweepSpec spec;
   spec.file = "big.toml";
