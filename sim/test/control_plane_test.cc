@@ -15,7 +15,7 @@ using testing::update;
 using testing::vehicle;
 using testing::world_of;
 
-SensorSlot slot(int s) { return SensorSlot{s}; }
+using testing::slot;
 
 Trajectory held_at(Pose2 p, Time from, Time to) {
   Trajectory t;

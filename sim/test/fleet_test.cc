@@ -16,7 +16,7 @@ using testing::update;
 using testing::vehicle;
 using testing::world_of;
 
-SensorSlot slot(int s) { return SensorSlot{s}; }
+using testing::slot;
 
 Trajectory still_at(double x, Time t) {
   Trajectory tr;

@@ -16,7 +16,7 @@ using testing::update;
 using testing::vehicle;
 using testing::world_of;
 
-SensorSlot slot(int s) { return SensorSlot{s}; }
+using testing::slot;
 
 // A track of sender-seen points around (x, y): a 4 x 2 m patch, 0.5 m up.
 perception::Track seen_at(int id, double x, double y, int truth, Time t) {

@@ -14,7 +14,7 @@ using testing::update;
 using testing::vehicle;
 using testing::world_of;
 
-SensorSlot slot(int s) { return SensorSlot{s}; }
+using testing::slot;
 
 ObjectMapEntry entry(int track, std::int64_t bytes, std::vector<std::pair<SensorSlot, double>> rewards) {
   return ObjectMapEntry{track, bytes, std::move(rewards)};

@@ -13,6 +13,8 @@
 
 namespace autocast::sim::testing {
 
+inline SensorSlot slot(int s) { return SensorSlot{s}; }
+
 inline VehicleState vehicle(int id, Role role, double x, double y, double heading = 0.0, double speed = 0.0) {
   VehicleState v;
   v.id = VehicleId{id};
