@@ -18,6 +18,13 @@ struct Entry {
   bool used = false;
 };
 
+// 30 and 30.0 are the same value: numbers compare by value, printed in their shortest form.
+std::string shortest(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
 std::string num(double v, const char* unit) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.2f %s", v, unit);
@@ -29,13 +36,28 @@ Expected<std::vector<Entry>> index(const StoreContents& c, const char* which, co
   for (const auto& o : c.outcomes) results[o.run.run_id] = &o.result;
   std::vector<Entry> out;
   for (const auto& r : c.runs) {
-    auto params = canonical_params(r.params_json, {"program_version"}, opt.param_defaults);
-    if (!params.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + params.error().message};
     Entry e;
     e.run = &r;
     const auto it = results.find(r.run_id);
     e.result = it == results.end() ? nullptr : it->second;
-    e.key = r.scenario + " " + r.mode + " seed=" + std::to_string(r.seed) + " " + *params;
+    if (opt.match_keys.empty()) {
+      auto params = canonical_params(r.params_json, {"program_version"}, opt.param_defaults);
+      if (!params.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + params.error().message};
+      e.key = r.scenario + " " + r.mode + " seed=" + std::to_string(r.seed) + " " + *params;
+    } else {
+      auto flat = flatten_params(r.params_json);
+      if (!flat.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + flat.error().message};
+      for (const std::string& k : opt.match_keys) {
+        std::string v;
+        if (k == "scenario") v = r.scenario;
+        else if (k == "mode") v = r.mode;
+        else if (k == "seed") v = std::to_string(r.seed);
+        else if (auto p = flat->find(k); p != flat->end()) v = p->second.number ? shortest(*p->second.number) : p->second.text;
+        else if (auto d = opt.param_defaults.find(k); d != opt.param_defaults.end()) v = d->second;
+        else return Error{std::string(which) + " run '" + r.run_id + "': --match key '" + k + "' is not one of its parameters"};
+        e.key += (e.key.empty() ? "" : " ") + k + "=" + v;
+      }
+    }
     out.push_back(std::move(e));
   }
   return out;

@@ -20,6 +20,10 @@ struct RegressOptions {
   // before configurations are compared: a baseline stored before a parameter existed still matches a
   // candidate run with that parameter at its default. The CLI fills it from scenarios::param_schema().
   std::map<std::string, std::string> param_defaults;
+  // Non-empty: runs are paired on these keys only (parameter keys, plus "scenario", "mode", "seed"),
+  // e.g. {"scenario", "mode", "collider_speed_kmh", "delta_s", "seed"}, so a candidate made with a
+  // changed radio or planner parameter is compared with the baseline. Empty: every parameter.
+  std::vector<std::string> match_keys;
   bool operator==(const RegressOptions&) const = default;
 };
 

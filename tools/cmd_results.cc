@@ -107,6 +107,12 @@ void cmd_regress(const std::string& baseline, const std::string& candidate, resu
   opt.param_defaults = param_defaults();
   const auto rep = take(results::regress_files(baseline, candidate, opt));
   std::cout << results::format_regress_text(rep);
+  // Nothing compared is no pass.
+  if (rep.matched == 0)
+    fail("regress", "no candidate run matches a baseline configuration" +
+                        std::string(opt.match_keys.empty() ? " (pair on fewer keys with --match, e.g. "
+                                                             "scenario,mode,collider_speed_kmh,delta_s,seed)"
+                                                           : ""));
   if (rep.any_worse() || (strict_fingerprints && !rep.fingerprint_changed.empty())) throw CLI::RuntimeError(1);
 }
 
@@ -149,6 +155,9 @@ void add_results_commands(CLI::App& app) {
   regress->add_option("--tol-reaction-s", o->regress.tol_reaction_s, "allowed fall of the reaction time (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1000.0));
+  regress->add_option("--match", o->regress.match_keys,
+                      "pair runs on these keys only (comma list of parameters and scenario, mode, seed)")
+      ->delimiter(',');
   regress->add_flag("--fail-on-fingerprint", o->strict_fingerprints,
                     "also exit 1 when a matched run's fingerprint changed (behaviour moved; same binary and CPU "
                     "give the same fingerprint)");

@@ -42,6 +42,31 @@ TEST(Regress, IdenticalCandidatePasses) {
   EXPECT_TRUE(rep->candidate_only.empty());
 }
 
+// --match: a candidate made with another radio parameter pairs with the baseline on the grid keys.
+TEST(Regress, MatchOnNamedKeys) {
+  StoreContents cand = baseline();
+  for (auto& r : cand.runs) r.params_json = r.params_json.substr(0, r.params_json.size() - 1) + R"(, "radio.rate_mbps": 0.5})";
+  for (auto& o : cand.outcomes) o.run.params_json = o.run.params_json.substr(0, o.run.params_json.size() - 1) + R"(, "radio.rate_mbps": 0.5})";
+  cand.outcomes[0].result.outcome = Outcome::kCrash;
+  cand.outcomes[0].result.closest_distance_m = 0.0;
+  for (auto& r : cand.runs) r.run_id = "c-" + r.run_id;
+  for (auto& o : cand.outcomes) o.run.run_id = "c-" + o.run.run_id;
+  auto all = compare_stores(baseline(), cand);
+  ASSERT_TRUE(all.ok());
+  EXPECT_EQ(all->matched, 0) << "every parameter: the rate keeps them apart";
+  RegressOptions opt;
+  opt.match_keys = {"scenario", "mode", "delta_s", "seed"};
+  auto rep = compare_stores(baseline(), cand, opt);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->matched, 3);
+  ASSERT_EQ(rep->worse.size(), 1u);
+  EXPECT_EQ(rep->worse[0].baseline_run_id, "r1");
+  opt.match_keys = {"scenario", "no_such_key"};
+  auto bad = compare_stores(baseline(), cand, opt);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("no_such_key"), std::string::npos);
+}
+
 // A change that moves behaviour without changing the outcome: reported as a fingerprint change, not
 // as worse; runs without a fingerprint (stored before it existed) are not compared.
 TEST(Regress, FingerprintChangesAreReportedApart) {
@@ -82,7 +107,7 @@ TEST(Regress, CatchesEachKindOfWorse) {
   for (const auto& c : cases) {
     StoreContents cand = baseline();
     c.mutate(cand.outcomes[0].result);
-    auto rep = compare_stores(baseline(), cand, RegressOptions{0.5, 0.5, {}});
+    auto rep = compare_stores(baseline(), cand, RegressOptions{0.5, 0.5, {}, {}});
     ASSERT_TRUE(rep.ok());
     ASSERT_EQ(rep->any_worse(), c.worse) << c.name << "\n" << format_regress_text(*rep);
     if (!c.worse) continue;
@@ -102,7 +127,7 @@ TEST(Regress, NearMissThresholdCrossingWithinToleranceIsNotWorse) {
     base.outcomes[0].result.closest_distance_m = from;
     cand.outcomes[0].result.outcome = Outcome::kNearMiss;
     cand.outcomes[0].result.closest_distance_m = to;
-    auto rep = compare_stores(base, cand, RegressOptions{0.5, 0.5, {}});
+    auto rep = compare_stores(base, cand, RegressOptions{0.5, 0.5, {}, {}});
     ASSERT_TRUE(rep.ok());
     EXPECT_EQ(rep->any_worse(), worse) << from << " -> " << to << "\n" << format_regress_text(*rep);
   }
