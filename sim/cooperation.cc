@@ -63,13 +63,13 @@ std::uint64_t Cooperation::tenure(SensorSlot slot) const { return impl_->tenure.
 
 const std::string& Cooperation::vehicle_name(SensorSlot slot) const { return impl_->fleet[slot].name; }
 
-bool Cooperation::sense(SensorSlot slot, const WorldSnapshot& world) {
+Expected<bool> Cooperation::sense(SensorSlot slot, const WorldSnapshot& world) {
   Impl& m = *impl_;
   FleetVehicle& v = m.fleet[slot];
   const VehicleState* self = world.find(v.id);
   if (!v.present || !self) return false;
   if (m.scene_time != world.time) {
-    AC_CHECK(m.scene->update(world).ok());
+    AC_TRY(m.scene->update(world));
     m.scene_time = world.time;
   }
   if (v.lidar_dead) {  // fault.lidar_failure: the vehicle takes part, but its sensor gives nothing
@@ -109,8 +109,9 @@ Status Cooperation::decide(const WorldSnapshot& world) {
     std::vector<Trajectory> broadcast(m.fleet.size());
     for (std::size_t j = 0; j < m.fleet.size(); ++j)
       if (m.fleet.vehicles()[j].present) broadcast[j] = m.broadcast_of(SensorSlot{static_cast<int>(j)}, now);
-    const double kept = 1.0 - m.config.fault.control_loss;
-    const auto chance = [&m, kept](SensorSlot from, SensorSlot to) { return m.chance(from, to) * kept; };
+    const auto chance = [&m](SensorSlot from, SensorSlot to) {
+      return m.control_chance(m.fleet.node_of(from), m.fleet.node_of(to));
+    };
     const auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng);
     AC_TRY(m.share_objects(now, messages));
   } else if (m.config.mode == scenarios::Mode::kOracle) {
@@ -124,10 +125,8 @@ Status Cooperation::decide(const WorldSnapshot& world) {
 Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessage>& messages) {
   const std::optional<SensorSlot> own = rsu_is_ego ? std::optional<SensorSlot>(ego_sensor) : std::nullopt;
   if (config.fault.rsu_down(now)) return ok_status();  // fault.rsu_down_s: nothing heard, nothing scheduled
-  const double kept = 1.0 - config.fault.control_loss;
   hear_object_maps(rsu_state, fleet, messages, own,
-                   [this, kept](SensorSlot s) { return delivery_probability(fleet.node_of(s), fleet.rsu_node()) * kept; },
-                   control_rng);
+                   [this](SensorSlot s) { return control_chance(fleet.node_of(s), fleet.rsu_node()); }, control_rng);
   const Eigen::Vector2d rsu_pos = rsu_is_ego ? fleet[ego_sensor].state.pose.position() : rsu;
   const RsuConfig rc{config.radio.domain_radius_m, config.radio.guard_speed_mps * config.run.decision_interval.seconds()};
   AC_ASSIGN_OR_RETURN(auto frames, scheduler::make_frames(config.radio.rate_bps, config.run.decision_interval, config.radio.frames));

@@ -86,7 +86,7 @@ class Cooperation {
   std::uint64_t tenure(SensorSlot slot) const;
   const std::string& vehicle_name(SensorSlot slot) const;
   // One LiDAR frame of slot, on the latest traffic snapshot; false when the vehicle is gone.
-  bool sense(SensorSlot slot, const WorldSnapshot& world);
+  Expected<bool> sense(SensorSlot slot, const WorldSnapshot& world);
   // Control plane, RSU, data plane, fusion and planning.
   Status decide(const WorldSnapshot& world);
 

@@ -74,6 +74,10 @@ struct Cooperation::Impl {
     const double signal = medium->rx_power_dbm(tx.value, rx.value, config.radio.tx_power_dbm);
     return 1.0 - per.per(radio::sinr_db(signal, 0.0, medium->noise_dbm(config.radio.bandwidth_hz)));
   }
+  // A control message (trajectory, object map) gets through: the link's chance, less fault.control_loss.
+  double control_chance(RadioNode tx, RadioNode rx) const {
+    return delivery_probability(tx, rx) * (1.0 - config.fault.control_loss);
+  }
   double chance(SensorSlot from, SensorSlot to) const { return delivery_probability(fleet.node_of(from), fleet.node_of(to)); }
   void update_antennas();
   void autocast_interval(Time now);

@@ -226,7 +226,9 @@ void ScenarioRun::sensor_frame(std::size_t slot, std::uint64_t tenure) {
   const SensorSlot s{static_cast<int>(slot)};
   if (coop_->tenure(s) != tenure) return;  // another vehicle holds the slot now
   const WorldSnapshot& world = traffic_->world();
-  if (!coop_->sense(s, world)) return;     // the vehicle left
+  auto sensed = coop_->sense(s, world);
+  if (!sensed) return fail(sensed.error());
+  if (!*sensed) return;  // the vehicle left
   frames_.push_back({coop_->vehicle_name(s), queue_.now(), world.time});
   const Time next = coop_->next_frame(s, queue_.now() + Time::from_ns(1));  // the first frame is off the grid
   queue_.schedule(next, kSensorFrame, [this, slot, tenure] { sensor_frame(slot, tenure); });
