@@ -12,6 +12,18 @@ namespace {
 
 bool is_actor(Role r) { return r != Role::kBackground; }
 
+MovingBox moving(const VehicleState& v) {
+  return {v.box(), v.speed_mps * Eigen::Vector2d(std::cos(v.pose.heading_rad), std::sin(v.pose.heading_rad))};
+}
+
+// Whether `other` stands within ahead_m in front of `v` (v's box stretched forward touches it).
+bool blocks(const VehicleState& v, const VehicleState& other, double ahead_m) {
+  OrientedBox2 reach = v.box();
+  reach.length_m += ahead_m;
+  reach.center += 0.5 * ahead_m * Eigen::Vector2d(std::cos(v.pose.heading_rad), std::sin(v.pose.heading_rad));
+  return boxes_intersect(reach, other.box());
+}
+
 // Half-diagonal of a box: two boxes farther apart than the sum cannot touch (cheap pre-test).
 double bounding_radius_m(const VehicleState& v) { return 0.5 * std::hypot(v.length_m, v.width_m); }
 
@@ -31,7 +43,16 @@ void Metrics::observe(const WorldSnapshot& world) {
   check_contacts(world, t_s);
   update_closest(world, t_s);
   update_deadlock(world, t_s);
+  update_ssm(world, t_s);
   sample_series(world, t_s);
+}
+
+void Metrics::update_ssm(const WorldSnapshot& world, double t_s) {
+  for (const auto& e : world.vehicles) {
+    if (e.role != Role::kEgo) continue;
+    for (const auto& c : world.vehicles)
+      if (c.role == Role::kCollider) ssm_.observe(t_s, moving(e), c.id.value, moving(c));
+  }
 }
 
 void Metrics::check_contacts(const WorldSnapshot& world, double t_s) {
@@ -78,26 +99,30 @@ void Metrics::update_closest(const WorldSnapshot& world, double t_s) {
 }
 
 void Metrics::update_deadlock(const WorldSnapshot& world, double t_s) {
-  // Deadlock: the ego and every collider present are stopped, for longer than deadlock_after_s,
-  // without moving progress_m from where they stopped and without a crash (chapter 4, overtaking:
-  // "both vehicles stop ... neither makes progress").
-  if (deadlock_time_) return;  // sticky: the run had a deadlock
-  std::vector<std::pair<double, double>> positions;
-  bool all_stopped = true;
-  bool have_ego = false;
-  bool have_collider = false;
-  for (Role want : {Role::kEgo, Role::kCollider}) {
-    for (const auto& v : world.vehicles) {
-      if (v.role != want) continue;
-      (want == Role::kEgo ? have_ego : have_collider) = true;
-      if (v.speed_mps >= params_.stopped_speed_mps) all_stopped = false;
-      positions.emplace_back(v.pose.x_m, v.pose.y_m);
+  // Deadlock: the ego and a collider that stands in its way (or in whose way it stands) are both
+  // stopped, for longer than deadlock_after_s, without moving progress_m from where they stopped and
+  // without a crash (chapter 4, overtaking: "both vehicles stop ... neither makes progress"). Others
+  // stopped elsewhere (a queue behind the collider, a car waiting at a stop line) are not.
+  if (deadlock_time_) return;  // sticky: the standoff happened
+  const VehicleState* ego = nullptr;
+  for (const auto& v : world.vehicles)
+    if (v.role == Role::kEgo) ego = &v;
+  const VehicleState* blocking = nullptr;
+  if (ego && ego->speed_mps < params_.stopped_speed_mps && !crashed()) {
+    for (const auto& c : world.vehicles) {
+      if (c.role != Role::kCollider || c.speed_mps >= params_.stopped_speed_mps) continue;
+      if (blocks(*ego, c, params_.block_ahead_m) || blocks(c, *ego, params_.block_ahead_m)) {
+        blocking = &c;
+        break;
+      }
     }
   }
-  if (!have_ego || !have_collider || !all_stopped || crashed()) {
+  if (!blocking) {
     stopped_since_.reset();
     return;
   }
+  std::vector<std::pair<double, double>> positions{{ego->pose.x_m, ego->pose.y_m},
+                                                   {blocking->pose.x_m, blocking->pose.y_m}};
   bool progressed = stopped_anchor_.size() != positions.size();
   for (std::size_t k = 0; !progressed && k < positions.size(); ++k) {
     progressed = std::hypot(positions[k].first - stopped_anchor_[k].first,
@@ -121,11 +146,23 @@ void Metrics::sample_series(const WorldSnapshot& world, double t_s) {
   }
 }
 
-RunResult Metrics::result() const {
+RunResult Metrics::result(bool ego_cleared) const {
   RunResult r;
   r.closest_distance_m = closest_m_;
   r.crash_time_s = crash_time_;
-  r.outcome = classify(crashed(), deadlocked(), closest_m_, ClassifyParams{params_.near_miss_m});
+  const SsmSummary s = ssm_.summary();
+  r.min_ttc_s = s.min_ttc_s;
+  r.pet_s = s.pet_s;
+  r.max_drac_mps2 = s.max_drac_mps2;
+  r.closest_in_conflict_m = s.closest_in_conflict_m;
+  ClassifyInput in;
+  in.crashed = crashed();
+  in.deadlocked = deadlocked();
+  in.ego_cleared = ego_cleared;
+  in.min_ttc_s = s.min_ttc_s;
+  in.pet_s = s.pet_s;
+  in.closest_in_conflict_m = s.closest_in_conflict_m;
+  r.outcome = classify(in, params_.classify);
   return r;
 }
 

@@ -11,16 +11,18 @@
 #include <vector>
 
 #include "results/outcome.h"
+#include "results/ssm.h"
 #include "sim/core/time.h"
 #include "sim/core/world.h"
 
 namespace autocast::results {
 
 struct MetricsParams {
-  double near_miss_m = 2.0;          // chapter 4: a near miss is closer than 2 m
+  ClassifyParams classify;           // near-miss thresholds (distance in conflict, TTC, PET)
   double stopped_speed_mps = 0.1;    // below this a vehicle counts as stopped
   double deadlock_after_s = 5.0;     // ego and collider both stopped longer than this = deadlock
   double progress_m = 0.5;           // moving this far while "stopped" is progress and restarts the clock
+  double block_ahead_m = 10.0;       // a vehicle stopped within this far ahead of the other blocks it
   // true: only a contact that involves the ego is a crash (the ego's planner is what is evaluated);
   // false: any contact between an actor and anything else is a crash. Contacts are recorded either way.
   bool crash_requires_ego = true;
@@ -61,6 +63,8 @@ class Metrics {
   bool crashed() const { return crash_time_.has_value(); }
   std::optional<double> crash_time_s() const { return crash_time_; }
   std::optional<double> first_contact_s() const { return first_contact_; }
+  // Ego and a collider blocking each other stood still for the deadlock time (a deadlock unless the
+  // ego later clears the conflict area).
   bool deadlocked() const { return deadlock_time_.has_value(); }
   std::optional<double> deadlock_time_s() const { return deadlock_time_; }  // when the 5 s elapsed
   double closest_distance_m() const { return closest_m_; }                  // +inf before both appear
@@ -69,14 +73,18 @@ class Metrics {
   const std::vector<SeriesRow>& series() const { return series_; }
   int steps() const { return steps_; }
 
-  // Outcome, closest distance and crash time; the optional later-stage fields stay empty.
-  RunResult result() const;
+  SsmSummary ssm() const { return ssm_.summary(); }
+
+  // Outcome, closest distance, crash time and the surrogate safety measures; the optional
+  // later-stage fields stay empty. ego_cleared: the ego reached its goal past the conflict area.
+  RunResult result(bool ego_cleared) const;
 
  private:
   void check_contacts(const WorldSnapshot& world, double t_s);
   void update_closest(const WorldSnapshot& world, double t_s);
   void update_deadlock(const WorldSnapshot& world, double t_s);
   void sample_series(const WorldSnapshot& world, double t_s);
+  void update_ssm(const WorldSnapshot& world, double t_s);
 
   MetricsParams params_;
   int steps_ = 0;
@@ -88,9 +96,10 @@ class Metrics {
   std::optional<double> crash_time_;
   double closest_m_;
   std::optional<double> closest_t_;
-  // Deadlock clock: when ego and collider were last seen both stopped, and where they were then.
+  SsmTracker ssm_;
+  // Deadlock clock: when ego and a blocking collider were last seen both stopped, and where.
   std::optional<double> stopped_since_;
-  std::vector<std::pair<double, double>> stopped_anchor_;  // ego position, then colliders in order
+  std::vector<std::pair<double, double>> stopped_anchor_;  // ego position, then the collider's
   std::optional<double> deadlock_time_;
   std::vector<SeriesRow> series_;
 };

@@ -5,6 +5,7 @@ namespace autocast::results {
 const char* outcome_name(Outcome o) {
   switch (o) {
     case Outcome::kSafe: return "safe";
+    case Outcome::kIncomplete: return "incomplete";
     case Outcome::kNearMiss: return "near_miss";
     case Outcome::kDeadlock: return "deadlock";
     case Outcome::kCrash: return "crash";
@@ -13,9 +14,9 @@ const char* outcome_name(Outcome o) {
 }
 
 Expected<Outcome> parse_outcome(std::string_view name) {
-  for (Outcome o : {Outcome::kSafe, Outcome::kNearMiss, Outcome::kDeadlock, Outcome::kCrash})
+  for (Outcome o : kAllOutcomes)
     if (name == outcome_name(o)) return o;
-  return Error{"unknown outcome '" + std::string(name) + "': expected safe, near_miss, deadlock or crash"};
+  return Error{"unknown outcome '" + std::string(name) + "': expected safe, incomplete, near_miss, deadlock or crash"};
 }
 
 const char* awareness_source_name(AwarenessSource s) {
@@ -32,11 +33,12 @@ Expected<AwarenessSource> parse_awareness_source(std::string_view name) {
   return Error{"unknown awareness source '" + std::string(name) + "': expected own or shared"};
 }
 
-Outcome classify(bool crashed, bool deadlocked, double closest_distance_m, const ClassifyParams& params) {
-  if (crashed) return Outcome::kCrash;
-  if (deadlocked) return Outcome::kDeadlock;
-  if (closest_distance_m < params.near_miss_m) return Outcome::kNearMiss;
-  return Outcome::kSafe;
+Outcome classify(const ClassifyInput& in, const ClassifyParams& params) {
+  if (in.crashed) return Outcome::kCrash;
+  if (in.deadlocked && !in.ego_cleared) return Outcome::kDeadlock;
+  if (in.min_ttc_s <= params.ttc_s || in.pet_s <= params.pet_s || in.closest_in_conflict_m < params.near_miss_m)
+    return Outcome::kNearMiss;
+  return in.ego_cleared ? Outcome::kSafe : Outcome::kIncomplete;
 }
 
 }  // namespace autocast::results

@@ -12,10 +12,14 @@
 
 namespace autocast::results {
 
-// Declared in severity order: a larger value is a worse outcome (regression compares with <).
-enum class Outcome { kSafe = 0, kNearMiss = 1, kDeadlock = 2, kCrash = 3 };
+// Declared in severity order: a larger value is a worse outcome (regression compares with <). An
+// incomplete run (the ego never got through, nothing else happened) is worse than safe passage and
+// better than a near miss.
+enum class Outcome { kSafe = 0, kIncomplete = 1, kNearMiss = 2, kDeadlock = 3, kCrash = 4 };
+inline constexpr Outcome kAllOutcomes[] = {Outcome::kSafe, Outcome::kIncomplete, Outcome::kNearMiss,
+                                           Outcome::kDeadlock, Outcome::kCrash};
 
-const char* outcome_name(Outcome o);                         // "safe", "near_miss", "deadlock", "crash"
+const char* outcome_name(Outcome o);  // "safe", "incomplete", "near_miss", "deadlock", "crash"
 Expected<Outcome> parse_outcome(std::string_view name);      // inverse of outcome_name
 inline int severity(Outcome o) { return static_cast<int>(o); }
 
@@ -29,6 +33,12 @@ struct RunResult {
   // Smallest box-to-box distance ego<->collider over the run; +inf when the two never coexisted.
   double closest_distance_m = std::numeric_limits<double>::infinity();
   std::optional<double> crash_time_s;           // first contact that counts as a crash
+  // Surrogate safety measures over the ego-collider pairs (results/ssm.h); +inf / 0 when the pair
+  // never was on a collision course / never shared space.
+  double min_ttc_s = std::numeric_limits<double>::infinity();
+  double pet_s = std::numeric_limits<double>::infinity();
+  double max_drac_mps2 = 0.0;
+  double closest_in_conflict_m = std::numeric_limits<double>::infinity();
 
   // Filled by later stages (planner, control/data plane); empty when the mode has no such figure.
   std::optional<double> reaction_time_s;        // awareness of the collider to the last moment to brake
@@ -47,13 +57,30 @@ struct RunResult {
   bool operator==(const RunResult&) const = default;
 };
 
-// The outcome rule of chapter 4 (Sec. "Results"), worst first: any crash; else a deadlock (both
-// stopped without progress); else a near miss (closest distance strictly below near_miss_m, 2 m
-// in the chapter); else safe passage.
+// The outcome rule, worst first (surrogate-safety thresholds from FHWA's SSAM, report
+// FHWA-HRT-08-051, which flags conflicts at TTC <= 1.5 s and PET <= 5 s; we take PET <= 1.5 s so
+// one threshold means one margin, and the chapter's 2 m for distance):
+//   crash       the ego's box touched a collider's;
+//   deadlock    ego and a collider it blocks (or that blocks it) both stopped without progress and the
+//               ego never cleared the conflict area;
+//   near_miss   min TTC <= ttc_s, or PET <= pet_s, or closer than near_miss_m while either box was in
+//               the conflict area (passing in their own lanes is not);
+//   safe        the ego cleared the conflict area (reached its goal distance);
+//   incomplete  none of these: the run ended first (a timeout, an ego that waits for ever).
 struct ClassifyParams {
   double near_miss_m = 2.0;  // chapter 4: "within 2m of each other"
+  double ttc_s = 1.5;        // SSAM's TTC threshold
+  double pet_s = 1.5;
   bool operator==(const ClassifyParams&) const = default;
 };
-Outcome classify(bool crashed, bool deadlocked, double closest_distance_m, const ClassifyParams& params = {});
+struct ClassifyInput {
+  bool crashed = false;
+  bool deadlocked = false;   // stopped and blocking for the deadlock time (see Metrics)
+  bool ego_cleared = false;  // the ego got past the conflict area to its goal distance
+  double min_ttc_s = std::numeric_limits<double>::infinity();
+  double pet_s = std::numeric_limits<double>::infinity();
+  double closest_in_conflict_m = std::numeric_limits<double>::infinity();
+};
+Outcome classify(const ClassifyInput& in, const ClassifyParams& params = {});
 
 }  // namespace autocast::results

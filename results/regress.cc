@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "results/params.h"
 
@@ -15,8 +18,12 @@ struct Entry {
   const RunRecord* run = nullptr;
   const RunResult* result = nullptr;  // null for a failed run
   std::string key;                    // configuration key without the program version
+  std::string label;                  // short configuration for the table
   bool used = false;
 };
+
+// a - b where both may be +inf (no conflict): inf - inf is no change.
+double fall(double a, double b) { return std::isinf(a) && std::isinf(b) && a == b ? 0.0 : a - b; }
 
 // 30 and 30.0 are the same value: numbers compare by value, printed in their shortest form.
 std::string shortest(double v) {
@@ -31,7 +38,22 @@ std::string num(double v, const char* unit) {
   return buf;
 }
 
-Expected<std::vector<Entry>> index(const StoreContents& c, const char* which, const RegressOptions& opt) {
+// Parameter keys whose value differs between the runs of a store (what tells its runs apart).
+Expected<std::vector<std::string>> varying_keys(const StoreContents& c) {
+  std::map<std::string, std::set<std::string>> values;
+  for (const auto& r : c.runs) {
+    auto flat = flatten_params(r.params_json);
+    if (!flat.ok()) return Error{"run '" + r.run_id + "': " + flat.error().message};
+    for (const auto& [k, v] : *flat) values[k].insert(v.text);
+  }
+  std::vector<std::string> out;
+  for (const auto& [k, vs] : values)
+    if (vs.size() > 1 && k != "program_version" && k != "seed") out.push_back(k);
+  return out;
+}
+
+Expected<std::vector<Entry>> index(const StoreContents& c, const char* which, const RegressOptions& opt,
+                                   const std::vector<std::string>& label_keys) {
   std::map<std::string, const RunResult*> results;
   for (const auto& o : c.outcomes) results[o.run.run_id] = &o.result;
   std::vector<Entry> out;
@@ -40,6 +62,15 @@ Expected<std::vector<Entry>> index(const StoreContents& c, const char* which, co
     e.run = &r;
     const auto it = results.find(r.run_id);
     e.result = it == results.end() ? nullptr : it->second;
+    {
+      auto flat = flatten_params(r.params_json);
+      if (!flat.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + flat.error().message};
+      e.label = r.scenario + " " + r.mode;
+      for (const std::string& k : label_keys)
+        if (auto p = flat->find(k); p != flat->end())
+          e.label += " " + k + "=" + (p->second.number ? shortest(*p->second.number) : p->second.text);
+      e.label += " seed=" + std::to_string(r.seed);
+    }
     if (opt.match_keys.empty()) {
       auto params = canonical_params(r.params_json, {"program_version"}, opt.param_defaults);
       if (!params.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + params.error().message};
@@ -74,8 +105,10 @@ std::vector<std::string> compare_one(const Entry& b, const Entry& c, const Regre
   const RunResult& rc = *c.result;
   // safe -> near_miss is a distance crossing the near-miss threshold: within the distance tolerance it
   // is noise (e.g. float differences between machines), not a regression. Crash and deadlock always count.
+  // The same holds for the near-miss measures: each may fall by its tolerance.
   const bool threshold_only = rb.outcome == Outcome::kSafe && rc.outcome == Outcome::kNearMiss &&
-                              rb.closest_distance_m - rc.closest_distance_m <= opt.tol_distance_m;
+                              fall(rb.closest_in_conflict_m, rc.closest_in_conflict_m) <= opt.tol_distance_m &&
+                              fall(rb.min_ttc_s, rc.min_ttc_s) <= opt.tol_ssm_s && fall(rb.pet_s, rc.pet_s) <= opt.tol_ssm_s;
   if (severity(rc.outcome) > severity(rb.outcome) && !threshold_only)
     why.push_back(std::string("outcome ") + outcome_name(rb.outcome) + " -> " + outcome_name(rc.outcome));
   if (std::isfinite(rb.closest_distance_m) && rb.closest_distance_m - rc.closest_distance_m > opt.tol_distance_m)
@@ -94,8 +127,9 @@ std::vector<std::string> compare_one(const Entry& b, const Entry& c, const Regre
 
 Expected<RegressReport> compare_stores(const StoreContents& baseline, const StoreContents& candidate,
                                        const RegressOptions& options) {
-  AC_ASSIGN_OR_RETURN(auto base, index(baseline, "baseline", options));
-  AC_ASSIGN_OR_RETURN(auto cand, index(candidate, "candidate", options));
+  AC_ASSIGN_OR_RETURN(const auto label_keys, varying_keys(baseline));
+  AC_ASSIGN_OR_RETURN(auto base, index(baseline, "baseline", options, label_keys));
+  AC_ASSIGN_OR_RETURN(auto cand, index(candidate, "candidate", options, label_keys));
   std::map<std::string, std::size_t> by_id, by_key;
   for (std::size_t i = 0; i < cand.size(); ++i) {
     by_id[cand[i].run->run_id] = i;
@@ -117,6 +151,10 @@ Expected<RegressReport> compare_stores(const StoreContents& baseline, const Stor
     c.used = true;
     ++rep.matched;
     auto why = compare_one(b, c, options);
+    RegressRow row{b.label, b.run->run_id, c.run->run_id, {}, {}, !why.empty(), why};
+    if (b.result) row.baseline = *b.result;
+    if (c.result) row.candidate = *c.result;
+    rep.rows.push_back(std::move(row));
     if (!why.empty()) rep.worse.push_back({b.key, b.run->run_id, c.run->run_id, std::move(why)});
     if (b.result && c.result && !b.result->fingerprint.empty() && !c.result->fingerprint.empty()) {
       ++rep.fingerprints_compared;
@@ -141,16 +179,67 @@ Expected<RegressReport> regress_files(const std::string& baseline_path, const st
   return compare_stores(bc, cc, options);
 }
 
-std::string format_regress_text(const RegressReport& rep) {
+namespace {
+
+std::string measure(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string change(const std::optional<RunResult>& b, const std::optional<RunResult>& c, double RunResult::*field) {
+  const auto side = [&](const std::optional<RunResult>& r) { return r ? measure((*r).*field, 2) : std::string("?"); };
+  const std::string from = side(b), to = side(c);
+  return from == to ? from : from + " -> " + to;
+}
+
+std::string pad_to(std::string s, std::size_t w) {
+  if (s.size() < w) s.append(w - s.size(), ' ');
+  return s;
+}
+
+nlohmann::json result_json(const std::optional<RunResult>& r) {
+  if (!r) return nullptr;
+  const auto num = [](double v) -> nlohmann::json { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const auto opt = [](const std::optional<double>& v) -> nlohmann::json { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  return {{"outcome", outcome_name(r->outcome)},      {"closest_distance_m", num(r->closest_distance_m)},
+          {"closest_in_conflict_m", num(r->closest_in_conflict_m)}, {"min_ttc_s", num(r->min_ttc_s)},
+          {"pet_s", num(r->pet_s)},                   {"max_drac_mps2", r->max_drac_mps2},
+          {"crash_time_s", opt(r->crash_time_s)},     {"reaction_time_s", opt(r->reaction_time_s)},
+          {"reward_ratio", opt(r->reward_ratio)},     {"fingerprint", r->fingerprint}};
+}
+
+}  // namespace
+
+std::string format_regress_text(const RegressReport& rep, bool all_rows) {
   std::ostringstream os;
   os << "baseline: " << format_builds(rep.baseline_builds) << "\n";
   os << "candidate: " << format_builds(rep.candidate_builds) << "\n";
-  for (const auto& f : rep.worse) {
-    os << "WORSE " << f.config << " [" << f.baseline_run_id;
-    if (f.candidate_run_id != f.baseline_run_id) os << " -> " << f.candidate_run_id;
-    os << "]:";
-    for (std::size_t i = 0; i < f.reasons.size(); ++i) os << (i ? ";" : "") << " " << f.reasons[i];
-    os << "\n";
+  std::vector<const RegressRow*> shown;
+  std::size_t width = std::string("configuration").size();
+  for (const auto& r : rep.rows) {
+    const bool moved = !r.baseline || !r.candidate || r.baseline->outcome != r.candidate->outcome;
+    if (!all_rows && !moved && !r.worse) continue;
+    shown.push_back(&r);
+    width = std::max(width, r.config.size());
+  }
+  if (!shown.empty()) {
+    os << pad_to("configuration", width + 2) << pad_to("class", 26) << pad_to("min TTC s", 16) << pad_to("PET s", 16)
+       << pad_to("in-conflict m", 16) << "worse\n";
+    for (const RegressRow* r : shown) {
+      const auto cls = [](const std::optional<RunResult>& x) { return x ? std::string(outcome_name(x->outcome)) : std::string("failed"); };
+      const std::string from = cls(r->baseline), to = cls(r->candidate);
+      os << pad_to(r->config, width + 2) << pad_to(from == to ? from : from + " -> " + to, 26)
+         << pad_to(change(r->baseline, r->candidate, &RunResult::min_ttc_s), 16)
+         << pad_to(change(r->baseline, r->candidate, &RunResult::pet_s), 16)
+         << pad_to(change(r->baseline, r->candidate, &RunResult::closest_in_conflict_m), 16);
+      if (r->worse) {
+        os << "WORSE:";
+        for (std::size_t i = 0; i < r->reasons.size(); ++i) os << (i ? ";" : "") << " " << r->reasons[i];
+      }
+      os << "\n";
+    }
   }
   for (const auto& f : rep.fingerprint_changed)
     os << "CHANGED " << f.config << " [" << f.baseline_run_id << "]: " << f.reasons.front() << "\n";
@@ -160,6 +249,24 @@ std::string format_regress_text(const RegressReport& rep) {
      << " missing in candidate, " << rep.candidate_only.size() << " new in candidate; fingerprints: "
      << rep.fingerprint_changed.size() << " of " << rep.fingerprints_compared << " compared changed\n";
   return os.str();
+}
+
+std::string format_regress_json(const RegressReport& rep) {
+  nlohmann::json j;
+  j["baseline_builds"] = rep.baseline_builds;
+  j["candidate_builds"] = rep.candidate_builds;
+  j["matched"] = rep.matched;
+  j["worse"] = rep.worse.size();
+  j["baseline_only"] = rep.baseline_only;
+  j["candidate_only"] = rep.candidate_only;
+  j["fingerprints_compared"] = rep.fingerprints_compared;
+  j["fingerprints_changed"] = rep.fingerprint_changed.size();
+  j["rows"] = nlohmann::json::array();
+  for (const auto& r : rep.rows)
+    j["rows"].push_back({{"config", r.config}, {"baseline_run_id", r.baseline_run_id},
+                         {"candidate_run_id", r.candidate_run_id}, {"baseline", result_json(r.baseline)},
+                         {"candidate", result_json(r.candidate)}, {"worse", r.worse}, {"reasons", r.reasons}});
+  return j.dump(2) + "\n";
 }
 
 }  // namespace autocast::results

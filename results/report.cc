@@ -117,7 +117,14 @@ std::string format_builds(const std::map<std::string, int>& builds) {
 
 double OutcomeCounts::fraction(Outcome o) const {
   if (runs == 0) return 0.0;
-  const int k = o == Outcome::kCrash ? crash : o == Outcome::kNearMiss ? near_miss : o == Outcome::kDeadlock ? deadlock : safe;
+  int k = 0;
+  switch (o) {
+    case Outcome::kCrash: k = crash; break;
+    case Outcome::kNearMiss: k = near_miss; break;
+    case Outcome::kDeadlock: k = deadlock; break;
+    case Outcome::kIncomplete: k = incomplete; break;
+    case Outcome::kSafe: k = safe; break;
+  }
   return static_cast<double>(k) / runs;
 }
 
@@ -132,7 +139,10 @@ Expected<Report> build_report(const StoreContents& contents) {
   auto key_of = [](const RunRecord& r) { return Key{r.scenario, mode_rank(r.mode), r.mode}; };
 
   std::map<Key, OutcomeCounts> counts;
-  std::map<std::pair<Key, double>, std::pair<Acc, Acc>> speed;  // reaction, closest
+  struct SpeedAcc {
+    Acc reaction, closest, ttc, pet;
+  };
+  std::map<std::pair<Key, double>, SpeedAcc> speed;
   std::vector<std::map<std::string, ParamValue>> params;
   params.reserve(contents.outcomes.size());
   for (const auto& row : contents.outcomes) {
@@ -150,12 +160,15 @@ Expected<Report> build_report(const StoreContents& contents) {
       case Outcome::kNearMiss: ++c.near_miss; break;
       case Outcome::kDeadlock: ++c.deadlock; break;
       case Outcome::kSafe: ++c.safe; break;
+      case Outcome::kIncomplete: ++c.incomplete; break;
     }
     const auto it = params.back().find("collider_speed_kmh");
     if (it != params.back().end() && it->second.number) {
       auto& acc = speed[{key_of(row.run), *it->second.number}];
-      if (row.result.reaction_time_s) acc.first.add(*row.result.reaction_time_s);
-      if (std::isfinite(row.result.closest_distance_m)) acc.second.add(row.result.closest_distance_m);
+      if (row.result.reaction_time_s) acc.reaction.add(*row.result.reaction_time_s);
+      if (std::isfinite(row.result.closest_distance_m)) acc.closest.add(row.result.closest_distance_m);
+      if (std::isfinite(row.result.min_ttc_s)) acc.ttc.add(row.result.min_ttc_s);
+      if (std::isfinite(row.result.pet_s)) acc.pet.add(row.result.pet_s);
     }
   }
   for (auto& [k, c] : counts) rep.outcomes.push_back(c);
@@ -172,13 +185,17 @@ Expected<Report> build_report(const StoreContents& contents) {
     s.mode = std::get<2>(k.first);
     s.collider_speed_kmh = k.second;
     s.runs = speed_runs[k];
-    s.with_reaction = acc.first.n;
-    s.reaction_mean_s = acc.first.mean();
-    s.reaction_min_s = acc.first.min;
-    s.reaction_max_s = acc.first.max;
-    s.with_closest = acc.second.n;
-    s.closest_mean_m = acc.second.mean();
-    s.closest_min_m = acc.second.min;
+    s.with_reaction = acc.reaction.n;
+    s.reaction_mean_s = acc.reaction.mean();
+    s.reaction_min_s = acc.reaction.min;
+    s.reaction_max_s = acc.reaction.max;
+    s.with_closest = acc.closest.n;
+    s.closest_mean_m = acc.closest.mean();
+    s.closest_min_m = acc.closest.min;
+    s.with_ttc = acc.ttc.n;
+    s.ttc_min_s = acc.ttc.min;
+    s.with_pet = acc.pet.n;
+    s.pet_mean_s = acc.pet.mean();
     rep.by_speed.push_back(s);
   }
 
@@ -233,24 +250,28 @@ std::string format_report_text(const Report& rep) {
   os << "runs: " << rep.runs_total << " (" << rep.runs_failed << " failed) from " << format_builds(rep.builds) << "\n\n";
   os << "Outcomes per scenario x mode (fraction of runs, as chapter 4 Fig. 4.9)\n";
   os << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false) << pad("crash", 9, false)
-     << pad("near_miss", 11, false) << pad("deadlock", 10, false) << pad("safe", 9, false) << "\n";
+     << pad("near_miss", 11, false) << pad("deadlock", 10, false) << pad("incomplete", 12, false)
+     << pad("safe", 9, false) << "\n";
   for (const auto& c : rep.outcomes) {
     os << pad(c.scenario, 22) << pad(c.mode, 10) << pad(std::to_string(c.runs), 6, false)
        << pad(pct(c.fraction(Outcome::kCrash)), 9, false) << pad(pct(c.fraction(Outcome::kNearMiss)), 11, false)
-       << pad(pct(c.fraction(Outcome::kDeadlock)), 10, false) << pad(pct(c.fraction(Outcome::kSafe)), 9, false) << "\n";
+       << pad(pct(c.fraction(Outcome::kDeadlock)), 10, false) << pad(pct(c.fraction(Outcome::kIncomplete)), 12, false)
+       << pad(pct(c.fraction(Outcome::kSafe)), 9, false) << "\n";
   }
   if (!rep.by_speed.empty()) {
     os << "\nReaction time and closest distance by collider speed (as Fig. 4.10)\n";
     os << pad("scenario", 22) << pad("mode", 10) << pad("km/h", 6, false) << pad("runs", 6, false)
        << pad("react_n", 9, false) << pad("react_mean_s", 14, false) << pad("react_min_s", 13, false)
-       << pad("react_max_s", 13, false) << pad("closest_mean_m", 16, false) << pad("closest_min_m", 15, false) << "\n";
+       << pad("react_max_s", 13, false) << pad("closest_mean_m", 16, false) << pad("closest_min_m", 15, false)
+       << pad("ttc_min_s", 11, false) << pad("pet_mean_s", 12, false) << "\n";
     for (const auto& s : rep.by_speed) {
       auto opt = [](const std::optional<double>& v, int d) { return v ? fmt(*v, d) : std::string("-"); };
       os << pad(s.scenario, 22) << pad(s.mode, 10) << pad(fmt(s.collider_speed_kmh, 0), 6, false)
          << pad(std::to_string(s.runs), 6, false) << pad(std::to_string(s.with_reaction), 9, false)
          << pad(opt(s.reaction_mean_s, 2), 14, false) << pad(opt(s.reaction_min_s, 2), 13, false)
          << pad(opt(s.reaction_max_s, 2), 13, false) << pad(opt(s.closest_mean_m, 2), 16, false)
-         << pad(opt(s.closest_min_m, 2), 15, false) << "\n";
+         << pad(opt(s.closest_min_m, 2), 15, false) << pad(opt(s.ttc_min_s, 2), 11, false)
+         << pad(opt(s.pet_mean_s, 2), 12, false) << "\n";
     }
   }
   for (const auto& param : rep.radio_params) {
@@ -288,25 +309,28 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
   };
 
   std::ostringstream oc;
-  oc << "scenario,mode,runs,crash,near_miss,deadlock,safe,crash_frac,near_miss_frac,deadlock_frac,safe_frac,builds\n";
+  oc << "scenario,mode,runs,crash,near_miss,deadlock,safe,crash_frac,near_miss_frac,deadlock_frac,safe_frac,builds,"
+        "incomplete,incomplete_frac\n";
   for (const auto& c : rep.outcomes) {
     std::string builds;  // space separated build labels
     for (const auto& b : c.builds) builds += (builds.empty() ? "" : " ") + b;
     oc << csv_field(c.scenario) << ',' << csv_field(c.mode) << ',' << c.runs << ',' << c.crash << ',' << c.near_miss
        << ',' << c.deadlock << ',' << c.safe << ',' << fmt(c.fraction(Outcome::kCrash), 6) << ','
        << fmt(c.fraction(Outcome::kNearMiss), 6) << ',' << fmt(c.fraction(Outcome::kDeadlock), 6) << ','
-       << fmt(c.fraction(Outcome::kSafe), 6) << ',' << csv_field(builds) << '\n';
+       << fmt(c.fraction(Outcome::kSafe), 6) << ',' << csv_field(builds) << ',' << c.incomplete << ','
+       << fmt(c.fraction(Outcome::kIncomplete), 6) << '\n';
   }
   AC_TRY(write("outcomes.csv", oc.str()));
 
   std::ostringstream os;
   os << "scenario,mode,collider_speed_kmh,runs,with_reaction,reaction_mean_s,reaction_min_s,reaction_max_s,"
-        "with_closest,closest_mean_m,closest_min_m\n";
+        "with_closest,closest_mean_m,closest_min_m,with_ttc,ttc_min_s,with_pet,pet_mean_s\n";
   for (const auto& s : rep.by_speed)
     os << csv_field(s.scenario) << ',' << csv_field(s.mode) << ',' << fmt(s.collider_speed_kmh, 3) << ',' << s.runs
        << ',' << s.with_reaction << ',' << fmt(s.reaction_mean_s, 6) << ',' << fmt(s.reaction_min_s, 6) << ','
        << fmt(s.reaction_max_s, 6) << ',' << s.with_closest << ',' << fmt(s.closest_mean_m, 6) << ','
-       << fmt(s.closest_min_m, 6) << '\n';
+       << fmt(s.closest_min_m, 6) << ',' << s.with_ttc << ',' << fmt(s.ttc_min_s, 6) << ',' << s.with_pet << ','
+       << fmt(s.pet_mean_s, 6) << '\n';
   AC_TRY(write("by_speed.csv", os.str()));
 
   std::ostringstream ch;
@@ -331,7 +355,7 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
   std::ostringstream orun;
   orun << "run_id,scenario,mode,seed,outcome,closest_distance_m,crash_time_s,reaction_time_s,aware_own_s,"
           "aware_shared_s,awareness_source,reward_ratio,object_loss_rate,scheduled_latency_ms,staleness_ms,wall_s,sim_s,"
-          "delivered_scheduled_ratio,build";
+          "delivered_scheduled_ratio,build,min_ttc_s,pet_s,max_drac_mps2,closest_in_conflict_m";
   for (const auto& k : keys) orun << ',' << csv_field("param." + k);
   orun << '\n';
   for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
@@ -345,6 +369,8 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
          << ',' << fmt(r.reward_ratio, 6) << ',' << fmt(r.object_loss_rate, 6) << ',' << fmt(r.scheduled_latency_ms, 6)
          << ',' << fmt(r.staleness_ms, 6) << ',' << fmt(run.wall_s, 6) << ',' << fmt(run.sim_s, 6) << ','
          << fmt(r.delivered_scheduled_ratio, 6) << ',' << csv_field(build_label(run.build));
+    for (double v : {r.min_ttc_s, r.pet_s, r.max_drac_mps2, r.closest_in_conflict_m})
+      orun << ',' << (std::isfinite(v) ? fmt(v, 6) : std::string());
     for (const auto& k : keys) {
       const auto it = params[i].find(k);
       orun << ',' << (it == params[i].end() ? std::string() : csv_field(it->second.text));

@@ -39,6 +39,7 @@ struct OutcomeCounts {
   int near_miss = 0;
   int deadlock = 0;
   int safe = 0;
+  int incomplete = 0;  // the run ended before the ego got through
   std::set<std::string> builds;  // build labels of its runs
   double fraction(Outcome o) const;  // 0 when runs == 0
   bool operator==(const OutcomeCounts&) const = default;
@@ -57,6 +58,10 @@ struct SpeedStats {
   int with_closest = 0;                   // runs where ego and collider coexisted
   std::optional<double> closest_mean_m;
   std::optional<double> closest_min_m;
+  int with_ttc = 0;                       // runs on a collision course at some time (finite TTC)
+  std::optional<double> ttc_min_s;
+  int with_pet = 0;                       // runs whose paths shared a conflict area
+  std::optional<double> pet_mean_s;
   bool operator==(const SpeedStats&) const = default;
 };
 

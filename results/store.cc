@@ -93,6 +93,37 @@ ALTER TABLE runs ADD COLUMN build TEXT NOT NULL DEFAULT '';
     {5, "outcomes.fingerprint: hash of the run's trajectories and deliveries ('' for runs stored before)", R"sql(
 ALTER TABLE outcomes ADD COLUMN fingerprint TEXT NOT NULL DEFAULT '';
 )sql"},
+    {6, "outcome 'incomplete'; surrogate safety measures min_ttc_s, pet_s, max_drac_mps2, closest_in_conflict_m "
+        "(NULL: none, or stored before)", R"sql(
+CREATE TABLE outcomes_v6 (
+  run_id TEXT PRIMARY KEY NOT NULL,
+  outcome TEXT NOT NULL CHECK (outcome IN ('safe', 'incomplete', 'near_miss', 'deadlock', 'crash')),
+  closest_distance_m REAL,
+  crash_time_s REAL,
+  reaction_time_s REAL,
+  aware_own_s REAL,
+  aware_shared_s REAL,
+  awareness_source TEXT CHECK (awareness_source IS NULL OR awareness_source IN ('own', 'shared')),
+  reward_ratio REAL,
+  object_loss_rate REAL,
+  scheduled_latency_ms REAL,
+  staleness_ms REAL,
+  delivered_scheduled_ratio REAL,
+  fingerprint TEXT NOT NULL DEFAULT '',
+  min_ttc_s REAL,
+  pet_s REAL,
+  max_drac_mps2 REAL,
+  closest_in_conflict_m REAL
+);
+INSERT INTO outcomes_v6 (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, aware_own_s,
+  aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, staleness_ms,
+  delivered_scheduled_ratio, fingerprint)
+SELECT run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, aware_own_s, aware_shared_s,
+  awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, staleness_ms,
+  delivered_scheduled_ratio, fingerprint FROM outcomes;
+DROP TABLE outcomes;
+ALTER TABLE outcomes_v6 RENAME TO outcomes;
+)sql"},
 };
 
 // The oldest schema a read-only store may have: reading one without runs.build is supported.
@@ -268,7 +299,8 @@ Store::Store(Store&& o) noexcept
     : path_(std::move(o.path_)),
       db_(std::exchange(o.db_, nullptr)),
       has_build_column_(o.has_build_column_),
-      has_fingerprint_column_(o.has_fingerprint_column_) {}
+      has_fingerprint_column_(o.has_fingerprint_column_),
+      has_ssm_columns_(o.has_ssm_columns_) {}
 Store& Store::operator=(Store&& o) noexcept {
   if (this != &o) {
     close();
@@ -276,6 +308,7 @@ Store& Store::operator=(Store&& o) noexcept {
     db_ = std::exchange(o.db_, nullptr);
     has_build_column_ = o.has_build_column_;
     has_fingerprint_column_ = o.has_fingerprint_column_;
+    has_ssm_columns_ = o.has_ssm_columns_;
   }
   return *this;
 }
@@ -333,6 +366,7 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
                    std::to_string(latest_schema_version())};
     store.has_build_column_ = v >= 4;
     store.has_fingerprint_column_ = v >= 5;
+    store.has_ssm_columns_ = v >= 6;
   }
   return store;
 }
@@ -383,8 +417,9 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     Stmt s(db_,
            "INSERT INTO outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
            "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
-           "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio, fingerprint) "
-           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
+           "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio, fingerprint, min_ttc_s, pet_s, "
+           "max_drac_mps2, closest_in_conflict_m) "
+           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)");
     s.bind(1, run.run_id);
     s.bind(2, std::string(outcome_name(result->outcome)));
     s.bind(3, finite_or_null(result->closest_distance_m));
@@ -403,6 +438,10 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(12, result->staleness_ms);
     s.bind(13, result->delivered_scheduled_ratio);
     s.bind(14, result->fingerprint);
+    s.bind(15, finite_or_null(result->min_ttc_s));
+    s.bind(16, finite_or_null(result->pet_s));
+    s.bind(17, result->max_drac_mps2);
+    s.bind(18, finite_or_null(result->closest_in_conflict_m));
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write the outcome of " + where);
   }
@@ -497,7 +536,10 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
                ", o.outcome, o.closest_distance_m, o.crash_time_s, o.reaction_time_s, o.aware_own_s, "
                "o.aware_shared_s, o.awareness_source, o.reward_ratio, o.object_loss_rate, "
                "o.scheduled_latency_ms, o.staleness_ms, o.delivered_scheduled_ratio, " +
-               std::string(has_fingerprint_column_ ? "o.fingerprint" : "''") + " FROM runs r "
+               std::string(has_fingerprint_column_ ? "o.fingerprint" : "''") +
+               std::string(has_ssm_columns_ ? ", o.min_ttc_s, o.pet_s, o.max_drac_mps2, o.closest_in_conflict_m"
+                                            : ", NULL, NULL, NULL, NULL") +
+               " FROM runs r "
                "JOIN outcomes o ON o.run_id = r.run_id "
                "ORDER BY r.created, r.run_id")
                   .c_str());
@@ -526,6 +568,11 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
     r.staleness_ms = s.opt_real(k + 10);
     r.delivered_scheduled_ratio = s.opt_real(k + 11);
     r.fingerprint = s.text(k + 12);
+    const auto inf_if_null = [&](int c) { return s.is_null(c) ? std::numeric_limits<double>::infinity() : s.real(c); };
+    r.min_ttc_s = inf_if_null(k + 13);
+    r.pet_s = inf_if_null(k + 14);
+    r.max_drac_mps2 = s.is_null(k + 15) ? 0.0 : s.real(k + 15);
+    r.closest_in_conflict_m = inf_if_null(k + 16);
     out.push_back(std::move(row));
   }
   if (!s.ok()) return sql_error(path_, db_, "cannot read outcomes");
@@ -619,9 +666,11 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs ORDER BY created",
           "INSERT INTO main.outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
           "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, "
-          "staleness_ms, delivered_scheduled_ratio, fingerprint) SELECT run_id, outcome, closest_distance_m, crash_time_s, "
+          "staleness_ms, delivered_scheduled_ratio, fingerprint, min_ttc_s, pet_s, max_drac_mps2, closest_in_conflict_m) "
+          "SELECT run_id, outcome, closest_distance_m, crash_time_s, "
           "reaction_time_s, aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
-          "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio, fingerprint FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio, fingerprint, min_ttc_s, pet_s, max_drac_mps2, "
+          "closest_in_conflict_m FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT INTO main.series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) SELECT run_id, t_s, "
           "actor, x_m, y_m, heading_rad, speed_mps FROM src.series WHERE run_id IN (SELECT run_id FROM src.runs) "
           "ORDER BY rowid",

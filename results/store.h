@@ -124,6 +124,7 @@ class Store {
   sqlite3* db_ = nullptr;
   bool has_build_column_ = true;        // false for a read-only store of schema version 3
   bool has_fingerprint_column_ = true;  // false for a read-only store older than version 5
+  bool has_ssm_columns_ = true;         // false for a read-only store older than version 6
 };
 
 }  // namespace autocast::results

@@ -66,6 +66,9 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
 
   c.outcome.near_miss_m = p.get_double("near_miss_m");
   c.outcome.deadlock_s = p.get_double("deadlock_s");
+  c.outcome.ttc_s = p.get_double("outcome.ttc_s");
+  c.outcome.pet_s = p.get_double("outcome.pet_s");
+  c.outcome.block_ahead_m = p.get_double("outcome.block_ahead_m");
   c.outcome.settle_after_crash_s = p.get_double("outcome.settle_after_crash_s");
   c.outcome.clear_past_conflict_m = p.get_double("outcome.clear_past_conflict_m");
   c.outcome.route_end_margin_m = p.get_double("outcome.route_end_margin_m");

@@ -52,7 +52,10 @@ struct ActorTiming {
 };
 
 struct OutcomeConfig {
-  double near_miss_m = 2.0;
+  double near_miss_m = 2.0;            // in the conflict area
+  double ttc_s = 1.5;                  // min TTC at or below: near miss
+  double pet_s = 1.5;                  // PET at or below: near miss
+  double block_ahead_m = 10.0;         // deadlock: stopped this close ahead of the other
   double deadlock_s = 5.0;
   double settle_after_crash_s = 1.0;   // the run goes on this long after a crash, then stops
   double clear_past_conflict_m = 20.0; // both this far past the conflict point: nothing more can happen

@@ -45,8 +45,9 @@ namespace {
 
 results::MetricsParams metrics_params(const scenarios::OutcomeConfig& o) {
   results::MetricsParams mp;
-  mp.near_miss_m = o.near_miss_m;
+  mp.classify = {o.near_miss_m, o.ttc_s, o.pet_s};
   mp.deadlock_after_s = o.deadlock_s;
+  mp.block_ahead_m = o.block_ahead_m;
   return mp;
 }
 
@@ -71,7 +72,7 @@ Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
     ++out.traffic_steps;
   }
   out.departed = static_cast<int>(seen.size());
-  out.result = metrics.result();
+  out.result = metrics.result(/*ego_cleared=*/false);  // no ego to get through: never "safe"
   out.series = metrics.series();
   out.result.fingerprint = results::fingerprint(out.series, {});
   out.record.sim_s = (*traffic)->now().seconds();
@@ -156,6 +157,12 @@ void ScenarioRun::traffic_step() {
   if (coop_) coop_->commands(step_, commands_);
   bool moving_left = false;
   bool both_clear = true;  // ego and collider both past the conflict point: nothing more can happen
+  // The ego got through: its goal past the conflict point, or the end of its route.
+  const auto note_ego = [&](const ActorPlan& a, double s) {
+    if (a.role != Role::kEgo) return;
+    if (s >= a.path.length_m() - oc.route_end_margin_m || (a.conflict_s_m >= 0 && s >= a.conflict_s_m + oc.clear_past_conflict_m))
+      ego_cleared_ = true;
+  };
   for (std::size_t k = 0; k < plan_.actors.size(); ++k) {
     const ActorPlan& a = plan_.actors[k];
     if (done_[k]) continue;
@@ -165,6 +172,7 @@ void ScenarioRun::traffic_step() {
     if (cmd) {
       traffic.place_actor(a.id, cmd->pose, cmd->speed_mps);
       const double s = a.path.project(cmd->pose.position());
+      note_ego(a, s);
       if (s < a.path.length_m() - oc.route_end_margin_m) moving_left = true;
       if (a.conflict_s_m >= 0 && s < a.conflict_s_m + oc.clear_past_conflict_m) both_clear = false;
       continue;
@@ -176,6 +184,7 @@ void ScenarioRun::traffic_step() {
       continue;
     }
     const double s = a.start_s_m + a.speed_mps * next_s;
+    note_ego(a, s);
     if (s >= a.path.length_m()) {
       done_[k] = true;
       if (auto st = traffic.remove_actor(a.id); !st) return fail(st);
@@ -196,10 +205,11 @@ void ScenarioRun::traffic_step() {
     queue_.schedule(now, kFleet, [this] { join_fleet(); });
     queue_.schedule(now, kDecision, [this] { fail(coop_->decide(traffic_->world())); });
   }
-  // The outcome is settled a while after a crash, or once no scripted actor is still moving.
+  // The outcome is settled a while after a crash, or once no scripted actor is still moving. A
+  // standoff runs on: it is a deadlock only if the ego never gets through.
   queue_.schedule(now, kStepEnd, [this, moving_left, both_clear] {
     if (metrics_->crashed() && !stop_at_) stop_at_ = queue_.now() + Time::from_seconds(sc_.config.outcome.settle_after_crash_s);
-    if ((stop_at_ && queue_.now() >= *stop_at_) || !moving_left || both_clear || metrics_->deadlocked() || queue_.now() >= end_)
+    if ((stop_at_ && queue_.now() >= *stop_at_) || !moving_left || both_clear || queue_.now() >= end_)
       finished_ = true;
     step_done_ = true;
   });
@@ -241,7 +251,7 @@ Status ScenarioRun::step() {
 }
 
 RunOutput ScenarioRun::finish() {
-  out_.result = metrics_->result();
+  out_.result = metrics_->result(ego_cleared_);
   out_.series = metrics_->series();
   out_.contacts = metrics_->contacts();
   if (coop_) coop_->fill(out_.result, out_.schedules, out_.deliveries);

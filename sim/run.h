@@ -102,6 +102,7 @@ class ScenarioRun {
   bool finished_ = false;
   bool step_done_ = false;
   bool first_decision_ = true;
+  bool ego_cleared_ = false;           // the ego reached its goal past the conflict point
   std::optional<RngStream> background_rng_;
   double background_rate_per_s_ = 0.0;
   double next_background_s_ = 1e300;

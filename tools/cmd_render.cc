@@ -251,12 +251,18 @@ double gap_now_m(const WorldSnapshot& w) {
 }
 
 std::string outcome_line(const results::RunResult& r) {
-  char buf[160];
-  const int n = r.crash_time_s ? std::snprintf(buf, sizeof buf, "outcome: %s at %.2f s", results::outcome_name(r.outcome), *r.crash_time_s)
-                               : std::snprintf(buf, sizeof buf, "outcome: %s", results::outcome_name(r.outcome));
-  if (std::isfinite(r.closest_distance_m))
-    std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ",  closest %.2f m", r.closest_distance_m);
-  return buf;
+  std::string line = std::string("outcome: ") + results::outcome_name(r.outcome);
+  const auto add = [&](const char* fmt, double v) {
+    if (!std::isfinite(v)) return;
+    char part[64];
+    std::snprintf(part, sizeof part, fmt, v);
+    line += part;
+  };
+  if (r.crash_time_s) add(" at %.2f s", *r.crash_time_s);
+  add(",  closest %.2f m", r.closest_distance_m);
+  add(",  min TTC %.2f s", r.min_ttc_s);
+  add(",  PET %.2f s", r.pet_s);
+  return line;
 }
 
 constexpr int kHeaderPx = 78;

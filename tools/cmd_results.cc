@@ -45,6 +45,11 @@ void cmd_runs(const std::string& db, bool json) {
         j["outcome"] = results::outcome_name(res.outcome);
         j["closest_distance_m"] = std::isfinite(res.closest_distance_m) ? nlohmann::json(res.closest_distance_m)
                                                                          : nlohmann::json(nullptr);
+        const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+        j["closest_in_conflict_m"] = finite(res.closest_in_conflict_m);
+        j["min_ttc_s"] = finite(res.min_ttc_s);
+        j["pet_s"] = finite(res.pet_s);
+        j["max_drac_mps2"] = res.max_drac_mps2;
         j["crash_time_s"] = opt_json(res.crash_time_s);
         j["reaction_time_s"] = opt_json(res.reaction_time_s);
         j["reward_ratio"] = opt_json(res.reward_ratio);
@@ -103,10 +108,10 @@ std::map<std::string, std::string> param_defaults() {
 }
 
 void cmd_regress(const std::string& baseline, const std::string& candidate, results::RegressOptions opt,
-                 bool strict_fingerprints) {
+                 bool strict_fingerprints, bool json, bool all_rows) {
   opt.param_defaults = param_defaults();
   const auto rep = take(results::regress_files(baseline, candidate, opt));
-  std::cout << results::format_regress_text(rep);
+  std::cout << (json ? results::format_regress_json(rep) : results::format_regress_text(rep, all_rows));
   // Nothing compared is no pass.
   if (rep.matched == 0)
     fail("regress", "no candidate run matches a baseline configuration" +
@@ -130,6 +135,7 @@ void add_results_commands(CLI::App& app) {
     std::vector<std::string> merge_in;
     bool json = false;
     bool strict_fingerprints = false;
+    bool all_rows = false;
     results::RegressOptions regress;
   };
   auto o = std::make_shared<Options>();  // shared: CLI11 callbacks outlive this function
@@ -161,7 +167,12 @@ void add_results_commands(CLI::App& app) {
   regress->add_flag("--fail-on-fingerprint", o->strict_fingerprints,
                     "also exit 1 when a matched run's fingerprint changed (behaviour moved; same binary and CPU "
                     "give the same fingerprint)");
-  regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress, o->strict_fingerprints); });
+  regress->add_option("--tol-ssm-s", o->regress.tol_ssm_s, "allowed fall of min TTC / PET when safe turns near miss (s)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0));
+  regress->add_flag("--json", o->json, "print every matched pair with both sides' full results as JSON");
+  regress->add_flag("--all", o->all_rows, "list every matched pair, not only those whose class changed or got worse");
+  regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress, o->strict_fingerprints, o->json, o->all_rows); });
 
   auto* merge = app.add_subcommand("merge", "Combine shard databases into one, without duplicate runs");
   merge->add_option("out", o->merge_out, "output database (created if missing)")->required();

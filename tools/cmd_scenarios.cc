@@ -82,6 +82,11 @@ void run_command(const RunArgs& a) {
                         {"closest_distance_m", std::isfinite(r.closest_distance_m) ? nlohmann::json(r.closest_distance_m) : nlohmann::json()},
                         {"wall_s", out->record.wall_s}, {"sim_s", out->record.sim_s}, {"traffic_steps", out->traffic_steps}};
     if (r.crash_time_s) j["crash_time_s"] = *r.crash_time_s;
+    const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    j["min_ttc_s"] = finite(r.min_ttc_s);  // null: never on a collision course
+    j["pet_s"] = finite(r.pet_s);          // null: the paths never shared a conflict area
+    j["max_drac_mps2"] = r.max_drac_mps2;
+    j["closest_in_conflict_m"] = finite(r.closest_in_conflict_m);
     auto opt = [&](const char* key, const std::optional<double>& v) {
       if (v) j[key] = *v;
     };
@@ -109,9 +114,10 @@ void run_command(const RunArgs& a) {
                 out->record.run_id.c_str(), out->record.scenario.c_str(), out->departed, out->max_vehicles,
                 out->traffic_steps, out->record.sim_s, out->record.wall_s);
   } else {
-    std::printf("%s  %-10s mode=%-8s outcome=%-9s closest=%.2f m  sim %.1f s  wall %.2f s\n", out->record.run_id.c_str(),
-                out->record.scenario.c_str(), out->record.mode.c_str(), results::outcome_name(r.outcome),
-                r.closest_distance_m, out->record.sim_s, out->record.wall_s);
+    std::printf("%s  %-10s mode=%-8s outcome=%-10s closest=%.2f m  min TTC %.2f s  PET %.2f s  sim %.1f s  wall %.2f s\n",
+                out->record.run_id.c_str(), out->record.scenario.c_str(), out->record.mode.c_str(),
+                results::outcome_name(r.outcome), r.closest_distance_m, r.min_ttc_s, r.pet_s, out->record.sim_s,
+                out->record.wall_s);
   }
 }
 

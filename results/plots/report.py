@@ -15,8 +15,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-OUTCOMES = ["crash", "deadlock", "near_miss", "safe"]
-COLOURS = {"crash": "#c0392b", "deadlock": "#8e44ad", "near_miss": "#f39c12", "safe": "#27ae60"}
+OUTCOMES = ["crash", "deadlock", "near_miss", "incomplete", "safe"]
+COLOURS = {"crash": "#c0392b", "deadlock": "#8e44ad", "near_miss": "#f39c12", "incomplete": "#95a5a6",
+           "safe": "#27ae60"}
 MODE_ORDER = ["none", "single", "autocast", "oracle"]
 
 
@@ -50,7 +51,7 @@ def plot_outcomes(rows, out):
         labels = [r["mode"] for r in mine]
         bottom = [0.0] * len(mine)
         for o in OUTCOMES:
-            vals = [100.0 * float(r[o + "_frac"]) for r in mine]
+            vals = [100.0 * float(r.get(o + "_frac") or 0) for r in mine]
             ax.bar(labels, vals, bottom=bottom, color=COLOURS[o], label=o.replace("_", "-"))
             bottom = [b + v for b, v in zip(bottom, vals)]
         for i, r in enumerate(mine):

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "results/metrics.h"
 
@@ -55,8 +56,7 @@ TEST(Metrics, ContactAndClosestDistanceMatchGeometry) {
                            vehicle(1, "collider", Role::kCollider, c.x, c.y, c.heading, c.length, c.width)}));
     EXPECT_NEAR(m.closest_distance_m(), c.distance_m, kTol) << c.name;
     EXPECT_EQ(m.crashed(), c.contact) << c.name;
-    EXPECT_EQ(m.result().outcome, c.contact ? Outcome::kCrash : (c.distance_m < 2.0 ? Outcome::kNearMiss : Outcome::kSafe))
-        << c.name;
+    EXPECT_EQ(m.result(true).outcome == Outcome::kCrash, c.contact) << c.name;
   }
 }
 
@@ -81,7 +81,7 @@ TEST(Metrics, BackgroundContactsWithActorsOnly) {
   Metrics hit;  // a background car into the ego is a crash
   hit.observe(snapshot(0, {vehicle(0, "ego", Role::kEgo, 0, 0, 0), vehicle(5, "bg", Role::kBackground, -3.5, 0.2, 0)}));
   EXPECT_TRUE(hit.crashed());
-  EXPECT_EQ(hit.result().outcome, Outcome::kCrash);
+  EXPECT_EQ(hit.result(false).outcome, Outcome::kCrash);
 }
 
 TEST(Metrics, ContactOnsetTimesAndClosestApproach) {
@@ -109,11 +109,13 @@ TEST(Metrics, ClosestDistanceIsTheMinimumOverTime) {
     m.observe(snapshot(100 * k, {vehicle(0, "ego", Role::kEgo, 0, 0, 0), vehicle(1, "collider", Role::kCollider, 0, ys[k], 0)}));
   EXPECT_NEAR(m.closest_distance_m(), 1.5, kTol);
   EXPECT_NEAR(*m.closest_time_s(), 0.2, kTol);
-  EXPECT_EQ(m.result().outcome, Outcome::kNearMiss);
+  // 1.5 m apart but never in each other's swept path: close, not a near miss.
+  EXPECT_EQ(m.result(true).outcome, Outcome::kSafe);
   EXPECT_FALSE(m.crash_time_s().has_value());
 }
 
-// Both stopped from t_stop; steps of 20 ms. Returns the metrics after t_end.
+// Face to face 8 m apart (within outcome.block_ahead_m), both stopped from t = 1 s; steps of 20 ms.
+// Returns the metrics after t_end.
 Metrics run_stopped(double ego_speed_late, std::int64_t t_end_ms, std::int64_t jump_at_ms = -1) {
   Metrics m;
   for (std::int64_t t = 0; t <= t_end_ms; t += 20) {
@@ -121,7 +123,7 @@ Metrics run_stopped(double ego_speed_late, std::int64_t t_end_ms, std::int64_t j
     const double ego_speed = stopped ? (t >= 3000 ? ego_speed_late : 0.0) : 5.0;
     const double ego_x = (jump_at_ms >= 0 && t >= jump_at_ms) ? 1.0 : 0.0;  // a 1 m move while "stopped"
     m.observe(snapshot(t, {vehicle(0, "ego", Role::kEgo, ego_x, 0, 0, 4, 2, ego_speed),
-                           vehicle(1, "collider", Role::kCollider, 20, 0, kPi, 4, 2, stopped ? 0.05 : 5.0)}));
+                           vehicle(1, "collider", Role::kCollider, 12, 0, kPi, 4, 2, stopped ? 0.05 : 5.0)}));
   }
   return m;
 }
@@ -131,7 +133,9 @@ TEST(Metrics, DeadlockAfterFiveSecondsBothStopped) {
   ASSERT_TRUE(m.deadlocked());
   // Stopped since t = 1.00 s; "> 5 s" first holds at 6.02 s (6.00 s is exactly 5 s).
   EXPECT_NEAR(*m.deadlock_time_s(), 6.02, kTol);
-  EXPECT_EQ(m.result().outcome, Outcome::kDeadlock);
+  EXPECT_EQ(m.result(false).outcome, Outcome::kDeadlock);
+  // A standoff the ego later got out of (it reached its goal) is no deadlock.
+  EXPECT_NE(m.result(true).outcome, Outcome::kDeadlock);
 
   Metrics early = run_stopped(0.0, 6000);
   EXPECT_FALSE(early.deadlocked());
@@ -146,6 +150,17 @@ TEST(Metrics, DeadlockClockRestarts) {
   EXPECT_NEAR(*m.deadlock_time_s(), 9.02, kTol);
 }
 
+TEST(Metrics, StoppedApartIsNoDeadlock) {
+  // Both stopped 30 m apart, or side by side in their own lanes: neither blocks the other.
+  for (const auto& [x, y, heading] : {std::tuple{30.0, 0.0, kPi}, std::tuple{0.0, 3.5, kPi}}) {
+    Metrics m;
+    for (std::int64_t t = 0; t <= 10000; t += 20)
+      m.observe(snapshot(t, {vehicle(0, "ego", Role::kEgo, 0, 0, 0, 4, 2, 0.0),
+                             vehicle(1, "collider", Role::kCollider, x, y, heading, 4, 2, 0.0)}));
+    EXPECT_FALSE(m.deadlocked()) << x << " " << y;
+  }
+}
+
 TEST(Metrics, NoDeadlockAfterACrash) {
   Metrics m;
   for (std::int64_t t = 0; t <= 10000; t += 20)
@@ -153,7 +168,7 @@ TEST(Metrics, NoDeadlockAfterACrash) {
                            vehicle(1, "collider", Role::kCollider, 3.9, 0, kPi, 4, 2, 0.0)}));
   EXPECT_TRUE(m.crashed());
   EXPECT_FALSE(m.deadlocked());
-  EXPECT_EQ(m.result().outcome, Outcome::kCrash);
+  EXPECT_EQ(m.result(false).outcome, Outcome::kCrash);
   EXPECT_EQ(m.contacts().size(), 1u);  // one contact, held
 }
 

@@ -1,4 +1,5 @@
-// Outcome classification table (chapter 4: crash, deadlock, near miss < 2 m, safe) and names.
+// Outcome classification table (crash, deadlock, near miss by TTC / PET / in-conflict distance, safe,
+// incomplete) and names.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -11,40 +12,51 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct ClassifyCase {
-  bool crashed;
-  bool deadlocked;
-  double closest_m;
-  double near_miss_m;
+  const char* name;
+  ClassifyInput in;
   Outcome expected;
 };
 
+ClassifyInput input(bool crashed, bool deadlocked, bool cleared, double ttc = kInf, double pet = kInf,
+                    double in_conflict = kInf) {
+  return {crashed, deadlocked, cleared, ttc, pet, in_conflict};
+}
+
 TEST(Classify, Table) {
   const ClassifyCase cases[] = {
-      {true, false, 0.0, 2.0, Outcome::kCrash},
-      {true, true, 0.0, 2.0, Outcome::kCrash},        // crash outranks everything
-      {false, true, 0.5, 2.0, Outcome::kDeadlock},    // deadlock outranks a near miss
-      {false, true, 30.0, 2.0, Outcome::kDeadlock},
-      {false, false, 0.0, 2.0, Outcome::kNearMiss},
-      {false, false, 1.999, 2.0, Outcome::kNearMiss},
-      {false, false, 2.0, 2.0, Outcome::kSafe},       // "within 2 m": strictly below
-      {false, false, 2.5, 3.0, Outcome::kNearMiss},   // the threshold is a parameter
-      {false, false, 25.0, 2.0, Outcome::kSafe},
-      {false, false, kInf, 2.0, Outcome::kSafe},      // never coexisted
+      {"contact", input(true, false, true, 0.0, 0.0, 0.0), Outcome::kCrash},
+      {"contact outranks a standoff", input(true, true, false), Outcome::kCrash},
+      {"standoff, ego never through", input(false, true, false, 0.9), Outcome::kDeadlock},
+      {"standoff the ego got out of", input(false, true, true), Outcome::kSafe},
+      {"TTC at the threshold", input(false, false, true, 1.5), Outcome::kNearMiss},
+      {"TTC above it", input(false, false, true, 1.51), Outcome::kSafe},
+      {"PET at the threshold", input(false, false, true, kInf, 1.5), Outcome::kNearMiss},
+      {"PET above it", input(false, false, true, kInf, 1.6), Outcome::kSafe},
+      {"closer than 2 m in the conflict area", input(false, false, true, kInf, kInf, 1.999), Outcome::kNearMiss},
+      {"2 m in the conflict area: strictly below", input(false, false, true, kInf, kInf, 2.0), Outcome::kSafe},
+      {"a near miss, then a timeout", input(false, false, false, 1.0), Outcome::kNearMiss},
+      {"nothing happened, ego through", input(false, false, true), Outcome::kSafe},
+      {"nothing happened, ego not through", input(false, false, false), Outcome::kIncomplete},
   };
-  for (const auto& c : cases) {
-    EXPECT_EQ(classify(c.crashed, c.deadlocked, c.closest_m, ClassifyParams{c.near_miss_m}), c.expected)
-        << "crashed=" << c.crashed << " deadlocked=" << c.deadlocked << " closest=" << c.closest_m;
-  }
+  for (const auto& c : cases) EXPECT_EQ(classify(c.in), c.expected) << c.name;
+  ClassifyParams wide;
+  wide.near_miss_m = 3.0;
+  wide.ttc_s = 3.0;
+  wide.pet_s = 3.0;
+  EXPECT_EQ(classify(input(false, false, true, kInf, kInf, 2.5), wide), Outcome::kNearMiss);  // parameters
+  EXPECT_EQ(classify(input(false, false, true, 2.5), wide), Outcome::kNearMiss);
+  EXPECT_EQ(classify(input(false, false, true, kInf, 2.5), wide), Outcome::kNearMiss);
 }
 
 TEST(Outcome, SeverityOrder) {
-  EXPECT_LT(severity(Outcome::kSafe), severity(Outcome::kNearMiss));
+  EXPECT_LT(severity(Outcome::kSafe), severity(Outcome::kIncomplete));
+  EXPECT_LT(severity(Outcome::kIncomplete), severity(Outcome::kNearMiss));
   EXPECT_LT(severity(Outcome::kNearMiss), severity(Outcome::kDeadlock));
   EXPECT_LT(severity(Outcome::kDeadlock), severity(Outcome::kCrash));
 }
 
 TEST(Outcome, NamesRoundTrip) {
-  for (Outcome o : {Outcome::kSafe, Outcome::kNearMiss, Outcome::kDeadlock, Outcome::kCrash}) {
+  for (Outcome o : kAllOutcomes) {
     auto parsed = parse_outcome(outcome_name(o));
     ASSERT_TRUE(parsed.ok());
     EXPECT_EQ(*parsed, o);

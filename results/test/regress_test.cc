@@ -107,7 +107,7 @@ TEST(Regress, CatchesEachKindOfWorse) {
   for (const auto& c : cases) {
     StoreContents cand = baseline();
     c.mutate(cand.outcomes[0].result);
-    auto rep = compare_stores(baseline(), cand, RegressOptions{0.5, 0.5, {}, {}});
+    auto rep = compare_stores(baseline(), cand, RegressOptions{0.5, 0.5, 0.25, {}, {}});
     ASSERT_TRUE(rep.ok());
     ASSERT_EQ(rep->any_worse(), c.worse) << c.name << "\n" << format_regress_text(*rep);
     if (!c.worse) continue;
@@ -127,7 +127,7 @@ TEST(Regress, NearMissThresholdCrossingWithinToleranceIsNotWorse) {
     base.outcomes[0].result.closest_distance_m = from;
     cand.outcomes[0].result.outcome = Outcome::kNearMiss;
     cand.outcomes[0].result.closest_distance_m = to;
-    auto rep = compare_stores(base, cand, RegressOptions{0.5, 0.5, {}, {}});
+    auto rep = compare_stores(base, cand, RegressOptions{0.5, 0.5, 0.25, {}, {}});
     ASSERT_TRUE(rep.ok());
     EXPECT_EQ(rep->any_worse(), worse) << from << " -> " << to << "\n" << format_regress_text(*rep);
   }

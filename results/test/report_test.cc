@@ -169,7 +169,7 @@ TEST(Report, WritesCsvsAndPlots) {
   ASSERT_TRUE(files.ok()) << files.error().message;
   EXPECT_EQ(files->csvs.size(), 4u);
   const std::string outcomes = read(dir + "/outcomes.csv");
-  EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000,3f73eb4a1b2c\n"),
+  EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000,3f73eb4a1b2c,0,0.000000\n"),
             std::string::npos) << outcomes;
   const std::string runs = read(dir + "/runs.csv");
   EXPECT_NE(runs.find("param.collider_speed_kmh"), std::string::npos);
