@@ -57,7 +57,7 @@ const std::vector<ParamSpec>& param_schema() {
   static const std::vector<ParamSpec> schema = {
       choice("mode", "none", {"none", "single", "autocast", "oracle"},
              "none = scripted actors never react (calibration); single = own sensors; autocast = shared objects; oracle = every relevant object delivered instantly"),
-      choice("scheduler", "greedy", {"greedy", "fptas", "optimal", "agnostic"}, "AutoCast scheduler at the RSU (mode=autocast)"),
+      choice("scheduler", "greedy", {"greedy", "fptas", "optimal", "agnostic", "round_robin"}, "AutoCast scheduler at the RSU (mode=autocast)"),
       integer("seed", 1, 0, 9.0e18, "run seed: SUMO --seed and every random stream"),
       dbl("timeout_s", 40.0, 0.0, 3600.0, "simulated time limit", true),
       integer("step_ms", 20, 0, 100, "traffic step; must divide the decision interval (interval_ms)", true),

@@ -118,15 +118,66 @@ std::vector<Candidate> select(const std::vector<Candidate>& cand, const std::vec
   return out;
 }
 
-// Objects that can contribute anything: positive expected value and fitting at least one frame.
-std::vector<int> useful_objects(const SchedulingProblem& problem) {
+std::int64_t max_frame_capacity(const SchedulingProblem& problem) {
   std::int64_t max_cap = 0;
   for (const Frame& f : problem.frames) max_cap = std::max(max_cap, f.capacity_bytes);
+  return max_cap;
+}
+
+// Objects that can contribute anything: positive expected value and fitting at least one frame.
+std::vector<int> useful_objects(const SchedulingProblem& problem) {
+  const std::int64_t max_cap = max_frame_capacity(problem);
   std::vector<int> out;
   for (int o = 0; o < problem.num_objects(); ++o) {
     if (problem.objects[o].size_bytes <= max_cap && problem.expected_value(o) > 0.0) out.push_back(o);
   }
   return out;
+}
+
+// Fisher-Yates with our own stream (std::shuffle's draws differ between standard libraries).
+void shuffle(std::vector<int>& list, RngStream& rng) {
+  for (std::size_t i = list.size(); i > 1; --i) {
+    const auto j = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(i) - 1));
+    std::swap(list[i - 1], list[j]);
+  }
+}
+
+// What the baselines do with the next object in their order when it does not fit the room left.
+enum class Misfit {
+  kSkipped,    // try the following objects in this frame; the misfit is tried again in the next frame
+  kEndsFrame,  // the frame is closed and the misfit opens the next one (no object is passed over)
+};
+
+// Fills the frames of `s` from `order` (object indices) by the misfit rule. Objects larger than
+// every frame can never be sent; they are dropped and end nothing.
+void fill_in_order(const SchedulingProblem& problem, const std::vector<int>& order, Misfit misfit, Schedule& s) {
+  const std::int64_t max_cap = max_frame_capacity(problem);
+  auto send = [&](std::size_t n, int o, std::int64_t& room) {
+    s.frames[n].push_back(ScheduledTx{problem.objects[o].owner, o});
+    room -= problem.objects[o].size_bytes;
+  };
+  if (misfit == Misfit::kEndsFrame) {
+    std::size_t n = 0;
+    std::int64_t room = problem.frames[0].capacity_bytes;
+    for (int o : order) {
+      const std::int64_t size = problem.objects[o].size_bytes;
+      if (size > max_cap) continue;
+      while (size > room && ++n < problem.frames.size()) room = problem.frames[n].capacity_bytes;
+      if (n == problem.frames.size()) break;
+      send(n, o, room);
+    }
+    return;
+  }
+  std::vector<char> sent(problem.objects.size(), 0);
+  for (std::size_t n = 0; n < problem.frames.size(); ++n) {
+    std::int64_t room = problem.frames[n].capacity_bytes;
+    for (int o : order) {
+      if (sent[o] || problem.objects[o].size_bytes > room) continue;
+      send(n, o, room);
+      sent[o] = 1;
+      if (room == 0) break;
+    }
+  }
 }
 
 }  // namespace
@@ -137,15 +188,18 @@ std::string_view algorithm_name(Algorithm a) {
     case Algorithm::kFptas: return "fptas";
     case Algorithm::kGreedy: return "greedy";
     case Algorithm::kAgnostic: return "agnostic";
+    case Algorithm::kRoundRobin: return "round_robin";
   }
   return "?";
 }
 
 Expected<Algorithm> parse_algorithm(std::string_view name) {
-  for (Algorithm a : {Algorithm::kOptimal, Algorithm::kFptas, Algorithm::kGreedy, Algorithm::kAgnostic}) {
-    if (algorithm_name(a) == name) return a;
+  std::string expected;
+  for (std::size_t i = 0; i < kAllAlgorithms.size(); ++i) {
+    if (algorithm_name(kAllAlgorithms[i]) == name) return kAllAlgorithms[i];
+    expected += (i == 0 ? "" : i + 1 == kAllAlgorithms.size() ? " or " : ", ") + std::string(algorithm_name(kAllAlgorithms[i]));
   }
-  return Error{"unknown scheduler algorithm '" + std::string(name) + "' (expected optimal, fptas, greedy or agnostic)"};
+  return Error{"unknown scheduler algorithm '" + std::string(name) + "' (expected " + expected + ")"};
 }
 
 Expected<Schedule> schedule_greedy(const SchedulingProblem& problem) {
@@ -289,15 +343,26 @@ Expected<double> optimal_upper_bound(const SchedulingProblem& problem, std::int6
 Expected<Schedule> schedule_agnostic(const SchedulingProblem& problem, RngStream& rng) {
   AC_TRY(problem.validate());
   const auto t0 = Clock::now();
+  Schedule s = empty_schedule(problem, "agnostic", "shuffled_all_objects");
+  if (problem.num_vehicles() >= 2) {
+    // Every object has interest 1, so the reference's order is the shuffle alone.
+    std::vector<int> order(problem.objects.size());
+    std::iota(order.begin(), order.end(), 0);
+    shuffle(order, rng);
+    fill_in_order(problem, order, Misfit::kEndsFrame, s);
+  }
+  fill_rewards(problem, s);
+  s.compute_ms = ms_since(t0);
+  return s;
+}
+
+Expected<Schedule> schedule_round_robin(const SchedulingProblem& problem, RngStream& rng) {
+  AC_TRY(problem.validate());
+  const auto t0 = Clock::now();
   const int c = problem.num_vehicles();
   std::vector<std::vector<int>> own(static_cast<std::size_t>(c));
   for (int o = 0; o < problem.num_objects(); ++o) own[problem.objects[o].owner].push_back(o);
-  for (auto& list : own) {  // Fisher-Yates with our own stream
-    for (std::size_t i = list.size(); i > 1; --i) {
-      const auto j = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(i) - 1));
-      std::swap(list[i - 1], list[j]);
-    }
-  }
+  for (auto& list : own) shuffle(list, rng);
   const auto start = static_cast<int>(rng.uniform_int(0, c - 1));
   // Round-robin sequence: each car's first object, then each car's second, ...
   std::vector<int> sequence;
@@ -310,18 +375,8 @@ Expected<Schedule> schedule_agnostic(const SchedulingProblem& problem, RngStream
       if (r < list.size()) sequence.push_back(list[r]);
     }
   }
-  Schedule s = empty_schedule(problem, "agnostic", "round_robin");
-  std::vector<char> sent(problem.objects.size(), 0);
-  for (std::size_t n = 0; n < problem.frames.size(); ++n) {
-    std::int64_t room = problem.frames[n].capacity_bytes;
-    for (int o : sequence) {
-      if (sent[o] || problem.objects[o].size_bytes > room) continue;
-      s.frames[n].push_back(ScheduledTx{problem.objects[o].owner, o});
-      sent[o] = 1;
-      room -= problem.objects[o].size_bytes;
-      if (room == 0) break;
-    }
-  }
+  Schedule s = empty_schedule(problem, "round_robin", "round_robin_by_car");
+  fill_in_order(problem, sequence, Misfit::kSkipped, s);
   fill_rewards(problem, s);
   s.compute_ms = ms_since(t0);
   return s;
@@ -335,6 +390,10 @@ Expected<Schedule> run_scheduler(Algorithm algorithm, const SchedulingProblem& p
     case Algorithm::kAgnostic: {
       RngStream rng(options.seed, "scheduler.agnostic");
       return schedule_agnostic(problem, rng);
+    }
+    case Algorithm::kRoundRobin: {
+      RngStream rng(options.seed, "scheduler.round_robin");
+      return schedule_round_robin(problem, rng);
     }
   }
   return Error{"unknown algorithm"};

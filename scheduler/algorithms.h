@@ -1,4 +1,5 @@
-// The four AutoCast schedulers of §4.2.2.3 / §4.4.4, each a pure function of a SchedulingProblem.
+// The AutoCast schedulers of §4.2.2.3 / §4.4.4 and the baselines they are compared with (§4.4.1), each
+// a pure function of a SchedulingProblem (the baselines also of a random stream).
 //
 // Objective. Every scheduler here maximises the expected reward of Eq. 4.1 summed over the frames,
 // E[sum_n R^n] = sum over sent objects o of w_o, w_o = sum_j y_o,j * p_owner(o),j, because the
@@ -22,13 +23,28 @@
 //            "per_frame_knapsack" — larger N > 1 instances: the exact knapsack (Eq. 4.5) frame by
 //                frame. Optimal within each frame given earlier frames, NOT guaranteed optimal across
 //                frames; optimal_upper_bound() below gives a certified bound for those.
-//   agnostic §4.4.1 baseline: cars in range take turns (round-robin, random start car), each sending
-//            its own objects in a random order, ignoring visibility and relevance; a frame is filled
-//            in that sequence, skipping what no longer fits.
+//   agnostic    §4.4.1 baseline as the reference implementation runs it: every object gets interest 1
+//               (no visibility or relevance reasoning), the list of ALL objects (every car's) is
+//               shuffled with the caller's stream, and the frames are filled walking that order.
+//               An object that does not fit the room left in frame n ends frame n and opens frame
+//               n+1; after the last frame the walk stops. Nothing later in the order is pulled
+//               forward into a gap: the reference's sender "walks the schedule and stops once
+//               cumulative airtime reaches 100 ms" (autocast-facts.md) and never skips. Ours cannot
+//               overshoot a frame, so the object that crosses the line (which the reference still
+//               sends) waits for the next frame. Objects that fit no frame are dropped from the walk;
+//               with fewer than two vehicles nothing is sent (no receiver; the reference returns
+//               no schedule). O(K).
+//   round_robin the chapter's wording of the baseline (§4.4.1: "cars within range will deliver
+//               objects in a round-robin fashion"): cars take turns from a random start car, each
+//               sending its own objects in a random order; a frame is filled in that sequence,
+//               skipping what no longer fits. Ignores visibility and relevance too. O(K).
+// The rewards of every schedule (greedy's, agnostic's, ...) are the problem's true y = (1 - v) r:
+// the baselines do not use them to choose, they are measured with them (fill_rewards, evaluate).
 // Within a frame, greedy, fptas and optimal transmit their chosen objects in decreasing H/s order,
 // which is what makes high-reward objects arrive first (Fig. 4.16).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 
@@ -37,7 +53,9 @@
 
 namespace autocast::scheduler {
 
-enum class Algorithm { kOptimal, kFptas, kGreedy, kAgnostic };
+enum class Algorithm { kOptimal, kFptas, kGreedy, kAgnostic, kRoundRobin };
+inline constexpr std::array<Algorithm, 5> kAllAlgorithms{Algorithm::kOptimal, Algorithm::kFptas, Algorithm::kGreedy,
+                                                         Algorithm::kAgnostic, Algorithm::kRoundRobin};
 std::string_view algorithm_name(Algorithm a);
 Expected<Algorithm> parse_algorithm(std::string_view name);
 
@@ -69,12 +87,14 @@ std::string_view optimal_method(const SchedulingProblem& problem, const OptimalO
 Expected<double> optimal_upper_bound(const SchedulingProblem& problem, std::int64_t max_cells = 2'000'000'000);
 
 Expected<Schedule> schedule_agnostic(const SchedulingProblem& problem, RngStream& rng);
+Expected<Schedule> schedule_round_robin(const SchedulingProblem& problem, RngStream& rng);
 
-// Dispatch by name; agnostic draws from RngStream(seed, "scheduler.agnostic").
+// Dispatch by name; agnostic draws from RngStream(seed, "scheduler.agnostic"), round_robin from
+// RngStream(seed, "scheduler.round_robin").
 struct SchedulerOptions {
   FptasOptions fptas{};
   OptimalOptions optimal{};
-  std::uint64_t seed = 1;  // for the agnostic scheduler's shuffles
+  std::uint64_t seed = 1;  // for the agnostic and round_robin shuffles
   bool operator==(const SchedulerOptions&) const = default;
 };
 Expected<Schedule> run_scheduler(Algorithm algorithm, const SchedulingProblem& problem,

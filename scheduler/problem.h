@@ -69,7 +69,7 @@ struct ScheduledTx {
 };
 
 struct Schedule {
-  std::string algorithm;                      // "greedy", "fptas", "optimal", "agnostic"
+  std::string algorithm;                      // algorithm_name(): "greedy", "fptas", "optimal", "agnostic", "round_robin"
   std::string method;                         // how it was computed, e.g. "mdp_exact", "per_frame_knapsack"
   std::vector<std::vector<ScheduledTx>> frames;  // per frame, in transmission order
   double expected_reward = 0.0;   // Eq. 4.1 summed over frames, in expectation (each (o, j) once)

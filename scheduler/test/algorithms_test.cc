@@ -107,7 +107,7 @@ TEST(AllAlgorithms, SchedulesAreFeasibleAndConsistent) {
     spec.capacity = 300 + static_cast<std::int64_t>(seed % 7) * 300;
     spec.max_size = 700;
     const SchedulingProblem p = random_problem(spec, seed);
-    for (Algorithm a : {Algorithm::kOptimal, Algorithm::kFptas, Algorithm::kGreedy, Algorithm::kAgnostic}) {
+    for (Algorithm a : kAllAlgorithms) {
       auto s = run_scheduler(a, p, SchedulerOptions{{}, {}, seed});
       ASSERT_TRUE(s.ok()) << algorithm_name(a) << ": " << s.error().message;
       EXPECT_EQ(s->algorithm, algorithm_name(a));
@@ -148,25 +148,222 @@ TEST(Greedy, FollowsDensityOrderAndBreaksTiesBySender) {
   EXPECT_EQ(s->objects_sent, 3);  // the zero-reward object is never sent
 }
 
-TEST(Agnostic, IgnoresRewardsAndIsSeeded) {
-  const SchedulingProblem p = random_problem(RandomSpec{5, 40, 2, 1500, 400, false}, 3);
-  RngStream a(9, "agnostic"), b(9, "agnostic"), c(10, "agnostic");
-  auto s1 = schedule_agnostic(p, a), s2 = schedule_agnostic(p, b), s3 = schedule_agnostic(p, c);
-  ASSERT_TRUE(s1.ok() && s2.ok() && s3.ok());
-  EXPECT_EQ(s1->frames, s2->frames);
-  EXPECT_NE(s1->frames, s3->frames);
+// The baselines on one moderately tight instance: 5 vehicles, 40 objects, 2 frames.
+SchedulingProblem baseline_instance(std::uint64_t seed = 3) { return random_problem(RandomSpec{5, 40, 2, 1500, 400, false}, seed); }
+
+Schedule agnostic(const SchedulingProblem& p, std::uint64_t seed) {
+  RngStream rng(seed, "agnostic");
+  auto s = schedule_agnostic(p, rng);
+  AC_CHECK(s.ok());
+  return *s;
+}
+
+Schedule round_robin(const SchedulingProblem& p, std::uint64_t seed) {
+  RngStream rng(seed, "round_robin");
+  auto s = schedule_round_robin(p, rng);
+  AC_CHECK(s.ok());
+  return *s;
+}
+
+std::int64_t room_left(const SchedulingProblem& p, const Schedule& s, std::size_t n) {
+  std::int64_t room = p.frames[n].capacity_bytes;
+  for (const ScheduledTx& tx : s.frames[n]) room -= p.objects[tx.object].size_bytes;
+  return room;
+}
+
+TEST(Agnostic, DeterministicForASeedAndDifferentAcrossSeeds) {
+  const SchedulingProblem p = baseline_instance();
+  EXPECT_EQ(agnostic(p, 9).frames, agnostic(p, 9).frames);
+  int differ = 0;
+  for (std::uint64_t seed = 10; seed < 20; ++seed) differ += agnostic(p, seed).frames != agnostic(p, 9).frames ? 1 : 0;
+  EXPECT_EQ(differ, 10);
+  // run_scheduler draws from its own named stream of options.seed.
+  auto a = run_scheduler(Algorithm::kAgnostic, p, SchedulerOptions{{}, {}, 4});
+  auto b = run_scheduler(Algorithm::kAgnostic, p, SchedulerOptions{{}, {}, 4});
+  auto c = run_scheduler(Algorithm::kAgnostic, p, SchedulerOptions{{}, {}, 5});
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  EXPECT_EQ(a->frames, b->frames);
+  EXPECT_NE(a->frames, c->frames);
+}
+
+TEST(Agnostic, UsesNoVisibilityOrRelevance) {
+  // Every object has interest 1 to agnostic: new rewards, or none at all, leave the schedule as it was.
+  const SchedulingProblem p = baseline_instance();
+  SchedulingProblem other = p, none = p;
+  RngStream rng(77, "rewards");
+  for (SchedObject& o : other.objects) {
+    for (Interest& in : o.interests) in.reward = rng.uniform(0.0, 10.0);
+    if (!o.interests.empty() && rng.bernoulli(0.5)) o.interests.pop_back();
+  }
+  for (SchedObject& o : none.objects) o.interests.clear();
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Schedule s = agnostic(p, seed);
+    EXPECT_EQ(s.frames, agnostic(other, seed).frames) << "seed " << seed;
+    EXPECT_EQ(s.frames, agnostic(none, seed).frames) << "seed " << seed;
+    EXPECT_EQ(s.frames, agnostic(p, seed).frames);
+    // ... and its reward is measured with the true y, like every other scheduler's.
+    double y = 0.0;
+    for (const auto& frame : s.frames) {
+      for (const ScheduledTx& tx : frame) {
+        for (const Interest& in : p.objects[tx.object].interests) y += in.reward;
+      }
+    }
+    EXPECT_NEAR(s.scheduled_reward, y, 1e-9);
+    EXPECT_EQ(agnostic(none, seed).scheduled_reward, 0.0);
+  }
+}
+
+TEST(Agnostic, ShufflesAllObjectsTogetherNotPerCar) {
+  // Vehicle 0 owns 1 object, vehicle 1 owns 9. Round-robin sends vehicle 0's object among the first
+  // two every time; a shuffle of all ten puts it there with probability 2/10.
+  SchedulingProblem p;
+  p.vehicles = {VehicleId{0}, VehicleId{1}};
+  p.p = {0.0, 1.0, 1.0, 0.0};
+  p.objects.push_back(SchedObject{0, ObjectId{0}, 100, {}});
+  for (int k = 1; k < 10; ++k) p.objects.push_back(SchedObject{1, ObjectId{k}, 100, {}});
+  p.frames = {Frame{1000, Time::from_ms(100)}};
+  const int trials = 2000;
+  int agnostic_early = 0, round_robin_early = 0;
+  for (int t = 0; t < trials; ++t) {
+    const Schedule a = agnostic(p, static_cast<std::uint64_t>(t)), r = round_robin(p, static_cast<std::uint64_t>(t));
+    ASSERT_EQ(a.objects_sent, 10);
+    agnostic_early += a.frames[0][0].object == 0 || a.frames[0][1].object == 0 ? 1 : 0;
+    round_robin_early += r.frames[0][0].object == 0 || r.frames[0][1].object == 0 ? 1 : 0;
+  }
+  // Binomial(2000, 0.2): sd 0.9 percentage points; +-4 points is over 4 sd.
+  EXPECT_NEAR(agnostic_early / static_cast<double>(trials), 0.2, 0.04);
+  EXPECT_EQ(round_robin_early, trials);
+}
+
+TEST(Agnostic, AFrameEndsOnlyWhenTheNextObjectDoesNotFit) {
+  // The documented rule (algorithms.h): the walk never passes over an object; the one that does not
+  // fit the room left closes the frame and opens the next. So frame n+1's first object did not fit
+  // frame n's room, and when something sendable stayed unsent, the last frame was closed the same way.
+  int closed_by_misfit = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    const SchedulingProblem p = random_problem(RandomSpec{2 + static_cast<int>(seed % 6), 10 + static_cast<int>(seed % 40),
+                                                          1 + static_cast<int>(seed % 4), 900, 400, false}, seed);
+    const Schedule s = agnostic(p, seed);
+    ASSERT_TRUE(check_schedule(p, s).ok());
+    for (std::size_t n = 0; n + 1 < s.frames.size(); ++n) {
+      if (s.frames[n + 1].empty()) {
+        // Only when the order ran out: every object is sent.
+        EXPECT_EQ(s.objects_sent, p.num_objects()) << "seed " << seed << " frame " << n + 1;
+        continue;
+      }
+      EXPECT_GT(p.objects[s.frames[n + 1].front().object].size_bytes, room_left(p, s, n)) << "seed " << seed << " frame " << n;
+      ++closed_by_misfit;
+    }
+    if (s.objects_sent < p.num_objects()) {
+      std::int64_t largest_unsent = 0;
+      std::vector<char> sent(p.objects.size(), 0);
+      for (const auto& frame : s.frames) {
+        for (const ScheduledTx& tx : frame) sent[tx.object] = 1;
+      }
+      for (int o = 0; o < p.num_objects(); ++o) {
+        if (!sent[o]) largest_unsent = std::max(largest_unsent, p.objects[o].size_bytes);
+      }
+      EXPECT_GT(largest_unsent, room_left(p, s, s.frames.size() - 1)) << "seed " << seed;
+    }
+  }
+  EXPECT_GT(closed_by_misfit, 100);  // the instances are tight enough for the rule to matter
+}
+
+TEST(Agnostic, AMisfitEndsTheFrameRatherThanBeingSkipped) {
+  // One 1000 B frame; object 0 is 900 B, objects 1-9 are 200 B; k = object 0's place in the shuffle.
+  // The reference's walk: k = 0 -> {0} alone; 1 <= k <= 4 -> k small ones, then 0 ends the frame;
+  // k >= 5 -> five small ones. Skipping the misfit would send five small ones whenever k >= 1.
+  SchedulingProblem p;
+  p.vehicles = {VehicleId{0}, VehicleId{1}, VehicleId{2}};
+  p.p.assign(9, 1.0);
+  p.objects.push_back(SchedObject{0, ObjectId{0}, 900, {}});
+  for (int k = 1; k < 10; ++k) p.objects.push_back(SchedObject{k % 3, ObjectId{k}, 200, {}});
+  p.frames = {Frame{1000, Time::from_ms(100)}};
+  const int trials = 2000;
+  int alone = 0, cut_short = 0, five = 0;
+  for (int t = 0; t < trials; ++t) {
+    const Schedule s = agnostic(p, static_cast<std::uint64_t>(t));
+    const auto& f = s.frames[0];
+    if (f.size() == 1 && f[0].object == 0) ++alone;
+    else if (f.size() >= 1 && f.size() <= 4) ++cut_short;
+    else if (f.size() == 5) ++five;
+    for (std::size_t i = 0; i < f.size() && f.size() > 1; ++i) EXPECT_NE(f[i].object, 0);
+  }
+  EXPECT_EQ(alone + cut_short + five, trials);
+  // Binomial(2000, q) with q = 0.1, 0.4, 0.5: sd <= 1.1 percentage points; +-4 points is over 3.5 sd.
+  EXPECT_NEAR(alone / static_cast<double>(trials), 0.1, 0.04);
+  EXPECT_NEAR(cut_short / static_cast<double>(trials), 0.4, 0.04);
+  EXPECT_NEAR(five / static_cast<double>(trials), 0.5, 0.04);
+}
+
+TEST(Agnostic, EqualObjectsFillEveryFrameToTheLastWholeObject) {
+  // 30 objects of 300 B, frames of 1000 B: three per frame, 9 sent in three frames, whatever the seed.
+  SchedulingProblem p = random_problem(RandomSpec{4, 30, 3, 1000, 400, false}, 5);
+  for (SchedObject& o : p.objects) o.size_bytes = 300;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Schedule s = agnostic(p, seed);
+    for (const auto& frame : s.frames) EXPECT_EQ(frame.size(), 3u) << "seed " << seed;
+  }
+}
+
+TEST(Agnostic, ObjectsFittingNoFrameAreDroppedAndEndNothing) {
+  SchedulingProblem p = random_problem(RandomSpec{3, 12, 2, 1000, 400, false}, 8);
+  for (SchedObject& o : p.objects) o.size_bytes = 100;
+  p.objects[4].size_bytes = 5000;  // larger than any frame
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Schedule s = agnostic(p, seed);
+    EXPECT_EQ(s.objects_sent, 11) << "seed " << seed;  // the other 11 x 100 B fit the 2 x 1000 B
+    for (const auto& frame : s.frames) {
+      for (const ScheduledTx& tx : frame) EXPECT_NE(tx.object, 4);
+    }
+  }
+}
+
+TEST(Agnostic, NothingToSendWithoutAReceiver) {
+  SchedulingProblem p;
+  p.vehicles = {VehicleId{0}};
+  p.p = {0.0};
+  p.objects = {SchedObject{0, ObjectId{0}, 100, {}}};
+  p.frames = {Frame{1000, Time::from_ms(100)}};
+  EXPECT_EQ(agnostic(p, 1).objects_sent, 0);
+}
+
+TEST(RoundRobin, CarsTakeTurnsAndIsSeeded) {
+  const SchedulingProblem p = baseline_instance();
+  const Schedule s1 = round_robin(p, 9), s2 = round_robin(p, 9), s3 = round_robin(p, 10);
+  EXPECT_EQ(s1.frames, s2.frames);
+  EXPECT_NE(s1.frames, s3.frames);
+  EXPECT_EQ(s1.algorithm, "round_robin");
   // Round-robin: the first transmissions of frame 0 come from distinct senders.
-  std::vector<int> first;
-  for (std::size_t i = 0; i < std::min<std::size_t>(3, s1->frames[0].size()); ++i) first.push_back(s1->frames[0][i].sender);
-  ASSERT_EQ(first.size(), 3u);
-  EXPECT_NE(first[0], first[1]);
-  EXPECT_NE(first[1], first[2]);
+  ASSERT_GE(s1.frames[0].size(), 3u);
+  EXPECT_NE(s1.frames[0][0].sender, s1.frames[0][1].sender);
+  EXPECT_NE(s1.frames[0][1].sender, s1.frames[0][2].sender);
+}
+
+TEST(RoundRobin, SkipsMisfitsSoNoFrameHasRoomForAnUnsentObject) {
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const SchedulingProblem p = random_problem(RandomSpec{2 + static_cast<int>(seed % 6), 10 + static_cast<int>(seed % 40),
+                                                          1 + static_cast<int>(seed % 4), 900, 400, false}, seed);
+    const Schedule s = round_robin(p, seed);
+    ASSERT_TRUE(check_schedule(p, s).ok());
+    std::vector<char> sent(p.objects.size(), 0);
+    for (const auto& frame : s.frames) {
+      for (const ScheduledTx& tx : frame) sent[tx.object] = 1;
+    }
+    for (std::size_t n = 0; n < s.frames.size(); ++n) {
+      for (int o = 0; o < p.num_objects(); ++o) {
+        if (!sent[o]) {
+          EXPECT_GT(p.objects[o].size_bytes, room_left(p, s, n)) << "seed " << seed << " frame " << n;
+        }
+      }
+    }
+  }
 }
 
 TEST(AllAlgorithms, BadInputIsAnError) {
   SchedulingProblem p = random_problem(RandomSpec{}, 1);
   p.frames.clear();
-  for (Algorithm a : {Algorithm::kOptimal, Algorithm::kFptas, Algorithm::kGreedy, Algorithm::kAgnostic}) {
+  for (Algorithm a : kAllAlgorithms) {
     auto s = run_scheduler(a, p);
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.error().message.find("zero frames"), std::string::npos);
@@ -177,7 +374,9 @@ TEST(AllAlgorithms, BadInputIsAnError) {
   EXPECT_FALSE(schedule_fptas(random_problem(RandomSpec{}, 1), FptasOptions{1.5}).ok());
   EXPECT_FALSE(schedule_optimal_mdp(random_problem(RandomSpec{3, 30, 2, 5000, 100, true}, 1), 10).ok());
   EXPECT_FALSE(parse_algorithm("best").ok());
-  EXPECT_EQ(*parse_algorithm("fptas"), Algorithm::kFptas);
+  EXPECT_EQ(parse_algorithm("best").error().message,
+            "unknown scheduler algorithm 'best' (expected optimal, fptas, greedy, agnostic or round_robin)");
+  for (Algorithm a : kAllAlgorithms) EXPECT_EQ(*parse_algorithm(algorithm_name(a)), a);
 }
 
 }  // namespace
