@@ -51,7 +51,10 @@ nlohmann::json row_json(const scheduler::SweepRow& r) {
   j["demand_ratio"] = r.demand_ratio;
   j["demand_reward"] = r.demand_reward;
   j["objects_sent"] = r.objects_sent;
+  j["sent_bytes"] = r.sent_bytes;
   j["objects_per_vehicle"] = r.objects_per_vehicle;
+  j["useful_object_share"] = r.useful_object_share;
+  j["useful_pair_share"] = r.useful_pair_share;
   j["compute_ms"] = r.compute_ms;
   j["compute_ms_max"] = r.compute_ms_max;
   if (r.upper_bound > 0.0) {
@@ -63,13 +66,13 @@ nlohmann::json row_json(const scheduler::SweepRow& r) {
 
 void print_row(const scheduler::SweepRow& r) {
   if (r.skipped) {
-    std::printf("%8d  %-9s  skipped: %s\n", r.vehicles, r.algorithm.c_str(), r.reason.c_str());
+    std::printf("%8d  %-11s  skipped: %s\n", r.vehicles, r.algorithm.c_str(), r.reason.c_str());
   } else {
     char of_ub[16] = "       -";  // no bound when it exceeds optimal_max_cells
     if (r.upper_bound > 0.0) std::snprintf(of_ub, sizeof of_ub, "%7.2f%%", 100.0 * r.expected_reward / r.upper_bound);
-    std::printf("%8d  %-9s  %12.2f  %12.2f  %7.1f%%  %7.1f%%  %s  %8.1f  %12.4f  %s\n", r.vehicles, r.algorithm.c_str(),
+    std::printf("%8d  %-11s  %12.2f  %12.2f  %7.1f%%  %7.1f%%  %s  %8.1f  %8.1f  %12.4f  %s\n", r.vehicles, r.algorithm.c_str(),
                 r.total_reward, r.expected_reward, 100.0 * r.reward_ratio, 100.0 * r.demand_ratio, of_ub, r.objects_sent,
-                r.compute_ms, r.method.c_str());
+                r.sent_bytes / 1000.0, r.compute_ms, r.method.c_str());
   }
   std::fflush(stdout);
 }
@@ -91,9 +94,10 @@ void run(const BenchOptions& o) {
   }
   if (!o.json) {
     // ratio = delivered / scheduled; of_demand = delivered / all reward on offer; of_ub = expected
-    // reward / certified upper bound on the optimum (optimal_upper_bound).
-    std::printf("%8s  %-9s  %12s  %12s  %8s  %8s  %8s  %8s  %12s  %s\n", "vehicles", "algorithm", "total_reward",
-                "expected", "ratio", "of_demand", "of_ub", "sent", "compute_ms", "method");
+    // reward / certified upper bound on the optimum (optimal_upper_bound); sent_kB = bytes scheduled per
+    // interval / 1000 (sent_kB / sent = the mean size of a sent object).
+    std::printf("%8s  %-11s  %12s  %12s  %8s  %8s  %8s  %8s  %8s  %12s  %s\n", "vehicles", "algorithm", "total_reward",
+                "expected", "ratio", "of_demand", "of_ub", "sent", "sent_kB", "compute_ms", "method");
   }
   Expected<scheduler::SweepResult> res = scheduler::run_sweep(cfg, [&](const scheduler::SweepRow& r) {
     if (o.json) {
@@ -142,7 +146,8 @@ void add_bench_scheduler_command(CLI::App& app) {
   auto opts = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand(
       "bench-scheduler",
-      "Compare the optimal, FPTAS, greedy and agnostic schedulers on generated intersection instances "
+      "Compare the optimal, FPTAS and greedy schedulers and the agnostic and round_robin baselines on generated "
+      "intersection instances "
       "(chapter 4, Fig. 4.14-4.16)");
   cmd->add_option("--vehicles", opts->vehicles, "vehicle counts, comma separated")->delimiter(',')->capture_default_str();
   cmd->add_option("--set", opts->sets,

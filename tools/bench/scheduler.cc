@@ -1,7 +1,7 @@
 // Google Benchmark of the AutoCast schedulers (scheduler/algorithms.h) on generated intersection
 // instances (tools/studies/generator.h, default config): greedy at 5-200 vehicles (targets: <= 1 ms at
 // 40, <= 10 ms at 200 on one core), FPTAS and the exact per-frame knapsack up to 100, the MDP
-// optimum where it applies, agnostic round-robin. Counters: expected reward and objects sent.
+// optimum where it applies, the agnostic and round_robin baselines. Counters: expected reward and objects sent.
 #include <cstdlib>
 #include <map>
 
@@ -66,12 +66,12 @@ void BM_Optimal(benchmark::State& state) {
   state.SetLabel(last.method);
 }
 
-void BM_Agnostic(benchmark::State& state) {
+// The two baselines (agnostic, round_robin), each through run_scheduler with a fixed seed.
+void BM_Baseline(benchmark::State& state, Algorithm algorithm) {
   const SchedulingProblem& p = instance(static_cast<int>(state.range(0)));
   Schedule last;
   for (auto _ : state) {
-    autocast::RngStream rng(1, "scheduler.agnostic");
-    auto s = schedule_agnostic(p, rng);
+    auto s = run_scheduler(algorithm, p, SchedulerOptions{});
     last = std::move(*s);
   }
   report(state, last, p);
@@ -80,7 +80,8 @@ void BM_Agnostic(benchmark::State& state) {
 BENCHMARK(BM_Greedy)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Fptas)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Optimal)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Arg(100)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Agnostic)->Arg(5)->Arg(40)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Baseline, agnostic, Algorithm::kAgnostic)->Arg(5)->Arg(40)->Arg(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Baseline, round_robin, Algorithm::kRoundRobin)->Arg(5)->Arg(40)->Arg(200)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

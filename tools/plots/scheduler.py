@@ -17,9 +17,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 
-ALGORITHMS = ["optimal", "fptas", "greedy", "agnostic"]
-LABELS = {"optimal": "Optimal", "fptas": "FPTAS", "greedy": "Greedy", "agnostic": "Agnostic"}
-COLORS = {"optimal": "tab:blue", "fptas": "tab:orange", "greedy": "tab:green", "agnostic": "tab:red"}
+ALGORITHMS = ["optimal", "fptas", "greedy", "agnostic", "round_robin"]
+LABELS = {"optimal": "Optimal", "fptas": "FPTAS", "greedy": "Greedy", "agnostic": "Agnostic", "round_robin": "Round-robin"}
+COLORS = {"optimal": "tab:blue", "fptas": "tab:orange", "greedy": "tab:green", "agnostic": "tab:red",
+          "round_robin": "tab:purple"}
 
 
 def load_rows(d):

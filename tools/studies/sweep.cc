@@ -60,7 +60,6 @@ Status set_sweep_param(SweepConfig& c, std::string_view key, std::string_view va
 Expected<SweepResult> run_sweep(const SweepConfig& cfg, const std::function<void(const SweepRow&)>& progress) {
   if (cfg.instances < 1 || cfg.repeats < 1) return Error{"sweep: instances and repeats must be >= 1"};
   SweepResult result;
-  const Algorithm algorithms[] = {Algorithm::kOptimal, Algorithm::kFptas, Algorithm::kGreedy, Algorithm::kAgnostic};
   for (int vehicles : cfg.vehicles) {
     if (vehicles < 1) return Error{"sweep: vehicle count " + std::to_string(vehicles) + " (expected >= 1)"};
     std::vector<GeneratedInstance> inst;
@@ -76,7 +75,7 @@ Expected<SweepResult> run_sweep(const SweepConfig& cfg, const std::function<void
       if (!ub.ok()) { ub_ok = false; break; }
       ub_sum += *ub;
     }
-    for (Algorithm a : algorithms) {
+    for (Algorithm a : kAllAlgorithms) {
       SweepRow row;
       row.vehicles = vehicles;
       row.algorithm = std::string(algorithm_name(a));
@@ -98,7 +97,7 @@ Expected<SweepResult> run_sweep(const SweepConfig& cfg, const std::function<void
       for (std::size_t k = 0; k < inst.size() && !row.skipped; ++k) {
         const SchedulingProblem& p = inst[k].problem;
         SchedulerOptions opts = cfg.scheduler;
-        opts.seed = cfg.seed * 7919 + k;  // agnostic's shuffle, per instance
+        opts.seed = cfg.seed * 7919 + k;  // the baselines' shuffles, per instance
         Expected<Schedule> s = run_scheduler(a, p, opts);
         if (!s.ok()) {
           row.skipped = true;
@@ -121,6 +120,14 @@ Expected<SweepResult> run_sweep(const SweepConfig& cfg, const std::function<void
         row.delivered_reward += ev.delivered_reward / cfg.instances;
         row.objects_sent += static_cast<double>(ev.objects_sent) / cfg.instances;
         row.objects_per_vehicle += inst[k].mean_objects_per_vehicle / cfg.instances;
+        std::size_t pairs_useful = 0;
+        for (const SchedObject& o : p.objects) pairs_useful += o.interests.size();
+        const double objects = std::max(1, p.num_objects());
+        row.useful_object_share += inst[k].relevant_objects / objects / cfg.instances;
+        row.useful_pair_share += static_cast<double>(pairs_useful) / (objects * std::max(1, p.num_vehicles() - 1)) / cfg.instances;
+        for (const auto& frame : s->frames) {
+          for (const ScheduledTx& tx : frame) row.sent_bytes += static_cast<double>(p.objects[tx.object].size_bytes) / cfg.instances;
+        }
         row.demand_reward += ev.demand_reward / cfg.instances;
         scheduled += ev.scheduled_reward;
         delivered += ev.delivered_reward;

@@ -45,10 +45,13 @@ struct SweepRow {
   double reward_ratio = 0.0;     // delivered / scheduled, pooled over instances (Fig. 4.14 bottom)
   double demand_ratio = 0.0;     // delivered / all reward on offer, pooled over instances
   double objects_sent = 0.0;     // mean
+  double sent_bytes = 0.0;       // mean bytes scheduled per interval (sent_bytes / objects_sent = mean object size)
   double compute_ms = 0.0;       // median over instances x repeats (Fig. 4.15)
   double compute_ms_max = 0.0;
   double upper_bound = 0.0;      // mean certified upper bound on the optimal expected reward (0: not computed)
   double objects_per_vehicle = 0.0;
+  double useful_object_share = 0.0;  // mean share of objects with at least one interested receiver (y > 0)
+  double useful_pair_share = 0.0;    // mean share of (object, other vehicle) pairs with y > 0: useful (sender, receiver, object) triples
   double demand_reward = 0.0;    // mean reward on offer
   bool operator==(const SweepRow&) const = default;
 };
@@ -65,7 +68,7 @@ struct LatencyPoint {
 };
 
 struct SweepResult {
-  std::vector<SweepRow> rows;  // vehicles x {optimal, fptas, greedy, agnostic}
+  std::vector<SweepRow> rows;  // vehicles x kAllAlgorithms (optimal, fptas, greedy, agnostic, round_robin)
   std::vector<LatencyPoint> latency;
 };
 

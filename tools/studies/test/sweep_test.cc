@@ -17,10 +17,10 @@ SweepConfig small() {
 TEST(Sweep, RowsPerVehicleAndAlgorithmDeterministic) {
   auto a = run_sweep(small()), b = run_sweep(small());
   ASSERT_TRUE(a.ok() && b.ok());
-  ASSERT_EQ(a->rows.size(), 8u);
-  const char* order[] = {"optimal", "fptas", "greedy", "agnostic"};
+  ASSERT_EQ(a->rows.size(), 10u);
+  const char* order[] = {"optimal", "fptas", "greedy", "agnostic", "round_robin"};
   for (std::size_t i = 0; i < a->rows.size(); ++i) {
-    EXPECT_EQ(a->rows[i].algorithm, order[i % 4]);
+    EXPECT_EQ(a->rows[i].algorithm, order[i % 5]);
     EXPECT_FALSE(a->rows[i].skipped) << a->rows[i].reason;
     EXPECT_EQ(a->rows[i].instances, 2);
     // Everything but the wall-clock timings is reproducible.
@@ -28,6 +28,14 @@ TEST(Sweep, RowsPerVehicleAndAlgorithmDeterministic) {
     x.compute_ms = y.compute_ms = x.compute_ms_max = y.compute_ms_max = 0.0;
     EXPECT_EQ(x, y);
     EXPECT_LE(a->rows[i].expected_reward, a->rows[i].upper_bound + 1e-9);
+    // The instance's shares and what was sent: in range, and the same instance for every algorithm of a count.
+    EXPECT_GT(a->rows[i].useful_object_share, 0.0);
+    EXPECT_LE(a->rows[i].useful_object_share, 1.0);
+    EXPECT_GT(a->rows[i].useful_pair_share, 0.0);
+    EXPECT_LE(a->rows[i].useful_pair_share, a->rows[i].useful_object_share);
+    EXPECT_EQ(a->rows[i].useful_pair_share, a->rows[i - i % 5].useful_pair_share);
+    EXPECT_GE(a->rows[i].sent_bytes, a->rows[i].objects_sent * 10 * 24);  // min_points x 24 B each
+    EXPECT_LE(a->rows[i].sent_bytes, 90000.0);                            // 4 frames x 22.5 kB
   }
   EXPECT_EQ(a->latency, b->latency);
   ASSERT_FALSE(a->latency.empty());
@@ -46,14 +54,14 @@ TEST(Sweep, SkipsWhatIsTooLarge) {
   ASSERT_TRUE(set_sweep_param(c, "optimal_max_mdp_items", "1").ok());
   auto r = run_sweep(c);
   ASSERT_TRUE(r.ok());
-  const SweepRow& opt20 = r->rows[4];
-  const SweepRow& fptas20 = r->rows[5];
+  const SweepRow& opt20 = r->rows[5];
+  const SweepRow& fptas20 = r->rows[6];
   ASSERT_EQ(opt20.algorithm, "optimal");
   EXPECT_TRUE(opt20.skipped);
   EXPECT_NE(opt20.reason.find("max_cells"), std::string::npos) << opt20.reason;
   EXPECT_TRUE(fptas20.skipped);
   EXPECT_NE(fptas20.reason.find("fptas_max_cells"), std::string::npos) << fptas20.reason;
-  EXPECT_FALSE(r->rows[6].skipped);  // greedy always runs
+  EXPECT_FALSE(r->rows[7].skipped);  // greedy always runs
 }
 
 TEST(Sweep, SetParamErrors) {
