@@ -50,8 +50,8 @@ struct IntersectionConfig {
   double lidar_range_m = 100.0;         // HDL-64E class range
   double points_ref = 200.0;            // points on a car at ref distance: AutoCast's ~200-point clouds
   double points_ref_distance_m = 10.0;  // distance at which a car yields points_ref points
-  int min_points = 10;                  // a detection needs a few points
-  int max_points = 400;                 // close objects yield more (9.6 kB at 24 B)
+  int min_points = 10;                  // a detection needs a few points (the chapter gives no minimum)
+  int max_points = 200;                 // the chapter's maximum (§4.1: "up to 200 points, requiring 38.4 kbits"; 4.8 kB)
   int bytes_per_point = 24;             // three float64 per point (autocast-facts.md)
   double horizon_s = 5.0;               // prediction horizon for relevance (their planner: 5 s)
   double conflict_distance_m = 2.5;     // paths closer than this conflict
