@@ -17,7 +17,8 @@
 //     The seen fraction of rays scales the points.
 //  5. Objects of sender i: every entity it sees; points = points_ref * (ref_distance / d)^2 * class
 //     factor (car 1, truck 2.5, pedestrian 0.3) * seen fraction, clamped to [min_points,
-//     max_points]; size = points * bytes_per_point (24 B, AutoCast).
+//     max_points]; size = points * bytes_per_point (24 B, AutoCast). The chapter fixes only the
+//     maximum (200 points, §4.1); the fall-off with distance and the 10-point minimum are ours.
 //  6. Relevance r(k, j) = 1 when k's and j's predicted paths over `horizon_s` (constant speed along
 //     their lane and manoeuvre) come within `conflict_distance_m` at times at most
 //     `conflict_window_s` apart; visibility v(k, j) = 1 when j sees k itself. y = (1 - v) r (§4.2.1).
