@@ -165,6 +165,24 @@ Schedule round_robin(const SchedulingProblem& p, std::uint64_t seed) {
   return *s;
 }
 
+// Vehicles 0..n-1 that all hear each other, one frame of `frame_bytes`, no objects yet.
+SchedulingProblem one_frame_problem(int vehicles, std::int64_t frame_bytes) {
+  SchedulingProblem p;
+  for (int v = 0; v < vehicles; ++v) p.vehicles.push_back(VehicleId{v});
+  p.p.assign(static_cast<std::size_t>(vehicles * vehicles), 1.0);
+  for (int v = 0; v < vehicles; ++v) p.p[static_cast<std::size_t>(v * (vehicles + 1))] = 0.0;
+  p.frames = {Frame{frame_bytes, Time::from_ms(100)}};
+  return p;
+}
+
+std::vector<char> sent_flags(const SchedulingProblem& p, const Schedule& s) {
+  std::vector<char> sent(p.objects.size(), 0);
+  for (const auto& frame : s.frames) {
+    for (const ScheduledTx& tx : frame) sent[tx.object] = 1;
+  }
+  return sent;
+}
+
 std::int64_t room_left(const SchedulingProblem& p, const Schedule& s, std::size_t n) {
   std::int64_t room = p.frames[n].capacity_bytes;
   for (const ScheduledTx& tx : s.frames[n]) room -= p.objects[tx.object].size_bytes;
@@ -216,12 +234,9 @@ TEST(Agnostic, UsesNoVisibilityOrRelevance) {
 TEST(Agnostic, ShufflesAllObjectsTogetherNotPerCar) {
   // Vehicle 0 owns 1 object, vehicle 1 owns 9. Round-robin sends vehicle 0's object among the first
   // two every time; a shuffle of all ten puts it there with probability 2/10.
-  SchedulingProblem p;
-  p.vehicles = {VehicleId{0}, VehicleId{1}};
-  p.p = {0.0, 1.0, 1.0, 0.0};
+  SchedulingProblem p = one_frame_problem(2, 1000);
   p.objects.push_back(SchedObject{0, ObjectId{0}, 100, {}});
   for (int k = 1; k < 10; ++k) p.objects.push_back(SchedObject{1, ObjectId{k}, 100, {}});
-  p.frames = {Frame{1000, Time::from_ms(100)}};
   const int trials = 2000;
   int agnostic_early = 0, round_robin_early = 0;
   for (int t = 0; t < trials; ++t) {
@@ -256,10 +271,7 @@ TEST(Agnostic, AFrameEndsOnlyWhenTheNextObjectDoesNotFit) {
     }
     if (s.objects_sent < p.num_objects()) {
       std::int64_t largest_unsent = 0;
-      std::vector<char> sent(p.objects.size(), 0);
-      for (const auto& frame : s.frames) {
-        for (const ScheduledTx& tx : frame) sent[tx.object] = 1;
-      }
+      const std::vector<char> sent = sent_flags(p, s);
       for (int o = 0; o < p.num_objects(); ++o) {
         if (!sent[o]) largest_unsent = std::max(largest_unsent, p.objects[o].size_bytes);
       }
@@ -273,12 +285,9 @@ TEST(Agnostic, AMisfitEndsTheFrameRatherThanBeingSkipped) {
   // One 1000 B frame; object 0 is 900 B, objects 1-9 are 200 B; k = object 0's place in the shuffle.
   // The reference's walk: k = 0 -> {0} alone; 1 <= k <= 4 -> k small ones, then 0 ends the frame;
   // k >= 5 -> five small ones. Skipping the misfit would send five small ones whenever k >= 1.
-  SchedulingProblem p;
-  p.vehicles = {VehicleId{0}, VehicleId{1}, VehicleId{2}};
-  p.p.assign(9, 1.0);
+  SchedulingProblem p = one_frame_problem(3, 1000);
   p.objects.push_back(SchedObject{0, ObjectId{0}, 900, {}});
   for (int k = 1; k < 10; ++k) p.objects.push_back(SchedObject{k % 3, ObjectId{k}, 200, {}});
-  p.frames = {Frame{1000, Time::from_ms(100)}};
   const int trials = 2000;
   int alone = 0, cut_short = 0, five = 0;
   for (int t = 0; t < trials; ++t) {
@@ -320,11 +329,8 @@ TEST(Agnostic, ObjectsFittingNoFrameAreDroppedAndEndNothing) {
 }
 
 TEST(Agnostic, NothingToSendWithoutAReceiver) {
-  SchedulingProblem p;
-  p.vehicles = {VehicleId{0}};
-  p.p = {0.0};
+  SchedulingProblem p = one_frame_problem(1, 1000);
   p.objects = {SchedObject{0, ObjectId{0}, 100, {}}};
-  p.frames = {Frame{1000, Time::from_ms(100)}};
   EXPECT_EQ(agnostic(p, 1).objects_sent, 0);
 }
 
@@ -346,10 +352,7 @@ TEST(RoundRobin, SkipsMisfitsSoNoFrameHasRoomForAnUnsentObject) {
                                                           1 + static_cast<int>(seed % 4), 900, 400, false}, seed);
     const Schedule s = round_robin(p, seed);
     ASSERT_TRUE(check_schedule(p, s).ok());
-    std::vector<char> sent(p.objects.size(), 0);
-    for (const auto& frame : s.frames) {
-      for (const ScheduledTx& tx : frame) sent[tx.object] = 1;
-    }
+    const std::vector<char> sent = sent_flags(p, s);
     for (std::size_t n = 0; n < s.frames.size(); ++n) {
       for (int o = 0; o < p.num_objects(); ++o) {
         if (!sent[o]) {
