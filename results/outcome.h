@@ -63,7 +63,7 @@ struct RunResult {
 //   crash       the ego's box touched a collider's;
 //   deadlock    ego and a collider it blocks (or that blocks it) both stopped without progress and the
 //               ego never cleared the conflict area;
-//   near_miss   min TTC <= ttc_s, or PET <= pet_s, or closer than near_miss_m while either box was in
+//   near_miss   min TTC <= ttc_s, or PET <= pet_s, or closer than near_miss_m while both boxes were in
 //               the conflict area (passing in their own lanes is not);
 //   safe        the ego cleared the conflict area (reached its goal distance);
 //   incomplete  none of these: the run ended first (a timeout, an ego that waits for ever).

@@ -126,11 +126,11 @@ SsmSummary SsmTracker::pair_summary(int other) const {
   for (const Sample& smp : p.samples) {
     const double d = box_distance(smp.ego, smp.other);
     if (d >= s.closest_in_conflict_m) continue;
-    bool inside = false;
-    const auto test = [&](std::uint64_t k) { inside = inside || conflict.count(k) > 0; };
-    for_cells(smp.ego, test);
-    if (!inside) for_cells(smp.other, test);
-    if (inside) s.closest_in_conflict_m = d;
+    bool ego_in = false, other_in = false;
+    for_cells(smp.ego, [&](std::uint64_t k) { ego_in = ego_in || conflict.count(k) > 0; });
+    if (!ego_in) continue;
+    for_cells(smp.other, [&](std::uint64_t k) { other_in = other_in || conflict.count(k) > 0; });
+    if (other_in) s.closest_in_conflict_m = d;
   }
   return s;
 }

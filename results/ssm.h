@@ -8,8 +8,9 @@
 //   PET   post-encroachment time over the conflict area, the cells of the plane both boxes swept
 //         during the run (a 0.25 m raster): per cell, the time between the first vehicle leaving it
 //         and the second entering it; the minimum over the cells. +inf without a conflict area.
-//   the raw closest box distance, and the closest distance while either box covers the conflict area
-//         (passing in their own lanes never enters it, so it is not a near miss).
+//   the raw closest box distance, and the closest distance while both boxes cover the conflict area.
+//         Not "either": a car passing in its own lane beside an ego that waits in its own lane, where
+//         the ego later pulls out, is in the conflict area while the ego is not; that is no near miss.
 // Pure geometry over what the run loop observed; nothing here touches SUMO.
 #pragma once
 

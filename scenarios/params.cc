@@ -65,7 +65,7 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("ego_speed_kmh", 20.0, 0.0, 200.0, "ego's target speed", true),
       dbl("delta_s", 0.0, -30.0, 30.0, "collider reaches the conflict point delta s after the ego would (negative: before)"),
       dbl("ego_lead_s", 8.0, 0.0, 120.0, "time the unreacting ego needs to reach the conflict point from its start", true),
-      dbl("near_miss_m", 2.0, 0.0, 100.0, "ego-collider distance below which a run without contact is a near miss, while either is in their conflict area (chapter 4's 2 m)", true),
+      dbl("near_miss_m", 2.0, 0.0, 100.0, "ego-collider distance below which a run without contact is a near miss, while both are in their conflict area (chapter 4's 2 m)", true),
       dbl("deadlock_s", 5.0, 0.0, 600.0, "ego and a collider blocking each other both stopped this long without progress, the ego never through = deadlock", true),
       boolean("background", false, "add the scenario's background stream"),
       dbl("background_veh_per_h", 600.0, 0.0, 20000.0, "background stream flow"),
@@ -123,6 +123,8 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("planner.clearance_m", 0.3, 0.0, 5.0, "hard clearance around obstacles beyond half the body width (controller tracking error)"),
       dbl("planner.time_margin_s", 1.0, 0.0, 20.0, "yield at a conflict unless first by this much"),
       dbl("planner.conflict_hold_s", 1.0, 0.0, 20.0, "a conflict that stops being predicted is held this long at its place"),
+      dbl("planner.stop_margin_m", 2.0, 0.0, 50.0, "a planner yielding at a conflict stops this far (along its path) before the conflict's onset"),
+      dbl("planner.stop_decel_mps2", 2.0, 0.1, 20.0, "deceleration of planned stops (conflicts, route end): comfortable, as the A* agent's 2 m/s^2 acceleration; a stop closer than that allows brakes harder, up to planner.max_brake_mps2"),
       // Fault injection (mode autocast); every one a sweep axis. Defaults: no fault.
       dbl("fault.control_loss", 0.0, 0.0, 1.0, "share of control messages (trajectories, object maps) lost on top of the channel"),
       dbl("fault.schedule_loss", 0.0, 0.0, 1.0, "share of schedule broadcasts lost on top of the channel (a sender without it stays silent)"),

@@ -123,6 +123,8 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   pl.clearance_m = p.get_double("planner.clearance_m");
   pl.time_margin_s = p.get_double("planner.time_margin_s");
   pl.conflict_hold_s = p.get_double("planner.conflict_hold_s");
+  pl.stop_margin_m = p.get_double("planner.stop_margin_m");
+  pl.stop_decel_mps2 = p.get_double("planner.stop_decel_mps2");
   pl.max_brake_mps2 = p.get_double("planner.max_brake_mps2");
   pl.use_trajectories = p.get_bool("planner.use_trajectories");
 

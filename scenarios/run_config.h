@@ -124,6 +124,8 @@ struct PlannerConfig {
   double clearance_m = 0.3;             // hard clearance beyond half the body width
   double time_margin_s = 1.0;           // yield unless first by this much
   double conflict_hold_s = 1.0;         // a vanished conflict is held this long
+  double stop_margin_m = 2.0;           // stop this far before a conflict's onset
+  double stop_decel_mps2 = 2.0;         // planned stops brake at this rate (comfort)
   double max_brake_mps2 = 6.0;          // braking limit (controller and reaction time)
   bool use_trajectories = false;        // also yield to heard trajectories (cooperative awareness)
   bool operator==(const PlannerConfig&) const = default;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -91,7 +92,8 @@ Expected<Placement> parse_placement(const std::string& s, const std::string& whe
   if (s == "ego") return Placement::kEgo;
   if (s == "collider") return Placement::kCollider;
   if (s == "static") return Placement::kStatic;
-  return Error{where + ": place = '" + s + "': expected ego, collider or static"};
+  if (s == "behind") return Placement::kBehind;
+  return Error{where + ": place = '" + s + "': expected ego, collider, static or behind"};
 }
 
 Status parse_file_params(const fs::path& file, const toml::table& t, Params& params) {
@@ -144,7 +146,8 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
   if (!conflict) return conflict.error();
   if (*conflict == "crossing") sc.conflict = ConflictKind::kCrossing;
   else if (*conflict == "lane_entry") sc.conflict = ConflictKind::kLaneEntry;
-  else return Error{file.string() + ": conflict = '" + *conflict + "': expected crossing or lane_entry"};
+  else if (*conflict == "abeam") sc.conflict = ConflictKind::kAbeam;
+  else return Error{file.string() + ": conflict = '" + *conflict + "': expected crossing, lane_entry or abeam"};
 
   if (const toml::table* p = root["params"].as_table())
     if (auto st = parse_file_params(file, *p, sc.params); !st) return st.error();
@@ -175,7 +178,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     const toml::table* t = node.as_table();
     if (!t) return Error{where_of(file, node) + ": actors: expected tables"};
     const std::string tname = "actors";
-    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "count", "gap_m"}); !st)
+    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "count", "gap_m", "lateral_m"}); !st)
       return st.error();
     const std::string where = where_of(file, node);
     ActorSpec a;
@@ -198,18 +201,29 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     AC_ASSIGN_OR_RETURN(a.position_m, optional_value<double>(file, *t, "position_m", tname, 0.0));
     AC_ASSIGN_OR_RETURN(a.overtake, optional_value<std::string>(file, *t, "overtake", tname, ""));
     AC_ASSIGN_OR_RETURN(a.avoid, optional_value<bool>(file, *t, "avoid", tname, true));
+    AC_ASSIGN_OR_RETURN(a.lateral_m, optional_value<double>(file, *t, "lateral_m", tname, 0.0));
+    if (!std::isfinite(a.lateral_m) || std::abs(a.lateral_m) > 5.0 || (a.lateral_m != 0.0 && a.placement != Placement::kStatic))
+      return Error{where + ": actor " + a.id + ": lateral_m = " + std::to_string(a.lateral_m) + ": expected -5..5 m, on a static actor"};
     auto count = optional_value<std::int64_t>(file, *t, "count", tname, 1);
     if (!count) return count.error();
     auto gap = optional_value<double>(file, *t, "gap_m", tname, 6.0);
     if (!gap) return gap.error();
+    if (!std::isfinite(*gap) || *gap < 0.0 || *gap > 1000.0)
+      return Error{where + ": actor " + a.id + ": gap_m = " + std::to_string(*gap) + ": expected 0..1000 m"};
+    a.gap_m = *gap;
     if (*count < 1 || *count > 50) return Error{where + ": actor " + a.id + ": count = " + std::to_string(*count) + ": expected 1..50"};
-    if (*count > 1 && a.placement != Placement::kStatic) return Error{where + ": actor " + a.id + ": count > 1 needs place = \"static\""};
-    // A row of parked vehicles: ids occluder, occluder_2, ...; each one vehicle length + gap further back.
+    if (*count > 1 && a.placement != Placement::kStatic && a.placement != Placement::kCollider)
+      return Error{where + ": actor " + a.id + ": count > 1 needs place = \"static\" (a row) or \"collider\" (a stream)"};
+    if (a.placement == Placement::kBehind && a.overtake.empty())
+      return Error{where + ": actor " + a.id + ": place = \"behind\" needs overtake = the actor it starts behind"};
+    // A row of parked vehicles or a stream behind the collider: ids occluder, occluder_2, ...; each one
+    // vehicle length + gap further back.
     const double pitch = sc.find_vtype(a.vtype)->length_m + *gap;
     for (std::int64_t n = 0; n < *count; ++n) {
       ActorSpec copy = a;
       if (n > 0) copy.id = a.id + "_" + std::to_string(n + 1);
-      copy.position_m = a.position_m - static_cast<double>(n) * pitch;
+      if (a.placement == Placement::kStatic) copy.position_m = a.position_m - static_cast<double>(n) * pitch;
+      if (a.placement == Placement::kCollider) copy.follower = static_cast<int>(n);
       sc.actors.push_back(copy);
     }
   }

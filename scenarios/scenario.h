@@ -28,6 +28,8 @@ enum class Placement {
   kEgo,       // reaches the conflict point ego_lead_s after the start
   kCollider,  // reaches the conflict point delta_s after the ego
   kStatic,    // parked at position_m along its first lane
+  kBehind,    // starts gap_m behind the actor it overtakes (front bumper to its rear); reaches the
+              // conflict point when its speed takes it there
 };
 
 struct ActorSpec {
@@ -41,12 +43,16 @@ struct ActorSpec {
   double position_m = 0.0;      // static: front bumper along the first lane; negative = from its end
   std::string overtake;         // id of an actor to pass through the lane to the left
   bool avoid = true;            // whether the actor reacts to what it perceives (modes single/autocast)
+  double lateral_m = 0.0;       // static: moved this far to the left of its lane centre
+  double gap_m = 0.0;           // behind: the start gap; a stream follower: bumper gap to the car ahead
+  int follower = 0;             // 0: the actor itself; k > 0: the k-th car of its stream (count > 1)
   bool operator==(const ActorSpec&) const = default;
 };
 
 enum class ConflictKind {
   kCrossing,   // where the ego's and the collider's paths cross
   kLaneEntry,  // where the ego's body first enters the collider's lane (overtaking)
+  kAbeam,      // where the ego's centre is abeam the centre of the vehicle it overtakes (overtaking)
 };
 
 struct BackgroundSpec {

@@ -53,6 +53,14 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     a.path = *path;
     const double length = sc.find_vtype(spec.vtype)->length_m;
     if (spec.placement == scenarios::Placement::kStatic) {
+      if (spec.lateral_m != 0.0) {  // the whole lane's centre line moved sideways
+        PassManoeuvre side;
+        side.ramp_m = 1.0;
+        side.s_start_m = -2.0;
+        side.s_end_m = a.path.length_m() + 2.0;
+        side.offset_m = spec.lateral_m;
+        a.path = shifted_path(a.path, side);
+      }
       const double front = spec.position_m >= 0 ? spec.position_m : a.path.length_m() + spec.position_m;
       a.start_s_m = front - length / 2;
       if (a.start_s_m < 0 || front > a.path.length_m())
@@ -77,6 +85,14 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     const scenarios::ActorTiming& timing = sc.config.actors;
     m.ramp_m = std::max(timing.overtake_min_ramp_m, timing.overtake_ramp_s * a.speed_mps);
     const double clearance = timing.overtake_clearance_m;
+    if (spec.placement == scenarios::Placement::kBehind) {
+      // Starts gap_m behind it; the lane change begins at the start at the latest.
+      a.start_s_m = s_obstacle - obstacle_len / 2 - spec.gap_m - own_len / 2;
+      m.ramp_m = std::min(m.ramp_m, s_obstacle - obstacle_len / 2 - own_len / 2 - clearance - a.start_s_m);
+      if (a.start_s_m < 0 || m.ramp_m <= 0)
+        return Error{file + ": actor " + spec.id + ": gap_m = " + std::to_string(spec.gap_m) + " behind " + spec.overtake +
+                     " leaves no room to start (or to pull out with overtake clearance " + std::to_string(clearance) + " m)"};
+    }
     m.s_start_m = s_obstacle - obstacle_len / 2 - own_len / 2 - clearance - m.ramp_m;
     m.s_end_m = s_obstacle + obstacle_len / 2 + own_len / 2 + clearance + m.ramp_m;
     m.offset_m = neighbour_lane_offset(net, spec.lanes.front(), a.path.point_at(s_obstacle));
@@ -85,14 +101,20 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     a.path = shifted_path(a.path, m);
   }
 
-  // Conflict point between ego and collider.
+  // Conflict point between the ego and the collider (the first of its stream).
   ActorPlan* ego = nullptr;
   ActorPlan* collider = nullptr;
   for (auto& a : plan.actors) {
-    if (a.role == Role::kEgo) ego = &a;
-    if (a.role == Role::kCollider) collider = &a;
+    if (a.role == Role::kEgo && !ego) ego = &a;
+    if (a.role == Role::kCollider && !collider) collider = &a;
   }
-  if (sc.conflict == scenarios::ConflictKind::kCrossing) {
+  const scenarios::ActorSpec* ego_spec = sc.find_actor(ego->id);
+  if (sc.conflict == scenarios::ConflictKind::kAbeam) {
+    const ActorPlan* passed = ego_spec->overtake.empty() ? nullptr : plan.find(ego_spec->overtake);
+    if (!passed) return Error{file + ": conflict = \"abeam\" needs the ego to overtake an actor"};
+    ego->conflict_s_m = ego->path.project(passed->path.point_at(passed->start_s_m));
+    collider->conflict_s_m = collider->path.project(ego->path.point_at(ego->conflict_s_m));
+  } else if (sc.conflict == scenarios::ConflictKind::kCrossing) {
     if (!ego->path.first_crossing(collider->path, ego->conflict_s_m, collider->conflict_s_m))
       return Error{file + ": the ego's and the collider's paths never cross (conflict = \"crossing\")"};
   } else {
@@ -117,18 +139,34 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
   }
   plan.conflict_point = ego->path.point_at(ego->conflict_s_m);
 
-  // Timing: start positions follow from speeds, ego_lead_s and delta_s.
-  const double lead = sc.config.actors.ego_lead_s;
+  // Timing: start positions follow from speeds, ego_lead_s (or the ego's place behind the vehicle it
+  // overtakes) and delta_s.
+  const bool behind = ego_spec->placement == scenarios::Placement::kBehind;
+  if (behind && ego->speed_mps <= 0) return Error{file + ": ego: place = \"behind\" needs a speed above 0"};
+  const double lead = behind ? (ego->conflict_s_m - ego->start_s_m) / ego->speed_mps : sc.config.actors.ego_lead_s;
   const double delta = sc.config.actors.delta_s;
   plan.ego_conflict_time_s = lead;
   plan.collider_conflict_time_s = lead + delta;
   for (ActorPlan* a : {ego, collider}) {
+    if (a == ego && behind) continue;  // placed by pass 2
     const double t = a == ego ? lead : lead + delta;
     a->start_s_m = a->conflict_s_m - a->speed_mps * t;
     if (a->start_s_m < 0)
       return Error{file + ": " + a->id + " would start " + std::to_string(-a->start_s_m) +
                    " m before the start of its first lane (reduce ego_lead_s, the speeds or |delta_s|)"};
     if (t < 0) return Error{file + ": delta_s = " + std::to_string(delta) + ": the collider would reach the conflict point before the run starts"};
+  }
+  // The collider's stream: each car one length + gap_m behind the one ahead, at its speed, with no
+  // conflict point of its own (the run ends on the ego and the first collider).
+  for (std::size_t k = 0; k < sc.actors.size(); ++k) {
+    const auto& spec = sc.actors[k];
+    if (spec.follower == 0) continue;
+    ActorPlan& a = plan.actors[k];
+    a.path = collider->path;
+    a.start_s_m = collider->start_s_m - spec.follower * (sc.find_vtype(a.vtype)->length_m + spec.gap_m);
+    if (a.start_s_m < 0)
+      return Error{file + ": " + a.id + " would start " + std::to_string(-a.start_s_m) +
+                   " m before the start of its first lane (fewer cars in the stream, a smaller gap_m, or a longer road)"};
   }
   return plan;
 }

@@ -34,6 +34,8 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   // is a conflict before the ego reaches the junction, not once it is in it.
   ap.planner.conflict.horizon_s = c.cooperation.relevance_horizon_s;
   ap.planner.conflict_hold_s = c.planner.conflict_hold_s;
+  ap.planner.stop_margin_m = c.planner.stop_margin_m;
+  ap.planner.speed.stop_decel_mps2 = c.planner.stop_decel_mps2;
   ap.controller.max_brake_mps2 = c.planner.max_brake_mps2;
   return ap;
 }
@@ -85,11 +87,15 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.control.relevance.time_slack_s = c.cooperation.relevance_slack_s;
   m.control.parked_trajectory_s = c.cooperation.parked_trajectory_s;
 
+  bool collider_found = false;  // the first collider of a stream is "the" collider
   for (std::size_t k = 0; k < plan.actors.size(); ++k) {
     AC_TRY(m.fleet.add_actor(k, plan.actors[k].id));
     m.tenure.push_back(m.joins++);
     if (plan.actors[k].role == Role::kEgo) m.ego_sensor = SensorSlot{static_cast<int>(k)};
-    if (plan.actors[k].role == Role::kCollider) m.collider_sensor = SensorSlot{static_cast<int>(k)};
+    if (plan.actors[k].role == Role::kCollider && !collider_found) {
+      m.collider_sensor = SensorSlot{static_cast<int>(k)};
+      collider_found = true;
+    }
   }
 
   // Ego and collider plan and drive; parked actors stay put.

@@ -93,7 +93,8 @@ const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
 
 CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : CooperationFrame{}; }
 
-Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc) {
+Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc,
+                                                         std::vector<std::string> extra_sumo_args) {
   std::unique_ptr<ScenarioRun> r(new ScenarioRun());
   r->wall_start_s_ = wall_now_s();
   r->sc_ = sc;
@@ -106,6 +107,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   opt.net_file = net_file;
   opt.step = c.run.traffic_step;
   opt.seed = c.run.seed;
+  opt.extra_args = std::move(extra_sumo_args);
   AC_ASSIGN_OR_RETURN(r->traffic_, SumoTraffic::start(opt));
   SumoTraffic& traffic = *r->traffic_;
   AC_ASSIGN_OR_RETURN(r->network_, traffic.read_network());

@@ -50,7 +50,9 @@ struct CooperationFrame;  // sim/cooperation.h
 // the end.
 class ScenarioRun {
  public:
-  static Expected<std::unique_ptr<ScenarioRun>> start(const scenarios::Scenario& sc);
+  // extra_sumo_args go to SUMO's command line (e.g. its SSM device, for cross-checks).
+  static Expected<std::unique_ptr<ScenarioRun>> start(const scenarios::Scenario& sc,
+                                                      std::vector<std::string> extra_sumo_args = {});
   ~ScenarioRun();
 
   // Runs the events up to and including the next traffic step's end-of-step check.

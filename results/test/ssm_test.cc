@@ -121,6 +121,21 @@ TEST(OutcomeClass, PassingInOwnLanesIsSafe) {
   EXPECT_EQ(r.outcome, Outcome::kSafe);
 }
 
+TEST(OutcomeClass, WaitingInOwnLaneWhileTrafficPassesIsSafe) {
+  // The ego waits at x = 0 in its lane while an oncoming car passes 1.5 m beside it (at t = 2 s), then
+  // pulls into that lane from t = 5 s: the car was in what became the conflict area, the ego was not.
+  const auto ego = [](double t) {
+    const double y = t < 5 ? 0.0 : std::min(3.5, 3.5 * (t - 5));
+    return at(0, Role::kEgo, t < 5 ? 0.0 : 5 * (t - 5), y, 0, t < 5 ? 0.0 : 5);
+  };
+  const Metrics m = observe(ego, [](double t) { return at(1, Role::kCollider, 20 - 10 * t, 3.5, kPi, 10); }, 9.0);
+  const RunResult r = m.result(true);
+  EXPECT_NEAR(r.closest_distance_m, 1.5, 1e-9);
+  EXPECT_TRUE(std::isinf(r.closest_in_conflict_m));
+  EXPECT_GT(r.pet_s, 2.0);  // the car left the ego's later path ~2.5 s before the ego got there
+  EXPECT_EQ(r.outcome, Outcome::kSafe);
+}
+
 TEST(OutcomeClass, FaceToFaceStandoffIsADeadlock) {
   // Both brake to a stop 5 m apart in the same lane and stay there; the ego never gets through.
   const auto stop_at = [](double t, double x0, double dir) {

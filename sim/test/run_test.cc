@@ -41,11 +41,35 @@ TEST(Calibration, IntersectionScenariosClearAtPlusMinusTwoSeconds) {
   }
 }
 
-TEST(Calibration, OvertakingClearsAtTheNegativeEnd) {
-  // The collider passes the point where the ego would enter its lane before the ego gets there.
-  for (double speed : {20.0, 30.0, 40.0}) {
-    const auto r = run("overtaking", {kmh(speed), "delta_s=-2"});
-    EXPECT_GT(r.closest_distance_m, 0.0) << speed;
+// (Overtaking has no clear end in mode none any more: the unreacting ego spends ~4 s in the oncoming
+// lane, longer than delta's +-2 s, and the stream follows the collider.)
+
+TEST(Plan, OvertakingEgoStartsBehindTheTruckFacingAStream) {
+  auto sc = scenarios::load_scenario("overtaking", {kmh(30), "delta_s=1"});
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  auto run = ScenarioRun::start(*sc);
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  const ScenarioPlan& plan = (*run)->plan();
+  const ActorPlan* ego = plan.find("ego");
+  const ActorPlan* truck = plan.find("occluder");
+  const ActorPlan* c1 = plan.find("collider");
+  ASSERT_TRUE(ego && truck && c1);
+  // Ego front 18 m (gap_m) behind the truck's rear: centres 18 + (10 + 4.6) / 2 apart.
+  const double centres = (truck->path.point_at(truck->start_s_m) - ego->path.point_at(ego->start_s_m)).norm();
+  EXPECT_NEAR(centres, 18.0 + 7.3, 0.05);
+  // Conflict point abeam the truck's centre; the unreacting ego gets there at its speed.
+  EXPECT_NEAR(plan.conflict_point.x(), truck->path.point_at(truck->start_s_m).x(), 0.05);
+  EXPECT_NEAR(plan.ego_conflict_time_s, (ego->conflict_s_m - ego->start_s_m) / ego->speed_mps, 1e-9);
+  EXPECT_NEAR(plan.collider_conflict_time_s, plan.ego_conflict_time_s + 1.0, 1e-9);
+  EXPECT_NEAR(c1->start_s_m, c1->conflict_s_m - c1->speed_mps * plan.collider_conflict_time_s, 1e-9);
+  // The stream: one car length + 40 m behind each other, same speed, no conflict point of their own.
+  for (int k = 2; k <= 3; ++k) {
+    const ActorPlan* f = plan.find("collider_" + std::to_string(k));
+    ASSERT_TRUE(f) << k;
+    EXPECT_NEAR(f->start_s_m, c1->start_s_m - (k - 1) * 44.6, 1e-9) << k;
+    EXPECT_EQ(f->speed_mps, c1->speed_mps);
+    EXPECT_LT(f->conflict_s_m, 0.0);
+    EXPECT_EQ(f->role, Role::kCollider);
   }
 }
 
