@@ -1,5 +1,6 @@
 #include "scenarios/run_config.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -142,6 +143,33 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   f.lidar_failure = p.get_double("fault.lidar_failure");
   f.pose_sigma_m = p.get_double("fault.pose_sigma_m");
   f.yaw_sigma_deg = p.get_double("fault.yaw_sigma_deg");
+
+  AttackConfig& at = c.attack;
+  const std::string& kind = p.get_string("attack.kind");
+  at.kind = kind == "phantom" ? AttackKind::kPhantom : kind == "withhold" ? AttackKind::kWithhold
+          : kind == "shift"   ? AttackKind::kShift   : AttackKind::kNone;
+  if (const std::string& list = p.get_string("attack.sender"); !list.empty())
+    for (std::size_t from = 0;;) {
+      const std::size_t comma = std::min(list.find(',', from), list.size());
+      if (comma == from) return Error{where + ": attack.sender = '" + list + "': expected actor ids separated by commas"};
+      at.senders.push_back(list.substr(from, comma - from));
+      if (comma == list.size()) break;
+      from = comma + 1;
+    }
+  at.share = p.get_double("attack.share");
+  at.target_all = p.get_string("attack.target") == "all";
+  at.shift_m = p.get_double("attack.shift_m");
+  at.phantoms = static_cast<int>(p.get_int("attack.phantoms"));
+  at.phantom_ahead_m = p.get_double("attack.phantom_ahead_m");
+  at.phantom_spacing_m = p.get_double("attack.phantom_spacing_m");
+  at.phantom_length_m = p.get_double("attack.phantom_length_m");
+  at.phantom_width_m = p.get_double("attack.phantom_width_m");
+  at.phantom_height_m = p.get_double("attack.phantom_height_m");
+  DefenseConfig& d = c.defense;
+  d.plausibility = p.get_bool("defense.plausibility");
+  d.support_m = p.get_double("defense.support_m");
+  d.witnesses = static_cast<int>(p.get_int("defense.witnesses"));
+  d.around_m = p.get_double("defense.around_m");
   return c;
 }
 

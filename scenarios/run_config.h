@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "radio_models/mac_kind.h"
 #include "radio_models/medium.h"
@@ -138,6 +139,31 @@ struct FaultConfig {
   bool operator==(const FaultConfig&) const = default;
 };
 
+// Misbehaving senders (attack.*): who lies and how; all off by default.
+enum class AttackKind { kNone, kPhantom, kWithhold, kShift };
+struct AttackConfig {
+  AttackKind kind = AttackKind::kNone;
+  std::vector<std::string> senders;   // scenario actor ids that misbehave
+  double share = 0.0;                 // chance per background vehicle that it misbehaves
+  bool target_all = false;            // withhold / shift every track, not only the collider's
+  double shift_m = 5.0;
+  int phantoms = 1;
+  double phantom_ahead_m = 30.0;      // along the ego's broadcast trajectory
+  double phantom_spacing_m = 8.0;
+  double phantom_length_m = 4.6, phantom_width_m = 1.9, phantom_height_m = 1.5;
+  bool active() const { return kind != AttackKind::kNone && (!senders.empty() || share > 0); }
+  bool operator==(const AttackConfig&) const = default;
+};
+
+// The receiver's plausibility check of shared objects (defense.*).
+struct DefenseConfig {
+  bool plausibility = false;
+  double support_m = 3.0;   // an own track / another sender's object this close supports an object
+  int witnesses = 1;        // contradicting witnesses needed to reject
+  double around_m = 10.0;   // a witness reporting objects this close to the spot observes it
+  bool operator==(const DefenseConfig&) const = default;
+};
+
 struct RunConfig {
   Mode mode = Mode::kNone;
   RunTiming run;
@@ -149,6 +175,8 @@ struct RunConfig {
   RadioConfig radio;
   PlannerConfig planner;
   FaultConfig fault;
+  AttackConfig attack;
+  DefenseConfig defense;
   bool operator==(const RunConfig&) const = default;
 };
 
