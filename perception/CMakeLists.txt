@@ -6,6 +6,7 @@ add_library(autocast_perception
   tracking.cc
   spatial.cc
   fusion.cc
+  plausibility.cc
   truth.cc
   visible_area.cc
   synthetic.cc)
@@ -16,6 +17,6 @@ target_include_directories(autocast_perception PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 autocast_test(autocast_perception_tests
   SOURCES test/scene_test.cc test/lidar_test.cc test/objects_test.cc test/tracking_test.cc
-          test/spatial_test.cc test/fusion_test.cc test/visible_area_test.cc
+          test/spatial_test.cc test/fusion_test.cc test/visible_area_test.cc test/plausibility_test.cc
   LIBS autocast_perception
   LABELS unit)
