@@ -24,6 +24,17 @@ enum class AwarenessSource { kOwn, kShared };
 const char* awareness_source_name(AwarenessSource s);        // "own", "shared"
 Expected<AwarenessSource> parse_awareness_source(std::string_view name);
 
+// The plausibility defence's decisions at the ego (defense.plausibility, table `defense`): received
+// objects it decided on, counted once per decision interval each (objects its own sensor tracks are
+// not counted), split into forged ones (a phantom or a shifted object of an attacker) and honest ones.
+struct DefenseCounts {
+  long long malicious = 0;
+  long long malicious_rejected = 0;
+  long long honest = 0;
+  long long honest_rejected = 0;
+  bool operator==(const DefenseCounts&) const = default;
+};
+
 struct RunResult {
   Outcome outcome = Outcome::kSafe;
   // Smallest box-to-box distance ego<->collider over the run; +inf when the two never coexisted.
@@ -43,6 +54,7 @@ struct RunResult {
   // Hash of what happened (results/fingerprint.h): actor trajectories and delivered objects. A change
   // that moves behaviour without changing the outcome changes it. "" when not recorded.
   std::string fingerprint;
+  std::optional<DefenseCounts> defense;         // with defense.plausibility only
 
   bool operator==(const RunResult&) const = default;
 };

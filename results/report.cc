@@ -115,6 +115,57 @@ std::string format_builds(const std::map<std::string, int>& builds) {
   return out;
 }
 
+std::optional<double> AttackRow::detection_rate() const {
+  if (decisions.malicious == 0) return std::nullopt;
+  return static_cast<double>(decisions.malicious_rejected) / static_cast<double>(decisions.malicious);
+}
+std::optional<double> AttackRow::false_rejection() const {
+  if (decisions.honest == 0) return std::nullopt;
+  return static_cast<double>(decisions.honest_rejected) / static_cast<double>(decisions.honest);
+}
+
+namespace {
+
+void build_attack_rows(const StoreContents& contents, const std::vector<std::map<std::string, ParamValue>>& params,
+                       Report& rep) {
+  using AKey = std::tuple<std::string, bool, int, std::string>;  // kind, defence, "all" last, scenario
+  std::map<AKey, AttackRow> rows;
+  bool any = false;
+  for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+    const auto& row = contents.outcomes[i];
+    const auto kind_it = params[i].find("attack.kind");
+    const auto def_it = params[i].find("defense.plausibility");
+    const std::string kind = kind_it == params[i].end() ? "none" : kind_it->second.text;
+    const bool defense = def_it != params[i].end() && def_it->second.text == "true";
+    any = any || kind != "none" || defense;
+    for (const std::string& scenario : {row.run.scenario, std::string("all")}) {
+      AttackRow& a = rows[{kind, defense, scenario == "all" ? 1 : 0, scenario}];
+      a.kind = kind;
+      a.defense = defense;
+      a.scenario = scenario;
+      OutcomeCounts& c = a.outcomes;
+      ++c.runs;
+      c.builds.insert(build_label(row.run.build));
+      switch (row.result.outcome) {
+        case Outcome::kCrash: ++c.crash; break;
+        case Outcome::kNearMiss: ++c.near_miss; break;
+        case Outcome::kDeadlock: ++c.deadlock; break;
+        case Outcome::kSafe: ++c.safe; break;
+      }
+      if (const auto& d = row.result.defense) {
+        a.decisions.malicious += d->malicious;
+        a.decisions.malicious_rejected += d->malicious_rejected;
+        a.decisions.honest += d->honest;
+        a.decisions.honest_rejected += d->honest_rejected;
+      }
+    }
+  }
+  if (!any) return;
+  for (auto& [k, a] : rows) rep.attacks.push_back(std::move(a));
+}
+
+}  // namespace
+
 double OutcomeCounts::fraction(Outcome o) const {
   if (runs == 0) return 0.0;
   const int k = o == Outcome::kCrash ? crash : o == Outcome::kNearMiss ? near_miss : o == Outcome::kDeadlock ? deadlock : safe;
@@ -225,6 +276,7 @@ Expected<Report> build_report(const StoreContents& contents) {
       rep.channel.push_back(g.point);
     }
   }
+  build_attack_rows(contents, params, rep);
   return rep;
 }
 
@@ -265,6 +317,21 @@ std::string format_report_text(const Report& rep) {
          << pad(p.reward_ratio_mean ? fmt(*p.reward_ratio_mean, 3) : "-", 14, false)
          << pad(p.delivered_scheduled_mean ? fmt(*p.delivered_scheduled_mean, 3) : "-", 13, false)
          << pad(p.object_loss_mean ? fmt(*p.object_loss_mean, 3) : "-", 13, false) << "\n";
+    }
+  }
+  if (!rep.attacks.empty()) {
+    os << "\nAttacks and the plausibility defence (detection: forged objects rejected; false rejection: honest ones)\n";
+    os << pad("attack", 10) << pad("defense", 9) << pad("scenario", 22) << pad("runs", 6, false) << pad("crash", 9, false)
+       << pad("near_miss", 11, false) << pad("deadlock", 10, false) << pad("safe", 9, false) << pad("detection", 11, false)
+       << pad("false_rej", 11, false) << pad("decisions", 11, false) << "\n";
+    for (const auto& a : rep.attacks) {
+      const OutcomeCounts& c = a.outcomes;
+      auto opt = [](const std::optional<double>& v) { return v ? pct(*v) : std::string("-"); };
+      os << pad(a.kind, 10) << pad(a.defense ? "on" : "off", 9) << pad(a.scenario, 22) << pad(std::to_string(c.runs), 6, false)
+         << pad(pct(c.fraction(Outcome::kCrash)), 9, false) << pad(pct(c.fraction(Outcome::kNearMiss)), 11, false)
+         << pad(pct(c.fraction(Outcome::kDeadlock)), 10, false) << pad(pct(c.fraction(Outcome::kSafe)), 9, false)
+         << pad(opt(a.detection_rate()), 11, false) << pad(opt(a.false_rejection()), 11, false)
+         << pad(std::to_string(a.decisions.malicious + a.decisions.honest), 11, false) << "\n";
     }
   }
   return os.str();

@@ -76,6 +76,19 @@ struct ChannelPoint {
   bool operator==(const ChannelPoint&) const = default;
 };
 
+// Attack studies (attack.*, defense.*): outcomes per attack kind x defence x scenario ("all" for the
+// scenarios together), with the defence's decisions summed over the group's runs.
+struct AttackRow {
+  std::string kind;                  // attack.kind ("none" when unset)
+  bool defense = false;              // defense.plausibility
+  std::string scenario;              // or "all"
+  OutcomeCounts outcomes;            // scenario and mode left empty
+  DefenseCounts decisions;           // summed over runs that recorded them
+  std::optional<double> detection_rate() const;   // malicious_rejected / malicious
+  std::optional<double> false_rejection() const;  // honest_rejected / honest
+  bool operator==(const AttackRow&) const = default;
+};
+
 struct Report {
   int runs_total = 0;
   int runs_failed = 0;
@@ -84,6 +97,7 @@ struct Report {
   std::vector<SpeedStats> by_speed;      // sorted by scenario, mode, speed
   std::vector<std::string> radio_params; // radio.* keys taking more than one value
   std::vector<ChannelPoint> channel;     // sorted by param, value (numeric order when numeric), scenario, mode
+  std::vector<AttackRow> attacks;        // when any run has an attack or the defence; by kind, defence, scenario
   bool operator==(const Report&) const = default;
 };
 

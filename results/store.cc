@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -92,6 +93,15 @@ ALTER TABLE runs ADD COLUMN build TEXT NOT NULL DEFAULT '';
 )sql"},
     {5, "outcomes.fingerprint: hash of the run's trajectories and deliveries ('' for runs stored before)", R"sql(
 ALTER TABLE outcomes ADD COLUMN fingerprint TEXT NOT NULL DEFAULT '';
+)sql"},
+    {6, "defense: the plausibility defence's decisions per run (runs with defense.plausibility only)", R"sql(
+CREATE TABLE defense (
+  run_id TEXT PRIMARY KEY NOT NULL,
+  malicious INTEGER NOT NULL,
+  malicious_rejected INTEGER NOT NULL,
+  honest INTEGER NOT NULL,
+  honest_rejected INTEGER NOT NULL
+);
 )sql"},
 };
 
@@ -354,7 +364,8 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
   const std::string where = "run '" + run.run_id + "'";
 
   for (const char* sql : {"DELETE FROM outcomes WHERE run_id = ?1", "DELETE FROM series WHERE run_id = ?1",
-                          "DELETE FROM schedules WHERE run_id = ?1", "DELETE FROM deliveries WHERE run_id = ?1"}) {
+                          "DELETE FROM schedules WHERE run_id = ?1", "DELETE FROM deliveries WHERE run_id = ?1",
+                          "DELETE FROM defense WHERE run_id = ?1"}) {
     Stmt del(db_, sql);
     del.bind(1, run.run_id);
     del.step();
@@ -405,6 +416,18 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(14, result->fingerprint);
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write the outcome of " + where);
+  }
+  if (result && result->defense) {
+    Stmt s(db_, "INSERT INTO defense (run_id, malicious, malicious_rejected, honest, honest_rejected) "
+                "VALUES (?1, ?2, ?3, ?4, ?5)");
+    const DefenseCounts& d = *result->defense;
+    s.bind(1, run.run_id);
+    s.bind(2, static_cast<std::int64_t>(d.malicious));
+    s.bind(3, static_cast<std::int64_t>(d.malicious_rejected));
+    s.bind(4, static_cast<std::int64_t>(d.honest));
+    s.bind(5, static_cast<std::int64_t>(d.honest_rejected));
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the defence counts of " + where);
   }
   {
     Stmt s(db_, "INSERT INTO series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) "
@@ -529,6 +552,15 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
     out.push_back(std::move(row));
   }
   if (!s.ok()) return sql_error(path_, db_, "cannot read outcomes");
+  AC_ASSIGN_OR_RETURN(const bool has_defense, table_exists(path_, db_, "defense"));  // from version 6
+  if (!has_defense) return out;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t k = 0; k < out.size(); ++k) index[out[k].run.run_id] = k;
+  Stmt d(db_, "SELECT run_id, malicious, malicious_rejected, honest, honest_rejected FROM defense");
+  while (d.step())
+    if (const auto it = index.find(d.text(0)); it != index.end())
+      out[it->second].result.defense = DefenseCounts{d.int64(1), d.int64(2), d.int64(3), d.int64(4)};
+  if (!d.ok()) return sql_error(path_, db_, "cannot read the defence counts");
   return out;
 }
 
@@ -613,6 +645,7 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "DELETE FROM main.series WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.schedules WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.deliveries WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.defense WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
           "status, error, wall_s, sim_s, build, created) SELECT run_id, scenario, mode, params_json, seed, "
           "program_version, status, error, wall_s, sim_s, build, "
@@ -631,6 +664,9 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "INSERT INTO main.deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms) "
           "SELECT run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms FROM src.deliveries "
           "WHERE run_id IN (SELECT run_id FROM src.runs) ORDER BY rowid",
+          "INSERT INTO main.defense (run_id, malicious, malicious_rejected, honest, honest_rejected) SELECT run_id, "
+          "malicious, malicious_rejected, honest, honest_rejected FROM src.defense WHERE run_id IN (SELECT run_id "
+          "FROM src.runs)",
       };
       for (const char* sql : kSteps)
         AC_TRY(exec(out_path, db, sql, "cannot merge '" + in + "'"));

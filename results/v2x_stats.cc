@@ -10,6 +10,7 @@ void V2xStats::fill(RunResult& r, bool sharing) const {
     if (delivered > 0) r.scheduled_latency_ms = latency_ms_sum / static_cast<double>(delivered);
   }
   if (fused > 0) r.staleness_ms = staleness_ms_sum / static_cast<double>(fused);
+  r.defense = defense;
 }
 
 }  // namespace autocast::results

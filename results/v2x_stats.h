@@ -2,6 +2,8 @@
 // what it scheduled and what arrived, and how old the shared objects the ego's planner got were.
 #pragma once
 
+#include <optional>
+
 #include "results/outcome.h"
 
 namespace autocast::results {
@@ -15,6 +17,7 @@ struct V2xStats {
   double latency_ms_sum = 0.0;     // scheduled latency of delivered objects
   long long fused = 0;             // shared tracks handed to the ego's planner
   double staleness_ms_sum = 0.0;
+  std::optional<DefenseCounts> defense;  // the plausibility check's decisions, when it runs
 
   // Reward ratio (chapter 4: "the percentage of the object reward [that] is received", of everything
   // the RSU knew was useful, so bandwidth limits show, Fig. 4.14), delivered over scheduled reward,

@@ -185,7 +185,7 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
-                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; "
+                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; "
                                "DELETE FROM schema_version WHERE version >= 3;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -215,7 +215,7 @@ TEST(Store, VersionThreeStoreReadsWithAnEmptyBuild) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; "
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; "
                                "DELETE FROM schema_version WHERE version >= 4; "
                                "PRAGMA journal_mode = DELETE;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
@@ -380,6 +380,38 @@ TEST(Store, MergeHasNoDuplicates) {
   EXPECT_EQ(outcomes->at(1).result.outcome, Outcome::kNearMiss);
   EXPECT_EQ(outcomes->at(0).run.build, "3f73eb4a1b2c");  // the build travels with its run
   EXPECT_EQ(outcomes->at(2).run.build, "0123456789ab-dirty");
+}
+
+TEST(Store, DefenseCountsRoundTripReplaceAndMerge) {
+  const std::string path = temp_path("defense.sqlite"), out = temp_path("defense_merged.sqlite");
+  RunResult guarded = sample_result();
+  guarded.defense = DefenseCounts{40, 38, 120, 3};
+  {
+    auto store = Store::open(path);
+    ASSERT_TRUE(store.ok()) << store.error().message;
+    ASSERT_TRUE(store->write_run(sample_run("g"), guarded).ok());
+    ASSERT_TRUE(store->write_run(sample_run("plain"), sample_result()).ok());
+    const auto rows = store->load_outcomes();
+    ASSERT_TRUE(rows.ok()) << rows.error().message;
+    EXPECT_EQ(rows->at(0).result, guarded);
+    EXPECT_FALSE(rows->at(1).result.defense.has_value());
+    RunResult again = guarded;
+    again.defense = DefenseCounts{1, 0, 2, 0};
+    ASSERT_TRUE(store->write_run(sample_run("g"), again).ok());  // a rewritten run replaces its counts
+    EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM defense"), 1);
+    EXPECT_EQ(count_rows(path, "SELECT malicious FROM defense WHERE run_id = 'g'"), 1);
+    ASSERT_TRUE(store->write_run(sample_run("g"), guarded).ok());
+  }
+  ASSERT_TRUE(Store::merge_into(out, {path}).ok());
+  auto merged = Store::open(out, Store::Mode::kExisting);
+  ASSERT_TRUE(merged.ok());
+  const auto rows = merged->load_outcomes();
+  ASSERT_TRUE(rows.ok());
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ(rows->at(0).run.run_id, "plain");  // "g" was rewritten last
+  EXPECT_FALSE(rows->at(0).result.defense.has_value());
+  EXPECT_EQ(rows->at(1).result.defense, guarded.defense);
+  EXPECT_EQ(count_rows(out, "SELECT honest_rejected FROM defense WHERE run_id = 'g'"), 3);
 }
 
 TEST(Store, MissingAndForeignFilesGiveErrorsNamingThem) {
