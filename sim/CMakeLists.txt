@@ -1,6 +1,7 @@
 add_library(autocast_sim
   actor_plan.cc
   bare_traffic.cc
+  attack.cc
   control_plane.cc
   cooperation.cc
   cooperation_setup.cc
@@ -18,8 +19,8 @@ target_link_libraries(autocast_sim
 target_compile_definitions(autocast_sim PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}")
 
 autocast_test(autocast_sim_path_tests SOURCES test/path_test.cc LIBS autocast_sim LABELS unit)
-autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test.cc test/occlusion_test.cc test/cooperation_test.cc test/sensor_phase_test.cc test/fault_test.cc LIBS autocast_sim LABELS sumo)
+autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test.cc test/occlusion_test.cc test/cooperation_test.cc test/sensor_phase_test.cc test/fault_test.cc test/attack_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_visibility_tests SOURCES test/visibility_agreement_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_stage_tests
-  SOURCES test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc
+  SOURCES test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc test/attack_stage_test.cc
   LIBS autocast_sim LABELS unit)

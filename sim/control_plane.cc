@@ -29,13 +29,18 @@ void exchange_trajectories(Fleet& fleet, const std::vector<Trajectory>& broadcas
 }
 
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time now, const ControlPlaneConfig& config) {
+  return object_map(fleet, i, fleet[i].tracks, {}, now, config);
+}
+
+std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
+                                       const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config) {
   const auto& vs = fleet.vehicles();
   const FleetVehicle& vi = fleet[i];
   const std::vector<perception::KnownBox> known =
-      perception::known_boxes(vi.tracks, vi.state, vi.sensor_pose.translation().head<2>());
+      perception::known_boxes(tracks, vi.state, vi.sensor_pose.translation().head<2>());
   std::vector<ObjectMapEntry> map;
-  for (std::size_t k = 0; k < vi.tracks.size(); ++k) {
-    const perception::Track& tr = vi.tracks[k];
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const perception::Track& tr = tracks[k];
     ObjectMapEntry e{tr.id.value, tr.payload_bytes, {}};
     for (std::size_t j = 0; j < vs.size(); ++j) {
       if (static_cast<int>(j) == i.value || !vi.heard[j]) continue;
@@ -44,9 +49,10 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time no
       // j's sensor height from its current state: a vehicle that joined has no frame of its own yet.
       const double sensor_z = vs[j].lidar.sensor_pose(vs[j].state).translation().z();
       const perception::ViewerSensor viewer{tj.at(now).position(), sensor_z, config.lidar_range_m};
-      const bool v = perception::visible(known, k, viewer, perception::VisibilityConfig::extended());
-      const auto r = perception::relevance(tj, vs[j].state.length_m, vs[j].state.width_m, tr, now, config.relevance);
-      const double y = (v ? 0.0 : 1.0) * (r.can_collide ? 1.0 : 0.0);
+      const bool lie = k < claim_needed.size() && claim_needed[k];
+      const bool v = !lie && perception::visible(known, k, viewer, perception::VisibilityConfig::extended());
+      const bool r = lie || perception::relevance(tj, vs[j].state.length_m, vs[j].state.width_m, tr, now, config.relevance).can_collide;
+      const double y = (v ? 0.0 : 1.0) * (r ? 1.0 : 0.0);
       if (y > 0) e.rewards.emplace_back(SensorSlot{static_cast<int>(j)}, y);
     }
     map.push_back(std::move(e));

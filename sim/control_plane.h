@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -56,6 +57,10 @@ void exchange_trajectories(Fleet& fleet, const std::vector<Trajectory>& broadcas
 
 // Vehicle i's object map from its tracks and the trajectories it heard.
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time now, const ControlPlaneConfig& config);
+// The same for the tracks i advertises instead (a misbehaving sender, sim/attack.h): where
+// claim_needed[k], i claims that every receiver needs track k (hidden from it and relevant: y = 1).
+std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
+                                       const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config);
 
 // The whole stage: broadcasts (by slot; empty for absent slots), exchange, object maps. One message
 // per present vehicle, in slot order.

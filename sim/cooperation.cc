@@ -4,6 +4,7 @@
 
 #include "perception/fusion.h"
 #include "scheduler/algorithms.h"
+#include "sim/attack.h"
 #include "sim/cooperation_impl.h"
 #include "sim/planning.h"
 
@@ -46,6 +47,7 @@ Expected<std::vector<SensorSlot>> Cooperation::update_fleet(const WorldSnapshot&
     for (std::size_t k = 0; k < m.fleet.actor_slots(); ++k) joined.push_back(SensorSlot{static_cast<int>(k)});
   std::sort(joined.begin(), joined.end());
   for (SensorSlot s : joined) m.fail_lidar(s);
+  for (SensorSlot s : joined) m.mark_attacker(s);
   return joined;
 }
 
@@ -112,7 +114,8 @@ Status Cooperation::decide(const WorldSnapshot& world) {
     const auto chance = [&m](SensorSlot from, SensorSlot to) {
       return m.control_chance(m.fleet.node_of(from), m.fleet.node_of(to));
     };
-    const auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng);
+    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng);
+    m.misbehave(now, messages);
     AC_TRY(m.share_objects(now, messages));
   } else if (m.config.mode == scenarios::Mode::kOracle) {
     m.oracle(now);
@@ -181,7 +184,7 @@ Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessa
       stats.latency_ms_sum += *d.latency_ms;
       // The receiver gets the sender's latest cloud of that track, in the sender's frame, with its capture time.
       const FleetVehicle& s = fleet[sender];
-      for (const auto& tr : s.tracks)
+      for (const auto& tr : shared_tracks(sender))
         if (tr.id.value == obj.id.value) {
           // Points go out in the sender's frame as it measured them, with the pose it believes it has.
           perception::SharedObject shared = perception::make_shared(tr, s.id, s.sensor_pose, s.captured);
@@ -227,15 +230,73 @@ Eigen::Isometry3d Cooperation::Impl::shared_pose(const FleetVehicle& s, std::uin
   return Eigen::Translation3d(dx, dy, 0) * s.sensor_pose * Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ());
 }
 
+// attack.sender names actors; attack.share draws each background vehicle (seed, "attack", vehicle id).
+void Cooperation::Impl::mark_attacker(SensorSlot s) {
+  attacker.resize(fleet.size(), false);
+  const FleetVehicle& v = fleet[s];
+  const auto& a = config.attack;
+  attacker[static_cast<std::size_t>(s.value)] =
+      a.kind != scenarios::AttackKind::kNone &&
+      (std::find(attacker_actors.begin(), attacker_actors.end(), s) != attacker_actors.end() ||
+       (v.background() && a.share > 0 &&
+        RngStream(config.run.seed, "attack", static_cast<std::uint64_t>(v.id.value)).bernoulli(a.share)));
+}
+
+// Each attacker's object map and what it will send, in place of its honest ones (sim/attack.h).
+void Cooperation::Impl::misbehave(Time now, std::vector<ControlMessage>& messages) {
+  advertised.clear();
+  for (ControlMessage& msg : messages) {
+    const auto slot = static_cast<std::size_t>(msg.sender.value);
+    if (slot >= attacker.size() || !attacker[slot]) continue;
+    const FleetVehicle& v = fleet[msg.sender];
+    const std::optional<Trajectory>& ego = v.heard[static_cast<std::size_t>(ego_sensor.value)];
+    if (config.attack.kind == scenarios::AttackKind::kPhantom && ego && !phantoms.contains(v.id.value))
+      if (auto p = phantom_poses(*ego, now, config.attack); !p.empty()) phantoms[v.id.value] = std::move(p);  // a route heard
+    const auto poses = phantoms.find(v.id.value);
+    const bool has_collider = plan->actors[static_cast<std::size_t>(collider_sensor.value)].role == Role::kCollider;
+    ForgedTracks f = forge_tracks(v.tracks, config.attack, has_collider ? fleet[collider_sensor].id : VehicleId{},
+                                  ego ? ego->at(now).position() : fleet[ego_sensor].state.pose.position(),
+                                  poses == phantoms.end() ? std::span<const Pose2>{} : std::span<const Pose2>(poses->second),
+                                  v.state.z_m, now);
+    msg.objects = object_map(fleet, msg.sender, f.tracks, f.forged, now, control);
+    for (std::size_t k = 0; k < f.tracks.size(); ++k)
+      if (f.forged[k]) forged.insert({v.id.value, f.tracks[k].id.value});
+    advertised[msg.sender.value] = std::move(f.tracks);
+  }
+}
+
+const std::vector<perception::Track>& Cooperation::Impl::shared_tracks(SensorSlot s) const {
+  const auto it = advertised.find(s.value);
+  return it == advertised.end() ? fleet[s].tracks : it->second;
+}
+
+// The defence's verdicts at the ego, split by whether the object was forged.
+void Cooperation::Impl::count_defense(const PlannerInput& in) {
+  if (!config.defense.plausibility) return;
+  results::DefenseCounts& c = stats.defense ? *stats.defense : stats.defense.emplace();
+  rejected.clear();
+  for (const auto& k : in.checked) {
+    if (k.verdict == perception::Verdict::kOwn) continue;
+    const bool bad = forged.contains({k.sender.value, k.source.value}), no = perception::rejected(k.verdict);
+    if (no) rejected.insert({k.sender.value, k.source.value});
+    (bad ? c.malicious : c.honest) += 1;
+    (bad ? c.malicious_rejected : c.honest_rejected) += no ? 1 : 0;
+  }
+}
+
 void Cooperation::Impl::plan_agents(Time now) {
   for (std::size_t k = 0; k < agents.size(); ++k) {
     AgentSlot& a = agents[k];
     FleetVehicle& self = fleet[a.sensor];
     const bool is_ego = ego_agent && k == *ego_agent;
+    const perception::PlausibilityConfig defense{config.defense.support_m, config.defense.witnesses, config.defense.around_m,
+                                                 config.perception.range_m};
     PlannerInput in = is_ego && fuses() ? fused_input(self, fleet, now, config.cooperation.inbox_lifetime,
-                                                      perception::FusionConfig{config.cooperation.duplicate_gate_m})
+                                                      perception::FusionConfig{config.cooperation.duplicate_gate_m},
+                                                      config.defense.plausibility ? &defense : nullptr)
                                         : own_input(self);
     if (is_ego) {
+      count_defense(in);
       const ColliderSeen seen = collider_seen(in, fleet[collider_sensor].id);
       awareness.observe(now, seen.own, seen.shared);
       stats.fused += in.shared;

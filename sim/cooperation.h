@@ -47,6 +47,7 @@ struct ReceivedObjectView {
   OrientedBox2 box;         // fitted to the received points
   std::string sender;       // actor id of the sender
   double age_s = 0.0;       // now - the sender's capture time
+  bool rejected = false;    // by the plausibility defence (defense.plausibility)
 };
 
 struct PlanningAgentView {

@@ -3,8 +3,10 @@
 // render view.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "perception/objects.h"
@@ -20,6 +22,7 @@
 #include "sim/cooperation.h"
 #include "sim/core/rng.h"
 #include "sim/data_plane.h"
+#include "sim/planning.h"
 #include "sim/rsu.h"
 #include "sim/sensing.h"
 
@@ -62,6 +65,13 @@ struct Cooperation::Impl {
   std::vector<results::ScheduleRow> schedule_rows;
   std::vector<results::DeliveryRow> delivery_rows;
   Time last_decision{-1};
+  // Misbehaving senders (sim/attack.h) and the plausibility defence.
+  std::vector<SensorSlot> attacker_actors;                  // from attack.sender
+  std::vector<bool> attacker;                               // by slot
+  std::map<int, std::vector<Pose2>> phantoms;               // by attacker vehicle id: fixed once chosen
+  std::map<int, std::vector<perception::Track>> advertised; // by slot: what an attacker sends this interval
+  std::set<std::pair<int, int>> forged;                     // (sender vehicle id, track id) ever forged
+  std::set<std::pair<int, int>> rejected;                   // ... that the ego's defence rejected last
 
   Impl(const scenarios::RunConfig& c, perception::LidarConfig lidar, Time period, radio::PerModel p)
       : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p) {}
@@ -87,6 +97,10 @@ struct Cooperation::Impl {
   void fail_lidar(SensorSlot s);
   Eigen::Isometry3d shared_pose(const FleetVehicle& s, std::uint64_t interval) const;
   Trajectory broadcast_of(SensorSlot s, Time now) const;
+  void mark_attacker(SensorSlot s);
+  void misbehave(Time now, std::vector<ControlMessage>& messages);
+  const std::vector<perception::Track>& shared_tracks(SensorSlot s) const;
+  void count_defense(const PlannerInput& in);
 };
 
 }  // namespace autocast::sim

@@ -135,6 +135,21 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   DataPlaneConfig dc{c.radio.mac, c.radio.rate_bps, c.radio.tx_power_dbm, c.radio.bandwidth_hz, c.run.decision_interval};
   m.data_plane = std::make_unique<DataPlane>(dc, *per, m.medium->n_nodes(), c.run.seed);
   AC_TRY(place_rsu(m, net, plan));
+  for (const std::string& id : c.attack.senders) {  // attack.sender: actor ids, or role:NAME for every actor of a role
+    std::string ids;
+    bool found = false;
+    for (std::size_t k = 0; k < plan.actors.size(); ++k) {
+      const ActorPlan& a = plan.actors[k];
+      if (a.role == Role::kEgo) continue;
+      ids += (ids.empty() ? "" : ", ") + a.id;
+      if (a.id != id && id != std::string("role:") + role_name(a.role)) continue;
+      m.attacker_actors.push_back(SensorSlot{static_cast<int>(k)});
+      found = true;
+    }
+    if (!found)
+      return Error{sc.file.string() + ": attack.sender = '" + id + "': no such actor (the ego cannot be one); actors: " + ids +
+                   "; or role:occluder, role:collider"};
+  }
   return std::unique_ptr<Cooperation>(new Cooperation(std::move(impl)));
 }
 
@@ -158,7 +173,8 @@ CooperationFrame Cooperation::frame() const {
       for (const auto& [key, obj] : s.inbox) {
         const auto world = perception::transform_points(obj.points_sender, obj.sender_pose, Eigen::Isometry3d::Identity());
         if (world.empty()) continue;
-        v.received.push_back({perception::fit_box(world), m.fleet[SensorSlot{key.first}].name, (f.time - obj.capture_time).seconds()});
+        v.received.push_back({perception::fit_box(world), m.fleet[SensorSlot{key.first}].name, (f.time - obj.capture_time).seconds(),
+                              m.rejected.contains({obj.sender.value, obj.source_id.value})});
       }
     f.agents.push_back(std::move(v));
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "perception/fusion.h"
+#include "perception/plausibility.h"
 #include "sim/fleet.h"
 
 namespace autocast::sim {
@@ -14,13 +15,21 @@ struct PlannerInput {
   std::vector<perception::Track> tracks;  // own first, then received (Track::shared)
   long long shared = 0;                   // received tracks handed on
   double staleness_ms_sum = 0.0;          // their ages, summed
+  // With the plausibility check: its verdict on each received object (rejected ones are not fused).
+  struct Checked {
+    VehicleId sender;
+    TrackId source;  // the sender's track id
+    perception::Verdict verdict = perception::Verdict::kAccepted;
+  };
+  std::vector<Checked> checked;
 };
 
 // Own tracks plus the objects in `self`'s inbox (those older than `lifetime` are dropped from it).
 // A received track's ground-truth vehicle (for the outcome bookkeeping only) is that of the
-// sender's current track it came from.
+// sender's current track it came from. With `defense`, received objects the plausibility check
+// (perception/plausibility.h) rejects are left out.
 PlannerInput fused_input(FleetVehicle& self, const Fleet& fleet, Time now, Time lifetime,
-                         const perception::FusionConfig& fusion);
+                         const perception::FusionConfig& fusion, const perception::PlausibilityConfig* defense = nullptr);
 PlannerInput own_input(const FleetVehicle& self);
 
 // Whether the input holds the collider from the own sensor / from a shared object.
