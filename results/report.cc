@@ -126,6 +126,16 @@ std::optional<double> AttackRow::false_rejection() const {
 
 namespace {
 
+void count_outcome(OutcomeCounts& c, Outcome o) {
+  ++c.runs;
+  switch (o) {
+    case Outcome::kCrash: ++c.crash; break;
+    case Outcome::kNearMiss: ++c.near_miss; break;
+    case Outcome::kDeadlock: ++c.deadlock; break;
+    case Outcome::kSafe: ++c.safe; break;
+  }
+}
+
 void build_attack_rows(const StoreContents& contents, const std::vector<std::map<std::string, ParamValue>>& params,
                        Report& rep) {
   using AKey = std::tuple<std::string, bool, int, std::string>;  // kind, defence, "all" last, scenario
@@ -144,14 +154,8 @@ void build_attack_rows(const StoreContents& contents, const std::vector<std::map
       a.defense = defense;
       a.scenario = scenario;
       OutcomeCounts& c = a.outcomes;
-      ++c.runs;
       c.builds.insert(build_label(row.run.build));
-      switch (row.result.outcome) {
-        case Outcome::kCrash: ++c.crash; break;
-        case Outcome::kNearMiss: ++c.near_miss; break;
-        case Outcome::kDeadlock: ++c.deadlock; break;
-        case Outcome::kSafe: ++c.safe; break;
-      }
+      count_outcome(c, row.result.outcome);
       if (const auto& d = row.result.defense) {
         a.decisions.malicious += d->malicious;
         a.decisions.malicious_rejected += d->malicious_rejected;
@@ -195,13 +199,7 @@ Expected<Report> build_report(const StoreContents& contents) {
     c.scenario = row.run.scenario;
     c.mode = row.run.mode;
     c.builds.insert(build_label(row.run.build));
-    ++c.runs;
-    switch (row.result.outcome) {
-      case Outcome::kCrash: ++c.crash; break;
-      case Outcome::kNearMiss: ++c.near_miss; break;
-      case Outcome::kDeadlock: ++c.deadlock; break;
-      case Outcome::kSafe: ++c.safe; break;
-    }
+    count_outcome(c, row.result.outcome);
     const auto it = params.back().find("collider_speed_kmh");
     if (it != params.back().end() && it->second.number) {
       auto& acc = speed[{key_of(row.run), *it->second.number}];

@@ -114,6 +114,36 @@ TEST(Report, ChannelStudyAgainstEachVaryingRadioParameter) {
   EXPECT_NE(format_report_text(*rep).find("Channel study: radio.bandwidth_mbps"), std::string::npos);
 }
 
+TEST(Report, AttackRowsWithDetectionAndFalseRejection) {
+  StoreContents c;
+  EXPECT_TRUE(build_report(chapter_like())->attacks.empty()) << "no attack, no defence: no table";
+  add(c, "n0", "red_light", "autocast", R"({"attack.kind": "none"})", Outcome::kSafe, 3);
+  add(c, "n1", "red_light", "autocast", R"({"attack.kind": "none", "defense.plausibility": true})", Outcome::kSafe, 3);
+  add(c, "p0", "red_light", "autocast", R"({"attack.kind": "phantom", "defense.plausibility": false})", Outcome::kDeadlock, 40);
+  add(c, "p1", "red_light", "autocast", R"({"attack.kind": "phantom", "defense.plausibility": true})", Outcome::kSafe, 3);
+  add(c, "p2", "left_turn", "autocast", R"({"attack.kind": "phantom", "defense.plausibility": true})", Outcome::kNearMiss, 1);
+  c.outcomes[1].result.defense = DefenseCounts{0, 0, 100, 5};
+  c.outcomes[3].result.defense = DefenseCounts{10, 9, 50, 0};
+  c.outcomes[4].result.defense = DefenseCounts{10, 1, 50, 5};
+  auto rep = build_report(c);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  // (kind, defence): none/off, none/on, phantom/off, phantom/on; each per scenario, then "all".
+  std::vector<std::string> keys;
+  for (const auto& a : rep->attacks) keys.push_back(a.kind + (a.defense ? "+" : "-") + a.scenario);
+  EXPECT_EQ(keys, (std::vector<std::string>{"none-red_light", "none-all", "none+red_light", "none+all", "phantom-red_light",
+                                            "phantom-all", "phantom+left_turn", "phantom+red_light", "phantom+all"}));
+  const AttackRow& none_on = rep->attacks[3];
+  EXPECT_FALSE(none_on.detection_rate().has_value());
+  EXPECT_NEAR(*none_on.false_rejection(), 0.05, kTol);
+  const AttackRow& phantom_on = rep->attacks[8];
+  EXPECT_EQ(phantom_on.outcomes.runs, 2);
+  EXPECT_EQ(phantom_on.outcomes.near_miss, 1);
+  EXPECT_NEAR(*phantom_on.detection_rate(), 0.5, kTol);
+  EXPECT_NEAR(*phantom_on.false_rejection(), 0.05, kTol);
+  EXPECT_FALSE(rep->attacks[5].detection_rate().has_value()) << "no defence, no decisions";
+  EXPECT_NE(format_report_text(*rep).find("Attacks and the plausibility defence"), std::string::npos);
+}
+
 TEST(Report, ChannelStudyAveragesObjectLossAndDeliveredOfScheduled) {
   StoreContents c;
   add(c, "lo_a", "red_light", "autocast", R"({"radio.mac": "csma"})", Outcome::kSafe, 5, {}, 0.5);
