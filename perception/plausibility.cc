@@ -1,5 +1,8 @@
 #include "perception/plausibility.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 
 namespace autocast::perception {
@@ -10,11 +13,63 @@ bool same(const Track& a, const Track& b, double d) {
   return (a.box.center - b.box.center).norm() < d || boxes_intersect(a.box, b.box);
 }
 
+// The receiver's own rays through o's volume (from above ground_clear_m to o's top) and its returns
+// inside it (above ground_clear_m).
+struct RayEvidence {
+  int through = 0;
+  int inside = 0;
+};
+RayEvidence rays_through(const PointCloud& cloud, const Track& o, const PlausibilityConfig& config) {
+  RayEvidence e;
+  float z_lo = std::numeric_limits<float>::max(), z_hi = std::numeric_limits<float>::lowest();
+  for (const auto& p : o.points_world) {
+    z_lo = std::min(z_lo, p.z());
+    z_hi = std::max(z_hi, p.z());
+  }
+  const double bottom = z_lo + config.ground_clear_m, top = std::max<double>(z_hi, bottom);
+  const Eigen::Vector3d s = cloud.sensor_pose.translation();
+  const double c = std::cos(o.box.heading_rad), sn = std::sin(o.box.heading_rad);
+  const double hl = o.box.length_m / 2, hw = o.box.width_m / 2;
+  // In o's frame: x along its heading.
+  const auto local = [&](double x, double y) {
+    const double dx = x - o.box.center.x(), dy = y - o.box.center.y();
+    return Eigen::Vector2d(c * dx + sn * dy, -sn * dx + c * dy);
+  };
+  const Eigen::Vector2d a = local(s.x(), s.y());
+  for (const auto& pf : cloud.points_world) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    const Eigen::Vector2d b = local(p.x(), p.y());
+    // Clip the segment a -> b to the box [-hl, hl] x [-hw, hw] (slabs).
+    double t0 = 0, t1 = 1;
+    bool hits_box = true;
+    for (int k = 0; k < 2 && hits_box; ++k) {
+      const double lo = k == 0 ? -hl : -hw, hi = -lo, d = b[k] - a[k];
+      if (std::abs(d) < 1e-12) {
+        hits_box = a[k] >= lo && a[k] <= hi;
+        continue;
+      }
+      double u0 = (lo - a[k]) / d, u1 = (hi - a[k]) / d;
+      if (u0 > u1) std::swap(u0, u1);
+      t0 = std::max(t0, u0);
+      t1 = std::min(t1, u1);
+      hits_box = t0 <= t1;
+    }
+    if (!hits_box) continue;
+    if (t1 >= 1.0 && p.z() > bottom) {  // a return inside o's footprint, above the ground
+      ++e.inside;
+      continue;
+    }
+    const double z0 = s.z() + (p.z() - s.z()) * t0, z1 = s.z() + (p.z() - s.z()) * t1;
+    if (std::min(z0, z1) < top && std::max(z0, z1) > bottom) ++e.through;
+  }
+  return e;
+}
+
 }  // namespace
 
 std::vector<Verdict> check_plausibility(std::span<const Track> own, const VehicleState& self,
                                         const Eigen::Vector3d& self_sensor, std::span<const ReceivedClaim> received,
-                                        Time now, const PlausibilityConfig& config) {
+                                        Time now, const PlausibilityConfig& config, const PointCloud* cloud) {
   // Every claim where it is now: moved by its sender's velocity estimate over its age.
   std::vector<ReceivedClaim> claims(received.begin(), received.end());
   for (auto& c : claims) {
@@ -47,11 +102,23 @@ std::vector<Verdict> check_plausibility(std::span<const Track> own, const Vehicl
       out.push_back(Verdict::kOwn);
       continue;
     }
-    std::vector<KnownBox> view = mine;
-    view.push_back(all[mine.size() + k]);
-    if (visible(view, view.size() - 1, ViewerSensor{self_xy, self_sensor.z(), config.range_m}, vis)) {
-      out.push_back(Verdict::kFreeSpace);
-      continue;
+    if (cloud) {
+      const RayEvidence e = rays_through(*cloud, o, config);
+      if (e.inside > 0) {  // its own LiDAR has returns there: something is
+        out.push_back(Verdict::kOwn);
+        continue;
+      }
+      if (e.through >= config.free_rays) {
+        out.push_back(Verdict::kFreeSpace);
+        continue;
+      }
+    } else {
+      std::vector<KnownBox> view = mine;
+      view.push_back(all[mine.size() + k]);
+      if (visible(view, view.size() - 1, ViewerSensor{self_xy, self_sensor.z(), config.range_m}, vis)) {
+        out.push_back(Verdict::kFreeSpace);
+        continue;
+      }
     }
     bool supported = false;
     for (std::size_t q = 0; q < claims.size(); ++q)

@@ -144,6 +144,8 @@ const std::vector<ParamSpec>& param_schema() {
       boolean("defense.plausibility", false, "reject a received object inside space the ego sees as free, or that witnesses contradict"),
       dbl("defense.support_m", 3.0, 0.0, 20.0, "an own track, or another sender's object, this close to a received object's centre supports it"),
       integer("defense.witnesses", 1, 1, 20, "contradicting witnesses needed to reject: other senders who should see the spot, report objects around it and none at it"),
+      integer("defense.free_rays", 10, 1, 100000, "the ego's own LiDAR rays through a received object's volume, with no return inside it, that make its spot free space"),
+      dbl("defense.ground_clear_m", 0.3, 0.0, 5.0, "... that volume starts this far above the object's lowest point (ground returns)"),
       dbl("defense.around_m", 10.0, 0.0, 200.0, "a witness reporting an object this close to the spot observes its area (contradicts when it reports none at the spot)"),
       boolean("planner.use_trajectories", false, "planners also yield to the trajectories other vehicles broadcast (cooperative awareness), not only to objects"),
       dbl("planner.max_brake_mps2", 6.0, 0.0, 20.0, "braking limit of the controller and of the reaction-time bookkeeping", true),

@@ -170,6 +170,8 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   d.support_m = p.get_double("defense.support_m");
   d.witnesses = static_cast<int>(p.get_int("defense.witnesses"));
   d.around_m = p.get_double("defense.around_m");
+  d.free_rays = static_cast<int>(p.get_int("defense.free_rays"));
+  d.ground_clear_m = p.get_double("defense.ground_clear_m");
   return c;
 }
 

@@ -161,6 +161,8 @@ struct DefenseConfig {
   double support_m = 3.0;   // an own track / another sender's object this close supports an object
   int witnesses = 1;        // contradicting witnesses needed to reject
   double around_m = 10.0;   // a witness reporting objects this close to the spot observes it
+  int free_rays = 10;       // own rays through an object's volume that make it free space
+  double ground_clear_m = 0.3;
   bool operator==(const DefenseConfig&) const = default;
 };
 

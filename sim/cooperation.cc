@@ -290,7 +290,8 @@ void Cooperation::Impl::plan_agents(Time now) {
     FleetVehicle& self = fleet[a.sensor];
     const bool is_ego = ego_agent && k == *ego_agent;
     const perception::PlausibilityConfig defense{config.defense.support_m, config.defense.witnesses, config.defense.around_m,
-                                                 config.perception.range_m};
+                                                 config.perception.range_m, config.defense.free_rays,
+                                                 config.defense.ground_clear_m};
     PlannerInput in = is_ego && fuses() ? fused_input(self, fleet, now, config.cooperation.inbox_lifetime,
                                                       perception::FusionConfig{config.cooperation.duplicate_gate_m},
                                                       config.defense.plausibility ? &defense : nullptr)

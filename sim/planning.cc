@@ -24,7 +24,7 @@ void check(const FleetVehicle& self, std::vector<perception::SharedObject>& rece
     of.push_back(r);
   }
   const std::vector<perception::Verdict> verdicts =
-      perception::check_plausibility(self.tracks, self.state, self.sensor_pose.translation(), claims, now, config);
+      perception::check_plausibility(self.tracks, self.state, self.sensor_pose.translation(), claims, now, config, &self.cloud);
   std::vector<bool> keep(received.size(), true);
   for (std::size_t c = 0; c < claims.size(); ++c) {
     const perception::SharedObject& s = received[of[c]];

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace autocast::perception {
 namespace {
 
@@ -127,6 +129,45 @@ TEST(Plausibility, HiddenFromTheWitnessIsNoContradiction) {
   // A witness whose view of (25, 0) the receiver's truck blocks (it stands on the receiver's side).
   const auto v = l.check({claim(25, 0, 1, kSenderA), claim(30, 8, 2, Eigen::Vector3d(-5, 0.5, 1.9))});
   EXPECT_EQ(v[0], Verdict::kAccepted);
+}
+
+// A scan from the receiver's sensor: returns at `range` over the azimuths [from, to] degrees, 0.25
+// degrees apart, at 1 m height (a wall of returns; a ray's height varies little along its way).
+PointCloud scan(double from_deg, double to_deg, double range, double z = 1.0) {
+  PointCloud c;
+  c.sensor_pose = Eigen::Isometry3d::Identity();
+  c.sensor_pose.translation() = Eigen::Vector3d(0, 0, 1.0);
+  for (double a = from_deg; a <= to_deg; a += 0.25)
+    c.points_world.emplace_back(static_cast<float>(range * std::cos(a * kPi / 180)),
+                                static_cast<float>(range * std::sin(a * kPi / 180)), static_cast<float>(z));
+  return c;
+}
+
+TEST(Plausibility, WithAScanFreeSpaceIsWhereTheRaysWentThrough) {
+  const Layout l;
+  const std::vector<ReceivedClaim> claims{claim(25, 12, 1, kSenderA)};  // at azimuth ~25.6 degrees, ~28 m
+  const auto with = [&](const PointCloud& cloud, PlausibilityConfig c = {}) {
+    return check_plausibility(l.own, l.self, l.sensor, claims, Time{}, c, &cloud);
+  };
+  EXPECT_EQ(with(scan(15, 35, 60)), std::vector<Verdict>{Verdict::kFreeSpace}) << "rays pass beyond it";
+  EXPECT_EQ(with(scan(15, 35, 15)), std::vector<Verdict>{Verdict::kAccepted})
+      << "the rays end short of it (something the receiver does not track, e.g. a building): not observed";
+  EXPECT_EQ(with(scan(15, 35, 27.7)), std::vector<Verdict>{Verdict::kOwn}) << "returns inside it: something is there";
+  PlausibilityConfig strict;
+  strict.free_rays = 1000;
+  EXPECT_EQ(with(scan(15, 35, 60), strict), std::vector<Verdict>{Verdict::kAccepted}) << "fewer rays than free_rays";
+}
+
+TEST(Plausibility, ClaimsAreMovedToNowByTheirVelocity) {
+  const Layout l;
+  // Captured 1 s ago at (20, 12), in view; at 12 m/s south it is now behind the truck at (20, 0).
+  ReceivedClaim c = claim(20, 12, 1, kSenderA);
+  c.track.velocity_mps = {0, -12};
+  c.track.last_update = Time::from_seconds(0);
+  EXPECT_EQ(check_plausibility(l.own, l.self, l.sensor, std::vector<ReceivedClaim>{c}, Time::from_seconds(1), {}),
+            std::vector<Verdict>{Verdict::kAccepted});
+  EXPECT_EQ(check_plausibility(l.own, l.self, l.sensor, std::vector<ReceivedClaim>{c}, Time::from_seconds(0), {}),
+            std::vector<Verdict>{Verdict::kFreeSpace});
 }
 
 }  // namespace
