@@ -138,7 +138,7 @@ TEST(Defense, RejectsPhantomsInTheEgosFreeSpaceAndKeepsTheCollider) {
   const std::vector<std::string> attack = {"attack.kind=phantom", "attack.sender=occluder", "attack.phantom_ahead_m=20"};
   auto with_defense = attack;
   with_defense.push_back("defense.plausibility=true");
-  // The whole run (40 s): a deadlock needs both actors stopped for outcome.deadlock_s.
+  // The whole run (40 s): the undefended ego waits for ever.
   const RunOutput open = run(attack, "timeout_s=40"), guarded = run(with_defense, "timeout_s=40");
   EXPECT_FALSE(open.result.defense.has_value());
   ASSERT_TRUE(guarded.result.defense.has_value());
@@ -149,8 +149,9 @@ TEST(Defense, RejectsPhantomsInTheEgosFreeSpaceAndKeepsTheCollider) {
   EXPECT_GT(d.honest, 0);
   EXPECT_LT(static_cast<double>(d.honest_rejected), 0.15 * static_cast<double>(d.honest)) << "the collider behind the trucks is kept";
   EXPECT_TRUE(guarded.result.aware_shared_s.has_value());
-  // The phantom stops the undefended ego short of the junction for good; the defended one drives on.
-  EXPECT_EQ(open.result.outcome, results::Outcome::kDeadlock);
+  // The phantom stops the undefended ego short of the junction for good (it never gets through, and
+  // no collider blocks it: incomplete); the defended one drives on.
+  EXPECT_EQ(open.result.outcome, results::Outcome::kIncomplete);
   EXPECT_EQ(guarded.result.outcome, run({}, "timeout_s=40").result.outcome);
 }
 
