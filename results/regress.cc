@@ -38,18 +38,20 @@ std::string num(double v, const char* unit) {
   return buf;
 }
 
-// Parameter keys whose value differs between the runs of a store (what tells its runs apart).
+// Parameter keys whose value differs between the runs of one scenario in a store (what tells its runs
+// apart; keys a scenario sets for all its runs, and the mode shown anyway, are left out).
 Expected<std::vector<std::string>> varying_keys(const StoreContents& c) {
-  std::map<std::string, std::set<std::string>> values;
+  std::map<std::string, std::map<std::string, std::set<std::string>>> values;  // scenario -> key -> values
   for (const auto& r : c.runs) {
     auto flat = flatten_params(r.params_json);
     if (!flat.ok()) return Error{"run '" + r.run_id + "': " + flat.error().message};
-    for (const auto& [k, v] : *flat) values[k].insert(v.text);
+    for (const auto& [k, v] : *flat) values[r.scenario][k].insert(v.text);
   }
-  std::vector<std::string> out;
-  for (const auto& [k, vs] : values)
-    if (vs.size() > 1 && k != "program_version" && k != "seed") out.push_back(k);
-  return out;
+  std::set<std::string> out;
+  for (const auto& [scenario, keys] : values)
+    for (const auto& [k, vs] : keys)
+      if (vs.size() > 1 && k != "program_version" && k != "seed" && k != "mode") out.insert(k);
+  return std::vector<std::string>(out.begin(), out.end());
 }
 
 Expected<std::vector<Entry>> index(const StoreContents& c, const char* which, const RegressOptions& opt,

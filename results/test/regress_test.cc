@@ -42,6 +42,27 @@ TEST(Regress, IdenticalCandidatePasses) {
   EXPECT_TRUE(rep->candidate_only.empty());
 }
 
+// The text is a short table of the pairs whose class moved or that got worse; --json holds every pair.
+TEST(Regress, TableShowsClassChangesAndJsonEveryPair) {
+  StoreContents cand = baseline();
+  cand.outcomes[0].result.outcome = Outcome::kIncomplete;  // safe -> incomplete is worse
+  cand.outcomes[1].result.outcome = Outcome::kSafe;        // near_miss -> safe is better
+  auto rep = compare_stores(baseline(), cand);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  ASSERT_EQ(rep->rows.size(), 3u);
+  EXPECT_EQ(rep->worse.size(), 1u);
+  const std::string text = format_regress_text(*rep);
+  EXPECT_NE(text.find("left_turn autocast delta_s=0 seed="), std::string::npos) << text;
+  EXPECT_NE(text.find("safe -> incomplete"), std::string::npos) << text;
+  EXPECT_NE(text.find("WORSE: outcome safe -> incomplete"), std::string::npos) << text;
+  EXPECT_NE(text.find("near_miss -> safe"), std::string::npos) << text;
+  EXPECT_EQ(text.find("delta_s=2 "), std::string::npos) << "unchanged pairs are left out\n" << text;
+  EXPECT_NE(format_regress_text(*rep, true).find("delta_s=2 "), std::string::npos);
+  const std::string json = format_regress_json(*rep);
+  EXPECT_NE(json.find("\"rows\""), std::string::npos);
+  EXPECT_NE(json.find("\"incomplete\""), std::string::npos);
+}
+
 // --match: a candidate made with another radio parameter pairs with the baseline on the grid keys.
 TEST(Regress, MatchOnNamedKeys) {
   StoreContents cand = baseline();
