@@ -295,18 +295,28 @@ Expected<Report> build_report(const StoreContents& contents) {
   return rep;
 }
 
+namespace {
+
+// The class columns of an outcome table, worst first, as header and as one row's fractions.
+std::string outcome_header() {
+  return pad("crash", 9, false) + pad("near_miss", 11, false) + pad("deadlock", 10, false) + pad("incomplete", 12, false) +
+         pad("safe", 9, false);
+}
+std::string outcome_cells(const OutcomeCounts& c) {
+  return pad(pct(c.fraction(Outcome::kCrash)), 9, false) + pad(pct(c.fraction(Outcome::kNearMiss)), 11, false) +
+         pad(pct(c.fraction(Outcome::kDeadlock)), 10, false) + pad(pct(c.fraction(Outcome::kIncomplete)), 12, false) +
+         pad(pct(c.fraction(Outcome::kSafe)), 9, false);
+}
+
+}  // namespace
+
 std::string format_report_text(const Report& rep) {
   std::ostringstream os;
   os << "runs: " << rep.runs_total << " (" << rep.runs_failed << " failed) from " << format_builds(rep.builds) << "\n\n";
   os << "Outcomes per scenario x mode (fraction of runs, as chapter 4 Fig. 4.9)\n";
-  os << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false) << pad("crash", 9, false)
-     << pad("near_miss", 11, false) << pad("deadlock", 10, false) << pad("incomplete", 12, false)
-     << pad("safe", 9, false) << "\n";
+  os << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false) << outcome_header() << "\n";
   for (const auto& c : rep.outcomes) {
-    os << pad(c.scenario, 22) << pad(c.mode, 10) << pad(std::to_string(c.runs), 6, false)
-       << pad(pct(c.fraction(Outcome::kCrash)), 9, false) << pad(pct(c.fraction(Outcome::kNearMiss)), 11, false)
-       << pad(pct(c.fraction(Outcome::kDeadlock)), 10, false) << pad(pct(c.fraction(Outcome::kIncomplete)), 12, false)
-       << pad(pct(c.fraction(Outcome::kSafe)), 9, false) << "\n";
+    os << pad(c.scenario, 22) << pad(c.mode, 10) << pad(std::to_string(c.runs), 6, false) << outcome_cells(c) << "\n";
   }
   if (!rep.by_speed.empty()) {
     os << "\nReaction time and closest distance by collider speed (as Fig. 4.10)\n";
@@ -340,16 +350,13 @@ std::string format_report_text(const Report& rep) {
   }
   if (!rep.attacks.empty()) {
     os << "\nAttacks and the plausibility defence (detection: forged objects rejected; false rejection: honest ones)\n";
-    os << pad("attack", 10) << pad("defense", 9) << pad("scenario", 22) << pad("runs", 6, false) << pad("crash", 9, false)
-       << pad("near_miss", 11, false) << pad("deadlock", 10, false) << pad("safe", 9, false) << pad("detection", 11, false)
-       << pad("false_rej", 11, false) << pad("decisions", 11, false) << "\n";
+    os << pad("attack", 10) << pad("defense", 9) << pad("scenario", 22) << pad("runs", 6, false) << outcome_header()
+       << pad("detection", 11, false) << pad("false_rej", 11, false) << pad("decisions", 11, false) << "\n";
     for (const auto& a : rep.attacks) {
       const OutcomeCounts& c = a.outcomes;
       auto opt = [](const std::optional<double>& v) { return v ? pct(*v) : std::string("-"); };
       os << pad(a.kind, 10) << pad(a.defense ? "on" : "off", 9) << pad(a.scenario, 22) << pad(std::to_string(c.runs), 6, false)
-         << pad(pct(c.fraction(Outcome::kCrash)), 9, false) << pad(pct(c.fraction(Outcome::kNearMiss)), 11, false)
-         << pad(pct(c.fraction(Outcome::kDeadlock)), 10, false) << pad(pct(c.fraction(Outcome::kSafe)), 9, false)
-         << pad(opt(a.detection_rate()), 11, false) << pad(opt(a.false_rejection()), 11, false)
+         << outcome_cells(c) << pad(opt(a.detection_rate()), 11, false) << pad(opt(a.false_rejection()), 11, false)
          << pad(std::to_string(a.decisions.malicious + a.decisions.honest), 11, false) << "\n";
     }
   }
