@@ -95,6 +95,8 @@ class Store {
   const std::string& path() const { return path_; }
   Expected<int> schema_version() const;
   Expected<std::string> journal_mode() const;  // "wal" once open
+  // Copies the write-ahead log into the database file and empties it (wal_checkpoint(TRUNCATE)).
+  Status checkpoint();
 
   // Writes a run and everything about it in one transaction, replacing any earlier run with the
   // same run_id (a resumed sweep never duplicates). result is empty for a failed run.

@@ -94,12 +94,14 @@ struct Worker {
 // Worker body: read a position, run it, report; exit on EOF.
 [[noreturn]] void worker_main(int in_fd, int out_fd, const std::vector<scenarios::SweepRun>& runs, const std::string& db) {
   signal(SIGINT, SIG_IGN);  // the parent decides when to stop; the run in hand finishes
-  auto store = results::Store::open(db);
-  std::uint32_t pos = 0;
-  while (read(in_fd, &pos, sizeof pos) == static_cast<ssize_t>(sizeof pos)) {
-    std::int32_t msg[2] = {static_cast<std::int32_t>(pos), store ? run_one(runs[pos], *store) : 2};
-    if (write(out_fd, msg, sizeof msg) != static_cast<ssize_t>(sizeof msg)) break;
-  }
+  {
+    auto store = results::Store::open(db);
+    std::uint32_t pos = 0;
+    while (read(in_fd, &pos, sizeof pos) == static_cast<ssize_t>(sizeof pos)) {
+      std::int32_t msg[2] = {static_cast<std::int32_t>(pos), store ? run_one(runs[pos], *store) : 2};
+      if (write(out_fd, msg, sizeof msg) != static_cast<ssize_t>(sizeof msg)) break;
+    }
+  }  // closed before _exit (which skips destructors), so the connection ends cleanly
   _exit(0);
 }
 
@@ -250,6 +252,13 @@ void sweep_command(const SweepArgs& a) {
     }
   }
   progress(true);
+  // Every worker has exited: fold the write-ahead log into the database file, so the file alone holds
+  // every run (a copy without its -wal would lose them) and readers need no WAL recovery.
+  if (!unstored) {
+    auto store = results::Store::open(a.db, results::Store::Mode::kExisting);
+    if (store)
+      if (auto st = store->checkpoint(); !st) std::fprintf(stderr, "sweep: %s\n", st.error().message.c_str());
+  }
   if (g_interrupted) {
     std::fprintf(stderr, "sweep: interrupted; %zu runs stored, re-run the same command to resume\n", done);
     throw CLI::RuntimeError(130);

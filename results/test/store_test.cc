@@ -75,6 +75,27 @@ TEST(Store, ReadOnlyOpenLeavesTheFileUntouched) {
   EXPECT_FALSE(Store::open(temp_path("missing.sqlite"), Store::Mode::kReadOnly).ok());
 }
 
+// A sweep ends with a checkpoint: the file alone then holds every run, even with a second connection
+// (another worker) still open, and the write-ahead log is empty.
+TEST(Store, CheckpointFoldsTheLogIntoTheFile) {
+  const std::string path = temp_path("ckpt.sqlite");
+  auto writer = Store::open(path);
+  ASSERT_TRUE(writer.ok()) << writer.error().message;
+  auto other = Store::open(path);
+  ASSERT_TRUE(other.ok());
+  for (const char* id : {"c1", "c2", "c3"}) ASSERT_TRUE(writer->write_run(sample_run(id), sample_result(Outcome::kSafe, 3.0)).ok());
+  ASSERT_GT(std::filesystem::file_size(path + "-wal"), 0u);
+  ASSERT_TRUE(writer->checkpoint().ok());
+  EXPECT_EQ(std::filesystem::file_size(path + "-wal"), 0u);
+  const std::string copy = temp_path("ckpt_copy.sqlite");
+  std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing);
+  auto read = Store::open(copy, Store::Mode::kReadOnly);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  auto runs = read->list_runs();
+  ASSERT_TRUE(runs.ok());
+  EXPECT_EQ(runs->size(), 3u);
+}
+
 TEST(Store, RoundTrip) {
   const std::string path = temp_path("rt.sqlite");
   auto store = Store::open(path);

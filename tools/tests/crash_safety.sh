@@ -17,6 +17,9 @@ fail() { echo "crash_safety: FAIL: $*" >&2; exit 1; }
 check_db() {
   local db=$1
   [[ $(sqlite3 "$db" "PRAGMA integrity_check") == ok ]] || fail "$db: integrity_check"
+  if [[ -z $(sqlite3 "$db" "SELECT name FROM sqlite_master WHERE name = 'runs'") ]]; then
+    fail "$db: no runs table; files: $(ls -l "$db"* | tr '\n' ' '); journal: $(sqlite3 "$db" "PRAGMA journal_mode")"
+  fi
   local dup half
   dup=$(sqlite3 "$db" "SELECT COUNT(*) - COUNT(DISTINCT run_id) FROM runs")
   half=$(sqlite3 "$db" "SELECT COUNT(*) FROM runs r LEFT JOIN outcomes o USING (run_id) WHERE r.status = 'ok' AND o.run_id IS NULL")
@@ -27,6 +30,7 @@ check_db() {
 # The reference: the same sweep, never interrupted.
 "$bin" sweep "$sweep" --jobs 2 --db "$work/ref.sqlite"
 check_db "$work/ref.sqlite"
+[[ ! -s $work/ref.sqlite-wal ]] || fail "a finished sweep left its runs in the write-ahead log, not the file"
 [[ $(sqlite3 "$work/ref.sqlite" "SELECT COUNT(*) FROM runs WHERE status = 'ok'") == "$runs" ]] || fail "reference sweep incomplete"
 
 # Killed and resumed: SIGKILL to the sweep and its workers (its own process group) after a seeded
