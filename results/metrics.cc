@@ -12,15 +12,11 @@ namespace {
 
 bool is_actor(Role r) { return r != Role::kBackground; }
 
-MovingBox moving(const VehicleState& v) {
-  return {v.box(), v.speed_mps * Eigen::Vector2d(std::cos(v.pose.heading_rad), std::sin(v.pose.heading_rad))};
-}
-
 // Whether `other` stands within ahead_m in front of `v` (v's box stretched forward touches it).
 bool blocks(const VehicleState& v, const VehicleState& other, double ahead_m) {
   OrientedBox2 reach = v.box();
   reach.length_m += ahead_m;
-  reach.center += 0.5 * ahead_m * Eigen::Vector2d(std::cos(v.pose.heading_rad), std::sin(v.pose.heading_rad));
+  reach.center += 0.5 * ahead_m * v.pose.forward();
   return boxes_intersect(reach, other.box());
 }
 
@@ -51,7 +47,7 @@ void Metrics::update_ssm(const WorldSnapshot& world, double t_s) {
   for (const auto& e : world.vehicles) {
     if (e.role != Role::kEgo) continue;
     for (const auto& c : world.vehicles)
-      if (c.role == Role::kCollider) ssm_.observe(t_s, moving(e), c.id.value, moving(c));
+      if (c.role == Role::kCollider) ssm_.observe(t_s, moving_box(e), c.id.value, moving_box(c));
   }
 }
 
@@ -155,14 +151,7 @@ RunResult Metrics::result(bool ego_cleared) const {
   r.pet_s = s.pet_s;
   r.max_drac_mps2 = s.max_drac_mps2;
   r.closest_in_conflict_m = s.closest_in_conflict_m;
-  ClassifyInput in;
-  in.crashed = crashed();
-  in.deadlocked = deadlocked();
-  in.ego_cleared = ego_cleared;
-  in.min_ttc_s = s.min_ttc_s;
-  in.pet_s = s.pet_s;
-  in.closest_in_conflict_m = s.closest_in_conflict_m;
-  r.outcome = classify(in, params_.classify);
+  r.outcome = classify({crashed(), deadlocked(), ego_cleared, s}, params_.classify);
   return r;
 }
 

@@ -36,7 +36,8 @@ Expected<AwarenessSource> parse_awareness_source(std::string_view name) {
 Outcome classify(const ClassifyInput& in, const ClassifyParams& params) {
   if (in.crashed) return Outcome::kCrash;
   if (in.deadlocked && !in.ego_cleared) return Outcome::kDeadlock;
-  if (in.min_ttc_s <= params.ttc_s || in.pet_s <= params.pet_s || in.closest_in_conflict_m < params.near_miss_m)
+  const SsmSummary& s = in.ssm;
+  if (s.min_ttc_s <= params.ttc_s || s.pet_s <= params.pet_s || s.closest_in_conflict_m < params.near_miss_m)
     return Outcome::kNearMiss;
   return in.ego_cleared ? Outcome::kSafe : Outcome::kIncomplete;
 }

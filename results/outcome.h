@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "results/ssm.h"
 #include "sim/core/status.h"
 
 namespace autocast::results {
@@ -89,9 +90,7 @@ struct ClassifyInput {
   bool crashed = false;
   bool deadlocked = false;   // stopped and blocking for the deadlock time (see Metrics)
   bool ego_cleared = false;  // the ego got past the conflict area to its goal distance
-  double min_ttc_s = std::numeric_limits<double>::infinity();
-  double pet_s = std::numeric_limits<double>::infinity();
-  double closest_in_conflict_m = std::numeric_limits<double>::infinity();
+  SsmSummary ssm;             // TTC, PET and the in-conflict distance decide a near miss
 };
 Outcome classify(const ClassifyInput& in, const ClassifyParams& params = {});
 

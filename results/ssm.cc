@@ -74,7 +74,6 @@ void SsmSummary::merge(const SsmSummary& o) {
   min_ttc_s = std::min(min_ttc_s, o.min_ttc_s);
   max_drac_mps2 = std::max(max_drac_mps2, o.max_drac_mps2);
   pet_s = std::min(pet_s, o.pet_s);
-  closest_distance_m = std::min(closest_distance_m, o.closest_distance_m);
   closest_in_conflict_m = std::min(closest_in_conflict_m, o.closest_in_conflict_m);
   conflict_area = conflict_area || o.conflict_area;
 }
@@ -86,6 +85,8 @@ void SsmTracker::mark(Raster& raster, const OrientedBox2& box, double t_s) {
   });
 }
 
+MovingBox moving_box(const VehicleState& v) { return {v.box(), v.speed_mps * v.pose.forward()}; }
+
 void SsmTracker::observe(double t_s, const MovingBox& ego, int other, const MovingBox& other_box) {
   if (t_s > ego_last_t_) {
     mark(ego_cells_, ego.box, t_s);
@@ -94,7 +95,6 @@ void SsmTracker::observe(double t_s, const MovingBox& ego, int other, const Movi
   Pair& p = pairs_[other];
   mark(p.other_cells, other_box.box, t_s);
   p.samples.push_back({t_s, ego.box, other_box.box});
-  p.closest_m = std::min(p.closest_m, box_distance(ego.box, other_box.box));
   const double ttc = time_to_collision(ego, other_box);
   if (ttc < p.min_ttc_s) p.min_ttc_s = ttc;
   if (std::isfinite(ttc) && ttc > 0) {
@@ -110,7 +110,6 @@ SsmSummary SsmTracker::pair_summary(int other) const {
   const Pair& p = it->second;
   s.min_ttc_s = p.min_ttc_s;
   s.max_drac_mps2 = p.max_drac_mps2;
-  s.closest_distance_m = p.closest_m;
   // Conflict area: cells both swept. PET per cell = gap between the occupancies (0 if they overlap).
   std::unordered_set<std::uint64_t> conflict;
   for (const auto& [k, oc] : p.other_cells) {

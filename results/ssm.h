@@ -8,7 +8,8 @@
 //   PET   post-encroachment time over the conflict area, the cells of the plane both boxes swept
 //         during the run (a 0.25 m raster): per cell, the time between the first vehicle leaving it
 //         and the second entering it; the minimum over the cells. +inf without a conflict area.
-//   the raw closest box distance, and the closest distance while both boxes cover the conflict area.
+//   the closest distance while both boxes cover the conflict area (the raw closest distance is
+//         Metrics' own).
 //         Not "either": a car passing in its own lane beside an ego that waits in its own lane, where
 //         the ego later pulls out, is in the conflict area while the ego is not; that is no near miss.
 // Pure geometry over what the run loop observed; nothing here touches SUMO.
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "sim/core/geometry.h"
+#include "sim/core/world.h"
 
 namespace autocast::results {
 
@@ -32,6 +34,8 @@ struct MovingBox {
   OrientedBox2 box;
   Eigen::Vector2d velocity{0, 0};  // m/s in the map frame
 };
+// A vehicle's box moving along its heading at its speed.
+MovingBox moving_box(const VehicleState& v);
 
 // Time until the boxes first touch at constant velocities: 0 when they touch now, +inf when not
 // within horizon_s.
@@ -43,7 +47,6 @@ struct SsmSummary {
   double min_ttc_s = kInf;
   double max_drac_mps2 = 0.0;
   double pet_s = kInf;
-  double closest_distance_m = kInf;
   double closest_in_conflict_m = kInf;
   bool conflict_area = false;  // the swept paths overlapped
   void merge(const SsmSummary& o);
@@ -72,7 +75,6 @@ class SsmTracker {
   struct Pair {
     double min_ttc_s = SsmSummary::kInf;
     double max_drac_mps2 = 0.0;
-    double closest_m = SsmSummary::kInf;
     Raster other_cells;
     std::vector<Sample> samples;
   };

@@ -19,7 +19,11 @@ struct ClassifyCase {
 
 ClassifyInput input(bool crashed, bool deadlocked, bool cleared, double ttc = kInf, double pet = kInf,
                     double in_conflict = kInf) {
-  return {crashed, deadlocked, cleared, ttc, pet, in_conflict};
+  SsmSummary s;
+  s.min_ttc_s = ttc;
+  s.pet_s = pet;
+  s.closest_in_conflict_m = in_conflict;
+  return {crashed, deadlocked, cleared, s};
 }
 
 TEST(Classify, Table) {

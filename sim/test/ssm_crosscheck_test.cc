@@ -112,10 +112,7 @@ Pair run_both(double delay_s) {
         if (v.name == "ego") e = &v;
         if (v.name == "collider") c = &v;
       }
-      const auto moving = [](const VehicleState& v) {
-        return results::MovingBox{v.box(), v.speed_mps * Eigen::Vector2d(std::cos(v.pose.heading_rad), std::sin(v.pose.heading_rad))};
-      };
-      if (e && c) tracker.observe((*traffic)->now().seconds(), moving(*e), c->id.value, moving(*c));
+      if (e && c) tracker.observe((*traffic)->now().seconds(), results::moving_box(*e), c->id.value, results::moving_box(*c));
       if (k > 100 && !e && !c) break;  // both arrived
     }
     p.ours = tracker.summary();
