@@ -368,6 +368,12 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
     // WAL + NORMAL survives a killed process (only power loss may drop the last commit).
     AC_TRY(exec(path, raw, "PRAGMA synchronous = NORMAL", "cannot set synchronous"));
     AC_TRY(migrate(path, raw));
+    // Put the schema into the database file itself at once: a connection that finds a database file
+    // of zero pages next to a -wal file deletes the log (SQLite's pager), which would lose every run
+    // of a sweep whose log was never checkpointed. PASSIVE: never waits for other connections.
+    // BUSY: another connection is checkpointing right now, which does the same.
+    const int ck = sqlite3_wal_checkpoint_v2(raw, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+    if (ck != SQLITE_OK && ck != SQLITE_BUSY) return sql_error(path, raw, "cannot checkpoint the write-ahead log");
   } else {
     AC_ASSIGN_OR_RETURN(const int v, read_version(path, raw));
     if (v < kOldestReadOnlyVersion || v > latest_schema_version())

@@ -17,8 +17,11 @@ fail() { echo "crash_safety: FAIL: $*" >&2; exit 1; }
 check_db() {
   local db=$1
   [[ $(sqlite3 "$db" "PRAGMA integrity_check") == ok ]] || fail "$db: integrity_check"
+  # Killed before the store's creation committed: a valid database without tables, which the resume
+  # creates; nothing was stored, nothing is lost. Tables without `runs` would be a half-made store.
+  [[ $(sqlite3 "$db" "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table'") == 0 ]] && return 0
   if [[ -z $(sqlite3 "$db" "SELECT name FROM sqlite_master WHERE name = 'runs'") ]]; then
-    fail "$db: no runs table; files: $(ls -l "$db"* | tr '\n' ' '); journal: $(sqlite3 "$db" "PRAGMA journal_mode")"
+    fail "$db: tables but no runs table; files: $(ls -l "$db"* | tr '\n' ' ')"
   fi
   local dup half
   dup=$(sqlite3 "$db" "SELECT COUNT(*) - COUNT(DISTINCT run_id) FROM runs")
