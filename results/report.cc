@@ -137,6 +137,41 @@ void count_outcome(OutcomeCounts& c, Outcome o) {
   }
 }
 
+void build_rate_mac(const StoreContents& contents, const std::vector<std::map<std::string, ParamValue>>& params,
+                    const std::map<std::string, std::set<std::string>>& radio_values, Report& rep) {
+  const auto rates = radio_values.find("radio.rate_mbps");
+  if (rates == radio_values.end() || rates->second.size() < 2) return;
+  using RKey = std::tuple<std::string, int, std::string, std::string, double>;  // scenario, mode rank, mode, mac, rate
+  std::map<RKey, RateMacPoint> groups;
+  for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+    const auto rate = params[i].find("radio.rate_mbps");
+    const auto mac = params[i].find("radio.mac");
+    if (rate == params[i].end() || !rate->second.number || mac == params[i].end()) continue;
+    const auto& row = contents.outcomes[i];
+    RateMacPoint& p = groups[{row.run.scenario, mode_rank(row.run.mode), row.run.mode, mac->second.text, *rate->second.number}];
+    p.scenario = row.run.scenario;
+    p.mode = row.run.mode;
+    p.mac = mac->second.text;
+    p.rate_mbps = *rate->second.number;
+    ++p.runs;
+    if (row.result.outcome == Outcome::kCrash) ++p.crashes;
+    if (row.result.outcome == Outcome::kNearMiss) ++p.near_misses;
+  }
+  for (const auto& [k, p] : groups) rep.rate_mac.push_back(p);
+  // Walk each scenario x mode x mac from its highest rate down while no run crashed.
+  for (std::size_t end = rep.rate_mac.size(); end > 0;) {
+    std::size_t begin = end - 1;
+    const auto same = [&](const RateMacPoint& a, const RateMacPoint& b) {
+      return a.scenario == b.scenario && a.mode == b.mode && a.mac == b.mac;
+    };
+    while (begin > 0 && same(rep.rate_mac[begin - 1], rep.rate_mac[end - 1])) --begin;
+    ZeroCrashRate z{rep.rate_mac[begin].scenario, rep.rate_mac[begin].mode, rep.rate_mac[begin].mac, std::nullopt};
+    for (std::size_t k = end; k > begin && rep.rate_mac[k - 1].crashes == 0; --k) z.rate_mbps = rep.rate_mac[k - 1].rate_mbps;
+    rep.zero_crash.insert(rep.zero_crash.begin(), z);
+    end = begin;
+  }
+}
+
 void build_attack_rows(const StoreContents& contents, const std::vector<std::map<std::string, ParamValue>>& params,
                        Report& rep) {
   using AKey = std::tuple<std::string, bool, int, std::string>;  // kind, defence, "all" last, scenario
@@ -292,6 +327,7 @@ Expected<Report> build_report(const StoreContents& contents) {
     }
   }
   build_attack_rows(contents, params, rep);
+  build_rate_mac(contents, params, radio_values, rep);
   return rep;
 }
 
@@ -347,6 +383,19 @@ std::string format_report_text(const Report& rep) {
          << pad(p.delivered_scheduled_mean ? fmt(*p.delivered_scheduled_mean, 3) : "-", 13, false)
          << pad(p.object_loss_mean ? fmt(*p.object_loss_mean, 3) : "-", 13, false) << "\n";
     }
+  }
+  if (!rep.rate_mac.empty()) {
+    os << "\nCrash rate by data-plane rate and MAC (radio.rate_mbps x radio.mac)\n";
+    os << pad("scenario", 22) << pad("mode", 10) << pad("mac", 6) << pad("rate_mbps", 11, false) << pad("runs", 6, false)
+       << pad("crash", 9, false) << pad("near_miss", 11, false) << "\n";
+    for (const auto& p : rep.rate_mac)
+      os << pad(p.scenario, 22) << pad(p.mode, 10) << pad(p.mac, 6) << pad(fmt(p.rate_mbps, 1), 11, false)
+         << pad(std::to_string(p.runs), 6, false) << pad(pct(p.crash_rate()), 9, false)
+         << pad(pct(p.near_miss_rate()), 11, false) << "\n";
+    os << "Lowest rate with no crash there and at every higher rate studied:\n";
+    for (const auto& z : rep.zero_crash)
+      os << "  " << pad(z.scenario, 22) << pad(z.mode, 10) << pad(z.mac, 6)
+         << (z.rate_mbps ? fmt(*z.rate_mbps, 1) + " Mbps" : std::string("none (crashes at the highest rate studied)")) << "\n";
   }
   if (!rep.attacks.empty()) {
     os << "\nAttacks and the plausibility defence (detection: forged objects rejected; false rejection: honest ones)\n";
@@ -414,6 +463,13 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
        << ',' << fmt(p.reward_ratio_mean, 6) << ',' << fmt(p.delivered_scheduled_mean, 6) << ','
        << fmt(p.object_loss_mean, 6) << '\n';
   AC_TRY(write("channel.csv", ch.str()));
+
+  std::ostringstream rm;
+  rm << "scenario,mode,mac,rate_mbps,runs,crash_rate,near_miss_rate\n";
+  for (const auto& p : rep.rate_mac)
+    rm << csv_field(p.scenario) << ',' << csv_field(p.mode) << ',' << csv_field(p.mac) << ',' << fmt(p.rate_mbps, 6)
+       << ',' << p.runs << ',' << fmt(p.crash_rate(), 6) << ',' << fmt(p.near_miss_rate(), 6) << '\n';
+  AC_TRY(write("rate_mac.csv", rm.str()));
 
   // One row per run with every parameter as a param.<key> column: what the box plots and pandas read.
   std::vector<std::map<std::string, ParamValue>> params;

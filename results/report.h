@@ -81,6 +81,32 @@ struct ChannelPoint {
   bool operator==(const ChannelPoint&) const = default;
 };
 
+// The channel-outcome study: crash and near-miss rate per data-plane rate x MAC (radio.rate_mbps x
+// radio.mac), when the rate varies. Answers "from which rate on does AutoCast stop crashing".
+struct RateMacPoint {
+  std::string scenario;
+  std::string mode;
+  std::string mac;
+  double rate_mbps = 0.0;
+  int runs = 0;
+  int crashes = 0;
+  int near_misses = 0;
+  double crash_rate() const { return runs ? static_cast<double>(crashes) / runs : 0.0; }
+  double near_miss_rate() const { return runs ? static_cast<double>(near_misses) / runs : 0.0; }
+  bool operator==(const RateMacPoint&) const = default;
+};
+
+// Per scenario x mode x MAC: the lowest studied rate at which, and at every higher studied rate, no
+// run crashed. Monotone on purpose: a crash-free low rate between crashing higher ones is noise of a
+// small grid, not a threshold. nullopt: the highest rate studied still crashes.
+struct ZeroCrashRate {
+  std::string scenario;
+  std::string mode;
+  std::string mac;
+  std::optional<double> rate_mbps;
+  bool operator==(const ZeroCrashRate&) const = default;
+};
+
 // Attack studies (attack.*, defense.*): outcomes per attack kind x defence x scenario ("all" for the
 // scenarios together), with the defence's decisions summed over the group's runs.
 struct AttackRow {
@@ -103,6 +129,8 @@ struct Report {
   std::vector<std::string> radio_params; // radio.* keys taking more than one value
   std::vector<ChannelPoint> channel;     // sorted by param, value (numeric order when numeric), scenario, mode
   std::vector<AttackRow> attacks;        // when any run has an attack or the defence; by kind, defence, scenario
+  std::vector<RateMacPoint> rate_mac;    // when radio.rate_mbps varies; by scenario, mode, mac, rate
+  std::vector<ZeroCrashRate> zero_crash; // one per scenario x mode x mac of rate_mac
   bool operator==(const Report&) const = default;
 };
 
@@ -129,7 +157,7 @@ struct ReportOptions {
 };
 
 struct ReportFiles {
-  std::vector<std::string> csvs;   // outcomes.csv, by_speed.csv, channel.csv, runs.csv
+  std::vector<std::string> csvs;   // outcomes.csv, by_speed.csv, channel.csv, rate_mac.csv, runs.csv
   std::vector<std::string> pngs;   // what the plot script wrote
   std::string plot_note;           // why plots were skipped ("" when drawn)
 };

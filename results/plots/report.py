@@ -168,6 +168,40 @@ def plot_channel(rows, out):
     return paths
 
 
+def plot_rate_mac(rows, out):
+    """The channel-outcome study: crash (solid) and near-miss (dashed) rate against the data-plane rate, one
+    line per MAC, a panel per scenario; Single, where present, as the grey reference it must beat."""
+    if not rows:
+        return None
+    scenarios = sorted({r["scenario"] for r in rows})
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(5.2 * len(scenarios), 3.8), squeeze=False)
+    for ax, sc in zip(axes[0], scenarios):
+        mine = [r for r in rows if r["scenario"] == sc]
+        series = sorted({(r["mode"], r["mac"]) for r in mine}, key=lambda g: (mode_key(g[0]), g[1]))
+        for k, (mode, mac) in enumerate(series):
+            g = sorted((r for r in mine if r["mode"] == mode and r["mac"] == mac), key=lambda r: float(r["rate_mbps"]))
+            x = [float(r["rate_mbps"]) for r in g]
+            colour = "0.6" if mode == "single" else "C%d" % k
+            ax.plot(x, [100 * float(r["crash_rate"]) for r in g], "-o", color=colour, label="%s %s crash" % (mode, mac))
+            ax.plot(x, [100 * float(r["near_miss_rate"]) for r in g], "--s", color=colour, markersize=3,
+                    label="%s %s near miss" % (mode, mac))
+        ax.set_xscale("log")
+        rates = sorted({float(r["rate_mbps"]) for r in mine})
+        ax.set_xticks(rates)
+        ax.set_xticklabels(["%g" % r for r in rates])
+        ax.minorticks_off()
+        ax.set_xlabel("radio.rate_mbps (log)")
+        ax.set_ylabel("runs (%)")
+        ax.set_ylim(-2, 102)
+        ax.set_title(sc, fontsize=9)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    path = os.path.join(out, "rate_mac.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--csv-dir", required=True)
@@ -180,6 +214,9 @@ def main():
         plot_by_speed(read_csv(os.path.join(args.csv_dir, "runs.csv")), args.out),
     ]
     written += plot_channel(read_csv(os.path.join(args.csv_dir, "channel.csv")), args.out)
+    rate_mac = os.path.join(args.csv_dir, "rate_mac.csv")
+    if os.path.exists(rate_mac):
+        written.append(plot_rate_mac(read_csv(rate_mac), args.out))
     written = [p for p in written if p]
     if args.list:
         with open(args.list, "w") as f:

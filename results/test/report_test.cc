@@ -45,6 +45,13 @@ StoreContents chapter_like() {
   return c;
 }
 
+std::string read(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
 TEST(Report, OutcomeFractionsPerScenarioAndMode) {
   auto rep = build_report(chapter_like());
   ASSERT_TRUE(rep.ok()) << rep.error().message;
@@ -114,6 +121,52 @@ TEST(Report, ChannelStudyAgainstEachVaryingRadioParameter) {
   EXPECT_NE(format_report_text(*rep).find("Channel study: radio.bandwidth_mbps"), std::string::npos);
 }
 
+TEST(Report, CrashRateByRateAndMacWithTheLowestCrashFreeRate) {
+  StoreContents c;
+  const auto run = [&](const char* id, const char* mac, double rate, Outcome o) {
+    const std::string params = std::string(R"({"radio.mac": ")") + mac + R"(", "radio.rate_mbps": )" + std::to_string(rate) + "}";
+    add(c, id, "red_light", "autocast", params, o, 3);
+  };
+  // tdma: crash-free from 2 Mbps up; csma: a crash-free 1 Mbps below a crashing 5 Mbps does not count.
+  run("t1a", "tdma", 1, Outcome::kCrash);
+  run("t1b", "tdma", 1, Outcome::kNearMiss);
+  run("t2", "tdma", 2, Outcome::kSafe);
+  run("t5", "tdma", 5, Outcome::kNearMiss);
+  run("c1", "csma", 1, Outcome::kSafe);
+  run("c5", "csma", 5, Outcome::kCrash);
+  auto rep = build_report(c);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  ASSERT_EQ(rep->rate_mac.size(), 5u);
+  EXPECT_EQ(rep->rate_mac[0].mac, "csma");  // by scenario, mode, mac, rate
+  const RateMacPoint& t1 = rep->rate_mac[2];
+  EXPECT_EQ(t1.mac, "tdma");
+  EXPECT_DOUBLE_EQ(t1.rate_mbps, 1.0);
+  EXPECT_EQ(t1.runs, 2);
+  EXPECT_NEAR(t1.crash_rate(), 0.5, kTol);
+  EXPECT_NEAR(t1.near_miss_rate(), 0.5, kTol);
+  ASSERT_EQ(rep->zero_crash.size(), 2u);
+  EXPECT_EQ(rep->zero_crash[0].mac, "csma");
+  EXPECT_FALSE(rep->zero_crash[0].rate_mbps.has_value());
+  EXPECT_EQ(rep->zero_crash[1].mac, "tdma");
+  ASSERT_TRUE(rep->zero_crash[1].rate_mbps.has_value());
+  EXPECT_DOUBLE_EQ(*rep->zero_crash[1].rate_mbps, 2.0);
+  const std::string text = format_report_text(*rep);
+  EXPECT_NE(text.find("Crash rate by data-plane rate and MAC"), std::string::npos);
+  EXPECT_NE(text.find("2.0 Mbps"), std::string::npos);
+  EXPECT_TRUE(build_report(chapter_like())->rate_mac.empty()) << "no rate axis, no table";
+
+  if (!find_python("matplotlib").ok()) return;
+  const std::string dir = std::filesystem::path(temp_path("x")).parent_path() / "report_rate_mac";
+  std::filesystem::remove_all(dir);
+  auto drawn = write_report_files(*rep, c, dir);
+  ASSERT_TRUE(drawn.ok()) << drawn.error().message;
+  const std::string png = dir + "/rate_mac.png";
+  EXPECT_NE(std::find(drawn->pngs.begin(), drawn->pngs.end(), png), drawn->pngs.end());
+  ASSERT_TRUE(std::filesystem::exists(png));
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+  EXPECT_NE(read(dir + "/rate_mac.csv").find("red_light,autocast,tdma,1.000000,2,0.500000,0.500000\n"), std::string::npos);
+}
+
 TEST(Report, AttackRowsWithDetectionAndFalseRejection) {
   StoreContents c;
   EXPECT_TRUE(build_report(chapter_like())->attacks.empty()) << "no attack, no defence: no table";
@@ -180,12 +233,6 @@ TEST(Report, CanonicalParamsIgnoreOrderNestingAndDroppedKeys) {
   EXPECT_FALSE(canonical_params("3").ok());
 }
 
-std::string read(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 TEST(Report, WritesCsvsAndPlots) {
   const std::string dir = std::filesystem::path(temp_path("x")).parent_path() / "report";
@@ -197,7 +244,7 @@ TEST(Report, WritesCsvsAndPlots) {
   opt.plots = false;
   auto files = write_report_files(*rep, c, dir, opt);
   ASSERT_TRUE(files.ok()) << files.error().message;
-  EXPECT_EQ(files->csvs.size(), 4u);
+  EXPECT_EQ(files->csvs.size(), 5u);
   const std::string outcomes = read(dir + "/outcomes.csv");
   EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000,3f73eb4a1b2c,0,0.000000\n"),
             std::string::npos) << outcomes;
