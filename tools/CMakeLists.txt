@@ -10,6 +10,8 @@ add_executable(autocast
   cmd_bench_scheduler.cc
   cmd_results.cc
   cmd_sweep.cc
+  cmd_slurm.cc
+  sweep_plan.cc
   cmd_render.cc)
 target_link_libraries(autocast PRIVATE
   autocast_render autocast_studies

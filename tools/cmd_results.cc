@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "scenarios/params.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
+#include "tools/sweep_plan.h"
 
 namespace autocast::tools {
 namespace {
@@ -121,7 +123,20 @@ void cmd_regress(const std::string& baseline, const std::string& candidate, resu
   if (rep.any_worse() || (strict_fingerprints && !rep.fingerprint_changed.empty())) throw CLI::RuntimeError(1);
 }
 
-void cmd_merge(const std::string& out, const std::vector<std::string>& inputs) {
+// With a sweep file, every input must hold only runs of that sweep's expansion: a shard database of
+// another sweep is refused before the output is touched.
+void cmd_merge(const std::string& out, const std::vector<std::string>& inputs, const std::string& sweep,
+               const std::vector<std::string>& sets) {
+  if (!sweep.empty()) {
+    const auto plan = take(plan_sweep(sweep, sets));
+    const std::set<std::string> ids(plan.ids.begin(), plan.ids.end());
+    for (const auto& in : inputs) {
+      auto store = results::Store::open(in, results::Store::Mode::kReadOnly);
+      if (!store) fail("merge", store.error());
+      if (auto st = check_runs_belong(*store, in, ids, sweep + (sets.empty() ? "" : " (with its --set values)")); !st)
+        fail("merge", st.error());
+    }
+  }
   const auto stats = take(results::Store::merge_into(out, inputs));
   std::cout << "merged " << stats.inputs << " databases (" << stats.runs_read << " runs read) into " << out << ": "
             << stats.runs_written << " runs\n";
@@ -132,7 +147,8 @@ void cmd_merge(const std::string& out, const std::vector<std::string>& inputs) {
 void add_results_commands(CLI::App& app) {
   struct Options {
     std::string db, out_dir, baseline, candidate, merge_out;
-    std::vector<std::string> merge_in;
+    std::vector<std::string> merge_in, merge_sets;
+    std::string merge_sweep;
     bool json = false;
     bool strict_fingerprints = false;
     bool all_rows = false;
@@ -177,7 +193,10 @@ void add_results_commands(CLI::App& app) {
   auto* merge = app.add_subcommand("merge", "Combine shard databases into one, without duplicate runs");
   merge->add_option("out", o->merge_out, "output database (created if missing)")->required();
   merge->add_option("inputs", o->merge_in, "input databases")->required();
-  merge->callback([o] { cmd_merge(o->merge_out, o->merge_in); });
+  merge->add_option("--sweep", o->merge_sweep,
+                    "refuse an input holding a run this sweep file does not expand to (a shard of another sweep)");
+  merge->add_option("--set", o->merge_sets, "--sweep: the --set lines the sweep ran with")->needs("--sweep");
+  merge->callback([o] { cmd_merge(o->merge_out, o->merge_in, o->merge_sweep, o->merge_sets); });
 }
 
 }  // namespace autocast::tools

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <optional>
 
@@ -24,6 +25,8 @@
 #include "sim/run.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
+#include "tools/slurm.h"
+#include "tools/sweep_plan.h"
 
 namespace autocast::tools {
 namespace {
@@ -39,27 +42,10 @@ struct SweepArgs {
   std::string shard;
   bool quiet = false;
   bool allow_mixed_builds = false;
+  bool dry_run = false;
+  bool slurm = false;
+  SlurmOptions slurm_opts;  // --tasks, --partition, --time (the rest is copied from above)
 };
-
-// A resumed sweep must not mix results of different code: Error naming the database, the other
-// builds it holds (with their run counts) and this build. Runs stored before builds were recorded
-// count as build "unknown".
-Status check_builds(const results::Store& store, const std::string& db) {
-  AC_ASSIGN_OR_RETURN(const auto stored, store.list_runs());
-  auto shown = [](const std::string& b) { return b.empty() ? std::string("unknown") : b; };
-  const std::string mine = shown(build_source());
-  std::map<std::string, std::size_t> other;  // build -> runs
-  for (const auto& r : stored)
-    if (shown(r.build) != mine) ++other[shown(r.build)];
-  if (other.empty()) return ok_status();
-  std::string found;
-  for (const auto& [build, n] : other) {
-    if (!found.empty()) found += ", ";
-    found += std::to_string(n) + (n == 1 ? " run" : " runs") + " from build " + build;
-  }
-  return Error{db + " holds " + found + " (this is " + mine +
-               "): results of different code would mix; re-run into a new database, or pass --allow-mixed-builds"};
-}
 
 // Runs one configuration and stores it; a run that fails is stored as failed with its error.
 // Returns 0 for ok, 1 for a failed run, 2 if even the store write failed.
@@ -141,10 +127,13 @@ void sweep_command(const SweepArgs& a) {
   }
   if (a.jobs < 1 || a.jobs > 256) fail(Error{"--jobs = " + std::to_string(a.jobs) + ": expected 1..256"});
 
-  // Resume: skip runs already stored as ok.
+  // Resume: skip runs already stored as ok. A dry run only reads a database that exists.
   std::vector<std::size_t> todo;
-  {
-    auto store = results::Store::open(a.db);
+  std::error_code ec;
+  if (a.dry_run && !std::filesystem::exists(a.db, ec)) {
+    for (std::size_t k = 0; k < runs.size(); ++k) todo.push_back(k);
+  } else {
+    auto store = results::Store::open(a.db, a.dry_run ? results::Store::Mode::kReadOnly : results::Store::Mode::kCreate);
     if (!store) fail(store.error());
     if (!a.allow_mixed_builds)
       if (auto st = check_builds(*store, a.db); !st) fail("sweep", st.error());
@@ -163,6 +152,7 @@ void sweep_command(const SweepArgs& a) {
   const std::size_t skipped = runs.size() - todo.size();
   std::fprintf(stderr, "sweep %s: %zu runs, %zu already stored, %zu to run with %d worker%s -> %s\n", spec->name.c_str(),
                runs.size(), skipped, todo.size(), a.jobs, a.jobs == 1 ? "" : "s", a.db.c_str());
+  if (a.dry_run) return;
 
   struct sigaction sa {};
   sa.sa_handler = on_sigint;
@@ -281,7 +271,26 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--shard", args.shard, "run only share I of N (0-based I/N), e.g. a Slurm array task");
   cmd->add_flag("--allow-mixed-builds", args.allow_mixed_builds,
                 "resume into a database holding runs of another build (git commit) of autocast");
-  cmd->callback([] { sweep_command(args); });
+  cmd->add_flag("--dry-run", args.dry_run, "print the run count (with --slurm also the job scripts); run nothing");
+  auto* slurm = cmd->add_flag("--slurm", args.slurm,
+                              "submit as a Slurm job array (a shard per task, --jobs cores each) and a merge job "
+                              "into --db; re-run to resubmit only the shards that miss runs");
+  slurm->excludes(cmd->get_option("--shard"));
+  cmd->add_option("--tasks", args.slurm_opts.tasks, "--slurm: array tasks (shards); default min(runs, 100)")
+      ->needs(slurm);
+  cmd->add_option("--partition", args.slurm_opts.partition, "--slurm: sbatch partition")->needs(slurm);
+  cmd->add_option("--time", args.slurm_opts.time, "--slurm: time limit per task (sbatch --time)")->needs(slurm);
+  cmd->callback([] {
+    if (!args.slurm) return sweep_command(args);
+    SlurmOptions o = args.slurm_opts;
+    o.file = args.file;
+    o.sets = args.sets;
+    o.db = args.db;
+    o.jobs = args.jobs;
+    o.dry_run = args.dry_run;
+    o.allow_mixed_builds = args.allow_mixed_builds;
+    slurm_sweep(o);
+  });
 }
 
 }  // namespace autocast::tools

@@ -12,7 +12,8 @@ void add_lidar_command(CLI::App& app);       // lidar                         (i
 void add_channel_commands(CLI::App& app);    // channel pathloss, channel-study (issue 4)
 void add_bench_scheduler_command(CLI::App& app);  // bench-scheduler          (issue 5)
 void add_results_commands(CLI::App& app);    // runs, report, regress, merge  (issues 2, 7)
-void add_sweep_command(CLI::App& app);       // sweep                         (issue 7)
+void add_sweep_command(CLI::App& app);       // sweep, sweep --slurm          (issues 7, 16)
+void add_sweep_status_command(CLI::App& app);  // sweep-status                (issue 16)
 void add_render_command(CLI::App& app);      // render                        (issue 7)
 
 }  // namespace autocast::tools

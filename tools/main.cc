@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   autocast::tools::add_bench_scheduler_command(app);
   autocast::tools::add_results_commands(app);
   autocast::tools::add_sweep_command(app);
+  autocast::tools::add_sweep_status_command(app);
   autocast::tools::add_render_command(app);
   try {
     app.parse(argc, argv);

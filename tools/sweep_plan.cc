@@ -1,0 +1,75 @@
+#include "tools/sweep_plan.h"
+
+#include <map>
+
+#include "scenarios/scenario.h"
+#include "sim/core/build_info.h"
+#include "sim/run.h"
+
+namespace autocast::tools {
+
+Expected<SweepPlan> plan_sweep(const std::string& file, const std::vector<std::string>& sets) {
+  SweepPlan plan;
+  AC_ASSIGN_OR_RETURN(plan.spec, scenarios::load_sweep(file));
+  AC_ASSIGN_OR_RETURN(plan.runs, scenarios::expand_sweep(plan.spec, sets));
+  plan.ids.reserve(plan.runs.size());
+  for (const auto& r : plan.runs) {
+    AC_ASSIGN_OR_RETURN(const auto sc, scenarios::load_scenario(r.scenario, r.assignments));
+    plan.ids.push_back(sim::run_id(sc));
+  }
+  return plan;
+}
+
+std::vector<std::string> shard_ids(const SweepPlan& plan, int i, int n) {
+  std::vector<std::string> out;
+  for (const auto& r : scenarios::shard(plan.runs, i, n)) out.push_back(plan.ids[r.index]);
+  return out;
+}
+
+Status check_runs_belong(const results::Store& store, const std::string& db, const std::set<std::string>& ids,
+                         const std::string& expected_from) {
+  AC_ASSIGN_OR_RETURN(const auto stored, store.list_runs());
+  std::size_t foreign = 0;
+  const results::RunRecord* first = nullptr;
+  for (const auto& r : stored)
+    if (!ids.count(r.run_id)) {
+      if (!foreign++) first = &r;
+    }
+  if (!foreign) return ok_status();
+  return Error{db + " holds " + std::to_string(foreign) + " of " + std::to_string(stored.size()) +
+               " runs that are not in " + expected_from + " (e.g. run " + first->run_id + ", " +
+               first->scenario + "): it comes from another sweep file or other --set values"};
+}
+
+Expected<RunCounts> count_runs(const results::Store& store, const std::vector<std::string>& ids) {
+  AC_ASSIGN_OR_RETURN(const auto stored, store.list_runs());
+  std::map<std::string, results::RunStatus> status;
+  for (const auto& r : stored) status[r.run_id] = r.status;
+  RunCounts c;
+  for (const auto& id : ids) {
+    const auto it = status.find(id);
+    if (it == status.end()) continue;
+    if (it->second == results::RunStatus::kOk) ++c.ok;
+    else ++c.failed;
+  }
+  return c;
+}
+
+Status check_builds(const results::Store& store, const std::string& db) {
+  AC_ASSIGN_OR_RETURN(const auto stored, store.list_runs());
+  auto shown = [](const std::string& b) { return b.empty() ? std::string("unknown") : b; };
+  const std::string mine = shown(build_source());
+  std::map<std::string, std::size_t> other;  // build -> runs
+  for (const auto& r : stored)
+    if (shown(r.build) != mine) ++other[shown(r.build)];
+  if (other.empty()) return ok_status();
+  std::string found;
+  for (const auto& [build, n] : other) {
+    if (!found.empty()) found += ", ";
+    found += std::to_string(n) + (n == 1 ? " run" : " runs") + " from build " + build;
+  }
+  return Error{db + " holds " + found + " (this is " + mine +
+               "): results of different code would mix; re-run into a new database, or pass --allow-mixed-builds"};
+}
+
+}  // namespace autocast::tools
