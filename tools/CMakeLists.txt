@@ -59,3 +59,11 @@ set_tests_properties(autocast_ci_regression PROPERTIES LABELS slow ENVIRONMENT "
 add_test(NAME autocast_crash_safety
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/crash_safety.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
 set_tests_properties(autocast_crash_safety PROPERTIES LABELS slow ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+
+# Sweeps on Slurm: a single-node cluster started by the test (tools/slurm/local_cluster), a 4-task
+# array against a local sweep, a cancelled task resubmitted, and bad input (tools/tests/slurm_sweep.sh).
+# Skipped (exit 77) without root or Slurm, except under CI=true, where that fails.
+add_test(NAME autocast_slurm_sweep
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_sweep.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
+set_tests_properties(autocast_slurm_sweep PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
