@@ -1,6 +1,7 @@
 // `autocast sweep` end to end: same rows with one worker or two, resume after a kill without loss or
-// duplicates, shards that add up, bad sweep files rejected before anything is written, and no resume
-// into a database of another build without --allow-mixed-builds.
+// duplicates, shards that add up, bad sweep files rejected before anything is written, no resume
+// into a database of another build without --allow-mixed-builds, merge --sweep refusing a database
+// of another sweep, and --dry-run (with and without --slurm) writing nothing.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -155,6 +156,46 @@ TEST(Sweep, RefusesToMixBuildsUnlessAllowed) {
   EXPECT_NE(out.find("--allow-mixed-builds"), std::string::npos) << out;
   EXPECT_EQ(sh("sweep " + kTinySweep + " --allow-mixed-builds --db " + db, &out), 0) << out;
   EXPECT_NE(out.find("1 already stored, 0 to run"), std::string::npos) << out;
+}
+
+}  // namespace
+
+namespace {
+
+// merge --sweep FILE takes shard databases of FILE and refuses one of another sweep file with one
+// line and exit 2, before it creates the output.
+TEST(Sweep, MergeWithSweepRefusesADatabaseOfAnotherSweep) {
+  const std::string tiny = fresh("tiny_for_merge.sqlite"), out = fresh("merge_refused.sqlite"),
+                    ok = fresh("merge_accepted.sqlite");
+  std::string text;
+  ASSERT_EQ(sh("sweep " + kTinySweep + " --db " + tiny, &text), 0) << text;
+  EXPECT_EQ(sh("merge --sweep " + kSweep + " " + out + " " + tiny, &text), 2) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  EXPECT_NE(text.find(tiny + " holds 1 of 1 runs that are not in " + kSweep), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(sh("merge --sweep " + kTinySweep + " " + ok + " " + tiny, &text), 0) << text;
+  EXPECT_EQ(outcomes(ok), outcomes(tiny));
+}
+
+// --dry-run counts runs (with --slurm: shards and both job scripts) and writes nothing; sweep-status
+// without a submitted sweep is one line and exit 2.
+TEST(Sweep, DryRunWritesNothing) {
+  const std::string db = fresh("dry.sqlite");
+  const fs::path work = fs::path(db).parent_path() / "dry.slurm";
+  fs::remove_all(work);
+  std::string text;
+  ASSERT_EQ(sh("sweep " + kSweep + " --dry-run --db " + db, &text), 0) << text;
+  EXPECT_NE(text.find("12 runs, 0 already stored, 12 to run"), std::string::npos) << text;
+  ASSERT_EQ(sh("sweep " + kSweep + " --slurm --tasks 3 --jobs 2 --dry-run --db " + db, &text), 0) << text;
+  for (const char* want : {"12 runs in 3 shards, 12 runs missing", "'--array=0,1,2'", "#SBATCH --cpus-per-task=2",
+                           "--shard \"$SLURM_ARRAY_TASK_ID/3\"", "merge --sweep", "nothing written or submitted"})
+    EXPECT_NE(text.find(want), std::string::npos) << want << "\n" << text;
+  EXPECT_FALSE(fs::exists(db));
+  EXPECT_FALSE(fs::exists(work));
+  EXPECT_EQ(sh("sweep-status --db " + db, &text), 2) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  EXPECT_NE(text.find("manifest.json not found"), std::string::npos) << text;
+  EXPECT_EQ(sh("sweep " + kSweep + " --tasks 3 --db " + db, &text), 2) << text;  // --tasks needs --slurm
 }
 
 }  // namespace
