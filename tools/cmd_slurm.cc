@@ -86,7 +86,8 @@ ProcResult run_process(const std::vector<std::string>& argv, double timeout_s) {
   int open_fds = 2;
   pollfd fds[2] = {{out[0], POLLIN, 0}, {err[0], POLLIN, 0}};
   while (open_fds > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       r.timed_out = true;
       break;
@@ -239,14 +240,19 @@ std::optional<Manifest> read_manifest(const fs::path& p, const std::string& comm
   return m;
 }
 
-// Done / failed runs of one shard from its database; a database that does not exist yet, or that a
-// task killed at its very start left empty, holds none.
+// Done / failed runs of one shard from its database. A database that does not exist yet holds none,
+// and so does one that cannot be read as a store: a task that is creating it right now (its schema
+// not yet committed), or one killed while doing so; `unreadable` then says why, and the shard's own
+// sweep, which creates or refuses the file, is the judge.
 RunCounts shard_counts(const fs::path& db, const std::vector<std::string>& ids, const std::string& label,
-                       const std::string& command, bool check_builds_too) {
+                       const std::string& command, bool check_builds_too, std::string* unreadable = nullptr) {
   std::error_code ec;
   if (!fs::exists(db, ec) || fs::file_size(db, ec) == 0) return {};
   auto store = results::Store::open(db.string(), results::Store::Mode::kReadOnly);
-  if (!store) fail(command, store.error());
+  if (!store) {
+    if (unreadable) *unreadable = store.error().message;
+    return {};
+  }
   const std::set<std::string> mine(ids.begin(), ids.end());
   if (auto st = check_runs_belong(*store, db.string(), mine, label); !st) fail(command, st.error());
   if (check_builds_too)
@@ -283,14 +289,16 @@ bool all_of_chars(const std::string& s, const std::string& extra) {
 // sbatch --parsable prints "id" or "id;cluster".
 std::string parse_job_id(const std::string& out, const std::string& what) {
   std::string id = out.substr(0, out.find_first_of(";\n"));
-  if (!all_of_chars(id, "")) fail("sweep", "--slurm: sbatch gave no job id for the " + what + " (it printed '" + out + "')", 1);
+  if (!all_of_chars(id, ""))
+    fail("sweep", "--slurm: sbatch gave no job id for the " + what + " (it printed '" + out + "')", 1);
   return id;
 }
 
 }  // namespace
 
 void slurm_sweep(const SlurmOptions& o) {
-  if (o.jobs < 1 || o.jobs > 256) fail("sweep", "--jobs = " + std::to_string(o.jobs) + ": expected 1..256 (cores per task)");
+  if (o.jobs < 1 || o.jobs > 256)
+    fail("sweep", "--jobs = " + std::to_string(o.jobs) + ": expected 1..256 (cores per task)");
   if (!o.partition.empty() && !all_of_chars(o.partition, "_.,-"))
     fail("sweep", "--partition = '" + o.partition + "': expected a Slurm partition name (letters, digits, _.,-)");
   if (!o.time.empty() && !all_of_chars(o.time, ":-"))
@@ -301,7 +309,11 @@ void slurm_sweep(const SlurmOptions& o) {
   std::error_code ec;
   const fs::path out = fs::absolute(o.db).lexically_normal();
   const fs::path work = work_folder(out);
-  if (work == out) fail("sweep", "--db " + o.db + ": its work folder " + work.string() + " would be the database itself");
+  // The paths go into job scripts, one command a line.
+  for (const std::string& p : {o.file, out.string()})
+    if (p.find_first_of("\n\r") != std::string::npos) fail("sweep", "--slurm: a path with a line break: '" + p + "'");
+  if (work == out)
+    fail("sweep", "--db " + o.db + ": its work folder " + work.string() + " would be the database itself");
   const std::optional<Manifest> old = read_manifest(work / "manifest.json", "sweep");
   int tasks = o.tasks;
   if (old && tasks != -1 && tasks != static_cast<int>(old->shards.size()))
@@ -332,8 +344,8 @@ void slurm_sweep(const SlurmOptions& o) {
   int missing_total = 0;
   for (int k = 0; k < tasks; ++k) {
     const auto& ids = now.shards[static_cast<std::size_t>(k)];
-    const RunCounts c = shard_counts(shard_db(work, k), ids, "shard " + std::to_string(k) + "/" + std::to_string(tasks) + " of " + o.file,
-                                     "sweep", !o.allow_mixed_builds);
+    const std::string label = "shard " + std::to_string(k) + "/" + std::to_string(tasks) + " of " + o.file;
+    const RunCounts c = shard_counts(shard_db(work, k), ids, label, "sweep", !o.allow_mixed_builds);
     missing_runs[static_cast<std::size_t>(k)] = static_cast<int>(ids.size() - c.ok);
     missing_total += missing_runs[static_cast<std::size_t>(k)];
   }
@@ -391,23 +403,27 @@ void slurm_sweep(const SlurmOptions& o) {
   const std::string bin = fs::read_symlink("/proc/self/exe", ec).string();
   std::string sets;
   for (const auto& s : o.sets) sets += " --set " + shell_quote(s);
-  std::string header = "#SBATCH --job-name=autocast-" + (all_of_chars(plan.spec.name, "_.-") ? plan.spec.name : "sweep") + "\n";
+  const std::string job_name = all_of_chars(plan.spec.name, "_.-") ? plan.spec.name : "sweep";
+  std::string header = "#SBATCH --job-name=autocast-" + job_name + "\n";
   if (!o.partition.empty()) header += "#SBATCH --partition=" + o.partition + "\n";
   const std::string task_sh =
       "#!/bin/bash\n# One shard of " + now.file + " per array task (written by autocast sweep --slurm).\n" + header +
-      "#SBATCH --cpus-per-task=" + std::to_string(o.jobs) + "\n" + (o.time.empty() ? "" : "#SBATCH --time=" + o.time + "\n") +
+      "#SBATCH --cpus-per-task=" + std::to_string(o.jobs) + "\n" +
+      (o.time.empty() ? "" : "#SBATCH --time=" + o.time + "\n") +
       "set -eu\n"
       "# A sweep worker per allocated core.\n"
       "jobs=${SLURM_CPUS_PER_TASK:-1}\n"
       "exec " + shell_quote(bin) + " sweep " + shell_quote(now.file) + sets +
       " --shard \"$SLURM_ARRAY_TASK_ID/" + std::to_string(tasks) + "\" --db " + shell_quote(work.string()) +
-      "/shard-\"$SLURM_ARRAY_TASK_ID\".sqlite --jobs \"$jobs\"" + (o.allow_mixed_builds ? " --allow-mixed-builds" : "") + "\n";
+      "/shard-\"$SLURM_ARRAY_TASK_ID\".sqlite --jobs \"$jobs\"" +
+      (o.allow_mixed_builds ? " --allow-mixed-builds" : "") + "\n";
   std::string inputs;
   for (int k = 0; k < tasks; ++k) inputs += " " + shell_quote(shard_db(work, k).string());
   const std::string merge_sh =
       "#!/bin/bash\n# Merges the shard databases of " + now.file + " into " + now.out +
       " once every task succeeded (written by autocast sweep --slurm).\n" + header + "set -eu\n" +
-      "exec " + shell_quote(bin) + " merge --sweep " + shell_quote(now.file) + sets + " " + shell_quote(now.out) + inputs + "\n";
+      "exec " + shell_quote(bin) + " merge --sweep " + shell_quote(now.file) + sets + " " + shell_quote(now.out) +
+      inputs + "\n";
 
   std::vector<std::string> indices;
   for (int k : submit) indices.push_back(std::to_string(k));
@@ -426,7 +442,8 @@ void slurm_sweep(const SlurmOptions& o) {
 
   if (o.dry_run) {
     std::vector<std::string> shown;
-    for (int k : submit) shown.push_back(std::to_string(k) + " (" + std::to_string(missing_runs[static_cast<std::size_t>(k)]) + " runs)");
+    for (int k : submit)
+      shown.push_back(std::to_string(k) + " (" + std::to_string(missing_runs[static_cast<std::size_t>(k)]) + " runs)");
     std::printf("shards to submit: %s\n", shown.empty() ? "none" : join(shown, ", ").c_str());
     std::vector<std::string> quoted;
     if (!submit.empty()) {
@@ -486,7 +503,8 @@ void add_sweep_status_command(CLI::App& app) {
     const fs::path work = work_folder(out);
     const auto m = read_manifest(work / "manifest.json", "sweep-status");
     if (!m)
-      fail("sweep-status", (work / "manifest.json").string() + " not found: no sweep was submitted with --slurm --db " + db);
+      fail("sweep-status",
+           (work / "manifest.json").string() + " not found: no sweep was submitted with --slurm --db " + db);
     std::size_t total = 0, done = 0, failed = 0;
     for (const auto& s : m->shards) total += s.size();
     std::printf("sweep %s (%s%s): %zu runs in %zu shards -> %s\n", m->sweep.c_str(), m->file.c_str(),
@@ -495,11 +513,13 @@ void add_sweep_status_command(CLI::App& app) {
     std::printf("%5s %6s %6s %6s  %s\n", "shard", "done", "failed", "total", "database");
     for (std::size_t k = 0; k < m->shards.size(); ++k) {
       const fs::path sdb = shard_db(work, static_cast<int>(k));
-      const RunCounts c = shard_counts(sdb, m->shards[k], "shard " + std::to_string(k) + " of " + m->file, "sweep-status", false);
+      std::string unreadable;
+      const RunCounts c = shard_counts(sdb, m->shards[k], "shard " + std::to_string(k) + " of " + m->file,
+                                       "sweep-status", false, &unreadable);
       done += c.ok;
       failed += c.failed;
       std::printf("%5zu %6zu %6zu %6zu  %s%s\n", k, c.ok, c.failed, m->shards[k].size(), sdb.string().c_str(),
-                  fs::exists(sdb, ec) ? "" : " (not started)");
+                  !fs::exists(sdb, ec) ? " (not started)" : unreadable.empty() ? "" : (" (unreadable: " + unreadable + ")").c_str());
     }
     std::printf("%5s %6zu %6zu %6zu\n", "all", done, failed, total);
     std::size_t merged = 0;
