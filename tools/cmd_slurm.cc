@@ -518,8 +518,11 @@ void add_sweep_status_command(CLI::App& app) {
                                        "sweep-status", false, &unreadable);
       done += c.ok;
       failed += c.failed;
+      const std::string note = !fs::exists(sdb, ec) ? " (not started)"
+                               : unreadable.empty()  ? ""
+                                                     : " (unreadable: " + unreadable + ")";
       std::printf("%5zu %6zu %6zu %6zu  %s%s\n", k, c.ok, c.failed, m->shards[k].size(), sdb.string().c_str(),
-                  !fs::exists(sdb, ec) ? " (not started)" : unreadable.empty() ? "" : (" (unreadable: " + unreadable + ")").c_str());
+                  note.c_str());
     }
     std::printf("%5s %6zu %6zu %6zu\n", "all", done, failed, total);
     std::size_t merged = 0;

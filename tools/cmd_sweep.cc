@@ -133,7 +133,8 @@ void sweep_command(const SweepArgs& a) {
   if (a.dry_run && !std::filesystem::exists(a.db, ec)) {
     for (std::size_t k = 0; k < runs.size(); ++k) todo.push_back(k);
   } else {
-    auto store = results::Store::open(a.db, a.dry_run ? results::Store::Mode::kReadOnly : results::Store::Mode::kCreate);
+    auto store =
+        results::Store::open(a.db, a.dry_run ? results::Store::Mode::kReadOnly : results::Store::Mode::kCreate);
     if (!store) fail(store.error());
     if (!a.allow_mixed_builds)
       if (auto st = check_builds(*store, a.db); !st) fail("sweep", st.error());
