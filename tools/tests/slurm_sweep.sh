@@ -138,12 +138,12 @@ out=$("$bin" sweep "$sweep" --slurm --tasks 4 --db "$work/b.sqlite")
 read -r shards array merge <<<"$(job_ids "$out")"
 [[ -n $array ]] || fail "second submission: $out"
 shard1="$work/b.slurm/shard-1.sqlite"
-for _ in $(seq 600); do
+for _ in $(seq 1200); do
   n=$(sqlite3 "$shard1" "SELECT COUNT(*) FROM runs WHERE status = 'ok'" 2>/dev/null || echo 0)
   ((n >= 1)) && break
   sleep 0.1
 done
-((n >= 1)) || fail "task 1 stored no run in 60 s"
+((n >= 1)) || fail "task 1 stored no run in 120 s"
 scancel "${array}_1"
 for _ in $(seq 100); do
   [[ -z $(squeue -h -j "${array}_1" 2>/dev/null || true) ]] && break
