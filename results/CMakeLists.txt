@@ -2,6 +2,7 @@
 add_library(autocast_results
   awareness.cc
   channel_log.cc
+  env_awareness.cc
   fingerprint.cc
   outcome.cc
   params.cc
@@ -19,6 +20,6 @@ target_compile_definitions(autocast_results PRIVATE
   AUTOCAST_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/results/plots/report.py")
 
 autocast_test(autocast_results_tests
-  SOURCES test/awareness_test.cc test/fingerprint_test.cc test/outcome_test.cc test/metrics_test.cc test/store_test.cc test/report_test.cc test/regress_test.cc test/ssm_test.cc test/v2x_stats_test.cc
+  SOURCES test/awareness_test.cc test/env_awareness_test.cc test/fingerprint_test.cc test/outcome_test.cc test/metrics_test.cc test/store_test.cc test/report_test.cc test/regress_test.cc test/ssm_test.cc test/v2x_stats_test.cc
   LIBS autocast_results SQLite::SQLite3
   LABELS unit)

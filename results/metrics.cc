@@ -141,7 +141,7 @@ void Metrics::sample_series(const WorldSnapshot& world, double t_s) {
   if (last_sample_ && world.time - *last_sample_ < period) return;
   last_sample_ = world.time;
   for (const auto& v : world.vehicles) {
-    if (!is_actor(v.role)) continue;
+    if (!is_actor(v.role) && !params_.series_all_vehicles) continue;
     series_.push_back({t_s, v.name, v.pose.x_m, v.pose.y_m, v.pose.heading_rad, v.speed_mps});
   }
 }

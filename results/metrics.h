@@ -27,6 +27,7 @@ struct MetricsParams {
   // false: any contact between an actor and anything else is a crash. Contacts are recorded either way.
   bool crash_requires_ego = true;
   double series_period_s = 0.1;      // actor states are sampled at most this often (0 = every step)
+  bool series_all_vehicles = false;  // sample every vehicle, not only the scenario actors (sumocfg runs)
   bool operator==(const MetricsParams&) const = default;
 };
 

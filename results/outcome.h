@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "results/env_awareness.h"
 #include "sim/core/status.h"
 
 namespace autocast::results {
@@ -65,6 +66,7 @@ struct RunResult {
   // that moves behaviour without changing the outcome changes it. "" when not recorded.
   std::string fingerprint;
   std::optional<DefenseCounts> defense;         // with defense.plausibility only
+  std::optional<AwarenessRatio> awareness_ratio;  // modes single/autocast/oracle with equipped vehicles
 
   bool operator==(const RunResult&) const = default;
 };

@@ -169,6 +169,31 @@ void build_attack_rows(const StoreContents& contents, const std::vector<std::map
   for (auto& [k, a] : rows) rep.attacks.push_back(std::move(a));
 }
 
+void build_awareness_rows(const StoreContents& contents, const std::vector<std::map<std::string, ParamValue>>& params,
+                          Report& rep) {
+  std::map<std::tuple<std::string, int, std::string, double, double>, AwarenessRow> rows;
+  for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+    const auto& row = contents.outcomes[i];
+    const auto& a = row.result.awareness_ratio;
+    if (!a) continue;
+    const auto pen = params[i].find("penetration");
+    const double penetration = pen != params[i].end() && pen->second.number ? *pen->second.number : 1.0;
+    AwarenessRow& r = rows[{row.run.scenario, mode_rank(row.run.mode), row.run.mode, penetration, a->radius_m}];
+    r.scenario = row.run.scenario;
+    r.mode = row.run.mode;
+    r.penetration = penetration;
+    r.radius_m = a->radius_m;
+    r.own_mean += a->own;  // sums here, means below
+    r.combined_mean += a->combined;
+    ++r.runs;
+  }
+  for (auto& [k, r] : rows) {
+    r.own_mean /= r.runs;
+    r.combined_mean /= r.runs;
+    rep.awareness.push_back(std::move(r));
+  }
+}
+
 }  // namespace
 
 double OutcomeCounts::fraction(Outcome o) const {
@@ -292,6 +317,7 @@ Expected<Report> build_report(const StoreContents& contents) {
     }
   }
   build_attack_rows(contents, params, rep);
+  build_awareness_rows(contents, params, rep);
   return rep;
 }
 
@@ -359,6 +385,15 @@ std::string format_report_text(const Report& rep) {
          << outcome_cells(c) << pad(opt(a.detection_rate()), 11, false) << pad(opt(a.false_rejection()), 11, false)
          << pad(std::to_string(a.decisions.malicious + a.decisions.honest), 11, false) << "\n";
     }
+  }
+  if (!rep.awareness.empty()) {
+    os << "\nEnvironmental awareness ratio (share of the vehicles within the radius each equipped vehicle knows)\n";
+    os << pad("scenario", 28) << pad("mode", 10) << pad("penetration", 13, false) << pad("radius_m", 10, false)
+       << pad("runs", 6, false) << pad("own", 8, false) << pad("with_received", 15, false) << "\n";
+    for (const auto& a : rep.awareness)
+      os << pad(a.scenario, 28) << pad(a.mode, 10) << pad(fmt(a.penetration, 2), 13, false) << pad(fmt(a.radius_m, 0), 10, false)
+         << pad(std::to_string(a.runs), 6, false) << pad(fmt(a.own_mean, 3), 8, false) << pad(fmt(a.combined_mean, 3), 15, false)
+         << "\n";
   }
   return os.str();
 }

@@ -94,6 +94,19 @@ struct AttackRow {
   bool operator==(const AttackRow&) const = default;
 };
 
+// Environmental awareness ratio (results/env_awareness.h): mean over the runs of a scenario x mode x
+// penetration that recorded one.
+struct AwarenessRow {
+  std::string scenario;
+  std::string mode;
+  double penetration = 1.0;      // params key penetration (1 when unset)
+  double radius_m = 100.0;
+  int runs = 0;
+  double own_mean = 0.0;         // own sensors
+  double combined_mean = 0.0;    // own sensors or received objects
+  bool operator==(const AwarenessRow&) const = default;
+};
+
 struct Report {
   int runs_total = 0;
   int runs_failed = 0;
@@ -103,6 +116,7 @@ struct Report {
   std::vector<std::string> radio_params; // radio.* keys taking more than one value
   std::vector<ChannelPoint> channel;     // sorted by param, value (numeric order when numeric), scenario, mode
   std::vector<AttackRow> attacks;        // when any run has an attack or the defence; by kind, defence, scenario
+  std::vector<AwarenessRow> awareness;   // by scenario, mode, penetration
   bool operator==(const Report&) const = default;
 };
 

@@ -134,6 +134,33 @@ CREATE TABLE defense (
   honest_rejected INTEGER NOT NULL
 );
 )sql"},
+    {8, "awareness (environmental awareness ratio), equipped vehicles, RSUs and the network's geo reference per run", R"sql(
+CREATE TABLE awareness (
+  run_id TEXT PRIMARY KEY NOT NULL,
+  radius_m REAL NOT NULL,
+  own REAL NOT NULL,
+  combined REAL NOT NULL,
+  samples INTEGER NOT NULL
+);
+CREATE TABLE equipped (
+  run_id TEXT NOT NULL,
+  vehicle TEXT NOT NULL
+);
+CREATE TABLE rsus (
+  run_id TEXT NOT NULL,
+  rsu TEXT NOT NULL,
+  x_m REAL NOT NULL,
+  y_m REAL NOT NULL
+);
+CREATE TABLE geo (
+  run_id TEXT PRIMARY KEY NOT NULL,
+  proj TEXT NOT NULL,
+  offset_x_m REAL NOT NULL,
+  offset_y_m REAL NOT NULL
+);
+CREATE INDEX equipped_run ON equipped (run_id);
+CREATE INDEX rsus_run ON rsus (run_id);
+)sql"},
 };
 
 // The oldest schema a read-only store may have: reading one without runs.build is supported.
@@ -398,7 +425,7 @@ Expected<std::string> Store::journal_mode() const {
 
 Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& result,
                         const std::vector<SeriesRow>& series, const std::vector<ScheduleRow>& schedules,
-                        const std::vector<DeliveryRow>& deliveries) {
+                        const std::vector<DeliveryRow>& deliveries, const RunExtras& extras) {
   if (run.run_id.empty()) return Error{"results database '" + path_ + "': a run needs a non-empty run_id"};
   Transaction tx(path_, db_);
   AC_TRY(tx.begin());
@@ -406,7 +433,9 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
 
   for (const char* sql : {"DELETE FROM outcomes WHERE run_id = ?1", "DELETE FROM series WHERE run_id = ?1",
                           "DELETE FROM schedules WHERE run_id = ?1", "DELETE FROM deliveries WHERE run_id = ?1",
-                          "DELETE FROM defense WHERE run_id = ?1"}) {
+                          "DELETE FROM defense WHERE run_id = ?1", "DELETE FROM awareness WHERE run_id = ?1",
+                          "DELETE FROM equipped WHERE run_id = ?1", "DELETE FROM rsus WHERE run_id = ?1",
+                          "DELETE FROM geo WHERE run_id = ?1"}) {
     Stmt del(db_, sql);
     del.bind(1, run.run_id);
     del.step();
@@ -474,6 +503,42 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(5, static_cast<std::int64_t>(d.honest_rejected));
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write the defence counts of " + where);
+  }
+  if (result && result->awareness_ratio) {
+    Stmt s(db_, "INSERT INTO awareness (run_id, radius_m, own, combined, samples) VALUES (?1, ?2, ?3, ?4, ?5)");
+    const AwarenessRatio& a = *result->awareness_ratio;
+    s.bind(1, run.run_id);
+    s.bind(2, a.radius_m);
+    s.bind(3, a.own);
+    s.bind(4, a.combined);
+    s.bind(5, static_cast<std::int64_t>(a.samples));
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the awareness ratio of " + where);
+  }
+  for (const std::string& v : extras.equipped) {
+    Stmt s(db_, "INSERT INTO equipped (run_id, vehicle) VALUES (?1, ?2)");
+    s.bind(1, run.run_id);
+    s.bind(2, v);
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the equipped vehicles of " + where);
+  }
+  for (const RsuRow& r : extras.rsus) {
+    Stmt s(db_, "INSERT INTO rsus (run_id, rsu, x_m, y_m) VALUES (?1, ?2, ?3, ?4)");
+    s.bind(1, run.run_id);
+    s.bind(2, r.rsu);
+    s.bind(3, r.x_m);
+    s.bind(4, r.y_m);
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the RSUs of " + where);
+  }
+  if (extras.geo) {
+    Stmt s(db_, "INSERT INTO geo (run_id, proj, offset_x_m, offset_y_m) VALUES (?1, ?2, ?3, ?4)");
+    s.bind(1, run.run_id);
+    s.bind(2, extras.geo->proj);
+    s.bind(3, extras.geo->offset_x_m);
+    s.bind(4, extras.geo->offset_y_m);
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the geo reference of " + where);
   }
   {
     Stmt s(db_, "INSERT INTO series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) "
@@ -615,6 +680,34 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
     if (const auto it = index.find(d.text(0)); it != index.end())
       out[it->second].result.defense = DefenseCounts{d.int64(1), d.int64(2), d.int64(3), d.int64(4)};
   if (!d.ok()) return sql_error(path_, db_, "cannot read the defence counts");
+  AC_ASSIGN_OR_RETURN(const bool has_awareness, table_exists(path_, db_, "awareness"));  // from version 8
+  if (!has_awareness) return out;
+  Stmt a(db_, "SELECT run_id, radius_m, own, combined, samples FROM awareness");
+  while (a.step())
+    if (const auto it = index.find(a.text(0)); it != index.end())
+      out[it->second].result.awareness_ratio = AwarenessRatio{a.real(1), a.real(2), a.real(3), a.int64(4)};
+  if (!a.ok()) return sql_error(path_, db_, "cannot read the awareness ratios");
+  return out;
+}
+
+Expected<RunExtras> Store::load_extras(const std::string& run_id) const {
+  if (auto has = has_run(run_id); !has.ok() || !*has)
+    return has.ok() ? Error{"run id '" + run_id + "' is not in results database '" + path_ + "'"} : has.error();
+  RunExtras out;
+  AC_ASSIGN_OR_RETURN(const bool has_tables, table_exists(path_, db_, "geo"));  // from version 8
+  if (!has_tables) return out;
+  Stmt e(db_, "SELECT vehicle FROM equipped WHERE run_id = ?1 ORDER BY rowid");
+  e.bind(1, run_id);
+  while (e.step()) out.equipped.push_back(e.text(0));
+  if (!e.ok()) return sql_error(path_, db_, "cannot read the equipped vehicles of run '" + run_id + "'");
+  Stmt r(db_, "SELECT rsu, x_m, y_m FROM rsus WHERE run_id = ?1 ORDER BY rowid");
+  r.bind(1, run_id);
+  while (r.step()) out.rsus.push_back({r.text(0), r.real(1), r.real(2)});
+  if (!r.ok()) return sql_error(path_, db_, "cannot read the RSUs of run '" + run_id + "'");
+  Stmt g(db_, "SELECT proj, offset_x_m, offset_y_m FROM geo WHERE run_id = ?1");
+  g.bind(1, run_id);
+  if (g.step()) out.geo = GeoReference{g.text(0), g.real(1), g.real(2)};
+  if (!g.ok()) return sql_error(path_, db_, "cannot read the geo reference of run '" + run_id + "'");
   return out;
 }
 
@@ -700,6 +793,10 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "DELETE FROM main.schedules WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.deliveries WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.defense WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.awareness WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.equipped WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.rsus WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.geo WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
           "status, error, wall_s, sim_s, build, created) SELECT run_id, scenario, mode, params_json, seed, "
           "program_version, status, error, wall_s, sim_s, build, "
@@ -723,6 +820,10 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "INSERT INTO main.defense (run_id, malicious, malicious_rejected, honest, honest_rejected) SELECT run_id, "
           "malicious, malicious_rejected, honest, honest_rejected FROM src.defense WHERE run_id IN (SELECT run_id "
           "FROM src.runs)",
+          "INSERT INTO main.awareness SELECT run_id, radius_m, own, combined, samples FROM src.awareness",
+          "INSERT INTO main.equipped (run_id, vehicle) SELECT run_id, vehicle FROM src.equipped ORDER BY rowid",
+          "INSERT INTO main.rsus (run_id, rsu, x_m, y_m) SELECT run_id, rsu, x_m, y_m FROM src.rsus ORDER BY rowid",
+          "INSERT INTO main.geo SELECT run_id, proj, offset_x_m, offset_y_m FROM src.geo",
       };
       for (const char* sql : kSteps)
         AC_TRY(exec(out_path, db, sql, "cannot merge '" + in + "'"));

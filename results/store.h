@@ -61,6 +61,30 @@ struct DeliveryRow {
   bool operator==(const DeliveryRow&) const = default;
 };
 
+// A fixed RSU of a run (table `rsus`), map frame.
+struct RsuRow {
+  std::string rsu;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool operator==(const RsuRow&) const = default;
+};
+
+// The network's geo reference (its <location>, table `geo`): map = projected + offset.
+struct GeoReference {
+  std::string proj;            // PROJ string, "!" when the network has none
+  double offset_x_m = 0.0;     // netOffset
+  double offset_y_m = 0.0;
+  bool operator==(const GeoReference&) const = default;
+};
+
+// What a run stores beyond its series for export (tables `equipped`, `rsus`, `geo`).
+struct RunExtras {
+  std::vector<std::string> equipped;   // SUMO-driven vehicles that had LiDAR + radio
+  std::vector<RsuRow> rsus;
+  std::optional<GeoReference> geo;     // --sumocfg runs
+  bool operator==(const RunExtras&) const = default;
+};
+
 // A run with its outcome (runs JOIN outcomes).
 struct OutcomeRow {
   RunRecord run;
@@ -103,7 +127,8 @@ class Store {
   Status write_run(const RunRecord& run, const std::optional<RunResult>& result,
                    const std::vector<SeriesRow>& series = {},
                    const std::vector<ScheduleRow>& schedules = {},
-                   const std::vector<DeliveryRow>& deliveries = {});
+                   const std::vector<DeliveryRow>& deliveries = {},
+                   const RunExtras& extras = {});
 
   Expected<bool> has_run(const std::string& run_id) const;
   Expected<RunRecord> load_run(const std::string& run_id) const;     // Error names the id and file
@@ -112,6 +137,7 @@ class Store {
   Expected<std::vector<SeriesRow>> load_series(const std::string& run_id) const;  // by t_s, actor
   Expected<std::vector<ScheduleRow>> load_schedules(const std::string& run_id) const;
   Expected<std::vector<DeliveryRow>> load_deliveries(const std::string& run_id) const;
+  Expected<RunExtras> load_extras(const std::string& run_id) const;
 
   // Copies every run of the inputs into the store at out_path (created if missing); a run id seen
   // twice keeps the last input's copy, so shards and re-merges never duplicate. Each input is one

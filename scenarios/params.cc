@@ -69,6 +69,10 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("deadlock_s", 5.0, 0.0, 600.0, "ego and a collider blocking each other both stopped this long without progress, the ego never through = deadlock", true),
       boolean("background", false, "add the scenario's background stream"),
       dbl("background_veh_per_h", 600.0, 0.0, 20000.0, "background stream flow"),
+      // Market penetration (--sumocfg runs, and the scenarios' background stream).
+      dbl("penetration", 1.0, 0.0, 1.0, "share of SUMO-driven vehicles equipped with LiDAR + radio, drawn per vehicle from (seed, its SUMO id)"),
+      choice("equipped_types", "", {}, "comma-separated vType ids or SUMO vClasses (passenger, truck, ...) that may be equipped; empty = every type"),
+      dbl("awareness.radius_m", 100.0, 0.0, 5000.0, "environmental awareness ratio: the vehicles within this distance of each equipped vehicle are the ones it should know", true),
       // Perception (modes single, autocast, oracle).
       choice("lidar.model", "HDL-64E", {"HDL-64E", "HDL-32E", "VLP-32C", "VLP-16"}, "LiDAR on every sensing vehicle"),
       dbl("lidar.azimuth_deg", 0.4, 0.0, 10.0, "azimuth step between firings (0 = the model's datasheet figure)"),

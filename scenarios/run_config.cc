@@ -78,6 +78,17 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   c.background.veh_per_h = p.get_double("background_veh_per_h");
   c.background.min_gap_m = p.get_double("background_min_gap_m");
 
+  c.equip.penetration = p.get_double("penetration");
+  c.equip.awareness_radius_m = p.get_double("awareness.radius_m");
+  if (const std::string& list = p.get_string("equipped_types"); !list.empty())
+    for (std::size_t from = 0;;) {
+      const std::size_t comma = std::min(list.find(',', from), list.size());
+      if (comma == from) return Error{where + ": equipped_types = '" + list + "': expected vType ids or vClasses separated by commas"};
+      c.equip.types.push_back(list.substr(from, comma - from));
+      if (comma == list.size()) break;
+      from = comma + 1;
+    }
+
   PerceptionConfig& pc = c.perception;
   pc.lidar_model = p.get_string("lidar.model");
   pc.azimuth_deg = p.get_double("lidar.azimuth_deg");

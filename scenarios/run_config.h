@@ -71,6 +71,14 @@ struct BackgroundConfig {
   bool operator==(const BackgroundConfig&) const = default;
 };
 
+// Which SUMO-driven vehicles sense and take part in AutoCast (sim/fleet.h EquipPolicy).
+struct EquipConfig {
+  double penetration = 1.0;                 // share equipped, drawn per vehicle
+  std::vector<std::string> types;           // vType ids / SUMO vClasses; empty = any
+  double awareness_radius_m = 100.0;        // the awareness ratio counts vehicles this close
+  bool operator==(const EquipConfig&) const = default;
+};
+
 struct PerceptionConfig {
   std::string lidar_model = "HDL-64E";
   double azimuth_deg = 0.4;
@@ -177,6 +185,7 @@ struct RunConfig {
   ActorTiming actors;
   OutcomeConfig outcome;
   BackgroundConfig background;
+  EquipConfig equip;
   PerceptionConfig perception;
   CooperationConfig cooperation;
   RadioConfig radio;

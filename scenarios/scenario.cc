@@ -11,6 +11,7 @@
 
 #include <toml++/toml.h>
 
+#include "scenarios/sumo_files.h"
 #include "sim/core/check.h"
 #include "sim/core/rng.h"
 
@@ -322,9 +323,11 @@ Expected<Scenario> sumocfg_scenario(const fs::path& sumocfg, const std::vector<s
   if (!exists_nothrow(sumocfg)) return Error{"--sumocfg: " + sumocfg.string() + ": file not found"};
   Scenario sc;
   sc.name = "sumocfg:" + sumocfg.filename().string();
-  sc.description = "user SUMO configuration (background traffic only)";
+  sc.description = "user SUMO configuration";
   sc.file = fs::absolute(sumocfg);
   sc.sumocfg = fs::absolute(sumocfg);
+  AC_ASSIGN_OR_RETURN(const SumoConfigFiles files, read_sumocfg(sumocfg));
+  sc.sumocfg_net = files.net;
   AC_CHECK(sc.params.set("timeout_s", 60.0, "default").ok());
   if (auto st = apply_assignments(sc, assignments); !st) return st.error();
   return sc;

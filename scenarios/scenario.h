@@ -67,7 +67,8 @@ struct Scenario {
   std::string description;
   std::filesystem::path file;            // the scenario TOML
   std::filesystem::path network_prefix;  // plain XML prefix (nod/edg/con/tll), or empty for a sumocfg run
-  std::filesystem::path sumocfg;         // a user's .sumocfg (background traffic only)
+  std::filesystem::path sumocfg;         // a user's .sumocfg (SUMO drives every vehicle)
+  std::filesystem::path sumocfg_net;     // ... and the net-file it names
   ConflictKind conflict = ConflictKind::kCrossing;
   std::vector<VTypeSpec> vtypes;
   std::vector<ActorSpec> actors;         // occluder rows already expanded
@@ -90,7 +91,9 @@ std::vector<std::string> builtin_scenarios();
 // Loads a built-in scenario by name, or a scenario TOML by path, and applies `--set key=value`
 // assignments. Errors name the file, key and value.
 Expected<Scenario> load_scenario(const std::string& name_or_path, const std::vector<std::string>& assignments = {});
-// A scenario from a user's .sumocfg: background traffic only, no actors.
+// A scenario from a user's .sumocfg: no actors, SUMO drives everyone; in modes single, autocast and
+// oracle a share of them (penetration, equipped_types) senses and takes part in AutoCast. Its files
+// must exist (Error naming the missing one).
 Expected<Scenario> sumocfg_scenario(const std::filesystem::path& sumocfg, const std::vector<std::string>& assignments = {});
 
 // Runs netconvert on the plain XML (cached by content hash under the cache dir) and returns the

@@ -31,7 +31,8 @@ Expected<std::vector<SensorSlot>> Cooperation::update_fleet(const WorldSnapshot&
   Impl& m = *impl_;
   const std::size_t before = m.fleet.size();
   AC_ASSIGN_OR_RETURN(const FleetChanges changes, m.fleet.update(world));
-  for (SensorSlot s : changes.released) m.rsu_state.forget(s);
+  for (SensorSlot s : changes.released)
+    for (RsuState& r : m.rsu_states) r.forget(s);
   for (SensorSlot s : changes.reused) {
     m.medium->reset_node(m.fleet.node_of(s).value);
     m.data_plane->reset_node(m.fleet.node_of(s).value);
@@ -41,7 +42,10 @@ Expected<std::vector<SensorSlot>> Cooperation::update_fleet(const WorldSnapshot&
   std::vector<SensorSlot> joined = changes.reused;
   for (std::size_t k = before; k < m.fleet.size(); ++k) joined.push_back(SensorSlot{static_cast<int>(k)});
   m.tenure.resize(m.fleet.size());
-  for (SensorSlot s : joined) m.tenure[static_cast<std::size_t>(s.value)] = m.joins++;
+  for (SensorSlot s : joined) {
+    m.tenure[static_cast<std::size_t>(s.value)] = m.joins++;
+    m.equipped.insert(m.fleet[s].name);
+  }
   // The actors' frames start with the first decision interval.
   if (m.last_decision.ns < 0)
     for (std::size_t k = 0; k < m.fleet.actor_slots(); ++k) joined.push_back(SensorSlot{static_cast<int>(k)});
@@ -90,9 +94,13 @@ void Cooperation::Impl::update_antennas() {
     const FleetVehicle& v = fleet.vehicles()[k];
     if (v.present) antennas[static_cast<std::size_t>(fleet.node_of(SensorSlot{static_cast<int>(k)}).value)] = v.lidar.sensor_pose(v.state).translation();
   }
-  const auto rsu_node = static_cast<std::size_t>(fleet.rsu_node().value);
-  antennas[rsu_node] = rsu_is_ego ? antennas[static_cast<std::size_t>(fleet.node_of(ego_sensor).value)]
-                                  : Eigen::Vector3d(rsu.x(), rsu.y(), config.cooperation.rsu_height_m);
+  if (rsu_is_ego) {
+    antennas[static_cast<std::size_t>(fleet.rsu_node().value)] = antennas[static_cast<std::size_t>(fleet.node_of(ego_sensor).value)];
+  } else {
+    for (std::size_t r = 0; r < rsus.size(); ++r)
+      antennas[static_cast<std::size_t>(fleet.rsu_node(static_cast<int>(r)).value)] =
+          Eigen::Vector3d(rsus[r].x(), rsus[r].y(), config.cooperation.rsu_height_m);
+  }
   medium->update_links(antennas, scene.get());
 }
 
@@ -121,6 +129,7 @@ Status Cooperation::decide(const WorldSnapshot& world) {
     m.oracle(now);
   }
   m.plan_agents(now);
+  m.observe_environment(world, now);
   return ok_status();
 }
 
@@ -128,20 +137,33 @@ Status Cooperation::decide(const WorldSnapshot& world) {
 Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessage>& messages) {
   const std::optional<SensorSlot> own = rsu_is_ego ? std::optional<SensorSlot>(ego_sensor) : std::nullopt;
   if (config.fault.rsu_down(now)) return ok_status();  // fault.rsu_down_s: nothing heard, nothing scheduled
-  hear_object_maps(rsu_state, fleet, messages, own,
-                   [this](SensorSlot s) { return control_chance(fleet.node_of(s), fleet.rsu_node()); }, control_rng);
-  const Eigen::Vector2d rsu_pos = rsu_is_ego ? fleet[ego_sensor].state.pose.position() : rsu;
-  const RsuConfig rc{config.radio.domain_radius_m, config.radio.guard_speed_mps * config.run.decision_interval.seconds()};
+  for (std::size_t r = 0; r < rsu_states.size(); ++r) {
+    const RadioNode node = fleet.rsu_node(static_cast<int>(r));
+    hear_object_maps(rsu_states[r], fleet, messages, own,
+                     [this, node](SensorSlot s) { return control_chance(fleet.node_of(s), node); }, control_rng);
+  }
+  const std::uint64_t interval = intervals++;
+  for (std::size_t r = 0; r < rsu_states.size(); ++r) AC_TRY(schedule_domain(now, r, interval));
+  return ok_status();
+}
+
+// One RSU's domain: its problem, the schedule over the lossy channel, the data plane, the inboxes.
+Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t interval) {
+  const RadioNode rsu_node = fleet.rsu_node(static_cast<int>(r));
+  const Eigen::Vector2d rsu_pos = rsu_is_ego ? fleet[ego_sensor].state.pose.position() : rsus[r];
+  RsuConfig rc{config.radio.domain_radius_m, config.radio.guard_speed_mps * config.run.decision_interval.seconds(), {}};
+  for (std::size_t o = 0; o < rsus.size(); ++o)
+    if (o != r) rc.other_rsus.push_back(rsus[o]);
   AC_ASSIGN_OR_RETURN(auto frames, scheduler::make_frames(config.radio.rate_bps, config.run.decision_interval, config.radio.frames));
-  const DomainProblem dp = scheduling_problem(rsu_state, fleet, rsu_pos, rc,
+  const DomainProblem dp = scheduling_problem(rsu_states[r], fleet, rsu_pos, rc,
                                               [this](SensorSlot a, SensorSlot b) { return chance(a, b); }, std::move(frames));
   const scheduler::SchedulingProblem& problem = dp.problem;
-  const std::uint64_t interval = intervals++;
   if (problem.objects.empty()) return ok_status();
   for (const auto& o : problem.objects)
     for (const auto& in : o.interests) stats.requested_reward += in.reward;
   scheduler::SchedulerOptions opt;
-  opt.seed = RngStream(config.run.seed, "scheduler", interval).next_u64();
+  // One stream per (interval, RSU); with one RSU the stream of the interval, as before RSUs were many.
+  opt.seed = RngStream(config.run.seed, "scheduler", interval * rsu_states.size() + r).next_u64();
   AC_ASSIGN_OR_RETURN(const scheduler::Schedule schedule, scheduler::run_scheduler(config.cooperation.scheduler, problem, opt));
 
   // The schedule goes out over the lossy channel: a vehicle that misses it does not transmit.
@@ -149,8 +171,8 @@ Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessa
   std::vector<int> owner_node(dp.domain.size());
   for (std::size_t d = 0; d < dp.domain.size(); ++d) {
     owner_node[d] = fleet.node_of(dp.domain[d]).value;
-    sends[d] = dp.domain[d] == own ||
-               control_rng.bernoulli(delivery_probability(fleet.rsu_node(), fleet.node_of(dp.domain[d])) *
+    sends[d] = (rsu_is_ego && dp.domain[d] == ego_sensor) ||  // the cluster head has its own schedule
+               control_rng.bernoulli(delivery_probability(rsu_node, fleet.node_of(dp.domain[d])) *
                                      (1.0 - config.fault.schedule_loss));
   }
   for (std::size_t f = 0; f < schedule.frames.size(); ++f)
@@ -198,12 +220,21 @@ Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessa
 }
 
 void Cooperation::Impl::oracle(Time now) {
-  // Every object relevant to the ego, from every other vehicle, delivered at once.
-  FleetVehicle& ego = fleet[ego_sensor];
-  const Trajectory te = broadcast_of(ego_sensor, now);
+  if (plan->actors.empty()) {  // a SUMO configuration without an ego: every equipped vehicle is one
+    for (std::size_t k = 0; k < fleet.size(); ++k)
+      if (fleet.vehicles()[k].present) oracle_to(SensorSlot{static_cast<int>(k)}, now);
+    return;
+  }
+  oracle_to(ego_sensor, now);
+}
+
+void Cooperation::Impl::oracle_to(SensorSlot receiver, Time now) {
+  // Every object relevant to the receiver, from every other vehicle, delivered at once.
+  FleetVehicle& ego = fleet[receiver];
+  const Trajectory te = broadcast_of(receiver, now);
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const FleetVehicle& v = fleet.vehicles()[i];
-    if (SensorSlot{static_cast<int>(i)} == ego_sensor || !v.present) continue;
+    if (SensorSlot{static_cast<int>(i)} == receiver || !v.present) continue;
     for (const auto& tr : v.tracks) {
       if (tr.truth_vehicle == ego.id) continue;
       if (!perception::relevance(te, ego.state.length_m, ego.state.width_m, tr, now, control.relevance).can_collide) continue;
@@ -317,6 +348,7 @@ void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>&
   const Impl& m = *impl_;
   if (m.ego_agent) m.awareness.fill(r);
   m.stats.fill(r, m.sharing());
+  r.awareness_ratio = m.env_awareness.result();
   schedules = m.schedule_rows;
   deliveries = m.delivery_rows;
 }

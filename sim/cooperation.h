@@ -17,6 +17,12 @@
 //   decision interval they are in the world and lose both when they leave.
 // - Objects delivered in an interval reach the receiver at that interval's planning (the chapter's
 //   delivery within T_d); a MAC's events run on a queue of the interval's own.
+// - A user's SUMO configuration (--sumocfg) has no actors: the equipped share of SUMO's vehicles
+//   (penetration, equipped_types) are the background vehicles above. RSUs stand at every
+//   traffic-light junction (the net's centre when there is none); a vehicle belongs to the nearest
+//   RSU's domain, and each domain is scheduled on its own channel (no interference between domains,
+//   as neighbouring cells use different channels in the chapter's §4.5). In oracle mode every
+//   equipped vehicle gets every object relevant to it.
 #pragma once
 
 #include <map>
@@ -96,6 +102,10 @@ class Cooperation {
             std::vector<results::DeliveryRow>& deliveries) const;
   // What the planning vehicles saw, held and planned at the latest decision interval.
   CooperationFrame frame() const;
+  // Where the fixed RSUs stand (none when the ego is cluster head), map frame.
+  std::vector<Eigen::Vector2d> rsu_positions() const;
+  // SUMO ids of the SUMO-driven vehicles that got a sensor slot during the run (the equipped ones), sorted.
+  std::vector<std::string> equipped_vehicles() const;
 
   struct Impl;
 

@@ -17,6 +17,7 @@
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
 #include "results/awareness.h"
+#include "results/env_awareness.h"
 #include "results/v2x_stats.h"
 #include "sim/control_plane.h"
 #include "sim/cooperation.h"
@@ -45,6 +46,7 @@ struct Cooperation::Impl {
   SteadyVelocity steady;
   Fleet fleet;
   std::vector<std::uint64_t> tenure;  // by slot: which holder (counts joins)
+  std::set<std::string> equipped;     // every vehicle that joined (SUMO ids)
   std::uint64_t joins = 0;
   std::vector<AgentSlot> agents;
   std::optional<std::size_t> ego_agent;
@@ -54,13 +56,14 @@ struct Cooperation::Impl {
   std::unique_ptr<radio::Medium> medium;
   std::unique_ptr<DataPlane> data_plane;
   radio::PerModel per;
-  Eigen::Vector2d rsu{0, 0};
+  std::vector<Eigen::Vector2d> rsus;   // fixed RSUs (none when the ego is cluster head)
   bool rsu_is_ego = false;
-  RsuState rsu_state;
+  std::vector<RsuState> rsu_states;     // one per RSU (one for the cluster head)
   RngStream control_rng{1};
   std::uint64_t intervals = 0;
   // Outcome bookkeeping.
   results::Awareness awareness;
+  results::EnvironmentAwareness env_awareness;
   results::V2xStats stats;
   std::vector<results::ScheduleRow> schedule_rows;
   std::vector<results::DeliveryRow> delivery_rows;
@@ -74,7 +77,8 @@ struct Cooperation::Impl {
   std::set<std::pair<int, int>> rejected;                   // ... that the ego's defence rejected last
 
   Impl(const scenarios::RunConfig& c, perception::LidarConfig lidar, Time period, radio::PerModel p)
-      : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p) {}
+      : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p),
+        env_awareness(c.equip.awareness_radius_m) {}
 
   bool sharing() const { return config.mode == scenarios::Mode::kAutocast; }
   bool fuses() const { return config.mode == scenarios::Mode::kAutocast || config.mode == scenarios::Mode::kOracle; }
@@ -92,8 +96,11 @@ struct Cooperation::Impl {
   void update_antennas();
   void autocast_interval(Time now);
   Status share_objects(Time now, const std::vector<ControlMessage>& messages);
+  Status schedule_domain(Time now, std::size_t r, std::uint64_t interval);
   void oracle(Time now);
+  void oracle_to(SensorSlot receiver, Time now);
   void plan_agents(Time now);
+  void observe_environment(const WorldSnapshot& world, Time now);  // sim/env_awareness_stage.cc
   void fail_lidar(SensorSlot s);
   Eigen::Isometry3d shared_pose(const FleetVehicle& s, std::uint64_t interval) const;
   Trajectory broadcast_of(SensorSlot s, Time now) const;

@@ -40,6 +40,21 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   return ap;
 }
 
+// A user's SUMO configuration has no conflict point: one RSU at each traffic-light junction (where
+// operators put roadside units first), or one at the network's centre when it has none.
+Status place_sumocfg_rsus(Cooperation::Impl& m, const RoadNetwork& net) {
+  if (m.config.cooperation.rsu == scenarios::RsuPlacement::kClusterHead)
+    return Error{"--set rsu = cluster_head: a --sumocfg run has no ego to be cluster head (use auto or junction)"};
+  for (const auto& j : net.junctions)
+    if (j.traffic_light && !j.id.empty() && j.id[0] != ':') m.rsus.push_back(j.center);
+  if (m.rsus.empty()) {
+    if (m.config.cooperation.rsu == scenarios::RsuPlacement::kJunction)
+      return Error{"--set rsu = junction: the network has no traffic-light junction"};
+    m.rsus.push_back((net.min_xy + net.max_xy) / 2);
+  }
+  return ok_status();
+}
+
 // The RSU: at the junction nearest the conflict point, or the ego as cluster head.
 Status place_rsu(Cooperation::Impl& m, const RoadNetwork& net, const ScenarioPlan& plan) {
   const Junction* nearest = nullptr;
@@ -58,7 +73,7 @@ Status place_rsu(Cooperation::Impl& m, const RoadNetwork& net, const ScenarioPla
     return Error{"--set rsu = junction: no junction within rsu.max_offset_m = " +
                  std::to_string(m.config.cooperation.rsu_max_offset_m) + " m of the conflict point"};
   m.rsu_is_ego = placement == scenarios::RsuPlacement::kClusterHead || (placement == scenarios::RsuPlacement::kAuto && !junction_ok);
-  if (!m.rsu_is_ego) m.rsu = nearest->center;
+  if (!m.rsu_is_ego) m.rsus.push_back(nearest->center);
   return ok_status();
 }
 
@@ -129,7 +144,19 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
     m.agents.push_back(AgentSlot{k, SensorSlot{static_cast<int>(k)}, std::move(*agent)});
   }
 
-  // Radio: one node per equipped vehicle, plus the RSU.
+  // RSUs before the radio: each is a node.
+  if (!sc.sumocfg.empty()) {
+    AC_TRY(place_sumocfg_rsus(m, net));
+    if (c.attack.active())
+      return Error{"--sumocfg: attack.* needs scenario actors (the ego, occluders); not supported on a SUMO configuration"};
+  } else {
+    AC_TRY(place_rsu(m, net, plan));
+  }
+  m.rsu_states.resize(std::max<std::size_t>(m.rsus.size(), 1));
+  m.fleet.set_rsu_count(static_cast<int>(m.rsu_states.size()));
+  m.fleet.set_equip_policy(EquipPolicy{c.equip.penetration, c.equip.types});
+
+  // Radio: one node per equipped vehicle, plus the RSUs.
   radio::MediumConfig mc;
   mc.model = c.radio.pathloss;
   mc.state_source = c.radio.link_state;
@@ -140,7 +167,6 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.medium = std::make_unique<radio::Medium>(m.fleet.node_count(), mc);
   DataPlaneConfig dc{c.radio.mac, c.radio.rate_bps, c.radio.tx_power_dbm, c.radio.bandwidth_hz, c.run.decision_interval};
   m.data_plane = std::make_unique<DataPlane>(dc, *per, m.medium->n_nodes(), c.run.seed);
-  AC_TRY(place_rsu(m, net, plan));
   for (const std::string& id : c.attack.senders) {  // attack.sender: actor ids, or role:NAME for every actor of a role
     std::string ids;
     bool found = false;
@@ -185,6 +211,12 @@ CooperationFrame Cooperation::frame() const {
     f.agents.push_back(std::move(v));
   }
   return f;
+}
+
+std::vector<Eigen::Vector2d> Cooperation::rsu_positions() const { return impl_->rsus; }
+
+std::vector<std::string> Cooperation::equipped_vehicles() const {
+  return std::vector<std::string>(impl_->equipped.begin(), impl_->equipped.end());
 }
 
 }  // namespace autocast::sim

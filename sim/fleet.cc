@@ -36,15 +36,28 @@ std::optional<SensorSlot> Fleet::slot_of_actor(std::size_t actor) const {
   return std::nullopt;
 }
 
+void Fleet::set_rsu_count(int rsus) {
+  AC_CHECK_MSG(rsus >= 1 && background_slot_.empty(), "RSU count " + std::to_string(rsus) + " set before any background vehicle");
+  rsus_ = rsus;
+}
+
+bool EquipPolicy::equips(std::uint64_t seed, const VehicleState& v) const {
+  if (!types.empty() && std::find(types.begin(), types.end(), v.vtype) == types.end() &&
+      (v.sumo_vclass.empty() || std::find(types.begin(), types.end(), v.sumo_vclass) == types.end()))
+    return false;
+  if (penetration >= 1.0) return true;
+  return RngStream(seed, "equipped", fnv1a64(v.name)).bernoulli(penetration);
+}
+
 RadioNode Fleet::node_of(SensorSlot s) const {
   const auto k = static_cast<std::size_t>(s.value);
-  return RadioNode{static_cast<int>(k < actor_slots_ ? k : k + 1)};
+  return RadioNode{static_cast<int>(k < actor_slots_ ? k : k + static_cast<std::size_t>(rsus_))};
 }
 
 std::optional<SensorSlot> Fleet::slot_of(RadioNode n) const {
-  const int rsu = rsu_node().value;
-  if (n.value == rsu) return std::nullopt;
-  return SensorSlot{n.value < rsu ? n.value : n.value - 1};
+  const int first_rsu = rsu_node().value;
+  if (n.value >= first_rsu && n.value < first_rsu + rsus_) return std::nullopt;
+  return SensorSlot{n.value < first_rsu ? n.value : n.value - rsus_};
 }
 
 // A background vehicle left: its slot is free, and nobody keeps what it sent or heard.
@@ -76,6 +89,11 @@ Expected<FleetChanges> Fleet::update(const WorldSnapshot& world) {
   for (const VehicleState& v : world.vehicles) {
     if (v.role != Role::kBackground || background_slot_.contains(v.id.value)) continue;
     if (static_cast<std::size_t>(v.id.value) < actor_slots_) continue;  // an actor
+    if (unequipped_.contains(v.id.value)) continue;
+    if (!equip_policy_.equips(seed_, v)) {
+      unequipped_.insert(v.id.value);
+      continue;
+    }
     AC_ASSIGN_OR_RETURN(FleetVehicle fv, equip(v.id, v.name, std::nullopt));
     fv.state = v;
     std::size_t slot;

@@ -1,13 +1,15 @@
 // The fleet stage: which vehicles are equipped (LiDAR + V2X radio) and the slots they hold. The
 // scenario actors take the first slots for the whole run; a background vehicle takes a slot when it
 // is first seen at a decision interval and frees it when it has left (the lowest free slot is reused
-// first, so the same run gives the same slots). Radio nodes: actor slots 0..A-1, the RSU at A,
-// background slot s at s + 1. Each vehicle's state here is owned by the run loop and read by the
+// first, so the same run gives the same slots). Only equipped background vehicles take a slot
+// (EquipPolicy: market penetration and vehicle types; everyone by default). Radio nodes: actor
+// slots 0..A-1, the R RSUs at A..A+R-1 (R = 1 unless set_rsu_count), background slot s at s + R. Each vehicle's state here is owned by the run loop and read by the
 // other stages; no stage reaches into another's.
 #pragma once
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,6 +58,15 @@ struct FleetVehicle {
   bool background() const { return !actor.has_value(); }
 };
 
+// Which background vehicles get a LiDAR and a radio. The draw is per vehicle from (run seed,
+// "equipped", its SUMO id), not from arrival order, so a vehicle is equipped or not whatever else
+// is in the run.
+struct EquipPolicy {
+  double penetration = 1.0;            // share of vehicles equipped; 1 = all (no draw)
+  std::vector<std::string> types;      // vType ids or SUMO vClasses that may be equipped; empty = any
+  bool equips(std::uint64_t seed, const VehicleState& v) const;
+};
+
 // Slots that changed at an update, for the radio medium's per-node state.
 struct FleetChanges {
   std::vector<SensorSlot> released;  // left: whoever kept what it sent forgets it
@@ -66,6 +77,9 @@ struct FleetChanges {
 class Fleet {
  public:
   Fleet(perception::LidarConfig lidar, std::uint64_t seed, Time frame_period, bool random_phase);
+  // Before the first update: which background vehicles are equipped, and how many RSU nodes there are.
+  void set_equip_policy(EquipPolicy policy) { equip_policy_ = std::move(policy); }
+  void set_rsu_count(int rsus);
 
   // A scenario actor, before any background vehicle. Its vehicle id is its index.
   Status add_actor(std::size_t actor, const std::string& name);
@@ -81,10 +95,11 @@ class Fleet {
   const std::vector<FleetVehicle>& vehicles() const { return vehicles_; }
   std::optional<SensorSlot> slot_of_actor(std::size_t actor) const;
 
-  RadioNode rsu_node() const { return RadioNode{static_cast<int>(actor_slots_)}; }
+  RadioNode rsu_node(int rsu = 0) const { return RadioNode{static_cast<int>(actor_slots_) + rsu}; }
+  int rsu_count() const { return rsus_; }
   RadioNode node_of(SensorSlot s) const;
-  std::optional<SensorSlot> slot_of(RadioNode n) const;  // empty for the RSU
-  int node_count() const { return static_cast<int>(vehicles_.size()) + 1; }
+  std::optional<SensorSlot> slot_of(RadioNode n) const;  // empty for an RSU
+  int node_count() const { return static_cast<int>(vehicles_.size()) + rsus_; }
 
  private:
   Expected<FleetVehicle> equip(VehicleId id, const std::string& name, std::optional<std::size_t> actor) const;
@@ -98,6 +113,9 @@ class Fleet {
   std::size_t actor_slots_ = 0;
   std::map<int, std::size_t> background_slot_;  // vehicle id -> slot
   std::vector<std::size_t> free_slots_;         // ascending
+  EquipPolicy equip_policy_;
+  std::set<int> unequipped_;                    // vehicle ids drawn out (not redrawn each update)
+  int rsus_ = 1;
 };
 
 }  // namespace autocast::sim

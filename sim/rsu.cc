@@ -24,7 +24,11 @@ DomainProblem scheduling_problem(const RsuState& rsu, const Fleet& fleet, const 
   std::vector<int> index(fleet.size(), -1);  // slot -> problem vehicle index
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const FleetVehicle& v = fleet.vehicles()[i];
-    if (!v.present || (v.state.pose.position() - rsu_position).norm() > config.domain_radius_m + config.guard_m) continue;
+    const double d = (v.state.pose.position() - rsu_position).norm();
+    if (!v.present || d > config.domain_radius_m + config.guard_m) continue;
+    if (std::any_of(config.other_rsus.begin(), config.other_rsus.end(),
+                    [&](const Eigen::Vector2d& o) { return (v.state.pose.position() - o).norm() < d; }))
+      continue;
     index[i] = static_cast<int>(out.domain.size());
     out.domain.push_back(SensorSlot{static_cast<int>(i)});
   }

@@ -18,6 +18,9 @@ namespace autocast::sim {
 struct RsuConfig {
   double domain_radius_m = 150.0;
   double guard_m = 1.79;  // speed limit x T_d
+  // The other RSUs of the map: a vehicle strictly nearer one of them is in that RSU's domain, not
+  // this one's, so domains never overlap (each schedules its own vehicles on its own channel).
+  std::vector<Eigen::Vector2d> other_rsus;
 };
 
 // What the RSU last heard of each vehicle's object map.

@@ -61,7 +61,9 @@ Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
   auto net = (*traffic)->read_network();
   if (!net) return net.error();
   const Time end = sc.config.run.timeout;
-  results::Metrics metrics(metrics_params(sc.config.outcome));
+  results::MetricsParams mp = metrics_params(sc.config.outcome);
+  mp.series_all_vehicles = true;
+  results::Metrics metrics(mp);
   std::set<std::string> seen;
   while ((*traffic)->now() < end) {
     if (auto st = (*traffic)->step(); !st) return st.error();
@@ -102,16 +104,21 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   RunOutput& out = r->out_;
   out.record = run_record(sc);
 
-  AC_ASSIGN_OR_RETURN(const auto net_file, scenarios::build_network(sc.network_prefix));
   SumoOptions opt;
-  opt.net_file = net_file;
+  if (sc.sumocfg.empty()) {
+    AC_ASSIGN_OR_RETURN(opt.net_file, scenarios::build_network(sc.network_prefix));
+  } else {
+    opt.sumocfg = sc.sumocfg;  // a user's configuration: SUMO drives everyone, no scenario actors
+  }
   opt.step = c.run.traffic_step;
   opt.seed = c.run.seed;
   opt.extra_args = std::move(extra_sumo_args);
   AC_ASSIGN_OR_RETURN(r->traffic_, SumoTraffic::start(opt));
   SumoTraffic& traffic = *r->traffic_;
   AC_ASSIGN_OR_RETURN(r->network_, traffic.read_network());
-  AC_ASSIGN_OR_RETURN(r->plan_, plan_scenario(sc, r->network_));
+  if (sc.sumocfg.empty()) {
+    AC_ASSIGN_OR_RETURN(r->plan_, plan_scenario(sc, r->network_));
+  }
 
   for (const auto& vt : sc.vtypes)
     AC_TRY(traffic.add_vtype(vt.id, {vt.sumo_vclass, vt.length_m, vt.width_m, vt.height_m, c.background.min_gap_m}));
@@ -125,7 +132,9 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
     r->background_rate_per_s_ = c.background.veh_per_h / 3600.0;
     if (r->background_rate_per_s_ > 0) r->next_background_s_ = r->background_rng_->exponential(r->background_rate_per_s_);
   }
-  r->metrics_ = std::make_unique<results::Metrics>(metrics_params(c.outcome));
+  results::MetricsParams mp = metrics_params(c.outcome);
+  mp.series_all_vehicles = !sc.sumocfg.empty();  // no actors: the series is everyone's (GeoJSON export)
+  r->metrics_ = std::make_unique<results::Metrics>(mp);
   r->step_ = opt.step;
   r->end_ = c.run.timeout;
   r->done_.assign(r->plan_.actors.size(), false);
@@ -201,6 +210,8 @@ void ScenarioRun::traffic_step() {
     metrics_->observe(traffic_->world());
     ++out_.traffic_steps;
     out_.max_vehicles = std::max(out_.max_vehicles, traffic_->vehicle_count());
+    if (!sc_.sumocfg.empty())
+      for (const auto& v : traffic_->world().vehicles) departed_.insert(v.name);
   });
   // Decision intervals: at the first step, then every T_d.
   if (coop_ && (first_decision_ || now.ns % sc_.config.run.decision_interval.ns == 0)) {
@@ -211,8 +222,9 @@ void ScenarioRun::traffic_step() {
   // standoff runs on: it is a deadlock only if the ego never gets through.
   queue_.schedule(now, kStepEnd, [this, moving_left, both_clear] {
     if (metrics_->crashed() && !stop_at_) stop_at_ = queue_.now() + Time::from_seconds(sc_.config.outcome.settle_after_crash_s);
-    if ((stop_at_ && queue_.now() >= *stop_at_) || !moving_left || both_clear || queue_.now() >= end_)
-      finished_ = true;
+    // A SUMO configuration has no scripted actors: it runs to the timeout.
+    const bool settled = sc_.sumocfg.empty() && ((stop_at_ && queue_.now() >= *stop_at_) || !moving_left || both_clear);
+    if (settled || queue_.now() >= end_) finished_ = true;
     step_done_ = true;
   });
   queue_.schedule(now + step_, kTraffic, [this] { traffic_step(); });
@@ -256,7 +268,13 @@ RunOutput ScenarioRun::finish() {
   out_.result = metrics_->result(ego_cleared_);
   out_.series = metrics_->series();
   out_.contacts = metrics_->contacts();
-  if (coop_) coop_->fill(out_.result, out_.schedules, out_.deliveries);
+  if (coop_) {
+    coop_->fill(out_.result, out_.schedules, out_.deliveries);
+    out_.equipped = coop_->equipped_vehicles();
+    const auto rsus = coop_->rsu_positions();
+    for (std::size_t k = 0; k < rsus.size(); ++k) out_.rsus.push_back({"rsu_" + std::to_string(k), rsus[k].x(), rsus[k].y()});
+  }
+  out_.departed = static_cast<int>(departed_.size());
   out_.result.fingerprint = results::fingerprint(out_.series, out_.deliveries);
   out_.record.sim_s = traffic_->now().seconds();
   out_.record.wall_s = wall_now_s() - wall_start_s_;
@@ -279,7 +297,7 @@ Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s) {
 }
 
 Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
-  if (!sc.sumocfg.empty()) {
+  if (!sc.sumocfg.empty() && sc.config.mode == scenarios::Mode::kNone) {  // traffic only: no sensing
     RunOutput out;
     const double t0 = wall_now_s();
     out.record = run_record(sc);

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ struct RunOutput {
   int traffic_steps = 0;
   int max_vehicles = 0;   // most vehicles seen at once (sumocfg runs)
   int departed = 0;       // vehicles that entered (sumocfg runs)
+  std::vector<std::string> equipped;              // SUMO-driven vehicles that got LiDAR + radio
+  std::vector<results::RsuRow> rsus;              // fixed RSUs (modes single, autocast, oracle)
 };
 
 // The run id: a hash of the scenario and its resolved parameters (the resume key of a sweep).
@@ -110,6 +113,7 @@ class ScenarioRun {
   double next_background_s_ = 1e300;
   int background_count_ = 0;
   double wall_start_s_ = 0.0;
+  std::set<std::string> departed_;     // sumocfg runs: every vehicle seen
 };
 
 // The network and world at the first traffic step where `stop` holds (or at the end of the run).

@@ -88,8 +88,12 @@ Expected<RoadNetwork> SumoTraffic::read_network() const {
       for (const auto& c : libsumo::Lane::getLinks(id)) l.links.push_back({c.approachedLane, c.approachedInternal});
       net.lanes.push_back(std::move(l));
     }
+    std::set<std::string> signalled;
+    for (const auto& tls : libsumo::TrafficLight::getIDList())
+      for (const auto& j : libsumo::TrafficLight::getControlledJunctions(tls)) signalled.insert(j);
     for (const auto& id : libsumo::Junction::getIDList()) {
       Junction j;
+      j.traffic_light = signalled.contains(id);
       j.id = id;
       const auto pos = libsumo::Junction::getPosition(id);
       j.center = {pos.x, pos.y};
@@ -216,6 +220,7 @@ Status SumoTraffic::read_world() {
       }
       const VTypeDims& d = dims_it->second;
       v.vclass = vehicle_class_from_sumo(d.sumo_vclass);
+      v.sumo_vclass = d.sumo_vclass;
       v.length_m = d.length_m;
       v.width_m = d.width_m;
       v.height_m = d.height_m;

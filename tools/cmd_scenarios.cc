@@ -10,6 +10,7 @@
 
 #include "results/store.h"
 #include "scenarios/scenario.h"
+#include "scenarios/sumo_files.h"
 #include "sim/run.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
@@ -72,8 +73,13 @@ void run_command(const RunArgs& a) {
   }
   auto out = sim::run_scenario(*sc);
   if (!out) fail(out.error(), 1);  // a failed simulation is not bad input
+  results::RunExtras extras{out->equipped, out->rsus, std::nullopt};
+  if (!sc->sumocfg.empty())  // the network's geo reference, for `autocast export --geojson`
+    if (auto loc = scenarios::read_net_location(sc->sumocfg_net))
+      extras.geo = results::GeoReference{loc->proj, loc->offset_x_m, loc->offset_y_m};
   if (store)
-    if (auto st = store->write_run(out->record, out->result, out->series, out->schedules, out->deliveries); !st) fail(st.error(), 1);
+    if (auto st = store->write_run(out->record, out->result, out->series, out->schedules, out->deliveries, extras); !st)
+      fail(st.error(), 1);
   const auto& r = out->result;
   if (a.json) {
     nlohmann::json j = {{"run_id", out->record.run_id}, {"scenario", out->record.scenario}, {"mode", out->record.mode},
@@ -107,12 +113,21 @@ void run_command(const RunArgs& a) {
     if (!sc->sumocfg.empty()) {
       j["max_vehicles"] = out->max_vehicles;
       j["departed"] = out->departed;
+      j["equipped"] = out->equipped.size();
+      j["rsus"] = out->rsus.size();
     }
+    if (r.awareness_ratio)
+      j["awareness"] = {{"radius_m", r.awareness_ratio->radius_m}, {"own", r.awareness_ratio->own},
+                        {"combined", r.awareness_ratio->combined}, {"samples", r.awareness_ratio->samples}};
     std::cout << j.dump() << "\n";
   } else if (!sc->sumocfg.empty()) {
-    std::printf("%s  %s  vehicles departed %d, at most %d at once, %d steps, sim %.1f s, wall %.2f s\n",
-                out->record.run_id.c_str(), out->record.scenario.c_str(), out->departed, out->max_vehicles,
-                out->traffic_steps, out->record.sim_s, out->record.wall_s);
+    std::printf("%s  %s  mode=%s  vehicles departed %d, at most %d at once, equipped %zu, RSUs %zu, %d steps, sim %.1f s, wall %.2f s\n",
+                out->record.run_id.c_str(), out->record.scenario.c_str(), out->record.mode.c_str(), out->departed,
+                out->max_vehicles, out->equipped.size(), out->rsus.size(), out->traffic_steps, out->record.sim_s,
+                out->record.wall_s);
+    if (r.awareness_ratio)
+      std::printf("  awareness within %.0f m: own sensors %.3f, with received objects %.3f (%lld samples)\n",
+                  r.awareness_ratio->radius_m, r.awareness_ratio->own, r.awareness_ratio->combined, r.awareness_ratio->samples);
   } else {
     std::printf("%s  %-10s mode=%-8s outcome=%-10s closest=%.2f m  min TTC %.2f s  PET %.2f s  sim %.1f s  wall %.2f s\n",
                 out->record.run_id.c_str(), out->record.scenario.c_str(), out->record.mode.c_str(),
@@ -132,7 +147,7 @@ void add_scenario_commands(CLI::App& app) {
   static RunArgs args;
   auto* run = app.add_subcommand("run", "Run one scenario (or a user's .sumocfg) and store the result");
   run->add_option("--scenario", args.scenario, "built-in scenario name or a scenario .toml");
-  run->add_option("--sumocfg", args.sumocfg, "run a SUMO configuration of your own (background traffic only)");
+  run->add_option("--sumocfg", args.sumocfg, "run a SUMO configuration of your own (SUMO drives everyone; --set mode=autocast penetration=...)");
   run->add_option("--set", args.sets, "override a parameter: key=value (repeatable)");
   run->add_option("--db", args.db, "SQLite results file");
   run->add_flag("--json", args.json, "print one JSON object");

@@ -195,6 +195,36 @@ TEST(Store, MigrationsAreAppliedOnce) {
 
 // A store written before migration 3 (no delivered_scheduled_ratio) gets the column on open and
 // keeps its rows; the old runs read back with the figure empty.
+TEST(Store, AwarenessAndExtrasRoundTripReplaceAndMerge) {
+  const std::string path = temp_path("extras.sqlite"), out = temp_path("extras_merged.sqlite");
+  RunResult r = sample_result();
+  r.awareness_ratio = AwarenessRatio{100.0, 0.25, 0.75, 420};
+  const RunExtras extras{{"f.0", "f.3"}, {{"rsu_0", 1.5, -2.5}}, GeoReference{"+proj=utm +zone=32", -691184.23, -5335055.29}};
+  {
+    auto store = Store::open(path);
+    ASSERT_TRUE(store.ok()) << store.error().message;
+    ASSERT_TRUE(store->write_run(sample_run("a"), r, {}, {}, {}, extras).ok());
+    ASSERT_TRUE(store->write_run(sample_run("plain"), sample_result()).ok());
+    const auto rows = store->load_outcomes();
+    ASSERT_TRUE(rows.ok()) << rows.error().message;
+    EXPECT_EQ(rows->at(0).result, r);
+    EXPECT_FALSE(rows->at(1).result.awareness_ratio);
+    EXPECT_EQ(*store->load_extras("a"), extras);
+    EXPECT_EQ(*store->load_extras("plain"), RunExtras{});
+    ASSERT_TRUE(store->write_run(sample_run("a"), r, {}, {}, {}, extras).ok());  // replaced, not doubled
+    EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM equipped"), 2);
+    EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM awareness"), 1);
+    EXPECT_FALSE(store->load_extras("nope"));
+  }
+  ASSERT_TRUE(Store::merge_into(out, {path}).ok());
+  auto merged = Store::open(out, Store::Mode::kExisting);
+  ASSERT_TRUE(merged.ok());
+  EXPECT_EQ(*merged->load_extras("a"), extras);
+  const auto rows = merged->load_outcomes();
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->at(1).result.awareness_ratio, r.awareness_ratio);
+}
+
 TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
   const std::string path = temp_path("v2.sqlite");
   {
@@ -206,7 +236,7 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
-                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; "
+                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; "
                                "DELETE FROM schema_version WHERE version >= 3;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -236,7 +266,7 @@ TEST(Store, VersionThreeStoreReadsWithAnEmptyBuild) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; "
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; "
                                "DELETE FROM schema_version WHERE version >= 4; "
                                "PRAGMA journal_mode = DELETE;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);

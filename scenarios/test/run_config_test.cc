@@ -25,7 +25,8 @@ std::string other_value(const ParamSpec& spec) {
     case ParamType::kDouble: {
       const double x = spec.type == ParamType::kInt ? static_cast<double>(std::get<std::int64_t>(spec.default_value))
                                                     : std::get<double>(spec.default_value);
-      const double candidate = x + 1.0 <= spec.max ? x + 1.0 : (x + spec.max) / 2.0;
+      // A default at the top of its range (penetration = 1) moves down instead.
+      const double candidate = x + 1.0 <= spec.max ? x + 1.0 : x < spec.max ? (x + spec.max) / 2.0 : (x + spec.min) / 2.0;
       return param_to_string(spec.type == ParamType::kInt ? ParamValue{static_cast<std::int64_t>(candidate)} : ParamValue{candidate});
     }
   }

@@ -34,6 +34,7 @@ struct Junction {
   std::string id;
   Eigen::Vector2d center{0, 0};
   std::vector<Eigen::Vector2d> outline;  // polygon, map frame
+  bool traffic_light = false;            // controlled by a traffic-light programme (an RSU site)
   bool operator==(const Junction&) const = default;
 };
 

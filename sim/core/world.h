@@ -25,6 +25,7 @@ struct VehicleState {
   Role role = Role::kBackground;
   std::string vtype;           // SUMO vType id
   VehicleClass vclass = VehicleClass::kCar;
+  std::string sumo_vclass;     // SUMO's vClass of its vType ("passenger", "truck", ...)
   double length_m = 4.5;       // SUMO default passenger length
   double width_m = 1.8;
   double height_m = 1.5;
