@@ -10,7 +10,8 @@ add_executable(autocast
   cmd_bench_scheduler.cc
   cmd_results.cc
   cmd_sweep.cc
-  cmd_render.cc)
+  cmd_render.cc
+  cmd_export.cc)
 target_link_libraries(autocast PRIVATE
   autocast_render autocast_studies
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner

@@ -14,5 +14,6 @@ void add_bench_scheduler_command(CLI::App& app);  // bench-scheduler          (i
 void add_results_commands(CLI::App& app);    // runs, report, regress, merge  (issues 2, 7)
 void add_sweep_command(CLI::App& app);       // sweep                         (issue 7)
 void add_render_command(CLI::App& app);      // render                        (issue 7)
+void add_export_command(CLI::App& app);      // export --geojson              (issue 14)
 
 }  // namespace autocast::tools

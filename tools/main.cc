@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   autocast::tools::add_results_commands(app);
   autocast::tools::add_sweep_command(app);
   autocast::tools::add_render_command(app);
+  autocast::tools::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,39 @@
+// Geo-referenced export of a stored run (issue 14 item 5): simulation x, y -> WGS84 longitude,
+// latitude through the network's <location> (projParameter, netOffset), and the run as GeoJSON
+// (RFC 7946) for QGIS / geojson.io: each vehicle's trajectory a LineString with its timestamps,
+// each RSU a Point. GeographicLib stays inside geojson.cc.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "results/outcome.h"
+#include "results/store.h"
+#include "sim/core/status.h"
+
+namespace autocast::results {
+
+struct LonLat {
+  double lon_deg = 0.0;
+  double lat_deg = 0.0;
+};
+
+// Map frame -> WGS84. SUMO's net is projected + netOffset, so projected = map - netOffset, then the
+// inverse UTM projection. Only UTM (+proj=utm +zone=N [+south], WGS84) is supported; "!" (no geo
+// reference) and any other projection are errors naming the projParameter.
+Expected<LonLat> to_wgs84(const GeoReference& geo, double x_m, double y_m);
+
+struct GeoRun {
+  RunRecord run;
+  std::optional<RunResult> result;
+  std::vector<SeriesRow> series;
+  RunExtras extras;
+};
+
+// A GeoJSON FeatureCollection: one LineString per vehicle of the series (properties: vehicle, role,
+// equipped, outcome, run_id, times_s = the time of each vertex), one Point per RSU (role "rsu").
+// Error when the run has no geo reference.
+Expected<std::string> geojson(const GeoRun& run);
+
+}  // namespace autocast::results

@@ -1,0 +1,56 @@
+// `autocast export --db F --run ID --geojson out.geojson`: a stored run as geo-referenced GeoJSON
+// (results/geojson.h). A run without a geo-referenced network is bad input: one line, exit 2.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "results/geojson.h"
+#include "results/store.h"
+#include "tools/cli_util.h"
+#include "tools/commands.h"
+
+namespace autocast::tools {
+namespace {
+
+struct ExportArgs {
+  std::string db;
+  std::string run;
+  std::string geojson;
+};
+
+void cmd_export(const ExportArgs& a) {
+  if (a.geojson.empty()) fail("export", "give --geojson OUT.geojson (the only export format so far)");
+  auto store = take(results::Store::open(a.db, results::Store::Mode::kReadOnly));
+  results::GeoRun run;
+  run.run = take(store.load_run(a.run));
+  for (auto& o : take(store.load_outcomes()))
+    if (o.run.run_id == a.run) run.result = std::move(o.result);
+  run.series = take(store.load_series(a.run));
+  run.extras = take(store.load_extras(a.run));
+  auto text = results::geojson(run);
+  if (!text) fail("export", "run " + a.run + ": " + text.error().message);
+  std::ofstream out(a.geojson, std::ios::binary);
+  out << *text;
+  out.close();
+  if (!out) fail("export", "cannot write '" + a.geojson + "'", 1);
+  std::set<std::string> vehicles;
+  for (const auto& s : run.series) vehicles.insert(s.actor);
+  std::printf("%s: %zu vehicle trajectories (%zu equipped), %zu RSUs\n", a.geojson.c_str(), vehicles.size(),
+              run.extras.equipped.size(), run.extras.rsus.size());
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app) {
+  static ExportArgs args;  // CLI11 binds options to storage that outlives parse()
+  auto* cmd = app.add_subcommand("export", "Export a stored run (--geojson: WGS84 trajectories and RSUs for QGIS / geojson.io)");
+  cmd->add_option("--db", args.db, "SQLite results file")->required();
+  cmd->add_option("--run", args.run, "run id")->required();
+  cmd->add_option("--geojson", args.geojson, "write GeoJSON here");
+  cmd->callback([] { cmd_export(args); });
+}
+
+}  // namespace autocast::tools
