@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tools/tests/cli_runner.h"
@@ -46,7 +48,46 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
     BadInput{"run --scenario red_light --set radio.mac=aloha", "radio.mac = aloha: expected one of tdma, csma, sps"},
     BadInput{"run --scenario " AUTOCAST_SOURCE_DIR "/tools/tests/data/malformed.toml", "malformed.toml:3:"},
     BadInput{"run --scenario " AUTOCAST_SOURCE_DIR "/tools/tests/data/missing_net.toml", "missing SUMO file"},
-    BadInput{"run --sumocfg /nonexistent/user.sumocfg", "/nonexistent/user.sumocfg: file not found"}));
+    BadInput{"run --sumocfg /nonexistent/user.sumocfg", "/nonexistent/user.sumocfg: file not found"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/missing_route.sumocfg --set mode=autocast",
+             "missing_route.sumocfg: route-files 'no_such.rou.xml' not found"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=1.5",
+             "penetration = 1.5: expected a number >= 0 and <= 1"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=-0.1",
+             "penetration = -0.1: expected a number >= 0 and <= 1"}));
+
+// A SUMO configuration in mode autocast: stored with its awareness ratio, equipped vehicles and RSUs;
+// exported as GeoJSON when its network is geo-referenced, refused (exit 2, one line) when not.
+TEST(Cli, SumocfgAutocastRunExportsGeoJsonOnlyWithAGeoReference) {
+  const fs::path db = temp_db("sumocfg.sqlite");
+  const std::string quick = " --set mode=autocast --set penetration=0.5 --set lidar.model=VLP-16 --set timeout_s=4 --json --db ";
+  const Result geo = run("run --sumocfg " AUTOCAST_SOURCE_DIR "/results/test/data/geo/geo.sumocfg" + quick + db.string());
+  ASSERT_EQ(geo.code, 0) << geo.out;
+  EXPECT_NE(geo.out.find("\"mode\":\"autocast\""), std::string::npos) << geo.out;
+  EXPECT_NE(geo.out.find("\"rsus\":1"), std::string::npos) << geo.out;  // no traffic light: one at the centre
+  const auto id_of = [](const std::string& out) {
+    const auto at = out.find("\"run_id\":\"") + 10;
+    return out.substr(at, out.find('"', at) - at);
+  };
+  const fs::path out = temp_db("run.geojson");
+  const Result ex = run("export --db " + db.string() + " --run " + id_of(geo.out) + " --geojson " + out.string());
+  ASSERT_EQ(ex.code, 0) << ex.out;
+  ASSERT_TRUE(fs::exists(out));
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"type\":\"FeatureCollection\""), std::string::npos);
+  EXPECT_NE(text.find("\"LineString\""), std::string::npos);
+  EXPECT_NE(text.find("\"role\":\"rsu\""), std::string::npos);
+  EXPECT_NE(text.find("[11.57"), std::string::npos) << text.substr(0, 400);  // longitudes near the nodes'
+
+  const Result plain = run("run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg" + quick + db.string());
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  EXPECT_NE(plain.out.find("\"awareness\""), std::string::npos) << plain.out;
+  const Result refused = run("export --db " + db.string() + " --run " + id_of(plain.out) + " --geojson " + out.string());
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("no geo reference"), std::string::npos) << refused.out;
+  EXPECT_EQ(std::count(refused.out.begin(), refused.out.end(), '\n'), 1) << refused.out;
+}
 
 TEST(Cli, RunStoresOneRowAndPrintsJson) {
   const fs::path db = temp_db("ok.sqlite");
