@@ -53,6 +53,53 @@ TEST(Fleet, ActorsFirstThenBackgroundInVehicleIdOrder) {
   EXPECT_EQ(f.slot_of_actor(2), std::nullopt);
 }
 
+TEST(Fleet, EquipPolicyByShareAndTypeDrawnPerVehicleName) {
+  VehicleState car = vehicle(3, Role::kBackground, 0, 0), truck = vehicle(4, Role::kBackground, 0, 0);
+  car.name = "car.0";
+  car.vtype = "sedan";
+  car.sumo_vclass = "passenger";
+  truck.name = "lorry.0";
+  truck.vtype = "lorry";
+  truck.sumo_vclass = "truck";
+  EXPECT_TRUE((EquipPolicy{1.0, {}}.equips(1, car)));
+  EXPECT_FALSE((EquipPolicy{0.0, {}}.equips(1, car)));
+  EXPECT_FALSE((EquipPolicy{1.0, {"truck"}}.equips(1, car)));  // by SUMO vClass
+  EXPECT_TRUE((EquipPolicy{1.0, {"truck"}}.equips(1, truck)));
+  EXPECT_TRUE((EquipPolicy{1.0, {"sedan"}}.equips(1, car)));   // by vType id
+  // The draw depends on the name, not the arrival order (vehicle id), and nests as the share grows.
+  int equipped = 0;
+  for (int k = 0; k < 1000; ++k) {
+    VehicleState v = vehicle(k, Role::kBackground, 0, 0);
+    v.name = std::string("f.").append(std::to_string(k));
+    const bool at_30 = EquipPolicy{0.3, {}}.equips(7, v);
+    VehicleState same = v;
+    same.id = VehicleId{5000 + k};
+    EXPECT_EQ(at_30, (EquipPolicy{0.3, {}}.equips(7, same)));
+    if (at_30) {
+      EXPECT_TRUE((EquipPolicy{0.6, {}}.equips(7, v)));
+    }
+    equipped += at_30 ? 1 : 0;
+  }
+  EXPECT_NEAR(equipped, 300, 45);  // binomial(1000, 0.3): sigma 14.5, 3 sigma
+}
+
+TEST(Fleet, UnequippedBackgroundVehiclesTakeNoSlotAndRsusTakeNodes) {
+  Fleet f = actor_fleet(1);
+  f.set_rsu_count(2);
+  f.set_equip_policy(EquipPolicy{1.0, {"lorry"}});
+  VehicleState lorry = vehicle(2, Role::kBackground, 20, 0);
+  lorry.vtype = "lorry";
+  update(f, world_of(Time{}, {vehicle(0, Role::kEgo, 0, 0), vehicle(1, Role::kBackground, 10, 0), lorry}));
+  ASSERT_EQ(f.size(), 2u);  // the ego and the lorry
+  EXPECT_EQ(f[slot(1)].id, VehicleId{2});
+  EXPECT_EQ(f.rsu_node(0), RadioNode{1});
+  EXPECT_EQ(f.rsu_node(1), RadioNode{2});
+  EXPECT_EQ(f.node_of(slot(1)), RadioNode{3});
+  EXPECT_EQ(f.slot_of(RadioNode{2}), std::nullopt);
+  EXPECT_EQ(f.slot_of(RadioNode{3}), std::optional<SensorSlot>(slot(1)));
+  EXPECT_EQ(f.node_count(), 4);
+}
+
 TEST(Fleet, NodeMappingActorsThenRsuThenBackground) {
   Fleet f = actor_fleet(2);
   update(f, world_of(Time{}, {vehicle(0, Role::kEgo, 0, 0), vehicle(1, Role::kCollider, 10, 0),

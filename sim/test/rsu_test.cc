@@ -74,7 +74,7 @@ TEST(SchedulingProblem, DomainInterestsAndChannelMatrix) {
                  entry(3, 0, {{slot(3), 1.0}, {slot(1), 0.25}})};    // 0 bytes -> 1
   rsu.maps[2] = {entry(5, 200, {{slot(0), 0.7}})};
   rsu.maps[3] = {entry(4, 100, {{slot(0), 1.0}})};  // its sender is outside the domain
-  const RsuConfig cfg{150.0, 1.79};
+  const RsuConfig cfg{150.0, 1.79, {}};
   const auto frames = scheduler::make_frames(7.2e6, Time::from_ms(100), 4);
   ASSERT_TRUE(frames.ok());
   const auto chance = [](SensorSlot a, SensorSlot b) { return 0.5 + 0.1 * a.value + 0.01 * b.value; };
@@ -101,6 +101,14 @@ TEST(SchedulingProblem, DomainInterestsAndChannelMatrix) {
       EXPECT_DOUBLE_EQ(p.p_ij(a, b), a == b ? 1.0 : 0.5 + 0.1 * a + 0.01 * b) << a << "," << b;
   EXPECT_EQ(p.frames, *frames);
   EXPECT_TRUE(p.validate().ok()) << p.validate().error().message;
+}
+
+TEST(SchedulingProblem, AVehicleNearerAnotherRsuIsInThatRsusDomain) {
+  Fleet f = four();  // slots at x = 0, 100, 151.5 (and 152, outside)
+  // Another RSU at x = 200: 151.5 is nearer it; 100 is as near to both and stays.
+  const RsuConfig cfg{150.0, 1.79, {Eigen::Vector2d(200, 0)}};
+  const DomainProblem dp = scheduling_problem(RsuState{}, f, Eigen::Vector2d(0, 0), cfg, [](SensorSlot, SensorSlot) { return 0.9; }, {});
+  EXPECT_EQ(dp.domain, (std::vector<SensorSlot>{slot(0), slot(1)}));
 }
 
 TEST(SchedulingProblem, AbsentVehiclesAreNotInTheDomain) {
