@@ -54,7 +54,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=1.5",
              "penetration = 1.5: expected a number >= 0 and <= 1"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=-0.1",
-             "penetration = -0.1: expected a number >= 0 and <= 1"}));
+             "penetration = -0.1: expected a number >= 0 and <= 1"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=cluster_head",
+             "rsu = cluster_head: a --sumocfg run has no ego"}));
 
 // A SUMO configuration in mode autocast: stored with its awareness ratio, equipped vehicles and RSUs;
 // exported as GeoJSON when its network is geo-referenced, refused (exit 2, one line) when not.
