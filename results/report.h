@@ -120,6 +120,19 @@ struct AttackRow {
   bool operator==(const AttackRow&) const = default;
 };
 
+// Environmental awareness ratio (results/env_awareness.h): mean over the runs of a scenario x mode x
+// penetration that recorded one.
+struct AwarenessRow {
+  std::string scenario;
+  std::string mode;
+  double penetration = 1.0;      // params key penetration (1 when unset)
+  double radius_m = 100.0;
+  int runs = 0;
+  double own_mean = 0.0;         // own sensors
+  double combined_mean = 0.0;    // own sensors or received objects
+  bool operator==(const AwarenessRow&) const = default;
+};
+
 struct Report {
   int runs_total = 0;
   int runs_failed = 0;
@@ -131,6 +144,7 @@ struct Report {
   std::vector<AttackRow> attacks;        // when any run has an attack or the defence; by kind, defence, scenario
   std::vector<RateMacPoint> rate_mac;    // when radio.rate_mbps varies; by scenario, mode, mac, rate
   std::vector<ZeroCrashRate> zero_crash; // one per scenario x mode x mac of rate_mac
+  std::vector<AwarenessRow> awareness;   // by scenario, mode, penetration
   bool operator==(const Report&) const = default;
 };
 

@@ -11,6 +11,7 @@
 
 #include <toml++/toml.h>
 
+#include "scenarios/sumo_files.h"
 #include "sim/core/check.h"
 #include "sim/core/rng.h"
 
@@ -322,11 +323,18 @@ Expected<Scenario> sumocfg_scenario(const fs::path& sumocfg, const std::vector<s
   if (!exists_nothrow(sumocfg)) return Error{"--sumocfg: " + sumocfg.string() + ": file not found"};
   Scenario sc;
   sc.name = "sumocfg:" + sumocfg.filename().string();
-  sc.description = "user SUMO configuration (background traffic only)";
+  sc.description = "user SUMO configuration";
   sc.file = fs::absolute(sumocfg);
   sc.sumocfg = fs::absolute(sumocfg);
+  AC_ASSIGN_OR_RETURN(const SumoConfigFiles files, read_sumocfg(sumocfg));
+  sc.sumocfg_net = files.net;
   AC_CHECK(sc.params.set("timeout_s", 60.0, "default").ok());
   if (auto st = apply_assignments(sc, assignments); !st) return st.error();
+  // What needs scenario actors is bad input here, before anything runs.
+  if (sc.config.cooperation.rsu == RsuPlacement::kClusterHead && sc.config.mode != Mode::kNone)
+    return Error{"--set rsu = cluster_head: a --sumocfg run has no ego to be cluster head (use auto or junction)"};
+  if (sc.config.attack.active())
+    return Error{"--sumocfg: attack.* needs scenario actors (the ego, occluders); not supported on a SUMO configuration"};
   return sc;
 }
 

@@ -15,5 +15,6 @@ void add_results_commands(CLI::App& app);    // runs, report, regress, merge  (i
 void add_sweep_command(CLI::App& app);       // sweep, sweep --slurm          (issues 7, 16)
 void add_sweep_status_command(CLI::App& app);  // sweep-status                (issue 16)
 void add_render_command(CLI::App& app);      // render                        (issue 7)
+void add_export_command(CLI::App& app);      // export --geojson              (issue 14)
 
 }  // namespace autocast::tools
