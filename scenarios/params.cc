@@ -25,6 +25,11 @@ ParamSpec choice(std::string key, std::string def, std::vector<std::string> choi
   return ParamSpec{std::move(key), ParamType::kString, std::move(def), 0, 0, false, std::move(choices), std::move(help), ""};
 }
 
+ParamSpec execution(ParamSpec s) {
+  s.affects_results = false;
+  return s;
+}
+
 const char* type_name(ParamType t) {
   switch (t) {
     case ParamType::kBool: return "a boolean (true/false)";
@@ -69,6 +74,8 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("deadlock_s", 5.0, 0.0, 600.0, "ego and a collider blocking each other both stopped this long without progress, the ego never through = deadlock", true),
       boolean("background", false, "add the scenario's background stream"),
       dbl("background_veh_per_h", 600.0, 0.0, 20000.0, "background stream flow"),
+      integer("background_count", 0, 0, 2000,
+              "with background: keep this many background vehicles in the network (one enters, on the scenario's next background route, whenever fewer are in or waiting to enter); 0 = Poisson arrivals at background_veh_per_h"),
       // Perception (modes single, autocast, oracle).
       choice("lidar.model", "HDL-64E", {"HDL-64E", "HDL-32E", "VLP-32C", "VLP-16"}, "LiDAR on every sensing vehicle"),
       dbl("lidar.azimuth_deg", 0.4, 0.0, 10.0, "azimuth step between firings (0 = the model's datasheet figure)"),
@@ -154,6 +161,9 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("defense.around_m", 10.0, 0.0, 200.0, "a witness reporting an object this close to the spot observes its area (contradicts when it reports none at the spot)"),
       boolean("planner.use_trajectories", false, "planners also yield to the trajectories other vehicles broadcast (cooperative awareness), not only to objects"),
       dbl("planner.max_brake_mps2", 6.0, 0.0, 20.0, "braking limit of the controller and of the reaction-time bookkeeping", true),
+      // Execution (changes no result; not part of the run's parameters or id).
+      execution(integer("threads", 0, 0, 256,
+                        "worker threads of the per-vehicle stages (sensing, object maps); 0 = the machine's cores (sweep --jobs J: cores / J each); results are the same for every value")),
   };
   return schema;
 }
@@ -309,6 +319,7 @@ const std::string& Params::get_string(const std::string& key) const { return std
 std::string Params::to_json() const {
   std::string out = "{";
   for (const auto& [k, v] : values_) {
+    if (const ParamSpec* spec = find_param(k); spec && !spec->affects_results) continue;
     if (out.size() > 1) out += ",";
     out += "\"" + k + "\":";
     if (std::holds_alternative<std::string>(v)) out += "\"" + std::get<std::string>(v) + "\"";

@@ -26,6 +26,9 @@ struct ParamSpec {
   std::vector<std::string> choices;    // for strings; empty = any
   std::string help;
   std::string unit;                    // from the key's suffix (_m, _s, _kmh, ...); "" = dimensionless
+  // false: how the run executes, not what it computes (threads): left out of the run's stored
+  // parameters and its id, so runs that differ only in it are the same run.
+  bool affects_results = true;
 };
 
 // The unit a key's suffix names ("m" for "near_miss_m"), or "" when it has none.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <thread>
 
 #include "scenarios/params.h"
 
@@ -77,6 +78,9 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   c.background.enabled = p.get_bool("background");
   c.background.veh_per_h = p.get_double("background_veh_per_h");
   c.background.min_gap_m = p.get_double("background_min_gap_m");
+  c.background.count = static_cast<int>(p.get_int("background_count"));
+  c.execution.threads = static_cast<int>(p.get_int("threads"));
+  if (c.execution.threads == 0) c.execution.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   PerceptionConfig& pc = c.perception;
   pc.lidar_model = p.get_string("lidar.model");

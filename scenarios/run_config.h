@@ -68,6 +68,7 @@ struct BackgroundConfig {
   bool enabled = false;
   double veh_per_h = 600.0;
   double min_gap_m = 2.0;              // SUMO minGap of the background vType
+  int count = 0;                       // > 0: this many kept in the network instead of Poisson arrivals
   bool operator==(const BackgroundConfig&) const = default;
 };
 
@@ -171,8 +172,15 @@ struct DefenseConfig {
   bool operator==(const DefenseConfig&) const = default;
 };
 
+// How a run executes; changes no result (left out of the run id).
+struct ExecutionConfig {
+  int threads = 1;                     // per-vehicle stages' worker threads (resolved: 0 = the cores)
+  bool operator==(const ExecutionConfig&) const = default;
+};
+
 struct RunConfig {
   Mode mode = Mode::kNone;
+  ExecutionConfig execution;
   RunTiming run;
   ActorTiming actors;
   OutcomeConfig outcome;

@@ -237,8 +237,20 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     return Error{file.string() + ": a scenario needs actors with ids 'ego' and 'collider'"};
 
   if (const toml::table* bg = root["background"].as_table()) {
-    if (auto st = check_keys(file, *bg, "background", {"edges", "vtype"}); !st) return st.error();
+    if (auto st = check_keys(file, *bg, "background", {"edges", "vtype", "routes"}); !st) return st.error();
     AC_ASSIGN_OR_RETURN(sc.background.edges, string_list(file, *bg, "edges", "background"));
+    sc.background.routes = {sc.background.edges};
+    if (bg->contains("routes")) {
+      AC_ASSIGN_OR_RETURN(const auto routes, string_list(file, *bg, "routes", "background"));
+      sc.background.routes.clear();
+      for (const std::string& r : routes) {
+        std::vector<std::string> edges;
+        std::istringstream in(r);
+        for (std::string e; in >> e;) edges.push_back(e);
+        if (edges.empty()) return Error{file.string() + ": background.routes: an empty route; expected space-separated edge ids"};
+        sc.background.routes.push_back(std::move(edges));
+      }
+    }
     auto vt = required<std::string>(file, *bg, "vtype", "background");
     if (!vt) return vt.error();
     if (!sc.find_vtype(*vt)) return Error{file.string() + ": background.vtype = '" + *vt + "' is not defined under [vtypes]"};

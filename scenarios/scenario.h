@@ -57,6 +57,9 @@ enum class ConflictKind {
 
 struct BackgroundSpec {
   std::vector<std::string> edges;  // route of the stream
+  // Every route the background uses, in turn (arrival n takes routes[n % size]); from the file's
+  // `routes` (each a space-separated edge list), else just `edges`.
+  std::vector<std::vector<std::string>> routes;
   std::string vtype;
   bool operator==(const BackgroundSpec&) const = default;
 };

@@ -120,7 +120,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
     traffic.place_actor(a.id, a.path.pose_at(a.start_s_m), a.speed_mps);
   }
   // Background stream: Poisson arrivals from our own stream (SUMO's flows would draw from SUMO's RNG).
-  if (c.background.enabled && !sc.background.edges.empty()) {
+  if (c.background.enabled && c.background.count == 0 && !sc.background.edges.empty()) {
     r->background_rng_.emplace(c.run.seed, "background");
     r->background_rate_per_s_ = c.background.veh_per_h / 3600.0;
     if (r->background_rate_per_s_ > 0) r->next_background_s_ = r->background_rng_->exponential(r->background_rate_per_s_);
@@ -147,10 +147,33 @@ void ScenarioRun::traffic_step() {
   SumoTraffic& traffic = *traffic_;
   const Time now = queue_.now();
   const double next_s = now.seconds();
+  const auto& routes = sc_.background.routes;
+  const auto next_route = [&]() -> const std::vector<std::string>& {
+    return routes.empty() ? sc_.background.edges : routes[static_cast<std::size_t>(background_count_) % routes.size()];
+  };
   while (next_background_s_ <= next_s) {
-    const std::string name = "bg_" + std::to_string(background_count_++);
-    if (auto st = traffic.add_background(name, sc_.background.vtype, sc_.background.edges); !st) return fail(st);
+    const std::string name = "bg_" + std::to_string(background_count_);
+    if (auto st = traffic.add_background(name, sc_.background.vtype, next_route()); !st) return fail(st);
+    ++background_count_;
     next_background_s_ += background_rng_->exponential(background_rate_per_s_);
+  }
+  // background_count: keep that many in the network (in it, or waiting to enter); each newcomer
+  // enters anywhere free along its route's first edge, so the network fills at once.
+  if (const int keep = sc_.config.background.count; keep > 0 && sc_.config.background.enabled && !sc_.background.edges.empty()) {
+    std::set<std::string> present;
+    for (const auto& v : traffic.world().vehicles)
+      if (v.role == Role::kBackground) present.insert(v.name);
+    for (auto it = background_alive_.begin(); it != background_alive_.end();) {
+      if (present.contains(it->first)) it->second = true;
+      if (it->second && !present.contains(it->first)) it = background_alive_.erase(it);  // arrived
+      else ++it;
+    }
+    while (static_cast<int>(background_alive_.size()) < keep) {
+      const std::string name = "bg_" + std::to_string(background_count_);
+      if (auto st = traffic.add_background(name, sc_.background.vtype, next_route(), "random_free"); !st) return fail(st);
+      ++background_count_;
+      background_alive_.emplace(name, false);
+    }
   }
   // Driven actors (modes single, autocast, oracle) follow their controllers; the rest follow their
   // scripted paths at their scripted speeds and never react (mode none: everyone).
@@ -233,17 +256,40 @@ void ScenarioRun::join_fleet() {
   first_decision_ = false;
 }
 
-// One LiDAR frame of the slot's current holder, and its next one on its phase grid.
+// One LiDAR frame of the slot's current holder, and its next one on its phase grid. The frames due at
+// one moment are collected and sensed together (on the worker pool) by one event after them at the
+// same time and priority: nothing runs between same-time frames, and each touches only its vehicle.
 void ScenarioRun::sensor_frame(std::size_t slot, std::uint64_t tenure) {
-  const SensorSlot s{static_cast<int>(slot)};
-  if (coop_->tenure(s) != tenure) return;  // another vehicle holds the slot now
+  pending_frames_.push_back({slot, tenure});
+  if (frames_flush_due_) return;
+  frames_flush_due_ = true;
+  queue_.schedule(queue_.now(), kSensorFrame, [this] { sense_pending(); });
+}
+
+void ScenarioRun::sense_pending() {
+  frames_flush_due_ = false;
+  std::vector<PendingFrame> batch;
+  batch.swap(pending_frames_);
+  std::vector<PendingFrame> due;
+  std::vector<SensorSlot> slots;
+  for (const PendingFrame& p : batch) {
+    const SensorSlot s{static_cast<int>(p.slot)};
+    if (coop_->tenure(s) != p.tenure) continue;  // another vehicle holds the slot now
+    due.push_back(p);
+    slots.push_back(s);
+  }
   const WorldSnapshot& world = traffic_->world();
-  auto sensed = coop_->sense(s, world);
-  if (!sensed) return fail(sensed.error());
-  if (!*sensed) return;  // the vehicle left
-  frames_.push_back({coop_->vehicle_name(s), queue_.now(), world.time});
-  const Time next = coop_->next_frame(s, queue_.now() + Time::from_ns(1));  // the first frame is off the grid
-  queue_.schedule(next, kSensorFrame, [this, slot, tenure] { sensor_frame(slot, tenure); });
+  std::vector<bool> sensed;
+  if (auto st = coop_->sense_all(slots, world, sensed); !st) return fail(st);
+  for (std::size_t i = 0; i < due.size(); ++i) {
+    if (!sensed[i]) continue;  // the vehicle left
+    const SensorSlot s = slots[i];
+    frames_.push_back({coop_->vehicle_name(s), queue_.now(), world.time});
+    const Time next = coop_->next_frame(s, queue_.now() + Time::from_ns(1));  // the first frame is off the grid
+    const std::size_t slot = due[i].slot;
+    const std::uint64_t tenure = due[i].tenure;
+    queue_.schedule(next, kSensorFrame, [this, slot, tenure] { sensor_frame(slot, tenure); });
+  }
 }
 
 Status ScenarioRun::step() {

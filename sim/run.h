@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -84,6 +85,7 @@ class ScenarioRun {
   void end_of_step();
   void join_fleet();
   void sensor_frame(std::size_t slot, std::uint64_t tenure);
+  void sense_pending();
   void fail(Status st);
 
   scenarios::Scenario sc_;
@@ -96,6 +98,12 @@ class ScenarioRun {
   Status status_ = ok_status();        // the first error an event met
   RunOutput out_;
   std::vector<SensorFrame> frames_;
+  struct PendingFrame {
+    std::size_t slot;
+    std::uint64_t tenure;
+  };
+  std::vector<PendingFrame> pending_frames_;  // frames due now, sensed together by sense_pending()
+  bool frames_flush_due_ = false;
   Time step_{};
   Time end_{};
   std::vector<bool> done_;
@@ -109,6 +117,7 @@ class ScenarioRun {
   double background_rate_per_s_ = 0.0;
   double next_background_s_ = 1e300;
   int background_count_ = 0;
+  std::map<std::string, bool> background_alive_;  // background_count: name -> seen in the world yet
   double wall_start_s_ = 0.0;
 };
 

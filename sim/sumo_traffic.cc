@@ -150,12 +150,13 @@ Status SumoTraffic::add_actor(const std::string& name, Role role, const std::str
   return ok_status();
 }
 
-Status SumoTraffic::add_background(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges) {
+Status SumoTraffic::add_background(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges,
+                                   const std::string& depart_pos) {
   if (!vtypes_.contains(vtype)) return Error{"background " + name + ": unknown vType " + vtype};
   const std::string route = "route_" + std::to_string(route_counter_++);
   return guarded("adding background vehicle " + name, [&] {
     libsumo::Route::add(route, edges);
-    libsumo::Vehicle::add(name, route, vtype, "now", "best", "base", "max");
+    libsumo::Vehicle::add(name, route, vtype, "now", "best", depart_pos, "max");
   });
 }
 

@@ -49,8 +49,10 @@ class SumoTraffic {
   // Registers an actor: a SUMO vehicle on `edges` that we place every step (safety checks off).
   // Actors get the lowest VehicleIds, in the order they are added.
   Status add_actor(const std::string& name, Role role, const std::string& vtype, const std::vector<std::string>& edges);
-  // Adds a background vehicle that SUMO drives (departs now on the first lane of its route).
-  Status add_background(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges);
+  // Adds a background vehicle that SUMO drives (departs now on the best lane of its route's first edge,
+  // at SUMO's departPos: "base" = its start, "random_free" = anywhere free along it).
+  Status add_background(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges,
+                        const std::string& depart_pos = "base");
   // Sets where an actor is (centre of its body) and how fast it goes, applied on the next step().
   void place_actor(const std::string& name, const Pose2& center, double speed_mps);
   // Takes an actor out of the simulation (it reached the end of its path).
