@@ -241,6 +241,117 @@ OrientedBox2 swept_box(const Track& k, double dt, double slack) {
 
 }  // namespace
 
+namespace {
+
+// OrientedBox2::corners() of (center, length, width) with its heading's (cos, sin) given: the same
+// arithmetic, so the same corners.
+std::array<Eigen::Vector2d, 4> corners_of(const Eigen::Vector2d& center, double length_m, double width_m,
+                                          const Eigen::Vector2d& f) {
+  const Eigen::Vector2d l(-f.y(), f.x());
+  const Eigen::Vector2d hf = f * (length_m / 2), hl = l * (width_m / 2);
+  return {center + hf + hl, center - hf + hl, center - hf - hl, center + hf - hl};
+}
+
+// One axis of the separating-axis test of boxes_intersect (touching counts as intersecting).
+bool separated_on(const std::array<Eigen::Vector2d, 4>& ca, const std::array<Eigen::Vector2d, 4>& cb,
+                  const Eigen::Vector2d& axis) {
+  double alo = std::numeric_limits<double>::infinity(), ahi = -alo, blo = alo, bhi = -alo;
+  for (const auto& p : ca) {
+    const double t = p.dot(axis);
+    alo = std::min(alo, t);
+    ahi = std::max(ahi, t);
+  }
+  for (const auto& p : cb) {
+    const double t = p.dot(axis);
+    blo = std::min(blo, t);
+    bhi = std::max(bhi, t);
+  }
+  return ahi < blo || bhi < alo;
+}
+
+bool sat_intersect(const std::array<Eigen::Vector2d, 4>& ca, const Eigen::Vector2d& fa,
+                   const std::array<Eigen::Vector2d, 4>& cb, const Eigen::Vector2d& fb) {
+  for (const Eigen::Vector2d& f : {fa, fb})
+    for (const Eigen::Vector2d& axis : {f, Eigen::Vector2d(-f.y(), f.x())})
+      if (separated_on(ca, cb, axis)) return false;
+  return true;
+}
+
+int relevance_steps(const RelevanceConfig& c) { return static_cast<int>(std::ceil(c.horizon_s / c.step_s)); }
+
+}  // namespace
+
+RelevanceProbe::Target::Target(const Track& k, const RelevanceConfig& c) : box(k.box), velocity(k.velocity_mps) {
+  speed = velocity.norm();
+  sweeps = c.time_slack_s > 0 && speed >= 1e-6;
+  if (sweeps) {
+    u = velocity / speed;
+    n = Eigen::Vector2d(-u.y(), u.x());
+    lo_u = 1e300, hi_u = -1e300, lo_n = 1e300, hi_n = -1e300;
+    for (const auto& corner : box.corners()) {
+      const Eigen::Vector2d r = corner - box.center;
+      lo_u = std::min(lo_u, r.dot(u)), hi_u = std::max(hi_u, r.dot(u));
+      lo_n = std::min(lo_n, r.dot(n)), hi_n = std::max(hi_n, r.dot(n));
+    }
+    const double h = std::atan2(u.y(), u.x());
+    f = Eigen::Vector2d(std::cos(h), std::sin(h));
+  } else {
+    f = Eigen::Vector2d(std::cos(box.heading_rad), std::sin(box.heading_rad));
+  }
+  // Every swept box lies within 1.5 half-diagonals (more than sqrt 2) of the centre's path from now to
+  // the last step plus the slack; 1 mm more for rounding.
+  const double reach_s = relevance_steps(c) * c.step_s + (sweeps ? c.time_slack_s : 0.0);
+  const double r = 0.75 * std::hypot(box.length_m, box.width_m) + 1e-3;
+  const Eigen::Vector2d end = box.center + velocity * reach_s;
+  lo = box.center.cwiseMin(end).array() - r;
+  hi = box.center.cwiseMax(end).array() + r;
+}
+
+RelevanceProbe::RelevanceProbe(const Trajectory& tj, double j_length_m, double j_width_m, Time now, const RelevanceConfig& c)
+    : config_(c) {
+  if (tj.empty()) return;
+  const int steps = relevance_steps(c);
+  steps_.reserve(static_cast<std::size_t>(steps) + 1);
+  lo_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  hi_ = -lo_;
+  for (int s = 0; s <= steps; ++s) {
+    const double dt = s * c.step_s;
+    const Pose2 pj = tj.at(now + Time::from_seconds(dt));
+    const OrientedBox2 bj{pj.position(), j_length_m + 2 * c.margin_m, j_width_m + 2 * c.margin_m, pj.heading_rad};
+    Step st{bj.corners(), Eigen::Vector2d(std::cos(bj.heading_rad), std::sin(bj.heading_rad))};
+    for (const auto& p : st.corners) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
+    steps_.push_back(st);
+  }
+}
+
+Relevance RelevanceProbe::relevance(const Target& k) const {
+  Relevance r;
+  if (steps_.empty()) return r;
+  if (k.hi.x() < lo_.x() || k.lo.x() > hi_.x() || k.hi.y() < lo_.y() || k.lo.y() > hi_.y()) return r;  // never near
+  const RelevanceConfig& c = config_;
+  for (std::size_t s = 0; s < steps_.size(); ++s) {
+    const double dt = static_cast<int>(s) * c.step_s;
+    std::array<Eigen::Vector2d, 4> ck;
+    if (k.sweeps) {  // swept_box(k, dt, slack), term by term
+      const double back = k.speed * std::max(0.0, dt - c.time_slack_s), ahead = k.speed * (dt + c.time_slack_s);
+      const double lo_u = k.lo_u + back, hi_u = k.hi_u + ahead;
+      const Eigen::Vector2d centre = k.box.center + k.u * (lo_u + hi_u) / 2 + k.n * (k.lo_n + k.hi_n) / 2;
+      ck = corners_of(centre, hi_u - lo_u, k.hi_n - k.lo_n, k.f);
+    } else {
+      Eigen::Vector2d centre = k.box.center;
+      centre += k.velocity * dt;
+      ck = corners_of(centre, k.box.length_m, k.box.width_m, k.f);
+    }
+    if (sat_intersect(steps_[s].corners, steps_[s].f, ck, k.f)) {
+      r.can_collide = true;
+      r.ttc_s = dt;
+      r.inverse_ttc_ms = std::min(1.0, 1.0 / std::max(dt * 1000.0, 1e-300));
+      return r;
+    }
+  }
+  return r;
+}
+
 Relevance relevance(const Trajectory& tj, double j_length_m, double j_width_m, const Track& k, Time now,
                     const RelevanceConfig& c) {
   Relevance r;

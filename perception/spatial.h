@@ -37,6 +37,7 @@
 // over the slack window, a conservative superset of the swept region.
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -135,5 +136,37 @@ struct Relevance {
 // r(i,k),j from j's trajectory and body size and k's track (centre, size, velocity) at time now.
 Relevance relevance(const Trajectory& j_trajectory, double j_length_m, double j_width_m, const Track& k, Time now,
                     const RelevanceConfig& config = {});
+
+// relevance() of one j against many tracks, with relevance()'s result exactly: j's inflated boxes
+// along its trajectory (pose, corners, axes per step) are made once, and a track whose whole swept
+// region (a bounding box of its positions over the horizon and slack) misses the bounding box of all
+// of j's boxes is rejected without stepping. The control plane asks it for every (track, receiver).
+class RelevanceProbe {
+ public:
+  // What a track contributes, made once per track for all receivers.
+  class Target {
+   public:
+    Target(const Track& k, const RelevanceConfig& config);
+
+   private:
+    friend class RelevanceProbe;
+    OrientedBox2 box;
+    Eigen::Vector2d velocity{0, 0}, u{0, 0}, n{0, 0}, f{1, 0};  // f: the swept box's heading axis
+    double speed = 0, lo_u = 0, hi_u = 0, lo_n = 0, hi_n = 0;
+    bool sweeps = false;                      // time_slack_s > 0 and moving: swept_box's velocity-aligned box
+    Eigen::Vector2d lo{0, 0}, hi{0, 0};       // bound of every swept box over the horizon
+  };
+  RelevanceProbe(const Trajectory& j_trajectory, double j_length_m, double j_width_m, Time now, const RelevanceConfig& config);
+  Relevance relevance(const Target& k) const;
+
+ private:
+  struct Step {
+    std::array<Eigen::Vector2d, 4> corners;
+    Eigen::Vector2d f;  // heading axis (cos, sin)
+  };
+  RelevanceConfig config_;
+  std::vector<Step> steps_;                   // empty: an empty trajectory, never relevant
+  Eigen::Vector2d lo_{0, 0}, hi_{0, 0};       // bound of every step's box
+};
 
 }  // namespace autocast::perception
