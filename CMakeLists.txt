@@ -77,6 +77,7 @@ add_subdirectory(scheduler)
 add_subdirectory(tools/studies)  # CLI studies on radio + scheduler only: built in radio-only mode too
 if(NOT AUTOCAST_SCHEDULER_RADIO_ONLY)
   find_package(embree 3 REQUIRED)
+  find_package(TBB REQUIRED)  # the per-vehicle stages' worker pool (sim/parallel.cc); Embree uses it too
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
   find_package(SQLite3 REQUIRED)
   find_package(tomlplusplus REQUIRED)

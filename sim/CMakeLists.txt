@@ -7,6 +7,7 @@ add_library(autocast_sim
   cooperation_setup.cc
   data_plane.cc
   fleet.cc
+  parallel.cc
   path.cc
   planning.cc
   rsu.cc
@@ -15,7 +16,7 @@ add_library(autocast_sim
   sumo_traffic.cc)
 target_link_libraries(autocast_sim
   PUBLIC autocast_core autocast_build_info autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler
-  PRIVATE ${SUMOCPP_LIBRARY})
+  PRIVATE ${SUMOCPP_LIBRARY} TBB::tbb)
 target_compile_definitions(autocast_sim PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}")
 
 autocast_test(autocast_sim_path_tests SOURCES test/path_test.cc LIBS autocast_sim LABELS unit)

@@ -1,5 +1,7 @@
 #include "sim/control_plane.h"
 
+#include "sim/parallel.h"
+
 namespace autocast::sim {
 
 Trajectory intended_trajectory(const FleetVehicle& v, const Trajectory* nominal, Time now, const ControlPlaneConfig& config) {
@@ -38,22 +40,35 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
   const FleetVehicle& vi = fleet[i];
   const std::vector<perception::KnownBox> known =
       perception::known_boxes(tracks, vi.state, vi.sensor_pose.translation().head<2>());
+  // Per receiver j, once for all of i's tracks: j's boxes along the trajectory i heard (relevance)
+  // and where j's sensor is. y = (1 - v) r, so visibility (the costlier test) runs only where r holds.
+  struct Receiver {
+    std::size_t j;
+    perception::RelevanceProbe probe;
+    perception::ViewerSensor viewer;
+  };
+  std::vector<Receiver> receivers;
+  for (std::size_t j = 0; j < vs.size(); ++j) {
+    if (static_cast<int>(j) == i.value || !vi.heard[j]) continue;
+    const Trajectory& tj = *vi.heard[j];
+    // j's sensor height from its current state: a vehicle that joined has no frame of its own yet.
+    const double sensor_z = vs[j].lidar.sensor_pose(vs[j].state).translation().z();
+    receivers.push_back({j, perception::RelevanceProbe(tj, vs[j].state.length_m, vs[j].state.width_m, now, config.relevance),
+                         perception::ViewerSensor{tj.at(now).position(), sensor_z, config.lidar_range_m}});
+  }
   std::vector<ObjectMapEntry> map;
+  map.reserve(tracks.size());
   for (std::size_t k = 0; k < tracks.size(); ++k) {
     const perception::Track& tr = tracks[k];
     ObjectMapEntry e{tr.id.value, tr.payload_bytes, {}};
-    for (std::size_t j = 0; j < vs.size(); ++j) {
-      if (static_cast<int>(j) == i.value || !vi.heard[j]) continue;
-      if (tr.truth_vehicle == vs[j].id) continue;  // j itself: it needs no picture of itself
-      const Trajectory& tj = *vi.heard[j];
-      // j's sensor height from its current state: a vehicle that joined has no frame of its own yet.
-      const double sensor_z = vs[j].lidar.sensor_pose(vs[j].state).translation().z();
-      const perception::ViewerSensor viewer{tj.at(now).position(), sensor_z, config.lidar_range_m};
-      const bool lie = k < claim_needed.size() && claim_needed[k];
-      const bool v = !lie && perception::visible(known, k, viewer, perception::VisibilityConfig::extended());
-      const bool r = lie || perception::relevance(tj, vs[j].state.length_m, vs[j].state.width_m, tr, now, config.relevance).can_collide;
-      const double y = (v ? 0.0 : 1.0) * (r ? 1.0 : 0.0);
-      if (y > 0) e.rewards.emplace_back(SensorSlot{static_cast<int>(j)}, y);
+    const bool lie = k < claim_needed.size() && claim_needed[k];
+    const perception::RelevanceProbe::Target target(tr, config.relevance);
+    for (const Receiver& rx : receivers) {
+      if (tr.truth_vehicle == vs[rx.j].id) continue;  // j itself: it needs no picture of itself
+      const bool r = lie || rx.probe.relevance(target).can_collide;
+      if (!r) continue;
+      const bool v = !lie && perception::visible(known, k, rx.viewer, perception::VisibilityConfig::extended());
+      if (!v) e.rewards.emplace_back(SensorSlot{static_cast<int>(rx.j)}, 1.0);
     }
     map.push_back(std::move(e));
   }
@@ -61,14 +76,17 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
 }
 
 std::vector<ControlMessage> control_plane(Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now,
-                                          const ControlPlaneConfig& config, const LinkChance& chance, RngStream& rng) {
+                                          const ControlPlaneConfig& config, const LinkChance& chance, RngStream& rng,
+                                          WorkerPool* pool) {
   exchange_trajectories(fleet, broadcast, chance, rng);
   std::vector<ControlMessage> out;
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const SensorSlot slot{static_cast<int>(i)};
-    if (!fleet[slot].present) continue;
-    out.push_back({slot, broadcast[i], object_map(fleet, slot, now, config)});
+    if (fleet[slot].present) out.push_back({slot, broadcast[i], {}});
   }
+  const auto map_of = [&](std::size_t m) { out[m].objects = object_map(fleet, out[m].sender, now, config); };
+  if (pool) pool->for_each(out.size(), map_of);
+  else for (std::size_t m = 0; m < out.size(); ++m) map_of(m);
   return out;
 }
 

@@ -62,9 +62,12 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time no
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
                                        const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config);
 
-// The whole stage: broadcasts (by slot; empty for absent slots), exchange, object maps. One message
-// per present vehicle, in slot order.
+class WorkerPool;  // sim/parallel.h
+
+// The whole stage: broadcasts (by slot; empty for absent slots), exchange, object maps (each vehicle's
+// on `pool` when given: they read the fleet only). One message per present vehicle, in slot order.
 std::vector<ControlMessage> control_plane(Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now,
-                                          const ControlPlaneConfig& config, const LinkChance& chance, RngStream& rng);
+                                          const ControlPlaneConfig& config, const LinkChance& chance, RngStream& rng,
+                                          WorkerPool* pool = nullptr);
 
 }  // namespace autocast::sim

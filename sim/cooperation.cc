@@ -84,6 +84,32 @@ Expected<bool> Cooperation::sense(SensorSlot slot, const WorldSnapshot& world) {
   return true;
 }
 
+Status Cooperation::sense_all(std::span<const SensorSlot> slots, const WorldSnapshot& world, std::vector<bool>& sensed) {
+  Impl& m = *impl_;
+  sensed.assign(slots.size(), false);
+  if (m.scene_time != world.time) {  // the one commit, before any tracing
+    AC_TRY(m.scene->update(world));
+    m.scene_time = world.time;
+  }
+  std::vector<std::uint8_t> out(slots.size(), 0);  // not vector<bool>: written from several threads
+  const SensingContext ctx{*m.scene, *m.extractor, m.tracker, m.steady};
+  m.pool->for_each(slots.size(), [&](std::size_t i) {
+    FleetVehicle& v = m.fleet[slots[i]];
+    const VehicleState* self = world.find(v.id);
+    if (!v.present || !self) return;
+    out[i] = 1;
+    if (v.lidar_dead) {
+      v.tracks.clear();
+      v.sensor_pose = v.lidar.sensor_pose(*self);
+      v.captured = world.time;
+      return;
+    }
+    sim::sense(v, *self, world.time, ctx);
+  });
+  for (std::size_t i = 0; i < slots.size(); ++i) sensed[i] = out[i] != 0;
+  return ok_status();
+}
+
 void Cooperation::Impl::update_antennas() {
   std::vector<Eigen::Vector3d> antennas(static_cast<std::size_t>(medium->n_nodes()), Eigen::Vector3d(1e6, 1e6, 0));
   for (std::size_t k = 0; k < fleet.size(); ++k) {
@@ -114,7 +140,7 @@ Status Cooperation::decide(const WorldSnapshot& world) {
     const auto chance = [&m](SensorSlot from, SensorSlot to) {
       return m.control_chance(m.fleet.node_of(from), m.fleet.node_of(to));
     };
-    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng);
+    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng, m.pool.get());
     m.misbehave(now, messages);
     AC_TRY(m.share_objects(now, messages));
   } else if (m.config.mode == scenarios::Mode::kOracle) {

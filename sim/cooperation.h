@@ -22,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,10 @@ class Cooperation {
   const std::string& vehicle_name(SensorSlot slot) const;
   // One LiDAR frame of slot, on the latest traffic snapshot; false when the vehicle is gone.
   Expected<bool> sense(SensorSlot slot, const WorldSnapshot& world);
+  // The same for several slots at once, on the run's worker pool (threads): each slot's frame
+  // touches only that vehicle's sensor, tracker and tracks, so the result is sense() slot by slot.
+  // sensed[i] is sense(slots[i])'s value.
+  Status sense_all(std::span<const SensorSlot> slots, const WorldSnapshot& world, std::vector<bool>& sensed);
   // Control plane, RSU, data plane, fusion and planning.
   Status decide(const WorldSnapshot& world);
 

@@ -22,6 +22,7 @@
 #include "sim/cooperation.h"
 #include "sim/core/rng.h"
 #include "sim/data_plane.h"
+#include "sim/parallel.h"
 #include "sim/planning.h"
 #include "sim/rsu.h"
 #include "sim/sensing.h"
@@ -58,6 +59,7 @@ struct Cooperation::Impl {
   bool rsu_is_ego = false;
   RsuState rsu_state;
   RngStream control_rng{1};
+  std::unique_ptr<WorkerPool> pool;  // the per-vehicle stages (config.execution.threads)
   std::uint64_t intervals = 0;
   // Outcome bookkeeping.
   results::Awareness awareness;
@@ -74,7 +76,8 @@ struct Cooperation::Impl {
   std::set<std::pair<int, int>> rejected;                   // ... that the ego's defence rejected last
 
   Impl(const scenarios::RunConfig& c, perception::LidarConfig lidar, Time period, radio::PerModel p)
-      : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p) {}
+      : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p),
+        pool(std::make_unique<WorkerPool>(c.execution.threads)) {}
 
   bool sharing() const { return config.mode == scenarios::Mode::kAutocast; }
   bool fuses() const { return config.mode == scenarios::Mode::kAutocast || config.mode == scenarios::Mode::kOracle; }

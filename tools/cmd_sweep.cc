@@ -8,12 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <deque>
 #include <map>
 #include <optional>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -63,8 +65,11 @@ Status check_builds(const results::Store& store, const std::string& db) {
 
 // Runs one configuration and stores it; a run that fails is stored as failed with its error.
 // Returns 0 for ok, 1 for a failed run, 2 if even the store write failed.
-int run_one(const scenarios::SweepRun& r, results::Store& store) {
-  auto sc = scenarios::load_scenario(r.scenario, r.assignments);
+// threads: the worker's share of the cores (max(1, cores / jobs)), unless the run sets its own.
+int run_one(const scenarios::SweepRun& r, results::Store& store, int threads) {
+  std::vector<std::string> assignments = r.assignments;
+  assignments.insert(assignments.begin(), "threads=" + std::to_string(threads));  // a later threads= wins
+  auto sc = scenarios::load_scenario(r.scenario, assignments);
   if (!sc) return 2;  // validated before dispatch; cannot happen unless files changed underneath
   auto out = sim::run_scenario(*sc);
   Status written = ok_status();
@@ -92,20 +97,21 @@ struct Worker {
 };
 
 // Worker body: read a position, run it, report; exit on EOF.
-[[noreturn]] void worker_main(int in_fd, int out_fd, const std::vector<scenarios::SweepRun>& runs, const std::string& db) {
+[[noreturn]] void worker_main(int in_fd, int out_fd, const std::vector<scenarios::SweepRun>& runs, const std::string& db,
+                              int threads) {
   signal(SIGINT, SIG_IGN);  // the parent decides when to stop; the run in hand finishes
   {
     auto store = results::Store::open(db);
     std::uint32_t pos = 0;
     while (read(in_fd, &pos, sizeof pos) == static_cast<ssize_t>(sizeof pos)) {
-      std::int32_t msg[2] = {static_cast<std::int32_t>(pos), store ? run_one(runs[pos], *store) : 2};
+      std::int32_t msg[2] = {static_cast<std::int32_t>(pos), store ? run_one(runs[pos], *store, threads) : 2};
       if (write(out_fd, msg, sizeof msg) != static_cast<ssize_t>(sizeof msg)) break;
     }
   }  // closed before _exit (which skips destructors), so the connection ends cleanly
   _exit(0);
 }
 
-Worker spawn(const std::vector<scenarios::SweepRun>& runs, const std::string& db) {
+Worker spawn(const std::vector<scenarios::SweepRun>& runs, const std::string& db, int threads) {
   int down[2], up[2];
   if (pipe(down) != 0 || pipe(up) != 0) fail(Error{std::string("sweep: pipe: ") + std::strerror(errno)}, 1);
   std::fflush(nullptr);
@@ -114,7 +120,7 @@ Worker spawn(const std::vector<scenarios::SweepRun>& runs, const std::string& db
   if (pid == 0) {
     close(down[1]);
     close(up[0]);
-    worker_main(down[0], up[1], runs, db);
+    worker_main(down[0], up[1], runs, db, threads);
   }
   close(down[0]);
   close(up[1]);
@@ -172,7 +178,10 @@ void sweep_command(const SweepArgs& a) {
   std::deque<std::size_t> queue(todo.begin(), todo.end());
   std::vector<Worker> workers;
   const int jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(a.jobs), std::max<std::size_t>(1, todo.size())));
-  for (int w = 0; w < jobs && !todo.empty(); ++w) workers.push_back(spawn(runs, a.db));
+  // Each worker runs its per-vehicle stages on its share of the cores, so workers x threads never
+  // oversubscribes the machine (threads changes no result).
+  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / jobs);
+  for (int w = 0; w < jobs && !todo.empty(); ++w) workers.push_back(spawn(runs, a.db, threads));
   auto dispatch = [&](Worker& w) {
     if (g_interrupted || queue.empty()) {
       if (w.to_worker >= 0) close(w.to_worker);
@@ -245,7 +254,7 @@ void sweep_command(const SweepArgs& a) {
         w.busy.reset();
         if (!g_interrupted && !queue.empty()) {
           if (w.to_worker >= 0) close(w.to_worker);
-          w = spawn(runs, a.db);
+          w = spawn(runs, a.db, threads);
           dispatch(w);
         }
       }

@@ -1,0 +1,30 @@
+// A worker pool for the per-vehicle stages (sensing, object maps): each index of a loop is one
+// vehicle's work and writes only that vehicle's outputs, so results do not depend on the number of
+// threads or on which thread ran what. oneTBB underneath (kept inside parallel.cc); one pool per run.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+
+namespace autocast::sim {
+
+class WorkerPool {
+ public:
+  // threads >= 1; 1 runs every loop inline on the calling thread.
+  explicit WorkerPool(int threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int threads() const { return threads_; }
+  // f(i) for every i in [0, n), on up to threads() threads; returns when all are done.
+  void for_each(std::size_t n, const std::function<void(std::size_t)>& f);
+
+ private:
+  struct Arena;
+  int threads_ = 1;
+  std::unique_ptr<Arena> arena_;
+};
+
+}  // namespace autocast::sim
