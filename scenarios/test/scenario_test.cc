@@ -18,15 +18,41 @@ fs::path write_temp(const std::string& name, const std::string& text) {
 
 TEST(Scenario, BuiltinsLoad) {
   const auto names = builtin_scenarios();
-  ASSERT_EQ(names, (std::vector<std::string>{"left_turn", "overtaking", "red_light"}));
+  ASSERT_EQ(names, (std::vector<std::string>{"left_turn", "overtaking", "red_light", "scale"}));
   for (const auto& n : names) {
     auto sc = load_scenario(n);
     ASSERT_TRUE(sc.ok()) << sc.error().message;
     EXPECT_EQ(sc->name, n);
     EXPECT_TRUE(sc->find_actor("ego"));
     EXPECT_TRUE(sc->find_actor("collider"));
-    EXPECT_TRUE(sc->find_actor("occluder"));
+    if (n != "scale") {  // the load scenario has background traffic instead
+      EXPECT_TRUE(sc->find_actor("occluder"));
+    }
   }
+}
+
+// The load scenario: every approach's straight and right-turn routes, a kept background count.
+TEST(Scenario, ScaleKeepsItsBackgroundOnEightRoutes) {
+  auto sc = load_scenario("scale", {"background_count=98"});
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  EXPECT_EQ(sc->background.routes.size(), 8u);
+  EXPECT_EQ(sc->background.routes[2], (std::vector<std::string>{"N_in", "S_out"}));
+  EXPECT_TRUE(sc->config.background.enabled);
+  EXPECT_EQ(sc->config.background.count, 98);
+  auto lt = load_scenario("left_turn");
+  ASSERT_TRUE(lt.ok());
+  EXPECT_EQ(lt->background.routes, (std::vector<std::vector<std::string>>{lt->background.edges}));
+  EXPECT_EQ(lt->config.background.count, 0);
+}
+
+// threads changes how a run executes, not what it computes: not in the parameters' JSON (the run id).
+TEST(Scenario, ThreadsIsNotPartOfTheRunParameters) {
+  auto a = load_scenario("left_turn", {"threads=1"}), b = load_scenario("left_turn", {"threads=3"});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->params.to_json(), b->params.to_json());
+  EXPECT_EQ(a->params.to_json().find("threads"), std::string::npos);
+  EXPECT_EQ(a->config.execution.threads, 1);
+  EXPECT_EQ(b->config.execution.threads, 3);
 }
 
 TEST(Scenario, RedLightExpandsTheTruckRow) {

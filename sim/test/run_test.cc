@@ -85,18 +85,18 @@ TEST(Determinism, SameConfigSameRows) {
   EXPECT_FALSE(a->series.empty());
 }
 
-// The per-vehicle stages on 1 thread and on 4 (more than this machine's cores: the pool still
-// splits the work) give the same rows, fingerprint included, and the same run id (threads is not a
-// parameter of the result). The scale scenario: every vehicle senses, shares and receives.
+// The per-vehicle stages on 1 thread and on 2 give the same rows, fingerprint included, and the same
+// run id (threads is not a parameter of the result). The scale scenario: every vehicle senses, shares
+// and receives.
 TEST(Determinism, OneThreadAndManyGiveTheSameRows) {
   const std::vector<std::string> sets = {"background_count=14", "timeout_s=4"};
   auto one = sets, many = sets;
   one.push_back("threads=1");
-  many.push_back("threads=4");
+  many.push_back("threads=2");
   auto sa = scenarios::load_scenario("scale", one), sb = scenarios::load_scenario("scale", many);
   ASSERT_TRUE(sa.ok() && sb.ok());
   EXPECT_EQ(sa->config.execution.threads, 1);
-  EXPECT_EQ(sb->config.execution.threads, 4);
+  EXPECT_EQ(sb->config.execution.threads, 2);
   auto a = run_scenario(*sa);
   auto b = run_scenario(*sb);
   ASSERT_TRUE(a.ok() && b.ok());
