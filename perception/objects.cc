@@ -233,6 +233,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   cv::Mat occ(g.size, g.size, CV_8U, cv::Scalar(0));
   std::vector<std::int32_t> point_cell(cloud.points_world.size(), -1);
   const double inv_cell = 1.0 / c.cell_m;
+  int col_lo = g.size, col_hi = -1, row_lo = g.size, row_hi = -1;  // object cells' bounding window
   for (std::size_t i = 0; i < cloud.points_world.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_world[i];
     const int col = floor_int((p.x() - g.origin.x()) * inv_cell);
@@ -250,21 +251,38 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     g.cells[k] = CellState::kObject;
     occ.at<std::uint8_t>(row, col) = 255;
     point_cell[i] = static_cast<std::int32_t>(k);
+    col_lo = std::min(col_lo, col), col_hi = std::max(col_hi, col);
+    row_lo = std::min(row_lo, row), row_hi = std::max(row_hi, row);
   }
 
+  // Closing and labelling run on the window around the object cells only (a frame's objects cover a
+  // few percent of the grid). Its margin of 2 x merge_gap_cells + 1 cells keeps the result that of the
+  // whole grid: the closing's dilation reaches merge_gap_cells beyond an object cell, its erosion as
+  // far again, and everything farther is empty in both; labels keep their order (below).
   cv::Mat labels;
-  if (c.merge_gap_cells > 0) {
-    const int k = 2 * c.merge_gap_cells + 1;
-    cv::morphologyEx(occ, occ, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(k, k)));
+  int n = 1;  // the background label only
+  std::vector<std::vector<std::size_t>> members;
+  if (col_hi >= 0) {
+    const int pad = 2 * c.merge_gap_cells + 1;
+    // The origin on even cells: OpenCV labels 2 x 2 blocks in raster order, so an odd origin would
+    // shift the blocks and reorder labels of components that start in the same block row.
+    const int c0 = std::max(0, col_lo - pad) & ~1, r0 = std::max(0, row_lo - pad) & ~1;
+    const cv::Rect window(c0, r0, std::min(g.size, col_hi + pad + 1) - c0, std::min(g.size, row_hi + pad + 1) - r0);
+    cv::Mat roi = occ(window);
+    if (c.merge_gap_cells > 0) {
+      const int k = 2 * c.merge_gap_cells + 1;
+      cv::morphologyEx(roi, roi, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(k, k)));
+    }
+    n = cv::connectedComponents(roi, labels, 8, CV_32S);
+    // Label order from OpenCV is raster order of first pixel: deterministic ids.
+    members.resize(static_cast<std::size_t>(std::max(0, n)));
+    for (std::size_t i = 0; i < point_cell.size(); ++i) {
+      if (point_cell[i] < 0) continue;
+      const int l = labels.at<std::int32_t>(point_cell[i] / g.size - r0, point_cell[i] % g.size - c0);
+      if (l > 0) members[l].push_back(i);
+    }
   }
-  const int n = cv::connectedComponents(occ, labels, 8, CV_32S);
-  // Label order from OpenCV is raster order of first pixel: deterministic ids.
-  std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(std::max(0, n)));
-  for (std::size_t i = 0; i < point_cell.size(); ++i) {
-    if (point_cell[i] < 0) continue;
-    const int l = labels.at<std::int32_t>(point_cell[i] / g.size, point_cell[i] % g.size);
-    if (l > 0) members[l].push_back(i);
-  }
+  members.resize(static_cast<std::size_t>(std::max(1, n)));
   // Fragments of one vehicle join (ExtractionConfig: fragment_points / fragment_gap_m, along_gap_m).
   std::vector<OrientedBox2> raw(members.size()), boxes(members.size());
   std::vector<Eigen::Vector3f> pts;
