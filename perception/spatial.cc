@@ -308,7 +308,24 @@ RelevanceProbe::Target::Target(const Track& k, const RelevanceConfig& c) : box(k
 }
 
 RelevanceProbe::RelevanceProbe(const Trajectory& tj, double j_length_m, double j_width_m, Time now, const RelevanceConfig& c)
-    : config_(c) {
+    : trajectory_(&tj), length_m_(j_length_m), width_m_(j_width_m), now_(now), config_(c) {
+  // Every pose of the trajectory lies in its waypoints' bounding box (it interpolates between them and
+  // holds the ends), and every corner of j's box within half its diagonal of the pose; 1 mm for rounding.
+  coarse_lo_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  coarse_hi_ = -coarse_lo_;
+  for (const auto& w : tj.waypoints) {
+    coarse_lo_ = coarse_lo_.cwiseMin(w.pose.position());
+    coarse_hi_ = coarse_hi_.cwiseMax(w.pose.position());
+  }
+  const double reach = 0.5 * std::hypot(j_length_m + 2 * c.margin_m, j_width_m + 2 * c.margin_m) + 1e-3;
+  coarse_lo_.array() -= reach;
+  coarse_hi_.array() += reach;
+}
+
+void RelevanceProbe::make_steps() {
+  made_ = true;
+  const Trajectory& tj = *trajectory_;
+  const RelevanceConfig& c = config_;
   if (tj.empty()) return;
   const int steps = relevance_steps(c);
   steps_.reserve(static_cast<std::size_t>(steps) + 1);
@@ -316,17 +333,19 @@ RelevanceProbe::RelevanceProbe(const Trajectory& tj, double j_length_m, double j
   hi_ = -lo_;
   for (int s = 0; s <= steps; ++s) {
     const double dt = s * c.step_s;
-    const Pose2 pj = tj.at(now + Time::from_seconds(dt));
-    const OrientedBox2 bj{pj.position(), j_length_m + 2 * c.margin_m, j_width_m + 2 * c.margin_m, pj.heading_rad};
+    const Pose2 pj = tj.at(now_ + Time::from_seconds(dt));
+    const OrientedBox2 bj{pj.position(), length_m_ + 2 * c.margin_m, width_m_ + 2 * c.margin_m, pj.heading_rad};
     Step st{bj.corners(), Eigen::Vector2d(std::cos(bj.heading_rad), std::sin(bj.heading_rad))};
     for (const auto& p : st.corners) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
     steps_.push_back(st);
   }
 }
 
-Relevance RelevanceProbe::relevance(const Target& k) const {
+Relevance RelevanceProbe::relevance(const Target& k) {
   Relevance r;
-  if (steps_.empty()) return r;
+  if (trajectory_->empty()) return r;
+  if (k.hi.x() < coarse_lo_.x() || k.lo.x() > coarse_hi_.x() || k.hi.y() < coarse_lo_.y() || k.lo.y() > coarse_hi_.y()) return r;
+  if (!made_) make_steps();
   if (k.hi.x() < lo_.x() || k.lo.x() > hi_.x() || k.hi.y() < lo_.y() || k.lo.y() > hi_.y()) return r;  // never near
   const RelevanceConfig& c = config_;
   for (std::size_t s = 0; s < steps_.size(); ++s) {

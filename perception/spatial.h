@@ -156,16 +156,25 @@ class RelevanceProbe {
     bool sweeps = false;                      // time_slack_s > 0 and moving: swept_box's velocity-aligned box
     Eigen::Vector2d lo{0, 0}, hi{0, 0};       // bound of every swept box over the horizon
   };
+  // Keeps a pointer to j_trajectory, which must outlive the probe.
   RelevanceProbe(const Trajectory& j_trajectory, double j_length_m, double j_width_m, Time now, const RelevanceConfig& config);
-  Relevance relevance(const Target& k) const;
+  // Not const: j's boxes are made at the first track that passes the coarse bound (most receivers
+  // of a vehicle's object map are far from all its tracks and never need them).
+  Relevance relevance(const Target& k);
 
  private:
   struct Step {
     std::array<Eigen::Vector2d, 4> corners;
     Eigen::Vector2d f;  // heading axis (cos, sin)
   };
+  void make_steps();
+  const Trajectory* trajectory_;
+  double length_m_, width_m_;
+  Time now_;
   RelevanceConfig config_;
-  std::vector<Step> steps_;                   // empty: an empty trajectory, never relevant
+  Eigen::Vector2d coarse_lo_{0, 0}, coarse_hi_{0, 0};  // the waypoints' bound, widened by the box's reach
+  bool made_ = false;
+  std::vector<Step> steps_;                   // empty after make_steps: an empty trajectory
   Eigen::Vector2d lo_{0, 0}, hi_{0, 0};       // bound of every step's box
 };
 

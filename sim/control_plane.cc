@@ -63,7 +63,7 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
     ObjectMapEntry e{tr.id.value, tr.payload_bytes, {}};
     const bool lie = k < claim_needed.size() && claim_needed[k];
     const perception::RelevanceProbe::Target target(tr, config.relevance);
-    for (const Receiver& rx : receivers) {
+    for (Receiver& rx : receivers) {
       if (tr.truth_vehicle == vs[rx.j].id) continue;  // j itself: it needs no picture of itself
       const bool r = lie || rx.probe.relevance(target).can_collide;
       if (!r) continue;
