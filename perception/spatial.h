@@ -37,6 +37,7 @@
 // over the slack window, a conservative superset of the swept region.
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -135,5 +136,46 @@ struct Relevance {
 // r(i,k),j from j's trajectory and body size and k's track (centre, size, velocity) at time now.
 Relevance relevance(const Trajectory& j_trajectory, double j_length_m, double j_width_m, const Track& k, Time now,
                     const RelevanceConfig& config = {});
+
+// relevance() of one j against many tracks, with relevance()'s result exactly: j's inflated boxes
+// along its trajectory (pose, corners, axes per step) are made once, and a track whose whole swept
+// region (a bounding box of its positions over the horizon and slack) misses the bounding box of all
+// of j's boxes is rejected without stepping. The control plane asks it for every (track, receiver).
+class RelevanceProbe {
+ public:
+  // What a track contributes, made once per track for all receivers.
+  class Target {
+   public:
+    Target(const Track& k, const RelevanceConfig& config);
+
+   private:
+    friend class RelevanceProbe;
+    OrientedBox2 box;
+    Eigen::Vector2d velocity{0, 0}, u{0, 0}, n{0, 0}, f{1, 0};  // f: the swept box's heading axis
+    double speed = 0, lo_u = 0, hi_u = 0, lo_n = 0, hi_n = 0;
+    bool sweeps = false;                      // time_slack_s > 0 and moving: swept_box's velocity-aligned box
+    Eigen::Vector2d lo{0, 0}, hi{0, 0};       // bound of every swept box over the horizon
+  };
+  // Keeps a pointer to j_trajectory, which must outlive the probe.
+  RelevanceProbe(const Trajectory& j_trajectory, double j_length_m, double j_width_m, Time now, const RelevanceConfig& config);
+  // Not const: j's boxes are made at the first track that passes the coarse bound (most receivers
+  // of a vehicle's object map are far from all its tracks and never need them).
+  Relevance relevance(const Target& k);
+
+ private:
+  struct Step {
+    std::array<Eigen::Vector2d, 4> corners;
+    Eigen::Vector2d f;  // heading axis (cos, sin)
+  };
+  void make_steps();
+  const Trajectory* trajectory_;
+  double length_m_, width_m_;
+  Time now_;
+  RelevanceConfig config_;
+  Eigen::Vector2d coarse_lo_{0, 0}, coarse_hi_{0, 0};  // the waypoints' bound, widened by the box's reach
+  bool made_ = false;
+  std::vector<Step> steps_;                   // empty after make_steps: an empty trajectory
+  Eigen::Vector2d lo_{0, 0}, hi_{0, 0};       // bound of every step's box
+};
 
 }  // namespace autocast::perception

@@ -23,6 +23,7 @@
 #include "sim/cooperation.h"
 #include "sim/core/rng.h"
 #include "sim/data_plane.h"
+#include "sim/parallel.h"
 #include "sim/planning.h"
 #include "sim/rsu.h"
 #include "sim/sensing.h"
@@ -60,6 +61,7 @@ struct Cooperation::Impl {
   bool rsu_is_ego = false;
   std::vector<RsuState> rsu_states;     // one per RSU (one for the cluster head)
   RngStream control_rng{1};
+  std::unique_ptr<WorkerPool> pool;  // the per-vehicle stages (config.execution.threads)
   std::uint64_t intervals = 0;
   // Outcome bookkeeping.
   results::Awareness awareness;
@@ -78,6 +80,7 @@ struct Cooperation::Impl {
 
   Impl(const scenarios::RunConfig& c, perception::LidarConfig lidar, Time period, radio::PerModel p)
       : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p),
+        pool(std::make_unique<WorkerPool>(c.execution.threads)),
         env_awareness(c.equip.awareness_radius_m) {}
 
   bool sharing() const { return config.mode == scenarios::Mode::kAutocast; }
