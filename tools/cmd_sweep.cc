@@ -45,6 +45,7 @@ struct SweepArgs {
   bool quiet = false;
   bool allow_mixed_builds = false;
   bool dry_run = false;
+  std::string estimate_from;  // --dry-run: price the runs by this database's wall times
   bool slurm = false;
   SlurmOptions slurm_opts;  // --tasks, --partition, --time (the rest is copied from above)
 };
@@ -159,7 +160,24 @@ void sweep_command(const SweepArgs& a) {
   const std::size_t skipped = runs.size() - todo.size();
   std::fprintf(stderr, "sweep %s: %zu runs, %zu already stored, %zu to run with %d worker%s -> %s\n", spec->name.c_str(),
                runs.size(), skipped, todo.size(), a.jobs, a.jobs == 1 ? "" : "s", a.db.c_str());
-  if (a.dry_run) return;
+  if (a.dry_run) {
+    if (a.estimate_from.empty()) return;
+    auto sample = results::Store::open(a.estimate_from, results::Store::Mode::kReadOnly);
+    if (!sample) fail(sample.error());
+    std::vector<std::string> scenario_of_run;
+    for (std::size_t k : todo) {
+      auto sc = scenarios::load_scenario(runs[k].scenario, runs[k].assignments);
+      if (!sc) fail(sc.error());
+      scenario_of_run.push_back(sc->name);
+    }
+    auto est = estimate_cost(scenario_of_run, *sample, a.estimate_from);
+    if (!est) fail(est.error());
+    std::fprintf(stderr, "estimate: %.1f worker-hours for the %zu runs to run (%.1f h with %d workers), from %zu runs in %s%s\n",
+                 est->worker_hours, todo.size(), est->worker_hours / a.jobs, a.jobs, est->sample_runs,
+                 a.estimate_from.c_str(),
+                 est->unsampled_runs ? (", " + std::to_string(est->unsampled_runs) + " runs of scenarios it lacks at its mean").c_str() : "");
+    return;
+  }
 
   struct sigaction sa {};
   sa.sa_handler = on_sigint;
@@ -282,6 +300,10 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("--allow-mixed-builds", args.allow_mixed_builds,
                 "resume into a database holding runs of another build (git commit) of autocast");
   cmd->add_flag("--dry-run", args.dry_run, "print the run count (with --slurm also the job scripts); run nothing");
+  cmd->add_option("--estimate-from", args.estimate_from,
+                  "--dry-run: estimate the worker-hours from the wall time of the ok runs in this database "
+                  "(e.g. the quick version's), per scenario")
+      ->needs(cmd->get_option("--dry-run"));
   auto* slurm = cmd->add_flag("--slurm", args.slurm,
                               "submit as a Slurm job array (a shard per task, --jobs cores each) and a merge job "
                               "into --db; re-run to resubmit only the shards that miss runs");

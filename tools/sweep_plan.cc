@@ -55,6 +55,36 @@ Expected<RunCounts> count_runs(const results::Store& store, const std::vector<st
   return c;
 }
 
+Expected<CostEstimate> estimate_cost(const std::vector<std::string>& scenario_of_run, const results::Store& sample,
+                                     const std::string& sample_db) {
+  AC_ASSIGN_OR_RETURN(const auto runs, sample.list_runs());
+  std::map<std::string, std::pair<double, std::size_t>> by_scenario;  // sum of wall s, runs
+  double total_s = 0.0;
+  CostEstimate e;
+  for (const auto& r : runs) {
+    if (r.status != results::RunStatus::kOk) continue;
+    auto& [sum, n] = by_scenario[r.scenario];
+    sum += r.wall_s;
+    ++n;
+    total_s += r.wall_s;
+    ++e.sample_runs;
+  }
+  if (e.sample_runs == 0) return Error{sample_db + ": no ok run to estimate the cost from"};
+  const double overall_s = total_s / static_cast<double>(e.sample_runs);
+  double s = 0.0;
+  for (const auto& name : scenario_of_run) {
+    const auto it = by_scenario.find(name);
+    if (it == by_scenario.end()) {
+      ++e.unsampled_runs;
+      s += overall_s;
+    } else {
+      s += it->second.first / static_cast<double>(it->second.second);
+    }
+  }
+  e.worker_hours = s / 3600.0;
+  return e;
+}
+
 Status check_builds(const results::Store& store, const std::string& db) {
   AC_ASSIGN_OR_RETURN(const auto stored, store.list_runs());
   auto shown = [](const std::string& b) { return b.empty() ? std::string("unknown") : b; };

@@ -39,6 +39,18 @@ struct RunCounts {
 };
 Expected<RunCounts> count_runs(const results::Store& store, const std::vector<std::string>& ids);
 
+// What runs of the given scenarios (one name per run) will cost, from the wall time of the ok runs in
+// `sample` (e.g. the database of the sweep's quick version, run on the machine that will run it):
+// each run counts its scenario's mean there, or the mean over all sampled runs when its scenario
+// has none. Error when the sample holds no ok run.
+struct CostEstimate {
+  double worker_hours = 0.0;        // one worker = one process running runs one after the other
+  std::size_t sample_runs = 0;      // ok runs the estimate rests on
+  std::size_t unsampled_runs = 0;   // runs whose scenario the sample lacks (priced at the overall mean)
+};
+Expected<CostEstimate> estimate_cost(const std::vector<std::string>& scenario_of_run, const results::Store& sample,
+                                     const std::string& sample_db);
+
 // A resumed sweep must not mix results of different code: Error naming the database, the other
 // builds it holds (with their run counts) and this build. Runs stored before builds were recorded
 // count as build "unknown".

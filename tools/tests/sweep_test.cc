@@ -158,6 +158,41 @@ TEST(Sweep, RefusesToMixBuildsUnlessAllowed) {
   EXPECT_NE(out.find("1 already stored, 0 to run"), std::string::npos) << out;
 }
 
+// --dry-run --estimate-from prices each run at its scenario's mean wall time in the sample (ok runs
+// only), a scenario the sample lacks at the sample's overall mean.
+TEST(Sweep, DryRunEstimatesWorkerHoursFromASample) {
+  const std::string sample = fresh("sample.sqlite");
+  {
+    auto store = Store::open(sample);
+    ASSERT_TRUE(store.ok()) << store.error().message;
+    const auto put = [&](const char* id, const char* scenario, double wall_s, bool ok) {
+      autocast::results::RunRecord r;
+      r.run_id = id;
+      r.scenario = scenario;
+      r.mode = "none";
+      r.params_json = "{}";
+      r.program_version = "0.1.0";
+      r.wall_s = wall_s;
+      r.status = ok ? autocast::results::RunStatus::kOk : autocast::results::RunStatus::kFailed;
+      autocast::results::RunResult res;
+      ASSERT_TRUE(store->write_run(r, ok ? std::optional(res) : std::nullopt).ok());
+    };
+    put("a", "left_turn", 3600, true);
+    put("b", "left_turn", 7200, true);
+    put("c", "highway", 18000, true);
+    put("d", "left_turn", 99999, false);  // failed runs do not count
+  }
+  const std::string db = fresh("estimate.sqlite");
+  std::string text;
+  // small_sweep: 6 left_turn runs at 5400 s, 6 red_light runs at the overall mean 9600 s = 25 h.
+  ASSERT_EQ(sh("sweep " + kSweep + " --dry-run --jobs 2 --estimate-from " + sample + " --db " + db, &text), 0) << text;
+  EXPECT_NE(text.find("estimate: 25.0 worker-hours for the 12 runs to run (12.5 h with 2 workers), from 3 runs"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("6 runs of scenarios it lacks"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(db));
+  EXPECT_EQ(sh("sweep " + kSweep + " --dry-run --estimate-from " + fresh("none.sqlite") + " --db " + db, &text), 2) << text;
+}
+
 }  // namespace
 
 namespace {
