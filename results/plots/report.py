@@ -21,6 +21,14 @@ COLOURS = {"crash": "#c0392b", "deadlock": "#8e44ad", "near_miss": "#f39c12", "i
 MODE_ORDER = ["none", "single", "autocast", "oracle"]
 
 
+
+def save(fig, out, name):
+    """Writes the figure as out/name at the report's resolution, closes it, returns the path."""
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
 def read_csv(path):
     if not os.path.exists(path):
         return []
@@ -62,10 +70,7 @@ def plot_outcomes(rows, out):
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="center right", fontsize=8)
     fig.tight_layout(rect=(0, 0, 0.86, 1))
-    path = os.path.join(out, "outcomes.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, out, "outcomes.png")
 
 
 def plot_by_speed(runs, out):
@@ -110,10 +115,7 @@ def plot_by_speed(runs, out):
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=7)
     fig.tight_layout()
-    path = os.path.join(out, "reaction_closest_by_speed.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, out, "reaction_closest_by_speed.png")
 
 
 def plot_channel(rows, out):
@@ -161,10 +163,7 @@ def plot_channel(rows, out):
             a2.legend(fontsize=6)
         legend_rows = (len(labels) + 3) // 4  # not `rows`: that is the input of the next parameter's pass
         fig.tight_layout(rect=(0, min(0.45, 0.05 * legend_rows + 0.02), 1, 1))
-        path = os.path.join(out, "channel_%s.png" % param.replace(".", "_").replace("/", "_"))
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(save(fig, out, "channel_%s.png" % param.replace(".", "_").replace("/", "_")))
     return paths
 
 
@@ -196,10 +195,7 @@ def plot_rate_mac(rows, out):
         ax.set_title(sc, fontsize=9)
         ax.legend(fontsize=6)
     fig.tight_layout()
-    path = os.path.join(out, "rate_mac.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, out, "rate_mac.png")
 
 
 def main():
