@@ -31,6 +31,12 @@ std::string fmt(double v, int digits) {
 }
 std::string fmt(const std::optional<double>& v, int digits) { return v ? fmt(*v, digits) : std::string(); }
 std::string pct(double f) { return fmt(100.0 * f, 1) + "%"; }
+// Shortest exact form of a study value (0.25, 3.6, 20), not rounded to a fixed number of digits.
+std::string fmt_value(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -415,13 +421,13 @@ std::string format_report_text(const Report& rep) {
     os << pad("scenario", 22) << pad("mode", 10) << pad("mac", 6) << pad("rate_mbps", 11, false) << pad("runs", 6, false)
        << pad("crash", 9, false) << pad("near_miss", 11, false) << "\n";
     for (const auto& p : rep.rate_mac)
-      os << pad(p.scenario, 22) << pad(p.mode, 10) << pad(p.mac, 6) << pad(fmt(p.rate_mbps, 1), 11, false)
+      os << pad(p.scenario, 22) << pad(p.mode, 10) << pad(p.mac, 6) << pad(fmt_value(p.rate_mbps), 11, false)
          << pad(std::to_string(p.runs), 6, false) << pad(pct(p.crash_rate()), 9, false)
          << pad(pct(p.near_miss_rate()), 11, false) << "\n";
     os << "Lowest rate with no crash there and at every higher rate studied:\n";
     for (const auto& z : rep.zero_crash)
       os << "  " << pad(z.scenario, 22) << pad(z.mode, 10) << pad(z.mac, 6)
-         << (z.rate_mbps ? fmt(*z.rate_mbps, 1) + " Mbps" : std::string("none (crashes at the highest rate studied)")) << "\n";
+         << (z.rate_mbps ? fmt_value(*z.rate_mbps) + " Mbps" : std::string("none (crashes at the highest rate studied)")) << "\n";
   }
   if (!rep.attacks.empty()) {
     os << "\nAttacks and the plausibility defence (detection: forged objects rejected; false rejection: honest ones)\n";

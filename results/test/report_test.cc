@@ -152,7 +152,7 @@ TEST(Report, CrashRateByRateAndMacWithTheLowestCrashFreeRate) {
   EXPECT_DOUBLE_EQ(*rep->zero_crash[1].rate_mbps, 2.0);
   const std::string text = format_report_text(*rep);
   EXPECT_NE(text.find("Crash rate by data-plane rate and MAC"), std::string::npos);
-  EXPECT_NE(text.find("2.0 Mbps"), std::string::npos);
+  EXPECT_NE(text.find("  2 Mbps"), std::string::npos) << text;
   EXPECT_TRUE(build_report(chapter_like())->rate_mac.empty()) << "no rate axis, no table";
 
   if (!find_python("matplotlib").ok()) return;
