@@ -164,17 +164,16 @@ void build_rate_mac(const StoreContents& contents, const std::vector<std::map<st
     if (row.result.outcome == Outcome::kNearMiss) ++p.near_misses;
   }
   for (const auto& [k, p] : groups) rep.rate_mac.push_back(p);
-  // Walk each scenario x mode x mac from its highest rate down while no run crashed.
-  for (std::size_t end = rep.rate_mac.size(); end > 0;) {
-    std::size_t begin = end - 1;
-    const auto same = [&](const RateMacPoint& a, const RateMacPoint& b) {
-      return a.scenario == b.scenario && a.mode == b.mode && a.mac == b.mac;
-    };
-    while (begin > 0 && same(rep.rate_mac[begin - 1], rep.rate_mac[end - 1])) --begin;
+  // Each scenario x mode x mac is a run of rows sorted by rate: walk it from its highest rate down
+  // while no run crashed.
+  const auto same = [](const RateMacPoint& x, const RateMacPoint& y) {
+    return x.scenario == y.scenario && x.mode == y.mode && x.mac == y.mac;
+  };
+  for (std::size_t begin = 0, end = 0; begin < rep.rate_mac.size(); begin = end) {
+    while (end < rep.rate_mac.size() && same(rep.rate_mac[end], rep.rate_mac[begin])) ++end;
     ZeroCrashRate z{rep.rate_mac[begin].scenario, rep.rate_mac[begin].mode, rep.rate_mac[begin].mac, std::nullopt};
     for (std::size_t k = end; k > begin && rep.rate_mac[k - 1].crashes == 0; --k) z.rate_mbps = rep.rate_mac[k - 1].rate_mbps;
-    rep.zero_crash.insert(rep.zero_crash.begin(), z);
-    end = begin;
+    rep.zero_crash.push_back(z);
   }
 }
 

@@ -417,8 +417,7 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
 Expected<int> Store::schema_version() const { return read_version(path_, db_); }
 
 Status Store::checkpoint() {
-  int log = 0, copied = 0;
-  const int rc = sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, &log, &copied);
+  const int rc = sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
   if (rc != SQLITE_OK) return sql_error(path_, db_, "cannot checkpoint the write-ahead log");
   return ok_status();
 }
