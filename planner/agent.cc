@@ -39,6 +39,10 @@ const Plan& Agent::plan(Time now, const std::vector<perception::Track>& tracks,
   return plan_;
 }
 
+Trajectory Agent::intent(Time until) const {
+  return continue_along_route(plan_.nominal, planner_.route(), until, params_.planner.speed.waypoint_spacing_m);
+}
+
 ControlCommand Agent::step(Time dt) {
   state_ = controller_.step(state_, plan_.trajectory, dt.seconds());
   return ControlCommand{state_.pose, state_.speed_mps};

@@ -46,7 +46,9 @@ class Agent {
   // Traffic step: advances the controller by dt along the latest trajectory.
   ControlCommand step(Time dt);
 
-  const Trajectory& trajectory() const { return plan_.trajectory; }  // to broadcast
+  const Trajectory& trajectory() const { return plan_.trajectory; }  // to follow
+  // What it announces (control plane): the nominal plan continued along the route until `until`.
+  Trajectory intent(Time until) const;
   const Plan& last_plan() const { return plan_; }
   const ControllerState& state() const { return state_; }
   EgoState ego() const;

@@ -56,6 +56,22 @@ PathResult reference_remainder(const ReferencePath& ref, const Pose2& start, dou
 
 }  // namespace
 
+Trajectory continue_along_route(const Trajectory& t, const ReferencePath& route, Time until, double step_m) {
+  if (t.empty() || route.empty() || step_m <= 0) return t;
+  const Waypoint last = t.waypoints.back();
+  if (last.speed_mps < 0.1 || last.time >= until) return t;
+  const PathProjection pr = route.project(last.pose.position());
+  Trajectory out = t;
+  for (double s = pr.s_m + step_m; s <= route.length_m(); s += step_m) {
+    const Time when = last.time + Time::from_seconds((s - pr.s_m) / last.speed_mps);
+    if (when > until) break;
+    const double h = route.heading_at(s);
+    const Eigen::Vector2d q = route.point_at(s) + pr.d_m * Eigen::Vector2d(-std::sin(h), std::cos(h));
+    out.waypoints.push_back(Waypoint{Pose2{q.x(), q.y(), h}, when, last.speed_mps});
+  }
+  return out;
+}
+
 Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::Track>& tracks,
                    const std::vector<ReceivedTrajectory>& received) {
   const PlannerParams& P = params_;

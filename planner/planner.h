@@ -70,6 +70,12 @@ struct Plan {
   bool operator==(const Plan&) const = default;
 };
 
+// The trajectory continued past its last waypoint along `route` at its final speed, keeping its
+// lateral offset, until `until` or the route's end. A planner plans plan_time_s ahead; what it
+// announces as its intent is extrapolated further so that relevance (§4.3.1: "by extrapolating these
+// trajectories ...") can see a conflict as far ahead as its horizon. Unchanged when it ends at rest.
+Trajectory continue_along_route(const Trajectory& t, const ReferencePath& route, Time until, double step_m);
+
 class Planner {
  public:
   // Grid over the route's bounding box (+ grid_margin_m) rasterised from the network.

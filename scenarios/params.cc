@@ -86,7 +86,7 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("lidar.range_m", 100.0, 0.0, 500.0, "LiDAR max range", true),
       dbl("lidar.mount_m", 0.5, 0.0, 5.0, "sensor height above the roof (AutoCast's CARLA set-up: 0.5 m)"),
       dbl("perception.cell_m", 0.4, 0.05, 2.0, "BEV occupancy cell"),
-      dbl("relevance_horizon_s", 8.0, 0.0, 60.0, "how far ahead r(i,k),j extrapolates trajectories", true),
+      dbl("relevance_horizon_s", 15.0, 0.0, 60.0, "how far ahead r(i,k),j extrapolates trajectories (the chapter: trajectories that can collide at some point; its awareness reaches 13.3 s)", true),
       // V2X (mode autocast). Every one is a sweep axis for channel studies.
       dbl("radio.rate_mbps", 7.2, 0.0, 1000.0, "data-plane PHY rate B (AutoCast: LTE-Direct QPSK 10 MHz ~7.2 Mbps)", true),
       integer("radio.frames", 4, 1, 100, "PHY frames per 100 ms decision interval"),
@@ -132,6 +132,7 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("radio.guard_speed_mps", 17.9, 0.0, 100.0, "speed limit behind the domain's guard band (speed x T_d; 40 mph)"),
       dbl("planner.moving_speed_mps", 2.5, 0.0, 50.0, "slower objects are static obstacles, not movers (parked trucks seen as fragments jitter)"),
       dbl("planner.clearance_m", 0.3, 0.0, 5.0, "hard clearance around obstacles beyond half the body width (controller tracking error)"),
+      dbl("planner.horizon_s", 8.0, 0.0, 60.0, "how far ahead the planner predicts other road users for conflicts (the AutoCast A* agent looks a few seconds ahead; relevance_horizon_s is the control plane's)", true),
       dbl("planner.time_margin_s", 1.0, 0.0, 20.0, "yield at a conflict unless first by this much"),
       dbl("planner.conflict_hold_s", 1.0, 0.0, 20.0, "a conflict that stops being predicted is held this long at its place"),
       dbl("planner.stop_margin_m", 2.0, 0.0, 50.0, "a planner yielding at a conflict stops this far (along its path) before the conflict's onset"),

@@ -137,6 +137,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   PlannerConfig& pl = c.planner;
   pl.moving_speed_mps = p.get_double("planner.moving_speed_mps");
   pl.clearance_m = p.get_double("planner.clearance_m");
+  pl.horizon_s = p.get_double("planner.horizon_s");
   pl.time_margin_s = p.get_double("planner.time_margin_s");
   pl.conflict_hold_s = p.get_double("planner.conflict_hold_s");
   pl.stop_margin_m = p.get_double("planner.stop_margin_m");

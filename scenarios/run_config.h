@@ -132,6 +132,7 @@ struct RadioConfig {
 struct PlannerConfig {
   double moving_speed_mps = 2.5;        // slower objects are static obstacles
   double clearance_m = 0.3;             // hard clearance beyond half the body width
+  double horizon_s = 8.0;               // conflict prediction horizon
   double time_margin_s = 1.0;           // yield unless first by this much
   double conflict_hold_s = 1.0;         // a vanished conflict is held this long
   double stop_margin_m = 2.0;           // stop this far before a conflict's onset

@@ -45,8 +45,8 @@ struct ControlPlaneConfig {
 // Chance that a message from one slot reaches another, without interference.
 using LinkChance = std::function<double(SensorSlot from, SensorSlot to)>;
 
-// What a vehicle broadcasts as its trajectory: a planning vehicle's nominal plan (`nominal`: where
-// it intends to go, not the stop it plans for a conflict, so what makes it stop stays relevant to it);
+// What a vehicle broadcasts as its trajectory: a planning vehicle's nominal plan continued along its
+// route to the relevance horizon (`nominal`: where it intends to go, not the stop it plans for a conflict, so what makes it stop stays relevant to it);
 // a parked one its pose held; a SUMO-driven background vehicle constant velocity along its heading
 // over the relevance horizon (SUMO's plan is unknown to us).
 Trajectory intended_trajectory(const FleetVehicle& v, const Trajectory* nominal, Time now, const ControlPlaneConfig& config);

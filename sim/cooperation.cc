@@ -132,7 +132,10 @@ void Cooperation::Impl::update_antennas() {
 
 Trajectory Cooperation::Impl::broadcast_of(SensorSlot s, Time now) const {
   for (const auto& a : agents)
-    if (a.sensor == s) return intended_trajectory(fleet[s], &a.agent.last_plan().nominal, now, control);
+    if (a.sensor == s) {
+      const Trajectory intent = a.agent.intent(now + Time::from_seconds(control.relevance.horizon_s));
+      return intended_trajectory(fleet[s], &intent, now, control);
+    }
   return intended_trajectory(fleet[s], nullptr, now, control);
 }
 

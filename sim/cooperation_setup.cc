@@ -32,7 +32,7 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   ap.planner.conflict.time_margin_s = c.planner.time_margin_s;
   // Predict others as far ahead as relevance looks (the chapter's 8 s horizon), so a fast collider
   // is a conflict before the ego reaches the junction, not once it is in it.
-  ap.planner.conflict.horizon_s = c.cooperation.relevance_horizon_s;
+  ap.planner.conflict.horizon_s = c.planner.horizon_s;
   ap.planner.conflict_hold_s = c.planner.conflict_hold_s;
   ap.planner.stop_margin_m = c.planner.stop_margin_m;
   ap.planner.speed.stop_decel_mps2 = c.planner.stop_decel_mps2;

@@ -95,6 +95,27 @@ TEST(Agent, DrivesALeftTurnThroughTheJunction) {
   EXPECT_LT(worst_lateral, testing::kLaneWidth);
 }
 
+// The announced intent: the plan continued along the route at its final speed, keeping its lateral
+// offset, so relevance sees conflicts up to its horizon (a straight 200 m route: exact positions).
+TEST(Agent, IntentContinuesThePlanAlongTheRoute) {
+  const ReferencePath route({{0, 0}, {200, 0}}, {3.5});
+  Trajectory plan;
+  plan.waypoints = {{Pose2{10, 1.0, 0}, Time::from_seconds(0), 5.0}, {Pose2{40, 1.0, 0}, Time::from_seconds(6), 5.0}};
+  const Trajectory t = continue_along_route(plan, route, Time::from_seconds(15), 1.0);
+  ASSERT_GT(t.waypoints.size(), plan.waypoints.size());
+  const Waypoint& end = t.waypoints.back();
+  EXPECT_NEAR(end.time.seconds(), 15.0, 0.2 + 1e-9);   // one 1 m step at 5 m/s
+  EXPECT_NEAR(end.pose.x_m, 40 + 5.0 * 9.0, 1.0 + 1e-9);
+  EXPECT_NEAR(end.pose.y_m, 1.0, 1e-9);                 // the plan's lateral offset
+  EXPECT_DOUBLE_EQ(end.speed_mps, 5.0);
+  for (std::size_t k = 1; k < t.waypoints.size(); ++k) EXPECT_LE(t.waypoints[k - 1].time, t.waypoints[k].time);
+  // Stops at the route's end, and a plan ending at rest is announced as it is.
+  EXPECT_LE(continue_along_route(plan, route, Time::from_seconds(100), 1.0).waypoints.back().pose.x_m, 200.0 + 1e-9);
+  Trajectory stop = plan;
+  stop.waypoints.back().speed_mps = 0.0;
+  EXPECT_EQ(continue_along_route(stop, route, Time::from_seconds(15), 1.0), stop);
+}
+
 TEST(Agent, RouteErrorsNameTheLane) {
   const RoadNetwork net = two_lane_road(200);
   auto a = Agent::create(net, {"nope_0"}, VehicleState{}, AgentParams{});

@@ -61,7 +61,7 @@ TEST(Scenario, RedLightExpandsTheTruckRow) {
   const ActorSpec* second = sc->find_actor("occluder_2");
   ASSERT_TRUE(second);
 
-  EXPECT_DOUBLE_EQ(second->position_m, sc->find_actor("occluder")->position_m - 12.0);  // 10 m truck + 2 m gap
+  EXPECT_DOUBLE_EQ(second->position_m, sc->find_actor("occluder")->position_m - 10.5);  // 10 m truck + 0.5 m gap
 }
 
 TEST(Scenario, SetOverridesFileParams) {

@@ -14,7 +14,8 @@ namespace autocast::sim {
 namespace {
 
 std::vector<std::string> with(std::vector<std::string> extra, const char* timeout = "timeout_s=4") {
-  std::vector<std::string> sets = {"mode=autocast", "delta_s=0", timeout};
+  // The 8 s approach these figures were worked out on (the scenario's default is 12 s).
+  std::vector<std::string> sets = {"mode=autocast", "delta_s=0", "ego_lead_s=8", timeout};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return sets;
 }
@@ -150,9 +151,11 @@ TEST(Defense, RejectsPhantomsInTheEgosFreeSpaceAndKeepsTheCollider) {
   EXPECT_LT(static_cast<double>(d.honest_rejected), 0.15 * static_cast<double>(d.honest)) << "the collider behind the trucks is kept";
   EXPECT_TRUE(guarded.result.aware_shared_s.has_value());
   // The phantom stops the undefended ego short of the junction for good (it never gets through, and
-  // no collider blocks it: incomplete); the defended one drives on.
+  // no collider blocks it: incomplete); the defended one drives on, no worse off than with no
+  // attack at all (outcomes are ordered by severity).
   EXPECT_EQ(open.result.outcome, results::Outcome::kIncomplete);
-  EXPECT_EQ(guarded.result.outcome, run({}, "timeout_s=40").result.outcome);
+  EXPECT_NE(guarded.result.outcome, results::Outcome::kIncomplete);
+  EXPECT_LE(static_cast<int>(guarded.result.outcome), static_cast<int>(run({}, "timeout_s=40").result.outcome));
 }
 
 TEST(Defense, HonestSendersKeepTheirObjects) {

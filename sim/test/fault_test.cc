@@ -13,7 +13,8 @@ namespace autocast::sim {
 namespace {
 
 RunOutput run(const std::vector<std::string>& extra) {
-  std::vector<std::string> sets = {"mode=autocast", "delta_s=0", "timeout_s=6"};
+  // The 8 s approach these figures were worked out on (the scenario's default is 12 s).
+  std::vector<std::string> sets = {"mode=autocast", "delta_s=0", "ego_lead_s=8", "timeout_s=6"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   auto sc = scenarios::load_scenario("red_light", sets);
   EXPECT_TRUE(sc.ok()) << sc.error().message;
@@ -62,14 +63,16 @@ TEST(Faults, RsuOutageWindowSharesNothingInsideIt) {
 
 TEST(Faults, DeadLidarsShareNothing) {
   const RunOutput o = run({"fault.lidar_failure=1"});
-  for (const auto& s : o.schedules) ADD_FAILURE() << "a dead LiDAR's vehicle " << s.sender << " was scheduled";
+  // The ego's LiDAR never fails (it shares with the collider, whose announced route crosses its own).
+  for (const auto& s : o.schedules)
+    if (s.sender != "ego") ADD_FAILURE() << "a dead LiDAR's vehicle " << s.sender << " was scheduled";
   EXPECT_FALSE(o.result.aware_shared_s.has_value());
   EXPECT_TRUE(run({}).result.aware_shared_s.has_value()) << "without the fault the ego hears of the collider";
 }
 
 // Received objects (the ego's view at each decision interval) with and without a sender pose error.
 std::vector<OrientedBox2> received_boxes(const std::vector<std::string>& extra) {
-  std::vector<std::string> sets = {"mode=autocast", "delta_s=0", "timeout_s=3"};
+  std::vector<std::string> sets = {"mode=autocast", "delta_s=0", "ego_lead_s=8", "timeout_s=3"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   auto sc = scenarios::load_scenario("red_light", sets);
   EXPECT_TRUE(sc.ok());
