@@ -110,6 +110,26 @@ Expected<PerModel> PerModel::threshold_80211p(int mcs) {
   return threshold_db(kDb[mcs]);
 }
 
+double FerTable::per(double sinr_db) const {
+  const double x = sinr_db + ebno_offset_db;
+  if (x <= ebno_db[0]) return fer[0];
+  for (int i = 1; i < kPoints; ++i) {
+    if (x <= ebno_db[i]) return fer[i - 1] + (fer[i] - fer[i - 1]) * (x - ebno_db[i - 1]) / (ebno_db[i] - ebno_db[i - 1]);
+  }
+  return fer[kPoints - 1];
+}
+
+Expected<PerModel> PerModel::goubet_80211p(double data_rate_bps, double bandwidth_hz) {
+  if (!(data_rate_bps > 0.0) || !(bandwidth_hz > 0.0))
+    return Error{"802.11p FER table: data rate and bandwidth must be > 0"};
+  PerModel m;
+  m.kind_ = PerKind::kTable;
+  m.table_.ebno_db = {0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0};
+  m.table_.fer = {1.0, 1.0, 0.4, 1.5e-2, 4e-3, 3e-3, 2e-3, 1e-3};
+  m.table_.ebno_offset_db = 10.0 * std::log10(bandwidth_hz / data_rate_bps);
+  return m;
+}
+
 PerModel PerModel::threshold_db(double gamma_min_db) {
   PerModel m;
   m.kind_ = PerKind::kThreshold;
@@ -119,6 +139,7 @@ PerModel PerModel::threshold_db(double gamma_min_db) {
 
 double PerModel::per(double s) const {
   if (kind_ == PerKind::kThreshold) return s >= threshold_db_ ? 0.0 : 1.0;
+  if (kind_ == PerKind::kTable) return table_.per(s);
   return curve_.per(s);
 }
 

@@ -41,7 +41,16 @@ struct LogisticPer {
 };
 LogisticPer fit_logistic(const PerReference& ref);
 
-enum class PerKind { kLogistic, kThreshold };
+enum class PerKind { kLogistic, kThreshold, kTable };
+
+// A frame error rate table over Eb/N0 (dB), linear in FER between points, flat beyond the ends.
+struct FerTable {
+  static constexpr int kPoints = 8;
+  std::array<double, kPoints> ebno_db{};
+  std::array<double, kPoints> fer{};
+  double ebno_offset_db = 0.0;  // Eb/N0 = SINR + this (10 log10(B / R_d))
+  double per(double sinr_db) const;
+};
 
 class PerModel {
  public:
@@ -54,6 +63,13 @@ class PerModel {
   static Expected<PerModel> threshold_lte(int bytes, int n_data_prb);
   static Expected<PerModel> threshold_80211p(int mcs);
   static PerModel threshold_db(double gamma_min_db);
+  // 802.11p FER vs Eb/N0 of Goubet et al., "Low-complexity scalable iterative algorithms for IEEE
+  // 802.11p receivers", IEEE TVT 64(9) 2015, Fig. 14 (L = 1), as read off by Sepulcre et al.,
+  // "Analytical models of the performance of IEEE 802.11p V2V communications", IEEE TVT 2021
+  // (msepulcre/IEEE802.11p-model, get_FER.m): FER 1 up to 5 dB, 0.4 at 10, 1.5e-2 at 15, 4e-3 at 20,
+  // 3e-3 at 25, 2e-3 at 30, 1e-3 at 35 dB and beyond; Eb/N0 = SINR + 10 log10(B / R_d) (their eq. 24).
+  // The same curve for every packet size and MCS, as there. Error unless both rates are > 0.
+  static Expected<PerModel> goubet_80211p(double data_rate_bps, double bandwidth_hz);
 
   double per(double sinr_db) const;
   PerKind kind() const { return kind_; }
@@ -64,6 +80,7 @@ class PerModel {
   PerKind kind_ = PerKind::kThreshold;
   LogisticPer curve_{};
   double threshold_db_ = 0.0;
+  FerTable table_{};
 };
 
 }  // namespace autocast::radio
