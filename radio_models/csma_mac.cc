@@ -36,26 +36,52 @@ void CsmaMac::set_cbr(int n, bool before, bool after) {
   if (before && !after) nd.cbr_total += q_.now() - nd.cbr_since;
 }
 
-void CsmaMac::on_medium(const TxRecord&, bool) {
+void CsmaMac::recompute_all() {
   for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) recompute_busy(n);
+}
+
+void CsmaMac::on_medium(const TxRecord& t, bool on_air) {
+  const int n_nodes = static_cast<int>(nodes_.size());
+  if (on_air) {
+    // The preamble reaches every node now: idle nodes that receive it strongly enough lock on it.
+    for (int n = 0; n < n_nodes; ++n) {
+      Node& nd = nodes_[n];
+      if (n == t.req.sender || nd.transmitting || nd.rx_lock >= 0) continue;
+      if (medium_.rx_power_dbm(t.req.sender, n, t.req.tx_power_dbm) >= p_.cca_preamble_dbm) nd.rx_lock = t.id;
+    }
+    // CCA reports it sense_delay() later; kPriorityTxStart runs before MAC decisions of that instant.
+    q_.schedule(t.req.start + p_.timing.sense_delay(), kPriorityTxStart, [this] { recompute_all(); });
+    return;
+  }
+  ended_locked_.assign(static_cast<std::size_t>(n_nodes), 0);
+  for (int n = 0; n < n_nodes; ++n) {
+    if (nodes_[n].rx_lock == t.id) {
+      nodes_[n].rx_lock = -1;
+      ended_locked_[static_cast<std::size_t>(n)] = 1;
+    }
+  }
+  recompute_all();
 }
 
 void CsmaMac::recompute_busy(int n) {
   Node& nd = nodes_[n];
+  const Time now = q_.now();
   bool busy = false;
   double sum_mw = 0.0;
   for (const TxRecord& a : medium_.active()) {
-    if (a.req.sender == n) continue;
-    const double p = medium_.rx_power_dbm(a.req.sender, n, a.req.tx_power_dbm);
-    if (p >= p_.cca_preamble_dbm) busy = true;
-    sum_mw += dbm_to_mw(p);
+    if (a.req.sender == n || a.req.start + p_.timing.sense_delay() > now) continue;  // not sensed yet
+    if (p_.receiver_lock) {
+      if (a.id == nd.rx_lock) busy = true;  // preamble detected: busy for the frame's duration
+    } else if (medium_.rx_power_dbm(a.req.sender, n, a.req.tx_power_dbm) >= p_.cca_preamble_dbm) {
+      busy = true;
+    }
+    sum_mw += dbm_to_mw(medium_.rx_power_dbm(a.req.sender, n, a.req.tx_power_dbm));
   }
   if (sum_mw >= dbm_to_mw(p_.cca_energy_dbm)) busy = true;
   if (busy == nd.busy) return;
   const bool cbr_before = nd.busy || nd.transmitting;
   nd.busy = busy;
   set_cbr(n, cbr_before, nd.busy || nd.transmitting);
-  const Time now = q_.now();
   if (busy) {
     // Freeze the backoff, unless this node's own backoff ends in this very instant: then it cannot
     // have sensed the other start and both transmit (a collision, as in real DCF).
@@ -112,6 +138,7 @@ void CsmaMac::transmit(int n) {
   nd.backoff = -1;
   const bool cbr_before = nd.busy || nd.transmitting;
   nd.transmitting = true;
+  nd.rx_lock = -1;  // half duplex: a frame being received is lost
   set_cbr(n, cbr_before, true);
   const Packet& pk = nd.queue.front();
   TxRequest r;
@@ -129,7 +156,15 @@ void CsmaMac::transmit(int n) {
   const std::int64_t id = medium_.begin(r);
   q_.schedule(r.start + r.duration, kPriorityTxEnd, [this, n, id] {
     std::vector<RxOutcome> out;
-    medium_.finish(id, out);
+    medium_.finish(id, out);  // its listener call fills ended_locked_ for this frame
+    if (p_.receiver_lock) {
+      for (auto& o : out) {
+        if (ended_locked_[static_cast<std::size_t>(o.receiver)]) continue;
+        // Not locked on this frame: below the preamble threshold, transmitting, or busy with another.
+        o.receiver_busy = !o.half_duplex && medium_.rx_power_dbm(n, o.receiver, p_.tx_power_dbm) >= p_.cca_preamble_dbm;
+        o.delivered = false;
+      }
+    }
     Node& x = nodes_[n];
     const bool before = x.busy || x.transmitting;
     x.transmitting = false;

@@ -1,9 +1,23 @@
-// IEEE 802.11p CSMA/CA for broadcast (EDCA, one access category): a packet that finds the medium
-// idle for AIFS goes at once; otherwise the node draws a backoff in [0, CW], counts idle slots after
-// AIFS, freezes while the medium is busy and transmits at zero. No ACK, so no retransmission and no
-// CW doubling. Carrier sense (channel.md §5, WiLabV2Xsim defaults): busy when one transmission is
-// received above the preamble-detect level (-85 dBm) or the total energy exceeds -65 dBm. Two
-// nodes whose backoff ends in the same instant collide; hidden nodes collide at the receiver.
+// IEEE 802.11p CSMA/CA for broadcast (EDCA, one access category; IEEE 802.11-2016 10.22.2): a packet
+// that finds the medium idle for AIFS goes at once; otherwise the node draws a backoff in [0, CW],
+// counts idle slots after AIFS, freezes while the medium is busy and transmits at zero (10.22.2.2,
+// 10.3.4.3). No ACK, so no retransmission and no CW doubling.
+//
+// Receiver and carrier sense, as the PHY of IEEE 802.11-2016 clause 17 has them:
+//  - Preamble lock: an idle (not transmitting, not receiving) node whose received power of a new
+//    frame is at least cca_preamble_dbm (the -85 dBm sensitivity of 17.3.10.6 at 10 MHz) locks on
+//    it for its duration; it is deaf to every frame that starts meanwhile (no capture: a stronger
+//    later frame is lost too, `RxOutcome::receiver_busy`), and it cannot lock on a frame whose
+//    preamble it missed. Only the frame it is locked on can be delivered, and only if the medium's
+//    SINR (signal over noise plus the sum of every overlapping transmission) passes the PER draw.
+//    A node that starts to transmit drops its lock (half duplex).
+//  - CCA (17.3.10.6): busy while locked on a frame (preamble detect) or while the total energy of
+//    the other transmissions is at least cca_energy_dbm (-65 dBm, 20 dB above the sensitivity).
+//    A frame is sensed only timing.sense_delay() (aCCATime + aRxTxTurnaroundTime, 10 us) after it
+//    starts: a node whose backoff or immediate access falls within that window transmits too.
+//  - Two nodes whose backoff ends in the same slot collide; hidden nodes collide at the receiver.
+// With receiver_lock = false the MAC delivers every frame whose SINR passes (the pre-lock model:
+// capture of any frame, no receiver-busy loss); the medium's half-duplex rule holds either way.
 #pragma once
 
 #include <cstdint>
@@ -24,8 +38,9 @@ struct CsmaParams {
   int mcs = 2;                      // QPSK 1/2, 6 Mb/s
   double tx_power_dbm = 23.0;
   double bandwidth_hz = 10e6;
-  double cca_preamble_dbm = -85.0;  // a frame received above this marks the medium busy
-  double cca_energy_dbm = -65.0;    // total energy above this marks it busy
+  double cca_preamble_dbm = -85.0;  // preamble detection: lock and CCA busy at or above this
+  double cca_energy_dbm = -65.0;    // energy detection: total power at or above this is busy
+  bool receiver_lock = true;        // see the header comment
   int queue_limit = 1;              // waiting packets; a newer beacon replaces the oldest waiting one
   // > 0: a frame lasts the 802.11p preamble and SIGNAL (40 us) plus its bits at this rate (a data
   // plane that sets the PHY rate itself); 0: the OFDM timing of `mcs` (channel.md §5).
@@ -66,8 +81,10 @@ class CsmaMac {
     std::uint64_t gen = 0;
     Time cbr_since{};
     Time cbr_total{};
+    std::int64_t rx_lock = -1;  // id of the frame this node is locked on, -1 = none
   };
   void on_medium(const TxRecord& t, bool on_air);
+  void recompute_all();
   void recompute_busy(int n);
   void set_cbr(int n, bool before, bool after);
   void arrive(int n, Packet p);
@@ -82,6 +99,7 @@ class CsmaMac {
   RxSink sink_;
   std::vector<Node> nodes_;
   std::vector<RngStream> rng_;
+  std::vector<std::uint8_t> ended_locked_;  // per node: was locked on the frame that just ended
   int listener_ = -1;
   std::int64_t dropped_ = 0;
   std::int64_t transmissions_ = 0;

@@ -81,6 +81,7 @@ struct RxOutcome {
   double rx_power_dbm = 0.0;
   double sinr_db = 0.0;
   bool half_duplex = false;  // receiver was transmitting itself
+  bool receiver_busy = false;  // CSMA: the receiver was locked on another frame when this one began
   bool delivered = false;
   Time generated{};
   Time end{};

@@ -20,11 +20,18 @@ Expected<Ieee80211pMode> ieee80211p_mode(int mcs);  // error outside 0..7
 Time ieee80211p_duration(int bytes, const Ieee80211pMode& mode);
 
 struct Ieee80211pTiming {
-  Time slot = Time::from_us(13);  // channel.md §5 (WiLabV2Xsim constants.m)
-  Time sifs = Time::from_us(32);
+  Time slot = Time::from_us(13);  // aSlotTime, IEEE 802.11-2016 Table 17-21, 10 MHz (channel.md §5)
+  Time sifs = Time::from_us(32);  // aSIFSTime, same table
   int aifsn = 6;                  // CAM default
   int cw = 15;                    // broadcast: no retransmission, CW stays at CW_min
+  // aCCATime: a preamble at or above the sensitivity makes CCA busy within 8 us at 10 MHz
+  // (IEEE 802.11-2016 17.3.10.6, Table 17-21), and aRxTxTurnaroundTime < 2 us (Table 17-21): a node
+  // whose transmit decision falls within cca_time + rx_tx_turnaround of another's cannot have sensed it.
+  Time cca_time = Time::from_us(8);
+  Time rx_tx_turnaround = Time::from_us(2);
+  // AIFS[AC] = AIFSN[AC] x aSlotTime + aSIFSTime (IEEE 802.11-2016 10.22.2.4).
   Time aifs() const { return sifs + slot * aifsn; }
+  Time sense_delay() const { return cca_time + rx_tx_turnaround; }
   bool operator==(const Ieee80211pTiming&) const = default;
 };
 
