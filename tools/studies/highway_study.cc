@@ -144,7 +144,25 @@ const std::map<std::string, Key, std::less<>>& keys() {
       {"antenna_gain_dbi", dbl(&C::antenna_gain_dbi, -1e9, true)},
       {"bandwidth_mhz", dbl(&C::bandwidth_mhz, 0.0, true)},
       {"subchannel_size_prb", integer(&C::subchannel_size_prb, 1, 100)},
-      {"threshold_per", boolean(&C::threshold_per)},
+      {"threshold_per", {[](C& c, std::string_view k, std::string_view v) -> Status {
+                           AC_ASSIGN_OR_RETURN(const bool x, parse_bool(k, v));
+                           if (x) c.per_model = PerChoice::kThreshold;
+                           else if (c.per_model == PerChoice::kThreshold) c.per_model = PerChoice::kLogistic;
+                           return ok_status();
+                         },
+                         [](const C& c) { return std::string(c.per_model == PerChoice::kThreshold ? "true" : "false"); }}},
+      {"per_model", {[](C& c, std::string_view k, std::string_view v) -> Status {
+                       if (v == "logistic") c.per_model = PerChoice::kLogistic;
+                       else if (v == "threshold") c.per_model = PerChoice::kThreshold;
+                       else if (v == "goubet") c.per_model = PerChoice::kGoubet;
+                       else return Error{"--set " + std::string(k) + "=" + std::string(v) + ": expected logistic, threshold or goubet"};
+                       return ok_status();
+                     },
+                     [](const C& c) {
+                       return std::string(c.per_model == PerChoice::kLogistic ? "logistic"
+                                          : c.per_model == PerChoice::kThreshold ? "threshold" : "goubet");
+                     }}},
+      {"csma_receiver_lock", boolean(&C::csma_receiver_lock)},
       {"rx_sensitivity_dbm", dbl(&C::rx_sensitivity_dbm, -1e9, true)},
       {"keep_probability", dbl(&C::keep_probability, 0.0, false)},
       {"rsrp_threshold_dbm", dbl(&C::rsrp_threshold_dbm, -1e9, true)},
@@ -281,9 +299,11 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
     sp.rsrp_threshold_dbm = c.rsrp_threshold_dbm;
     AC_ASSIGN_OR_RETURN(const SpsParams checked, SpsMac::checked(sp));
     const int l = lte_subchannels_needed(c.packet_bytes, sp.phy).value();
+    if (c.per_model == PerChoice::kGoubet) return Error{"--set per_model=goubet: an 802.11p FER table, for mac=csma only"};
     AC_ASSIGN_OR_RETURN(const PerModel per,
-                        c.threshold_per ? PerModel::threshold_lte(c.packet_bytes, l * sp.phy.subchannel_size_prb - sp.phy.pscch_prb)
-                                        : PerModel::logistic(RadioTech::kLteV2x, c.mcs));
+                        c.per_model == PerChoice::kThreshold
+                            ? PerModel::threshold_lte(c.packet_bytes, l * sp.phy.subchannel_size_prb - sp.phy.pscch_prb)
+                            : PerModel::logistic(RadioTech::kLteV2x, c.mcs));
     RngStream ph(c.seed, "study.phase");
     std::vector<int> phase(static_cast<std::size_t>(n));
     for (auto& p : phase) p = static_cast<int>(ph.uniform_int(0, sp.rri_ms - 1));
@@ -298,10 +318,13 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
   } else if (c.mac == MacKind::kCsma) {
     auto mode = ieee80211p_mode(c.mcs);
     if (!mode) return Error{"--set mcs: " + mode.error().message};
-    AC_ASSIGN_OR_RETURN(const PerModel per, c.threshold_per ? PerModel::threshold_80211p(c.mcs)
+    AC_ASSIGN_OR_RETURN(const PerModel per,
+                        c.per_model == PerChoice::kThreshold ? PerModel::threshold_80211p(c.mcs)
+                        : c.per_model == PerChoice::kGoubet  ? PerModel::goubet_80211p(mode->rate_mbps * 1e6, c.bandwidth_mhz * 1e6)
                                                              : PerModel::logistic(RadioTech::kIeee80211p, c.mcs));
     CsmaParams cp;
     cp.mcs = c.mcs;
+    cp.receiver_lock = c.csma_receiver_lock;
     cp.tx_power_dbm = c.tx_power_dbm;
     cp.bandwidth_hz = c.bandwidth_mhz * 1e6;
     csma = std::make_unique<CsmaMac>(medium, q, cp, per, sink);
@@ -321,9 +344,11 @@ Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
     phy.mcs = c.mcs;
     auto rate = lte_rate_bps(phy, phy.n_subchannels());
     if (!rate) return Error{"--set mcs/bandwidth: " + rate.error().message};
+    if (c.per_model == PerChoice::kGoubet) return Error{"--set per_model=goubet: an 802.11p FER table, for mac=csma only"};
     AC_ASSIGN_OR_RETURN(const PerModel per,
-                        c.threshold_per ? PerModel::threshold_lte(c.packet_bytes, phy.n_subchannels() * phy.subchannel_size_prb - phy.pscch_prb)
-                                        : PerModel::logistic(RadioTech::kLteV2x, c.mcs));
+                        c.per_model == PerChoice::kThreshold
+                            ? PerModel::threshold_lte(c.packet_bytes, phy.n_subchannels() * phy.subchannel_size_prb - phy.pscch_prb)
+                            : PerModel::logistic(RadioTech::kLteV2x, c.mcs));
     TdmaParams tp;
     tp.tx_power_dbm = c.tx_power_dbm;
     tp.bandwidth_hz = c.bandwidth_mhz * 1e6;

@@ -19,6 +19,8 @@
 
 namespace autocast::radio {
 
+enum class PerChoice { kLogistic, kThreshold, kGoubet };
+
 struct HighwayStudyConfig {
   double length_m = 2000.0;             // ring length
   int lanes = 6;                        // 3 + 3 (36.885 freeway)
@@ -46,7 +48,12 @@ struct HighwayStudyConfig {
   double antenna_gain_dbi = 3.0;
   double bandwidth_mhz = 10.0;
   int subchannel_size_prb = 10;
-  bool threshold_per = false;           // step-threshold PER instead of the logistic curves
+  // PER model: logistic curves (default), step threshold, or, for 802.11p (csma), the FER table of
+  // Goubet et al. that Sepulcre et al. 2021 use (PerModel::goubet_80211p). Key per_model; the older
+  // key threshold_per=true is per_model=threshold.
+  PerChoice per_model = PerChoice::kLogistic;
+  // csma: the preamble lock (CsmaParams::receiver_lock); false = the pre-lock model.
+  bool csma_receiver_lock = true;
   double rx_sensitivity_dbm = -1000.0;  // off; -90.5 = UMH model's sensing threshold
   double keep_probability = 0.8;        // WiLabV2Xsim default probResKeep
   double rsrp_threshold_dbm = -110.0;
