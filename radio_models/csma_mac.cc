@@ -10,7 +10,7 @@ namespace autocast::radio {
 
 CsmaMac::CsmaMac(Medium& medium, EventQueue& q, CsmaParams p, PerModel per, RxSink sink)
     : medium_(medium), q_(q), p_(p), mode_(ieee80211p_mode(p.mcs).value()), per_(per), sink_(std::move(sink)),
-      nodes_(static_cast<std::size_t>(medium.n_nodes())) {
+      nodes_(static_cast<std::size_t>(medium.n_nodes())), energy_mw_(dbm_to_mw(p.cca_energy_dbm)) {
   const std::string stream = p.epoch == 0 ? "radio.csma" : "radio.csma." + std::to_string(p.epoch);
   for (int n = 0; n < medium.n_nodes(); ++n) rng_.emplace_back(medium.config().seed, stream, n);
   listener_ = medium_.add_listener([this](const TxRecord& t, bool on_air) { on_medium(t, on_air); });
@@ -47,10 +47,13 @@ void CsmaMac::on_medium(const TxRecord& t, bool on_air) {
     for (int n = 0; n < n_nodes; ++n) {
       Node& nd = nodes_[n];
       if (n == t.req.sender || nd.transmitting || nd.rx_lock >= 0) continue;
-      if (medium_.rx_power_dbm(t.req.sender, n, t.req.tx_power_dbm) >= p_.cca_preamble_dbm) nd.rx_lock = t.id;
+      if (medium_.rx_power_dbm(t.req.sender, n, t.req.tx_power_dbm) >= p_.cca_preamble_dbm) {
+        nd.rx_lock = t.id;
+        nd.rx_lock_start = t.req.start;
+      }
     }
     // CCA reports it sense_delay() later; kPriorityTxStart runs before MAC decisions of that instant.
-    q_.schedule(t.req.start + p_.timing.sense_delay(), kPriorityTxStart, [this] { recompute_all(); });
+    q_.schedule(t.req.start + p_.timing.sense_delay(), kPriorityTxStart, [this, t] { sense(t, true); });
     return;
   }
   ended_locked_.assign(static_cast<std::size_t>(n_nodes), 0);
@@ -60,24 +63,48 @@ void CsmaMac::on_medium(const TxRecord& t, bool on_air) {
       ended_locked_[static_cast<std::size_t>(n)] = 1;
     }
   }
+  sense(t, false);
+}
+
+void CsmaMac::sense(const TxRecord& t, bool on) {
+  const auto it = std::find(sensed_.begin(), sensed_.end(), t.id);
+  if (on) {
+    const auto active = medium_.active();
+    if (std::none_of(active.begin(), active.end(), [&](const TxRecord& a) { return a.id == t.id; })) return;
+    sensed_.push_back(t.id);
+  } else if (it != sensed_.end()) {
+    sensed_.erase(it);
+  } else {
+    recompute_all();  // ended before it was sensed: only the lock changed
+    return;
+  }
+  // Per node: the energy of every sensed frame and how many of them are above the preamble level.
+  for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) {
+    if (n == t.req.sender) continue;
+    Node& nd = nodes_[n];
+    const double p = medium_.rx_power_dbm(t.req.sender, n, t.req.tx_power_dbm);
+    const int strong = p >= p_.cca_preamble_dbm ? 1 : 0;
+    if (on) {
+      nd.sensed_mw += dbm_to_mw(p);
+      ++nd.sensed_n;
+      nd.strong_n += strong;
+    } else {
+      nd.sensed_mw -= dbm_to_mw(p);
+      nd.strong_n -= strong;
+      if (--nd.sensed_n == 0) nd.sensed_mw = 0.0;  // no rounding residue once the medium is empty
+    }
+  }
   recompute_all();
 }
 
 void CsmaMac::recompute_busy(int n) {
   Node& nd = nodes_[n];
   const Time now = q_.now();
-  bool busy = false;
-  double sum_mw = 0.0;
-  for (const TxRecord& a : medium_.active()) {
-    if (a.req.sender == n || a.req.start + p_.timing.sense_delay() > now) continue;  // not sensed yet
-    if (p_.receiver_lock) {
-      if (a.id == nd.rx_lock) busy = true;  // preamble detected: busy for the frame's duration
-    } else if (medium_.rx_power_dbm(a.req.sender, n, a.req.tx_power_dbm) >= p_.cca_preamble_dbm) {
-      busy = true;
-    }
-    sum_mw += dbm_to_mw(medium_.rx_power_dbm(a.req.sender, n, a.req.tx_power_dbm));
-  }
-  if (sum_mw >= dbm_to_mw(p_.cca_energy_dbm)) busy = true;
+  // Preamble detect: busy for the duration of the frame the node is locked on (or, without the lock
+  // model, of any sensed frame above the preamble level); energy detect: the sum of sensed frames.
+  const bool pd = p_.receiver_lock ? nd.rx_lock >= 0 && nd.rx_lock_start + p_.timing.sense_delay() <= now
+                                   : nd.strong_n > 0;
+  const bool busy = pd || nd.sensed_mw >= energy_mw_;
   if (busy == nd.busy) return;
   const bool cbr_before = nd.busy || nd.transmitting;
   nd.busy = busy;

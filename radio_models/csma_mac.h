@@ -82,7 +82,12 @@ class CsmaMac {
     Time cbr_since{};
     Time cbr_total{};
     std::int64_t rx_lock = -1;  // id of the frame this node is locked on, -1 = none
+    Time rx_lock_start{};
+    double sensed_mw = 0.0;     // total power of the sensed frames of others
+    int sensed_n = 0;           // how many
+    int strong_n = 0;           // of them at or above cca_preamble_dbm
   };
+  void sense(const TxRecord& t, bool on);
   void on_medium(const TxRecord& t, bool on_air);
   void recompute_all();
   void recompute_busy(int n);
@@ -99,7 +104,9 @@ class CsmaMac {
   RxSink sink_;
   std::vector<Node> nodes_;
   std::vector<RngStream> rng_;
+  double energy_mw_;
   std::vector<std::uint8_t> ended_locked_;  // per node: was locked on the frame that just ended
+  std::vector<std::int64_t> sensed_;        // frames on air that CCA has reported
   int listener_ = -1;
   std::int64_t dropped_ = 0;
   std::int64_t transmissions_ = 0;

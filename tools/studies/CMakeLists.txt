@@ -12,3 +12,10 @@ autocast_test(autocast_studies_tests
   SOURCES test/highway_study_test.cc test/generator_test.cc test/sweep_test.cc
   LIBS autocast_studies
   LABELS unit)
+
+# 802.11p against the published simulation of Sepulcre et al. 2021 (~30 s in Release): label slow.
+autocast_test(autocast_ieee80211p_reference_tests
+  SOURCES test/ieee80211p_reference_test.cc
+  LIBS autocast_studies
+  LABELS slow)
+target_compile_definitions(autocast_ieee80211p_reference_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
