@@ -128,6 +128,82 @@ TEST(Csma, SimultaneousBackoffExpiryCollides) {
   EXPECT_GT(clean, collided);
 }
 
+// A at 0 m and C at 2300 m cannot hear each other (-86.7 dBm < -85); R at 1500 m locks on A's frame
+// (-82.4 dBm) and C's starts 100 us later, 5.5 dB stronger at R. PER step at 3 dB.
+struct LockRun { bool c_delivered_at_r; bool c_receiver_busy; bool a_delivered_at_r; };
+LockRun run_lock(bool receiver_lock) {
+  Medium m(3, plain_config());
+  m.update_links(on_x({0, 1500, 2300}));
+  EventQueue q;
+  LockRun r{false, false, false};
+  CsmaParams p;
+  p.receiver_lock = receiver_lock;
+  CsmaMac mac(m, q, p, PerModel::threshold_db(3.0), [&](const RxOutcome& o) {
+    if (o.receiver != 1) return;
+    if (o.sender == 2) {
+      r.c_delivered_at_r = o.delivered;
+      r.c_receiver_busy = o.receiver_busy;
+    }
+    if (o.sender == 0) r.a_delivered_at_r = o.delivered;
+  });
+  mac.enqueue(0, Time::from_us(0), 190, 1);
+  mac.enqueue(2, Time::from_us(100), 190, 2);
+  q.run_until(Time::from_ms(10));
+  return r;
+}
+
+TEST(Csma, ReceiverLockedOnTheFirstPreambleMissesAStrongerLaterFrame) {
+  const LockRun locked = run_lock(true);
+  EXPECT_FALSE(locked.a_delivered_at_r);  // C's frame interferes: SINR -5.5 dB
+  EXPECT_FALSE(locked.c_delivered_at_r);  // no capture: R was busy with A's frame
+  EXPECT_TRUE(locked.c_receiver_busy);
+  const LockRun capture = run_lock(false);  // the pre-lock model delivers the stronger one
+  EXPECT_FALSE(capture.a_delivered_at_r);
+  EXPECT_TRUE(capture.c_delivered_at_r);
+  EXPECT_FALSE(capture.c_receiver_busy);
+}
+
+// B, 100 m from A, gets a packet `after` A started (both media idle for long): within the CCA
+// delay (aCCATime + aRxTxTurnaroundTime = 10 us) it cannot have sensed A and transmits too.
+bool overlaps_when_b_arrives_after(Time after) {
+  Medium m(3, plain_config());
+  m.update_links(on_x({0, 100, 50}));
+  EventQueue q;
+  std::vector<TxRecord> txs;
+  m.add_listener([&](const TxRecord& t, bool on_air) { if (on_air) txs.push_back(t); });
+  CsmaMac mac(m, q, {}, *PerModel::threshold_80211p(2), nullptr);
+  const Time t0 = Time::from_ms(1);
+  mac.enqueue(0, t0, 190, 1);
+  mac.enqueue(1, t0 + after, 190, 2);
+  q.run_until(Time::from_ms(10));
+  EXPECT_EQ(txs.size(), 2u);
+  return txs.size() == 2 && txs[1].req.start < txs[0].end();
+}
+
+TEST(Csma, FrameStartedWithinTheCcaTimeIsNotSensed) {
+  EXPECT_TRUE(overlaps_when_b_arrives_after(Time::from_us(0)));
+  EXPECT_TRUE(overlaps_when_b_arrives_after(Time::from_us(9)));
+  EXPECT_FALSE(overlaps_when_b_arrives_after(Time::from_us(10)));
+  EXPECT_FALSE(overlaps_when_b_arrives_after(Time::from_us(30)));
+}
+
+TEST(Csma, FramesBelowThePreambleLevelAreNeitherReceivedNorDeferredTo) {
+  // A at 0, B at 2500 m (-86.9 dBm): B never locks, so never receives A and does not defer to it.
+  Medium m(2, plain_config());
+  m.update_links(on_x({0, 2500}));
+  EventQueue q;
+  std::vector<TxRecord> txs;
+  m.add_listener([&](const TxRecord& t, bool on_air) { if (on_air) txs.push_back(t); });
+  int delivered = 0;
+  CsmaMac mac(m, q, {}, PerModel::threshold_db(-10.0), [&](const RxOutcome& o) { delivered += o.delivered; });
+  mac.enqueue(0, Time::from_ms(1), 190, 1);
+  mac.enqueue(1, Time::from_ms(1) + Time::from_us(100), 190, 2);
+  q.run_until(Time::from_ms(10));
+  ASSERT_EQ(txs.size(), 2u);
+  EXPECT_EQ(txs[1].req.start, Time::from_ms(1) + Time::from_us(100));  // no deferral
+  EXPECT_EQ(delivered, 0);  // SINR would pass the -10 dB step, but no preamble was detected
+}
+
 TEST(Sps, ReselectionCounterUniformIn5To15) {
   SpsParams p;
   RngStream rng(5);

@@ -88,6 +88,24 @@ TEST(Phy, Ieee80211pDurationsMatchTheFormula) {
   EXPECT_EQ(t.aifs(), Time::from_us(32 + 6 * 13));
 }
 
+TEST(Per, GoubetTableOverEbN0) {
+  // 6 Mb/s in 10 MHz: Eb/N0 = SINR + 10 log10(10/6) = SINR + 2.218 dB.
+  const PerModel m = *PerModel::goubet_80211p(6e6, 10e6);
+  EXPECT_EQ(m.kind(), PerKind::kTable);
+  const double off = 10.0 * std::log10(10.0 / 6.0);
+  EXPECT_DOUBLE_EQ(m.per(-20.0), 1.0);
+  EXPECT_DOUBLE_EQ(m.per(5.0 - off), 1.0);
+  EXPECT_NEAR(m.per(10.0 - off), 0.4, 1e-12);
+  EXPECT_NEAR(m.per(7.5 - off), 0.7, 1e-12);      // halfway between 1 and 0.4
+  EXPECT_NEAR(m.per(15.0 - off), 1.5e-2, 1e-12);
+  EXPECT_NEAR(m.per(35.0 - off), 1e-3, 1e-12);
+  EXPECT_DOUBLE_EQ(m.per(60.0), 1e-3);            // flat beyond the last point
+  for (double s = -5.0; s < 40.0; s += 0.25) EXPECT_LE(m.per(s + 0.25), m.per(s));
+  // 18 Mb/s: the same curve shifted by 10 log10(10/18) = -2.55 dB in SINR.
+  EXPECT_NEAR(PerModel::goubet_80211p(18e6, 10e6)->per(10.0 - 10.0 * std::log10(10.0 / 18.0)), 0.4, 1e-12);
+  EXPECT_FALSE(PerModel::goubet_80211p(0.0, 10e6).ok());
+}
+
 TEST(Phy, LteTransportBlocks) {
   EXPECT_EQ(*lte_itbs(7), 7);
   EXPECT_EQ(*lte_itbs(11), 10);
