@@ -36,40 +36,51 @@ def published():
     return out
 
 
+SEEDS = 4  # placements pooled, as in the test (one placement's frozen geometry moves a curve by ~0.03)
+
+
 def settings(beta, hz, b, seed):
     return ["mac=csma", "mcs=2", "tx_power_dbm=23", f"rate_hz={hz}", f"packet_bytes={b + 30}",
-            f"density_veh_per_km={beta * 1000:g}", "length_m=5000", "speed_mps=30", "duration_s=11",
-            "warmup_s=1", f"seed={seed}", "pathloss=tr36885-b1", "link_state=los", "freq_ghz=5.89",
+            f"density_veh_per_km={beta * 1000:g}", "length_m=5000", "speed_mps=30", "duration_s=3",
+            "warmup_s=0.5", f"seed={seed}", "pathloss=tr36885-b1", "link_state=los", "freq_ghz=5.89",
             "antenna_height_m=1.5", "b1_environment_height_m=0.5", "b1_free_space_floor=true",
             "shadowing=true", "antenna_gain_dbi=0", "noise_figure_db=9", "bandwidth_mhz=10",
             "rx_sensitivity_dbm=-85", "per_model=goubet", "bin_m=10", "max_distance_m=400",
             "log_packets=false"]
 
 
-def run(autocast, sets):
-    cmd = [autocast, "channel-study", "--json"]
-    for s in sets:
-        cmd += ["--set", s]
-    res = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
-    return {(b["lo_m"] + b["hi_m"]) / 2: b["prr"] for b in res["prr"] if b["intended"] > 0}
+def run(autocast, make_sets, first_seed):
+    """PDR per bin centre, intended/received pooled over SEEDS placements from first_seed on."""
+    n = collections.Counter()
+    ok = collections.Counter()
+    for seed in range(first_seed, first_seed + SEEDS):
+        cmd = [autocast, "channel-study", "--json"]
+        for s in make_sets(seed):
+            cmd += ["--set", s]
+        res = json.loads(subprocess.run(cmd, check=True, stdout=subprocess.PIPE, universal_newlines=True).stdout)
+        for b in res["prr"]:
+            n[(b["lo_m"] + b["hi_m"]) / 2] += b["intended"]
+            ok[(b["lo_m"] + b["hi_m"]) / 2] += b["received"]
+    return {x: ok[x] / n[x] for x in n if n[x] > 0}
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--autocast", default="build/tools/autocast")
     ap.add_argument("--out", required=True, help="PNG to write")
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--seed", type=int, default=1, help="first of the SEEDS seeds (the test's: 1)")
     ap.add_argument("--before", action="store_true", help="also draw the pre-lock model")
     a = ap.parse_args()
     refs = published()
     fig, axes = plt.subplots(2, (len(refs) + 1) // 2, figsize=(13, 7.5), sharex=True, sharey=True)
     rows = []
     for ax, ((beta, hz, b), theirs) in zip(axes.T.flat, refs.items()):
-        ours = run(a.autocast, settings(beta, hz, b, a.seed))
+        ours = run(a.autocast, lambda seed: settings(beta, hz, b, seed), a.seed)
         xs = sorted(ours)
         ax.plot(xs, [ours[x] for x in xs], "-", color="#1f77b4", label="ours (10 m bins)")
         if a.before:
-            old = run(a.autocast, settings(beta, hz, b, a.seed) + ["csma_receiver_lock=false", "per_model=logistic"])
+            old = run(a.autocast, lambda seed: settings(beta, hz, b, seed) + ["csma_receiver_lock=false", "per_model=logistic"],
+                      a.seed)
             ax.plot(xs, [old.get(x, float("nan")) for x in xs], ":", color="#7f7f7f", label="ours before (no lock, logistic PER)")
         ds = sorted(d for d in theirs if d <= 500)
         ax.plot(ds, [theirs[d] for d in ds], "o", mfc="none", color="#d62728", label="Sepulcre et al. 2021, simulation")

@@ -3,7 +3,7 @@
 // IEEE 802.11p Vehicle to Vehicle Communications", IEEE TVT, Nov. 2021 (DOI 10.1109/TVT.2021.3124708)
 // must give PDR within 0.05 of their simulation at every 50 m from 25 to 375 m. The oracle is
 // data/sepulcre2021_80211p_pdr.csv: the line data of simulations/PDR_*.fig in
-// github.com/msepulcre/IEEE802.11p-model (see the file's header). Fixed seed, deterministic.
+// github.com/msepulcre/IEEE802.11p-model (see the file's header). Fixed seeds, deterministic.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,14 +44,18 @@ std::map<int, double> published(const Reference& r) {
 }
 
 // The study set up as their model80211p.m / get_PL_SH.m describe it. Our choices: a 5 km ring of 6
-// lanes (no edge effect; vehicles placed uniformly at random), 30 m/s in both directions so the
-// geometry changes over the 10 s measured, 10 m distance bins centred on the published points.
-std::vector<std::string> settings(const Reference& r) {
+// lanes (no edge effect; vehicles placed uniformly at random), 30 m/s in both directions, 10 m
+// distance bins centred on the published points, and kSeeds placements of 2.5 s each (after 0.5 s)
+// pooled: vehicles in one direction keep their spacing, so one placement's geometry would stay
+// frozen, and its luck moves a curve by up to 0.03 (seeds 1-4 of one 10 s run each, measured).
+constexpr int kSeeds = 4;
+std::vector<std::string> settings(const Reference& r, int seed) {
   return {"mac=csma", "mcs=2", "tx_power_dbm=23", "rate_hz=" + std::to_string(r.rate_hz),
           // 30 B of MAC/LLC headers on top of the payload, as their H = 30 B.
           "packet_bytes=" + std::to_string(r.payload_bytes + 30),
           "density_veh_per_km=" + std::to_string(r.density_veh_per_m * 1000.0), "length_m=5000",
-          "speed_mps=30", "duration_s=11", "warmup_s=1", "seed=1", "pathloss=tr36885-b1", "link_state=los",
+          "speed_mps=30", "duration_s=3", "warmup_s=0.5", "seed=" + std::to_string(seed), "pathloss=tr36885-b1",
+          "link_state=los",
           "freq_ghz=5.89", "antenna_height_m=1.5", "b1_environment_height_m=0.5", "b1_free_space_floor=true",
           "shadowing=true", "antenna_gain_dbi=0", "noise_figure_db=9", "bandwidth_mhz=10",
           "rx_sensitivity_dbm=-85", "per_model=goubet", "bin_m=10", "max_distance_m=400", "log_packets=false"};
@@ -59,17 +63,28 @@ std::vector<std::string> settings(const Reference& r) {
 
 // |ours - theirs| at 25, 75, ..., 375 m.
 std::vector<std::tuple<int, double, double>> compare(const Reference& r, const std::vector<std::string>& extra = {}) {
-  HighwayStudyConfig c;
-  for (const auto& s : settings(r)) EXPECT_TRUE(apply_setting(c, s).ok()) << s;
-  for (const auto& s : extra) EXPECT_TRUE(apply_setting(c, s).ok()) << s;
-  auto res = run_highway_study(c);
-  EXPECT_TRUE(res.ok()) << (res.ok() ? "" : res.error().message);
+  std::vector<PrrBin> pooled;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    HighwayStudyConfig c;
+    for (const auto& s : settings(r, seed)) EXPECT_TRUE(apply_setting(c, s).ok()) << s;
+    for (const auto& s : extra) EXPECT_TRUE(apply_setting(c, s).ok()) << s;
+    auto res = run_highway_study(c);
+    EXPECT_TRUE(res.ok()) << (res.ok() ? "" : res.error().message);
+    if (!res.ok()) return {};
+    if (pooled.empty()) pooled.resize(res->prr.size());
+    EXPECT_EQ(pooled.size(), res->prr.size());
+    for (std::size_t i = 0; i < pooled.size() && i < res->prr.size(); ++i) {
+      pooled[i].lo_m = res->prr[i].lo_m;
+      pooled[i].hi_m = res->prr[i].hi_m;
+      pooled[i].intended += res->prr[i].intended;
+      pooled[i].received += res->prr[i].received;
+    }
+  }
   const auto theirs = published(r);
   std::vector<std::tuple<int, double, double>> out;
-  if (!res.ok()) return out;
   for (int d = 25; d <= 375; d += 50) {
     double ours = -1.0;
-    for (const auto& b : res->prr)
+    for (const auto& b : pooled)
       if (b.lo_m <= d && d < b.hi_m) ours = b.prr();
     const auto it = theirs.find(d);
     EXPECT_TRUE(it != theirs.end()) << d;
