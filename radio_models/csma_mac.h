@@ -38,8 +38,11 @@ struct CsmaParams {
   int mcs = 2;                      // QPSK 1/2, 6 Mb/s
   double tx_power_dbm = 23.0;
   double bandwidth_hz = 10e6;
-  double cca_preamble_dbm = -85.0;  // preamble detection: lock and CCA busy at or above this
-  double cca_energy_dbm = -65.0;    // energy detection: total power at or above this is busy
+  // IEEE 802.11-2016 17.3.10.6 at 10 MHz channel spacing: a valid OFDM preamble at or above the
+  // minimum sensitivity (-85 dBm) makes CCA busy (here also: the receiver locks on it); after a
+  // missed preamble, any signal 20 dB above it (-65 dBm) does (here: the sum of the sensed frames).
+  double cca_preamble_dbm = -85.0;
+  double cca_energy_dbm = -65.0;
   bool receiver_lock = true;        // see the header comment
   int queue_limit = 1;              // waiting packets; a newer beacon replaces the oldest waiting one
   // > 0: a frame lasts the 802.11p preamble and SIGNAL (40 us) plus its bits at this rate (a data
