@@ -10,7 +10,7 @@ namespace autocast::radio {
 
 CsmaMac::CsmaMac(Medium& medium, EventQueue& q, CsmaParams p, PerModel per, RxSink sink)
     : medium_(medium), q_(q), p_(p), mode_(ieee80211p_mode(p.mcs).value()), per_(per), sink_(std::move(sink)),
-      nodes_(static_cast<std::size_t>(medium.n_nodes())) {
+      nodes_(static_cast<std::size_t>(medium.n_nodes())), energy_mw_(dbm_to_mw(p.cca_energy_dbm)) {
   const std::string stream = p.epoch == 0 ? "radio.csma" : "radio.csma." + std::to_string(p.epoch);
   for (int n = 0; n < medium.n_nodes(); ++n) rng_.emplace_back(medium.config().seed, stream, n);
   listener_ = medium_.add_listener([this](const TxRecord& t, bool on_air) { on_medium(t, on_air); });
@@ -36,26 +36,79 @@ void CsmaMac::set_cbr(int n, bool before, bool after) {
   if (before && !after) nd.cbr_total += q_.now() - nd.cbr_since;
 }
 
-void CsmaMac::on_medium(const TxRecord&, bool) {
+void CsmaMac::recompute_all() {
   for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) recompute_busy(n);
+}
+
+void CsmaMac::on_medium(const TxRecord& t, bool on_air) {
+  const int n_nodes = static_cast<int>(nodes_.size());
+  if (on_air) {
+    // The preamble reaches every node now: idle nodes that receive it strongly enough lock on it.
+    for (int n = 0; n < n_nodes; ++n) {
+      Node& nd = nodes_[n];
+      if (n == t.req.sender || nd.transmitting || nd.rx_lock >= 0) continue;
+      if (medium_.rx_power_dbm(t.req.sender, n, t.req.tx_power_dbm) >= p_.cca_preamble_dbm) {
+        nd.rx_lock = t.id;
+        nd.rx_lock_start = t.req.start;
+      }
+    }
+    // CCA reports it sense_delay() later; kPriorityTxStart runs before MAC decisions of that instant.
+    q_.schedule(t.req.start + p_.timing.sense_delay(), kPriorityTxStart, [this, t] { sense(t, true); });
+    return;
+  }
+  ended_locked_.assign(static_cast<std::size_t>(n_nodes), 0);
+  for (int n = 0; n < n_nodes; ++n) {
+    if (nodes_[n].rx_lock == t.id) {
+      nodes_[n].rx_lock = -1;
+      ended_locked_[static_cast<std::size_t>(n)] = 1;
+    }
+  }
+  sense(t, false);
+}
+
+void CsmaMac::sense(const TxRecord& t, bool on) {
+  const auto it = std::find(sensed_.begin(), sensed_.end(), t.id);
+  if (on) {
+    const auto active = medium_.active();
+    if (std::none_of(active.begin(), active.end(), [&](const TxRecord& a) { return a.id == t.id; })) return;
+    sensed_.push_back(t.id);
+  } else if (it != sensed_.end()) {
+    sensed_.erase(it);
+  } else {
+    recompute_all();  // ended before it was sensed: only the lock changed
+    return;
+  }
+  // Per node: the energy of every sensed frame and how many of them are above the preamble level.
+  for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) {
+    if (n == t.req.sender) continue;
+    Node& nd = nodes_[n];
+    const double p = medium_.rx_power_dbm(t.req.sender, n, t.req.tx_power_dbm);
+    const int strong = p >= p_.cca_preamble_dbm ? 1 : 0;
+    if (on) {
+      nd.sensed_mw += dbm_to_mw(p);
+      ++nd.sensed_n;
+      nd.strong_n += strong;
+    } else {
+      nd.sensed_mw -= dbm_to_mw(p);
+      nd.strong_n -= strong;
+      if (--nd.sensed_n == 0) nd.sensed_mw = 0.0;  // no rounding residue once the medium is empty
+    }
+  }
+  recompute_all();
 }
 
 void CsmaMac::recompute_busy(int n) {
   Node& nd = nodes_[n];
-  bool busy = false;
-  double sum_mw = 0.0;
-  for (const TxRecord& a : medium_.active()) {
-    if (a.req.sender == n) continue;
-    const double p = medium_.rx_power_dbm(a.req.sender, n, a.req.tx_power_dbm);
-    if (p >= p_.cca_preamble_dbm) busy = true;
-    sum_mw += dbm_to_mw(p);
-  }
-  if (sum_mw >= dbm_to_mw(p_.cca_energy_dbm)) busy = true;
+  const Time now = q_.now();
+  // Preamble detect: busy for the duration of the frame the node is locked on (or, without the lock
+  // model, of any sensed frame above the preamble level); energy detect: the sum of sensed frames.
+  const bool pd = p_.receiver_lock ? nd.rx_lock >= 0 && nd.rx_lock_start + p_.timing.sense_delay() <= now
+                                   : nd.strong_n > 0;
+  const bool busy = pd || nd.sensed_mw >= energy_mw_;
   if (busy == nd.busy) return;
   const bool cbr_before = nd.busy || nd.transmitting;
   nd.busy = busy;
   set_cbr(n, cbr_before, nd.busy || nd.transmitting);
-  const Time now = q_.now();
   if (busy) {
     // Freeze the backoff, unless this node's own backoff ends in this very instant: then it cannot
     // have sensed the other start and both transmit (a collision, as in real DCF).
@@ -112,6 +165,7 @@ void CsmaMac::transmit(int n) {
   nd.backoff = -1;
   const bool cbr_before = nd.busy || nd.transmitting;
   nd.transmitting = true;
+  nd.rx_lock = -1;  // half duplex: a frame being received is lost
   set_cbr(n, cbr_before, true);
   const Packet& pk = nd.queue.front();
   TxRequest r;
@@ -129,7 +183,15 @@ void CsmaMac::transmit(int n) {
   const std::int64_t id = medium_.begin(r);
   q_.schedule(r.start + r.duration, kPriorityTxEnd, [this, n, id] {
     std::vector<RxOutcome> out;
-    medium_.finish(id, out);
+    medium_.finish(id, out);  // its listener call fills ended_locked_ for this frame
+    if (p_.receiver_lock) {
+      for (auto& o : out) {
+        if (ended_locked_[static_cast<std::size_t>(o.receiver)]) continue;
+        // Not locked on this frame: below the preamble threshold, transmitting, or busy with another.
+        o.receiver_busy = !o.half_duplex && medium_.rx_power_dbm(n, o.receiver, p_.tx_power_dbm) >= p_.cca_preamble_dbm;
+        o.delivered = false;
+      }
+    }
     Node& x = nodes_[n];
     const bool before = x.busy || x.transmitting;
     x.transmitting = false;
