@@ -108,9 +108,7 @@ class ObjectExtractor {
 // candidate, but on an L-shaped view it ties with the rectangle along the L's hypotenuse); length >=
 // width and heading along the length. Degenerate input gives a box of size zero at the mean.
 OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points);
-// `box` widened to min_width_m on the side away from `sensor_xy` when it is thinner (a face seen alone);
-// a box shorter than min_width_m too (a LiDAR column, a far blob) is first turned across the line of
-// sight, so that it grows along the sight line behind what was seen.
+// `box` widened to min_width_m on the side away from `sensor_xy` when it is thinner (a face seen alone).
 OrientedBox2 complete_box(OrientedBox2 box, const Eigen::Vector2d& sensor_xy, double min_width_m);
 
 }  // namespace autocast::perception

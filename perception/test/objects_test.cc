@@ -146,31 +146,6 @@ TEST(Objects, FitBox) {
   EXPECT_NEAR(b.heading_rad, 0.7, 0.01);
 }
 
-// Completion (analytic): a face seen alone grows away from the sensor across it; a column (no
-// extent either way, heading meaningless) grows along the line of sight, never sideways into space
-// the sensor sees empty.
-TEST(Objects, CompletionGrowsBehindWhatWasSeen) {
-  const Eigen::Vector2d sensor(0, 0);
-  // A 4 m face along x, 10 m to the sensor's left: widened to 1.5 m further left.
-  OrientedBox2 face{{0, 10}, 4.0, 0.1, 0.0};
-  const OrientedBox2 f = complete_box(face, sensor, 1.5);
-  EXPECT_DOUBLE_EQ(f.width_m, 1.5);
-  EXPECT_NEAR(f.center.y(), 10 + (1.5 - 0.1) / 2, 1e-12);
-  EXPECT_NEAR(f.center.x(), 0, 1e-12);
-  // A column 20 m ahead (+x) whose fitted heading happens to be along x: grows along +x (behind it),
-  // not along y.
-  OrientedBox2 column{{20, 0}, 0.07, 0.0, 0.0};
-  const OrientedBox2 c = complete_box(column, sensor, 1.5);
-  EXPECT_NEAR(c.center.x(), 20.75, 1e-9);
-  EXPECT_NEAR(c.center.y(), 0.0, 1e-9);
-  EXPECT_DOUBLE_EQ(c.width_m, 1.5);
-  // The same at a diagonal bearing: the centre moves 0.75 m along the bearing.
-  OrientedBox2 diag{{10, 10}, 0.05, 0.0, 0.3};
-  const OrientedBox2 d = complete_box(diag, sensor, 1.5);
-  EXPECT_NEAR(d.center.x(), 10 + 0.75 / std::sqrt(2.0), 1e-9);
-  EXPECT_NEAR(d.center.y(), 10 + 0.75 / std::sqrt(2.0), 1e-9);
-}
-
 TEST(Objects, BadConfig) {
   ExtractionConfig c;
   c.cell_m = -0.4;

@@ -65,7 +65,7 @@ TEST(Spatial, HeightExtensionLooksOverLowOccluders) {
 TEST(Spatial, KnownBoxTakesTheRoofOfItsSizeClass) {
   auto track_with = [](double z_low, double z_high) {
     Track t;
-    t.box = OrientedBox2{{20, 5.15}, 0.2, 1.5, 0};  // already as wide as completion makes a face
+    t.box = OrientedBox2{{20, 5}, 0.2, 1.2, 0};
     for (int s = 0; s <= 10; ++s) t.points_world.emplace_back(20.0f, 5.0f, static_cast<float>(z_low + (z_high - z_low) * s / 10));
     return t;
   };
