@@ -199,13 +199,6 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
 
 OrientedBox2 complete_box(OrientedBox2 box, const Eigen::Vector2d& sensor_xy, double min_width_m) {
   if (box.width_m >= min_width_m) return box;
-  // Smaller than a face both ways (a LiDAR column, a far blob): its heading says nothing, and widening
-  // it sideways would claim space the sensor sees empty. The unseen body lies behind what was seen
-  // along the line of sight, so the box is turned across it.
-  if (box.length_m < min_width_m && (box.center - sensor_xy).norm() > 1e-6) {
-    const Eigen::Vector2d sight = (box.center - sensor_xy).normalized();
-    box.heading_rad = std::atan2(sight.x(), -sight.y());  // length across the sight line, width along it
-  }
   const Eigen::Vector2d lat(-std::sin(box.heading_rad), std::cos(box.heading_rad));
   const double side = (box.center - sensor_xy).dot(lat) >= 0 ? 1.0 : -1.0;
   box.center += lat * side * (min_width_m - box.width_m) / 2;
