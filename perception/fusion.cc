@@ -42,7 +42,10 @@ FusedView fuse(const std::vector<Track>& own, std::span<const SharedObject> rece
     const OrientedBox2 box = fit_box(world);
     bool duplicate = false;
     for (const auto& t : v.tracks)
-      if ((t.box.center - box.center).norm() < config.duplicate_gate_m) { duplicate = true; break; }
+      if ((t.box.center - box.center).norm() < config.duplicate_gate_m || boxes_intersect(t.box, box)) {
+        duplicate = true;
+        break;
+      }
     if (duplicate) continue;
     Track t;
     t.id = TrackId{static_cast<std::int32_t>(1'000'000 * (s.sender.value + 1) + s.source_id.value)};

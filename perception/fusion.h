@@ -33,7 +33,9 @@ SharedObject make_shared(const Track& track, VehicleId sender, const Eigen::Isom
                          int bytes_per_point = kBytesPerPoint);
 
 struct FusionConfig {
-  double duplicate_gate_m = 1.5;  // a received object this close to an own track is the same object
+  // A received object this close to an own track, or whose box overlaps an own track's, is that object
+  // (two vehicles cannot overlap; the centre gate alone misses a long truck seen from two ends).
+  double duplicate_gate_m = 1.5;
   bool operator==(const FusionConfig&) const = default;
 };
 

@@ -55,6 +55,18 @@ Expected<BeamTable> beam_table(const LidarConfig& c) {
   return Error{"lidar.model: unknown sensor model '" + c.model + "'; expected HDL-64E, VLP-32C, VLP-16, HDL-32E or custom"};
 }
 
+namespace {
+int column_count(const LidarConfig& c, const BeamTable& table) {
+  const double res = c.azimuth_resolution_deg > 0 ? c.azimuth_resolution_deg : table.azimuth_resolution_deg * c.rotation_hz / 10.0;
+  return std::max(1, static_cast<int>(std::lround(360.0 / res)));
+}
+}  // namespace
+
+Expected<double> azimuth_step_deg(const LidarConfig& c) {
+  AC_ASSIGN_OR_RETURN(BeamTable table, beam_table(c));
+  return 360.0 / column_count(c, table);
+}
+
 Expected<Lidar> Lidar::create(const LidarConfig& c, std::uint64_t run_seed, VehicleId vehicle) {
   AC_ASSIGN_OR_RETURN(BeamTable table, beam_table(c));
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
@@ -78,9 +90,7 @@ Expected<Lidar> Lidar::create(const LidarConfig& c, std::uint64_t run_seed, Vehi
 Lidar::Lidar(LidarConfig config, BeamTable table, std::uint64_t run_seed, VehicleId vehicle)
     : config_(std::move(config)), vehicle_(vehicle), rng_(run_seed, "lidar", static_cast<std::uint64_t>(vehicle.value)) {
   max_range_m_ = config_.max_range_m > 0 ? config_.max_range_m : table.max_range_m;
-  const double res = config_.azimuth_resolution_deg > 0 ? config_.azimuth_resolution_deg
-                                                        : table.azimuth_resolution_deg * config_.rotation_hz / 10.0;
-  columns_ = std::max(1, static_cast<int>(std::lround(360.0 / res)));
+  columns_ = column_count(config_, table);
   for (double e : table.elevations_deg) {
     const double r = e * kPi / 180.0;
     elevations_rad_.push_back(r);

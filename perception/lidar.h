@@ -45,6 +45,9 @@ struct BeamTable {
 
 // The table for a model name, or an Error naming the model and the accepted names.
 Expected<BeamTable> beam_table(const LidarConfig& config);
+// The azimuth step between columns in degrees: the configured resolution, else the model's datasheet
+// step at 10 Hz scaled by the rotation rate, rounded to a whole number of columns per revolution.
+Expected<double> azimuth_step_deg(const LidarConfig& config);
 
 class Lidar {
  public:

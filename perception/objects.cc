@@ -116,6 +116,8 @@ Status validate(const ExtractionConfig& c) {
   if (c.fragment_points < 0 || !(c.fragment_gap_m >= 0) || !(c.along_gap_m >= 0))
     return Error{"perception.fragment_points / fragment_gap_m / along_gap_m: expected >= 0"};
   if (!(c.min_width_m >= 0)) return Error{"perception.min_width_m: " + std::to_string(c.min_width_m) + "; expected >= 0"};
+  if (!(c.min_azimuth_span_deg >= 0 && c.min_azimuth_span_deg < 180))
+    return Error{"perception.min_azimuth_span_deg: " + std::to_string(c.min_azimuth_span_deg) + "; expected in [0, 180)"};
   if (c.min_points < 1) return Error{"perception.min_points: " + std::to_string(c.min_points) + "; expected >= 1"};
   if (c.bytes_per_point < 1) return Error{"perception.bytes_per_point: " + std::to_string(c.bytes_per_point) + "; expected >= 1"};
   return ok_status();
@@ -197,10 +199,42 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
   return box;
 }
 
-OrientedBox2 complete_box(OrientedBox2 box, const Eigen::Vector2d& sensor_xy, double min_width_m) {
+bool spans_azimuth(std::span<const Eigen::Vector3f> points, const Eigen::Vector2d& sensor_xy, double min_span_rad) {
+  if (min_span_rad <= 0) return true;
+  if (points.empty()) return false;
+  // Bearings relative to the first point's: an object never wraps around its sensor.
+  const Eigen::Vector2d d0 = points.front().head<2>().cast<double>() - sensor_xy;
+  double lo = 0, hi = 0;
+  for (const auto& p : points) {
+    const Eigen::Vector2d d = p.head<2>().cast<double>() - sensor_xy;
+    const double a = std::atan2(d0.x() * d.y() - d0.y() * d.x(), d0.dot(d));
+    lo = std::min(lo, a), hi = std::max(hi, a);
+    if (hi - lo >= min_span_rad) return true;
+  }
+  return false;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+OrientedBox2 complete_box(OrientedBox2 box, std::span<const Eigen::Vector3f> points, const Eigen::Vector2d& sensor_xy,
+                          double min_width_m) {
   if (box.width_m >= min_width_m) return box;
   const Eigen::Vector2d lat(-std::sin(box.heading_rad), std::cos(box.heading_rad));
-  const double side = (box.center - sensor_xy).dot(lat) >= 0 ? 1.0 : -1.0;
+  // The unseen body lies beyond the edge away from the seen face. Of an L (a side and part of an end)
+  // the seen side runs the box's length along one long edge, while the end touches the other edge only
+  // at its corner; only a lone line is placed by the sensor's side of it. That side is unreliable at
+  // grazing incidence: 4 degrees of heading error at 40 m moved it by 2.8 m and widened a car's box
+  // toward the observer's lane. (The points do not tell it either: an end seen head-on has the most.)
+  const Eigen::Vector2d fwd(std::cos(box.heading_rad), std::sin(box.heading_rad));
+  double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};  // along-extent of the points on each half
+  for (const auto& p : points) {
+    const Eigen::Vector2d d = p.head<2>().cast<double>() - box.center;
+    const int h = d.dot(lat) > 0 ? 1 : 0;
+    lo[h] = std::min(lo[h], d.dot(fwd)), hi[h] = std::max(hi[h], d.dot(fwd));
+  }
+  const double span_left = std::max(0.0, hi[1] - lo[1]), span_right = std::max(0.0, hi[0] - lo[0]);
+  const bool l_shape = box.width_m > 0.05 && std::abs(span_left - span_right) > 0.25 * box.length_m;
+  const double side = l_shape ? (span_left > span_right ? -1.0 : 1.0) : (box.center - sensor_xy).dot(lat) >= 0 ? 1.0 : -1.0;
   box.center += lat * side * (min_width_m - box.width_m) / 2;
   box.width_m = min_width_m;
   return box;
@@ -290,7 +324,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     pts.clear();
     for (std::size_t i : members[l]) pts.push_back(cloud.points_world[i]);
     raw[l] = fit_box(pts);
-    boxes[l] = complete_box(raw[l], s, c.min_width_m);
+    boxes[l] = complete_box(raw[l], pts, s, c.min_width_m);
   };
   for (int l = 1; l < n; ++l) refit(l);
   // One of a, b is elongated (length >= 2 x width) and the other lies beyond one of its ends, within
@@ -349,7 +383,8 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     int best = 0;
     for (const auto& [v, k] : votes)
       if (k > best) { best = k; o.truth_vehicle = VehicleId{v}; }
-    o.box = complete_box(fit_box(o.points_world), s, c.min_width_m);
+    if (!spans_azimuth(o.points_world, s, c.min_azimuth_span_deg * kPi / 180.0)) continue;
+    o.box = complete_box(fit_box(o.points_world), o.points_world, s, c.min_width_m);
     o.payload_bytes = static_cast<std::int64_t>(o.points_world.size()) * c.bytes_per_point;
     out.push_back(std::move(o));
   }

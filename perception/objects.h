@@ -82,6 +82,13 @@ struct ExtractionConfig {
   // A box thinner than this (one face seen) is widened to it away from the sensor, where the unseen
   // body must be: its centre then moves towards the vehicle's (1.5 m: narrower than any car).
   double min_width_m = 1.5;
+  // An object narrower, seen from the sensor, than this azimuth span is one LiDAR column: at grazing
+  // incidence consecutive columns land metres apart along a face (0.2 deg at 60 m on a face 2.4 m to
+  // the side: 5.4 m), and a lone column's place on the face is fixed by the sensor, so it slides along
+  // a parked truck at the observer's own speed and is tracked as a mover. No vehicle in range is
+  // narrower than two columns (1.9 m at 100 m is 1.1 deg). The run sets half its LiDAR's azimuth step;
+  // 0 keeps every object.
+  double min_azimuth_span_deg = 0.1;
   bool drivable_only = true;         // keep only cells over drivable space
   int bytes_per_point = kBytesPerPoint;
   bool operator==(const ExtractionConfig&) const = default;
@@ -108,7 +115,11 @@ class ObjectExtractor {
 // candidate, but on an L-shaped view it ties with the rectangle along the L's hypotenuse); length >=
 // width and heading along the length. Degenerate input gives a box of size zero at the mean.
 OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points);
-// `box` widened to min_width_m on the side away from `sensor_xy` when it is thinner (a face seen alone).
-OrientedBox2 complete_box(OrientedBox2 box, const Eigen::Vector2d& sensor_xy, double min_width_m);
+// Whether the points, seen from sensor_xy, span at least min_span_rad of azimuth (0: always).
+bool spans_azimuth(std::span<const Eigen::Vector3f> points, const Eigen::Vector2d& sensor_xy, double min_span_rad);
+// `box` (fit to `points`) widened to min_width_m when it is thinner (a face seen alone), on the side
+// away from the seen face: the edge the points crowd, or for a lone line the side facing `sensor_xy`.
+OrientedBox2 complete_box(OrientedBox2 box, std::span<const Eigen::Vector3f> points, const Eigen::Vector2d& sensor_xy,
+                          double min_width_m);
 
 }  // namespace autocast::perception

@@ -49,23 +49,23 @@ namespace {
 // ~1.4 m from sill to roof; a truck seen only in part still shows >= 2 m of its side).
 constexpr double kCarTopM = 1.5, kTallTopM = 3.5, kTallSpanM = 2.0;
 
-KnownBox completed(const OrientedBox2& box, double z_bottom_m, double z_top_m, const Eigen::Vector2d& observer,
-                   double min_width_m) {
+KnownBox completed(const OrientedBox2& box, std::span<const Eigen::Vector3f> points, double z_bottom_m, double z_top_m,
+                   const Eigen::Vector2d& observer, double min_width_m) {
   const bool tall = box.length_m >= 6.5 || box.width_m >= 2.3 || z_top_m - z_bottom_m >= kTallSpanM;
-  return KnownBox{complete_box(box, observer, min_width_m), z_top_m, tall ? kTallTopM : kCarTopM};
+  return KnownBox{complete_box(box, points, observer, min_width_m), z_top_m, tall ? kTallTopM : kCarTopM};
 }
 
 }  // namespace
 
 KnownBox known_box(const DetectedObject& o, const Eigen::Vector2d& observer, double min_width_m) {
-  return completed(o.box, o.z_min_m, o.z_max_m, observer, min_width_m);
+  return completed(o.box, o.points_world, o.z_min_m, o.z_max_m, observer, min_width_m);
 }
 
 KnownBox known_box(const Track& t, const Eigen::Vector2d& observer, double min_width_m) {
-  if (t.points_world.empty()) return completed(t.box, 0.0, kCarTopM, observer, min_width_m);
+  if (t.points_world.empty()) return completed(t.box, {}, 0.0, kCarTopM, observer, min_width_m);
   double z_top = -std::numeric_limits<double>::infinity(), z_bottom = std::numeric_limits<double>::infinity();
   for (const auto& p : t.points_world) z_top = std::max<double>(z_top, p.z()), z_bottom = std::min<double>(z_bottom, p.z());
-  return completed(t.box, z_bottom, z_top, observer, min_width_m);
+  return completed(t.box, t.points_world, z_bottom, z_top, observer, min_width_m);
 }
 
 std::vector<KnownBox> known_boxes(std::span<const Track> tracks, const VehicleState& self, const Eigen::Vector2d& sensor_xy) {

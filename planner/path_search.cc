@@ -153,7 +153,10 @@ PathResult search_path(const DrivableGrid& grid, const RouteField& field, const 
         const Travel tr = grid.travel(c, q.heading_rad, p.lane_heading_tolerance_rad);
         if (tr == Travel::kNone) { ok = false; break; }
         double cost = 1.0;
-        if (tr == Travel::kOncoming) cost += p.oncoming_cost_per_m, oncoming = true;
+        if (tr == Travel::kOncoming) {
+          if (!p.allow_oncoming) { ok = false; break; }
+          cost += p.oncoming_cost_per_m, oncoming = true;
+        }
         if (margin) cost += p.margin_cost_per_m;
         if (field.known(c)) {
           const double d = std::abs(field.exact_sd(grid, c, q.position()).y());

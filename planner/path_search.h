@@ -24,6 +24,7 @@ struct SearchParams {
   double closed_cell_m = 1.0;                // resolution of the visited-state set
   int heading_bins = 72;                     // 5 degree heading bins in the visited-state set
   double lane_heading_tolerance_rad = 0.9;   // ~50 degrees: how far from a lane direction counts as "along"
+  bool allow_oncoming = true;                // false: never against a lane's direction (a car that keeps its lane)
   double oncoming_cost_per_m = 3.0;          // extra cost per metre driven against a lane's direction
   double off_reference_cost_per_m = 1.0;     // extra cost per metre outside the reference lane
   double margin_cost_per_m = 4.0;            // extra cost per metre inside an object's clearance margin

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace autocast::planner {
 
@@ -26,6 +27,52 @@ namespace {
 bool is_self(const Eigen::Vector2d& c, const EgoState& ego, double margin) {
   const OrientedBox2 own{ego.pose.position(), ego.length_m + 2 * margin, ego.width_m + 2 * margin, ego.pose.heading_rad};
   return own.contains(c);
+}
+
+// A view of the ego (another's object of it, or a face of it) lies within its body grown by margin; an
+// object reaching beyond that is something else, even when its centre is near (a truck and the car
+// beside it seen as one blob centred on the ego's side: dropping it emptied the grid ahead).
+bool is_self(const OrientedBox2& box, const EgoState& ego, double margin) {
+  const auto corners = box.corners();
+  return std::all_of(corners.begin(), corners.end(), [&](const Eigen::Vector2d& c) { return is_self(c, ego, margin); });
+}
+
+// A car predicted at constant velocity does not drive through a standing one: it queues behind it
+// (the oncoming stream behind a car that stopped for the ego; predicted through it, the followers
+// were conflicts that stopped the ego halfway round the truck). Standing objects that overlap its box
+// at the start are parts of itself.
+void stop_behind_statics(PredictedObject& o, const std::vector<perception::Track>& statics) {
+  std::vector<const OrientedBox2*> ahead;
+  for (const auto& s : statics)
+    if (!boxes_intersect(o.boxes.front(), s.box)) ahead.push_back(&s.box);
+  for (std::size_t k = 1; k < o.boxes.size(); ++k) {
+    if (std::none_of(ahead.begin(), ahead.end(), [&](const OrientedBox2* b) { return boxes_intersect(o.boxes[k], *b); }))
+      continue;
+    for (std::size_t j = k; j < o.boxes.size(); ++j) o.boxes[j] = o.boxes[k - 1], o.speeds_mps[j] = 0.0;
+    return;
+  }
+}
+
+// The track's velocity replaced by its component along the lane direction (of the lanes covering its
+// centre) nearest to it, when one is within 45 degrees; otherwise (a junction, across lanes) as is.
+perception::Track along_lane(perception::Track t, const DrivableGrid& grid) {
+  const int c = grid.cell_of(t.box.center);
+  const double speed = t.velocity_mps.norm();
+  if (c < 0 || speed < 1e-6) return t;
+  const double heading = std::atan2(t.velocity_mps.y(), t.velocity_mps.x());
+  double best = kPi / 4;
+  std::optional<double> lane;
+  for (int k = 0; k < grid.lane_count(c); ++k) {
+    const double d = std::abs(wrap_angle(grid.lane_heading(c, k) - heading));
+    if (d < best) best = d, lane = grid.lane_heading(c, k);
+  }
+  if (!lane) return t;
+  t.velocity_mps = speed * std::cos(best) * Eigen::Vector2d(std::cos(*lane), std::sin(*lane));
+  // The box turned onto the lane too (a box seen across, one face's, turned with its sides swapped):
+  // prediction moves a car along its box's axis.
+  if (std::abs(std::sin(t.box.heading_rad - *lane)) > std::sin(kPi / 4)) std::swap(t.box.length_m, t.box.width_m);
+  t.box.heading_rad = *lane;
+  return t;
 }
 
 // Behind the ego and going the same way: the follower's job to keep its distance, not ours.
@@ -81,14 +128,15 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   // Objects: static ones into the grid, moving ones to conflict prediction.
   std::vector<perception::Track> statics;
   for (const auto& t : tracks) {
-    if (is_self(t.box.center, ego, P.self_filter_margin_m)) continue;
+    if (is_self(t.box, ego, P.self_filter_margin_m)) continue;
     if (t.velocity_mps.norm() < P.obstacles.moving_speed_mps) {
       statics.push_back(t);
       continue;
     }
     if (P.ignore_following && is_following(t.box.center, t.velocity_mps, ego)) continue;
-    out.predicted.push_back(predict_track(t, now, P.conflict));
+    out.predicted.push_back(predict_track(P.predict_along_lanes ? along_lane(t, grid_) : t, now, P.conflict));
   }
+  for (auto& o : out.predicted) stop_behind_statics(o, statics);
   for (const auto& r : received) {
     if (r.sender == ego.id || r.trajectory.empty()) continue;
     const Pose2 q = r.trajectory.at(now);
@@ -163,13 +211,17 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     insert_waypoint_at(rs, ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2));
     const auto v = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, out.stop_s_m, end_speed, P.speed);
     out.trajectory = make_trajectory(rs, v, now, P.speed);
-    // Already (almost) standing at the stop: hold here rather than creep toward the next waypoint.
-    if (ego.speed_mps < 0.5 && *out.stop_s_m <= ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2) + 1e-3) {
-      out.trajectory.waypoints = {Waypoint{ego.pose, now, 0.0}, Waypoint{ego.pose, now + Time::from_seconds(P.speed.hold_horizon_s), 0.0}};
-    }
   } else {
     out.trajectory = out.nominal;
   }
+  // Already (almost) standing at the stop (a conflict's, or the end of a blocked path): hold here
+  // rather than creep toward the next waypoint; replanned every tick, the braking-limit overshoot of a
+  // stop this close moved a waiting car a few millimetres per tick, into whatever blocked it.
+  const double brake_here_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2) + 1e-3;
+  const bool at_stop = out.stop_s_m ? *out.stop_s_m <= brake_here_m
+                                    : !out.path.found && (out.path.points.empty() || out.path.points.back().s_m <= brake_here_m);
+  if (ego.speed_mps < 0.5 && at_stop)
+    out.trajectory.waypoints = {Waypoint{ego.pose, now, 0.0}, Waypoint{ego.pose, now + Time::from_seconds(P.speed.hold_horizon_s), 0.0}};
   return out;
 }
 

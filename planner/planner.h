@@ -34,6 +34,10 @@ struct PlannerParams {
   double plan_time_s = 6.0;
   double self_filter_margin_m = 1.0;   // objects whose centre is inside the own box grown by this are the ego itself
   bool ignore_following = true;        // ignore same-direction objects behind the ego in conflict prediction
+  // Others predicted along the lane they drive in (the along-lane part of their velocity) rather than
+  // straight on: a lane-keeping car (the reference's stream, CARLA's lane-following agents) brakes
+  // for a car that enters its lane, not for one drifting toward the lane line in its own.
+  bool predict_along_lanes = false;
   double conflict_hold_s = 1.0;        // a conflict no longer predicted is kept this long at its place on the route (planner.conflict_hold_s)
   bool operator==(const PlannerParams&) const = default;
 };

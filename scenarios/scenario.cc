@@ -179,7 +179,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     const toml::table* t = node.as_table();
     if (!t) return Error{where_of(file, node) + ": actors: expected tables"};
     const std::string tname = "actors";
-    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "count", "gap_m", "lateral_m"}); !st)
+    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "keep_lane", "count", "gap_m", "lateral_m"}); !st)
       return st.error();
     const std::string where = where_of(file, node);
     ActorSpec a;
@@ -202,6 +202,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     AC_ASSIGN_OR_RETURN(a.position_m, optional_value<double>(file, *t, "position_m", tname, 0.0));
     AC_ASSIGN_OR_RETURN(a.overtake, optional_value<std::string>(file, *t, "overtake", tname, ""));
     AC_ASSIGN_OR_RETURN(a.avoid, optional_value<bool>(file, *t, "avoid", tname, true));
+    AC_ASSIGN_OR_RETURN(a.keep_lane, optional_value<bool>(file, *t, "keep_lane", tname, false));
     AC_ASSIGN_OR_RETURN(a.lateral_m, optional_value<double>(file, *t, "lateral_m", tname, 0.0));
     if (!std::isfinite(a.lateral_m) || std::abs(a.lateral_m) > 5.0 || (a.lateral_m != 0.0 && a.placement != Placement::kStatic))
       return Error{where + ": actor " + a.id + ": lateral_m = " + std::to_string(a.lateral_m) + ": expected -5..5 m, on a static actor"};

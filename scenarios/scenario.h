@@ -43,6 +43,7 @@ struct ActorSpec {
   double position_m = 0.0;      // static: front bumper along the first lane; negative = from its end
   std::string overtake;         // id of an actor to pass through the lane to the left
   bool avoid = true;            // whether the actor reacts to what it perceives (modes single/autocast)
+  bool keep_lane = false;       // never plans through the oncoming lane: brakes for what blocks its own
   double lateral_m = 0.0;       // static: moved this far to the left of its lane centre
   double gap_m = 0.0;           // behind: the start gap; a stream follower: bumper gap to the car ahead
   int follower = 0;             // 0: the actor itself; k > 0: the k-th car of its stream (count > 1)

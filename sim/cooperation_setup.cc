@@ -24,6 +24,8 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
                                   const scenarios::VTypeSpec& vt, double speed_mps) {
   planner::AgentParams ap;
   ap.avoid = spec.avoid;
+  ap.planner.search.allow_oncoming = !spec.keep_lane;
+  ap.planner.predict_along_lanes = spec.keep_lane;
   ap.planner.speed.target_speed_mps = speed_mps;
   ap.planner.conflict.moving_speed_mps = c.planner.moving_speed_mps;
   ap.planner.obstacles.moving_speed_mps = c.planner.moving_speed_mps;
@@ -96,6 +98,8 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.map = std::make_unique<perception::DrivableMap>(std::move(dmap));
   perception::ExtractionConfig ex;
   ex.cell_m = c.perception.cell_m;
+  AC_ASSIGN_OR_RETURN(const double azimuth_step, perception::azimuth_step_deg(lidar_config(c.perception)));
+  ex.min_azimuth_span_deg = azimuth_step / 2;  // one column spans none, two span a step
   m.extractor = std::make_unique<perception::ObjectExtractor>(m.map.get(), ex);
   m.control.lidar_range_m = c.perception.range_m;
   m.control.relevance.horizon_s = c.cooperation.relevance_horizon_s;

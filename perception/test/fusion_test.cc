@@ -65,5 +65,27 @@ TEST(Fusion, MergesWithSenderAgeAndDropsDuplicates) {
   EXPECT_EQ(grid.at(c, r), CellState::kObject);
 }
 
+// A received object lying on an own track is that object even when their centres are far apart: the
+// ego sees a parked truck's rear 4 m (box centre there), a passing car sends a piece of its side.
+TEST(Fusion, AReceivedPartOfAnOwnObjectIsADuplicate) {
+  const Eigen::Isometry3d ts = make_pose3(60, 10, 1.8, kPi), tr = make_pose3(0, 0, 1.8, 0);
+  Track own;
+  own.id = TrackId{0};
+  own.box = OrientedBox2{{42.0, -1.8}, 4.0, 2.5, 0};
+  Track side = track_at(5, {43.5, -0.9});  // 2.0 x 0.8 m of the truck's side, 1.75 m away
+  side.box.center = {43.5, -0.9};
+  ASSERT_GT((side.box.center - own.box.center).norm(), FusionConfig{}.duplicate_gate_m);
+  const std::vector<SharedObject> rx = {make_shared(side, VehicleId{2}, ts, Time::from_ms(900))};
+  // Apart from the truck's box the same object is a new one.
+  EXPECT_EQ(fuse({}, rx, tr, Time::from_ms(1000)).tracks.size(), 1u);
+  const FusedView v = fuse({own}, rx, tr, Time::from_ms(1000));
+  ASSERT_EQ(v.tracks.size(), 1u);
+  EXPECT_FALSE(v.tracks[0].shared);
+  // A received car beside the truck, not touching it, stays.
+  const Track beside = track_at(6, {43.5, 1.8});
+  EXPECT_EQ(fuse({own}, std::vector<SharedObject>{make_shared(beside, VehicleId{2}, ts, Time::from_ms(900))}, tr,
+                 Time::from_ms(1000)).tracks.size(), 2u);
+}
+
 }  // namespace
 }  // namespace autocast::perception

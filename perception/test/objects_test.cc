@@ -146,6 +146,59 @@ TEST(Objects, FitBox) {
   EXPECT_NEAR(b.heading_rad, 0.7, 0.01);
 }
 
+// One LiDAR column (every point on one bearing from the sensor) is not an object: at grazing
+// incidence it is a slice of a face that slides along it with the sensor. Two columns are.
+TEST(Objects, ALoneLidarColumnIsNotAnObject) {
+  PointCloud pc;
+  const Eigen::Vector2d bearing = Eigen::Vector2d(60, -2.35).normalized();
+  for (int k = 0; k < 8; ++k) {  // a column on a truck's side, 60 m ahead, 2.35 m to the right
+    const Eigen::Vector2d p = bearing * (60.0 + 0.01 * k);
+    pc.points_world.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(0.5 + 0.4 * k));
+    pc.tags.push_back(HitTag{HitKind::kVehicle, VehicleId{0}});
+  }
+  pc.points_sensor = pc.points_world;
+  ExtractionConfig c;
+  c.min_azimuth_span_deg = 0.1;
+  EXPECT_TRUE(ObjectExtractor(nullptr, c).extract(pc).empty());
+  EXPECT_FALSE(spans_azimuth(pc.points_world, {0, 0}, 0.1 * kPi / 180));
+  c.min_azimuth_span_deg = 0.0;
+  EXPECT_EQ(ObjectExtractor(nullptr, c).extract(pc).size(), 1u);
+  // A second column one 0.2 deg step on: an object.
+  const double a = std::atan2(bearing.y(), bearing.x()) + 0.2 * kPi / 180;
+  for (int k = 0; k < 8; ++k) {
+    pc.points_world.emplace_back(static_cast<float>(60.2 * std::cos(a)), static_cast<float>(60.2 * std::sin(a)), static_cast<float>(0.5 + 0.4 * k));
+    pc.tags.push_back(HitTag{HitKind::kVehicle, VehicleId{0}});
+  }
+  pc.points_sensor = pc.points_world;
+  c.min_azimuth_span_deg = 0.1;
+  EXPECT_EQ(ObjectExtractor(nullptr, c).extract(pc).size(), 1u);
+  EXPECT_TRUE(spans_azimuth(pc.points_world, {0, 0}, 0.1 * kPi / 180));
+  EXPECT_TRUE(spans_azimuth(pc.points_world, {0, 0}, 0.0));
+}
+
+// A face seen alone is widened into the body behind it. Of an L (a car's left side and the left part
+// of its front, seen from 40 m ahead and 3.3 m to the left, as the oncoming collider sees the ego) the
+// body is beyond the edge opposite the side, even with the fit 4 degrees off the car's heading, where
+// the sensor's side of the box (it is almost on the box's axis) would put it toward the observer.
+TEST(Objects, CompletesAnLShapeIntoTheBodyBehindIt) {
+  std::vector<Eigen::Vector3f> pts;
+  for (double x = -0.3; x <= 2.3; x += 0.5) pts.emplace_back(static_cast<float>(x), 0.95f, 1.0f);  // the side
+  for (double y = 0.4; y <= 0.95; y += 0.05) pts.emplace_back(2.3f, static_cast<float>(y), 0.8f);  // the front
+  OrientedBox2 fitted = fit_box(pts);
+  fitted.heading_rad += 0.07;
+  const Eigen::Vector2d sensor(42, 3.3);
+  // Judged by the sensor's side of the tilted box, the body would lie toward the sensor (+y).
+  ASSERT_GT((fitted.center - sensor).dot(Eigen::Vector2d(-std::sin(fitted.heading_rad), std::cos(fitted.heading_rad))), 0.0);
+  const OrientedBox2 done = complete_box(fitted, pts, sensor, 1.5);
+  EXPECT_EQ(done.width_m, 1.5);
+  EXPECT_LT(done.center.y(), fitted.center.y() - 0.3);  // toward the car's centre (y = 0), away from its side
+  // A lone line (the side alone) goes to the side away from the sensor.
+  std::vector<Eigen::Vector3f> line(pts.begin(), pts.begin() + 6);
+  const OrientedBox2 face = fit_box(line);
+  EXPECT_LT(complete_box(face, line, {0, 10}, 1.5).center.y(), face.center.y());
+  EXPECT_GT(complete_box(face, line, {0, -10}, 1.5).center.y(), face.center.y());
+}
+
 TEST(Objects, BadConfig) {
   ExtractionConfig c;
   c.cell_m = -0.4;
@@ -154,6 +207,9 @@ TEST(Objects, BadConfig) {
   EXPECT_NE(s.error().message.find("perception.cell_m"), std::string::npos);
   c = ExtractionConfig{};
   c.min_points = 0;
+  EXPECT_FALSE(validate(c).ok());
+  c = ExtractionConfig{};
+  c.min_azimuth_span_deg = -1;
   EXPECT_FALSE(validate(c).ok());
   EXPECT_FALSE(DrivableMap::build(plaza(), 0.0).ok());
 }

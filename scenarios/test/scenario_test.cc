@@ -127,6 +127,27 @@ TEST(Scenario, UnknownKeyInFileIsRejected) {
   EXPECT_NE(sc.error().message.find("typo_test.toml:"), std::string::npos);
 }
 
+// The overtaking stream keeps its lane (the reference's lane-following cars); the ego does not.
+TEST(Scenario, TheOncomingStreamKeepsItsLane) {
+  auto sc = load_scenario("overtaking");
+  ASSERT_TRUE(sc.ok());
+  for (const char* id : {"collider", "collider_2", "collider_3"}) {
+    ASSERT_TRUE(sc->find_actor(id)) << id;
+    EXPECT_TRUE(sc->find_actor(id)->keep_lane) << id;
+  }
+  EXPECT_FALSE(sc->find_actor("ego")->keep_lane);
+  const fs::path src = scenario_dir() / "overtaking" / "scenario.toml";
+  std::ifstream in(src);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("keep_lane = true"), 16, "keep_lane = \"yes\"");
+  const fs::path p = scenario_dir() / "overtaking" / "keep_lane_test.toml";
+  std::ofstream(p) << text;
+  auto bad = load_scenario(p.string());
+  fs::remove(p);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("keep_lane"), std::string::npos) << bad.error().message;
+}
+
 TEST(Network, NetconvertBuildsAndCaches) {
   auto sc = load_scenario("overtaking");
   ASSERT_TRUE(sc.ok());
