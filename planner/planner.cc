@@ -171,9 +171,17 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     sp.body_offset_m = std::max(0.0, ego.length_m / 2 - ego.width_m / 2);
     out.path = search_path(grid_, field_, route_, ego.pose, ego.speed_mps, out.goal_s_m, sp);
   }
-  // Stop at the end of the path when it is the route's end or a partial (blocked) path.
+  // Stop at the end of the path when it is the route's end or a partial (blocked) path. A partial
+  // path is cut to the planned stopping distance: with no way to the goal, drive no further into the
+  // gap than stopping needs (followed to its end, it led a pulling-out ego into the dead end behind
+  // the truck, where it could no longer turn out without reversing).
   std::optional<double> end_speed;
   if (!out.path.found || to_route_end) end_speed = 0.0;
+  if (!out.path.found && out.path.points.size() > 2) {
+    const double stop_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.stop_decel_mps2) + P.speed.waypoint_spacing_m;
+    auto past = std::find_if(out.path.points.begin() + 2, out.path.points.end(), [&](const PathPoint& q) { return q.s_m > stop_m; });
+    out.path.points.erase(past, out.path.points.end());
+  }
 
   Resampled rs = resample_path(out.path.points, P.speed.waypoint_spacing_m);
   if (end_speed) {

@@ -85,6 +85,24 @@ TEST(Interaction, WaitingAtABlockedPathHoldsStill) {
   }
 }
 
+// With no way to the goal, a car drives no further into the gap than it needs to stop: the partial
+// path (which runs on to the blocked cells 20 m ahead) is cut at the planned stopping distance.
+TEST(Interaction, NoPathStopsWithinTheStoppingDistance) {
+  PlannerParams pp;
+  pp.speed.target_speed_mps = 8.0;
+  Planner planner = make_planner(pp);
+  const Time now = Time::from_seconds(1);
+  const std::vector<perception::Track> wall{make_track(1, {50, -1.6}, 4.5, 1.8, 0, {0, 0}, now),
+                                            make_track(2, {50, 1.6}, 4.5, 1.8, kPi, {0, 0}, now)};
+  const EgoState ego{VehicleId{0}, Pose2{20, -1.6, 0}, 6.0, 4.5, 1.8};
+  const Plan plan = planner.plan(now, ego, wall, {});
+  ASSERT_FALSE(plan.path.found);
+  const double stop_m = 6.0 * 6.0 / (2 * pp.speed.stop_decel_mps2) + pp.speed.waypoint_spacing_m;
+  EXPECT_LE(plan.path.points.back().s_m, stop_m + 1e-9);
+  EXPECT_LT(plan.trajectory.waypoints.back().pose.x_m, 20 + stop_m + 0.5);
+  EXPECT_EQ(plan.trajectory.waypoints.back().speed_mps, 0.0);
+}
+
 // A lane-keeping car never plans through the oncoming lane: behind a parked truck it stops, where
 // the same search that may use the oncoming lane goes round.
 TEST(Interaction, ALaneKeepingCarStopsBehindAParkedTruck) {
