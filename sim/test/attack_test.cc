@@ -99,11 +99,14 @@ TEST(Attacks, PhantomAppearsWhereNoVehicleIs) {
   const auto plain = held_from_occluder({});
   const auto attacked = held_from_occluder({"attack.kind=phantom", "attack.sender=occluder", "attack.phantoms=2"});
   int phantoms = 0, plain_fakes = 0;
-  // Fresh copies only: an older copy of a mover lies where the mover was.
+  // Fresh copies only: an older copy of a mover lies where the mover was. An honest object's centre
+  // lies on its vehicle's body or within a completed face's depth of it; a phantom's is a car's width
+  // or more off any body (the phantoms here stand in the ego's lane beside the truck row: 2.25 m).
+  constexpr double kOffBodyM = 1.5;
   for (const auto& h : attacked)
-    for (const auto& o : h.objects) phantoms += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center) > 3.0;
+    for (const auto& o : h.objects) phantoms += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center) > kOffBodyM;
   for (const auto& h : plain)
-    for (const auto& o : h.objects) plain_fakes += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center) > 3.0;
+    for (const auto& o : h.objects) plain_fakes += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center) > kOffBodyM;
   EXPECT_EQ(plain_fakes, 0) << "an honest truck shares only real vehicles";
   EXPECT_GT(phantoms, 10) << "the ego holds the phantoms over many intervals";
 }
