@@ -183,11 +183,12 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     out.path.points.erase(past, out.path.points.end());
   }
 
+  // How far the vehicle runs at the physical braking limit from its speed now.
+  const double brake_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2);
   Resampled rs = resample_path(out.path.points, P.speed.waypoint_spacing_m);
   if (end_speed) {
     // The path may be shorter than the braking distance (blocked right ahead): the vehicle cannot
     // stop at its end, so the plan shows the overshoot straight ahead at the braking limit.
-    const double brake_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2);
     const double extra = brake_m - rs.s_m.back();
     if (extra > 1e-3) {
       const Pose2 e = rs.poses.back();
@@ -216,7 +217,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     out.stop_s_m = std::max(0.0, out.conflict->s_m - P.stop_margin_m);
     insert_waypoint_at(rs, *out.stop_s_m);  // the trajectory ends exactly at the stop, not at the next station
     // Too close to stop there: the profile brakes at the limit; end it where that brake ends.
-    insert_waypoint_at(rs, ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2));
+    insert_waypoint_at(rs, brake_m);
     const auto v = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, out.stop_s_m, end_speed, P.speed);
     out.trajectory = make_trajectory(rs, v, now, P.speed);
   } else {
@@ -225,7 +226,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   // Already (almost) standing at the stop (a conflict's, or the end of a blocked path): hold here
   // rather than creep toward the next waypoint; replanned every tick, the braking-limit overshoot of a
   // stop this close moved a waiting car a few millimetres per tick, into whatever blocked it.
-  const double brake_here_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2) + 1e-3;
+  const double brake_here_m = brake_m + 1e-3;
   const bool at_stop = out.stop_s_m ? *out.stop_s_m <= brake_here_m
                                     : !out.path.found && (out.path.points.empty() || out.path.points.back().s_m <= brake_here_m);
   if (ego.speed_mps < 0.5 && at_stop)

@@ -13,6 +13,11 @@ namespace {
 using testing::make_track;
 using testing::two_lane_road;
 
+// Standing cars across both lanes, centred at x: no way through.
+std::vector<perception::Track> both_lanes_blocked_at(double x, Time now) {
+  return {make_track(1, {x, -1.6}, 4.5, 1.8, 0, {0, 0}, now), make_track(2, {x, 1.6}, 4.5, 1.8, kPi, {0, 0}, now)};
+}
+
 Planner make_planner(const PlannerParams& pp) {
   const RoadNetwork net = two_lane_road(200);
   return *Planner::create(net, *ReferencePath::from_lanes(net, {"E0_0"}), pp);
@@ -74,8 +79,7 @@ TEST(Interaction, WaitingAtABlockedPathHoldsStill) {
   Planner planner = make_planner(pp);
   const Time now = Time::from_seconds(1);
   // Both lanes blocked 4 m ahead of the ego's front: no path, and it is already at the partial path's end.
-  const std::vector<perception::Track> wall{make_track(1, {31, -1.6}, 4.5, 1.8, 0, {0, 0}, now),
-                                            make_track(2, {31, 1.6}, 4.5, 1.8, kPi, {0, 0}, now)};
+  const std::vector<perception::Track> wall = both_lanes_blocked_at(31, now);
   const EgoState ego{VehicleId{0}, Pose2{25, -1.6, 0}, 0.07, 4.5, 1.8};
   const Plan plan = planner.plan(now, ego, wall, {});
   ASSERT_FALSE(plan.path.found);
@@ -92,8 +96,7 @@ TEST(Interaction, NoPathStopsWithinTheStoppingDistance) {
   pp.speed.target_speed_mps = 8.0;
   Planner planner = make_planner(pp);
   const Time now = Time::from_seconds(1);
-  const std::vector<perception::Track> wall{make_track(1, {50, -1.6}, 4.5, 1.8, 0, {0, 0}, now),
-                                            make_track(2, {50, 1.6}, 4.5, 1.8, kPi, {0, 0}, now)};
+  const std::vector<perception::Track> wall = both_lanes_blocked_at(50, now);
   const EgoState ego{VehicleId{0}, Pose2{20, -1.6, 0}, 6.0, 4.5, 1.8};
   const Plan plan = planner.plan(now, ego, wall, {});
   ASSERT_FALSE(plan.path.found);
