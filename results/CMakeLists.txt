@@ -2,6 +2,7 @@
 add_library(autocast_results
   awareness.cc
   channel_log.cc
+  cp_metrics.cc
   env_awareness.cc
   fingerprint.cc
   geojson.cc

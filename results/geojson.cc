@@ -91,6 +91,15 @@ Expected<std::string> geojson(const GeoRun& r) {
                         {"geometry", {{"type", "Point"}, {"coordinates", position(p)}}},
                         {"properties", {{"rsu", rsu.rsu}, {"role", "rsu"}, {"equipped", true}, {"outcome", outcome}, {"run_id", r.run.run_id}}}});
   }
+  for (const DeliveryRow& d : r.deliveries) {
+    if (!d.delivered || !d.x_m || !d.y_m) continue;
+    AC_ASSIGN_OR_RETURN(const LonLat p, to_wgs84(geo, *d.x_m, *d.y_m));
+    features.push_back({{"type", "Feature"},
+                        {"geometry", {{"type", "Point"}, {"coordinates", position(p)}}},
+                        {"properties",
+                         {{"role", "shared_object"}, {"sender", d.sender}, {"receiver", d.receiver}, {"object", d.object},
+                          {"t_s", d.t_s}, {"latency_ms", *d.latency_ms}, {"run_id", r.run.run_id}}}});
+  }
   const nlohmann::json fc = {{"type", "FeatureCollection"}, {"features", features}};
   return fc.dump() + "\n";
 }

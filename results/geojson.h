@@ -29,10 +29,13 @@ struct GeoRun {
   std::optional<RunResult> result;
   std::vector<SeriesRow> series;
   RunExtras extras;
+  std::vector<DeliveryRow> deliveries;
 };
 
 // A GeoJSON FeatureCollection: one LineString per vehicle of the series (properties: vehicle, role,
-// equipped, outcome, run_id, times_s = the time of each vertex), one Point per RSU (role "rsu").
+// equipped, outcome, run_id, times_s = the time of each vertex), one Point per RSU (role "rsu"), one
+// Point per delivered shared object where its sender's track was (role "shared_object"; sender,
+// receiver, object, t_s, latency_ms; deliveries stored before schema 9 have no position and are left out).
 // Error when the run has no geo reference.
 Expected<std::string> geojson(const GeoRun& run);
 

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "results/ssm.h"
+#include "results/cp_metrics.h"
 #include "results/env_awareness.h"
 #include "sim/core/status.h"
 
@@ -68,6 +69,7 @@ struct RunResult {
   std::string fingerprint;
   std::optional<DefenseCounts> defense;         // with defense.plausibility only
   std::optional<AwarenessRatio> awareness_ratio;  // modes single/autocast/oracle with equipped vehicles
+  std::optional<CollectivePerception> collective_perception;  // the same runs (results/cp_metrics.h)
 
   bool operator==(const RunResult&) const = default;
 };

@@ -226,10 +226,28 @@ void build_awareness_rows(const StoreContents& contents, const std::vector<std::
     r.own_mean += a->own;  // sums here, means below
     r.combined_mean += a->combined;
     ++r.runs;
+    if (const auto& cp = row.result.collective_perception) {
+      ++r.cp_runs;
+      r.aoi_mean_ms += cp->aoi_mean_ms;
+      r.cbr_mean += cp->cbr_mean;
+      r.objects_per_vehicle_s += cp->objects_per_vehicle_s();
+      r.ttc_conflicts += static_cast<double>(cp->ttc_conflicts);
+      for (const auto& b : cp->prr) {
+        auto it = std::find_if(r.prr.begin(), r.prr.end(), [&](const PrrDistanceBin& x) { return x.lo_m == b.lo_m && x.hi_m == b.hi_m; });
+        if (it == r.prr.end()) r.prr.push_back(b);
+        else {
+          it->intended += b.intended;
+          it->received += b.received;
+        }
+      }
+    }
   }
   for (auto& [k, r] : rows) {
     r.own_mean /= r.runs;
     r.combined_mean /= r.runs;
+    if (r.cp_runs > 0)
+      for (double* v : {&r.aoi_mean_ms, &r.cbr_mean, &r.objects_per_vehicle_s, &r.ttc_conflicts}) *v /= r.cp_runs;
+    std::sort(r.prr.begin(), r.prr.end(), [](const PrrDistanceBin& a, const PrrDistanceBin& b) { return a.lo_m < b.lo_m; });
     rep.awareness.push_back(std::move(r));
   }
 }
@@ -448,6 +466,23 @@ std::string format_report_text(const Report& rep) {
       os << pad(a.scenario, 28) << pad(a.mode, 10) << pad(fmt(a.penetration, 2), 13, false) << pad(fmt(a.radius_m, 0), 10, false)
          << pad(std::to_string(a.runs), 6, false) << pad(fmt(a.own_mean, 3), 8, false) << pad(fmt(a.combined_mean, 3), 15, false)
          << "\n";
+    os << "\nCollective perception (means over runs; AoI = arrival - sender's capture; CBR = busy share of each 100 ms;\n"
+          "PRR = data-plane packets decoded by every other vehicle of the domain, by distance; conflicts = equipped pairs with TTC <= threshold)\n";
+    os << pad("scenario", 28) << pad("mode", 10) << pad("penetration", 13, false) << pad("aoi_ms", 9, false)
+       << pad("cbr", 7, false) << pad("obj/veh/s", 11, false) << pad("prr<100m", 10, false) << pad("prr100-200", 12, false)
+       << pad("prr200-300", 12, false) << pad("conflicts", 11, false) << "\n";
+    for (const auto& a : rep.awareness) {
+      if (a.cp_runs == 0) continue;
+      CollectivePerception pooled;
+      pooled.prr = a.prr;
+      const auto prr = [&](double lo, double hi) {
+        const auto v = pooled.prr_between(lo, hi);
+        return v ? fmt(*v, 3) : std::string("-");
+      };
+      os << pad(a.scenario, 28) << pad(a.mode, 10) << pad(fmt(a.penetration, 2), 13, false) << pad(fmt(a.aoi_mean_ms, 1), 9, false)
+         << pad(fmt(a.cbr_mean, 3), 7, false) << pad(fmt(a.objects_per_vehicle_s, 2), 11, false) << pad(prr(0, 100), 10, false)
+         << pad(prr(100, 200), 12, false) << pad(prr(200, 300), 12, false) << pad(fmt(a.ttc_conflicts, 1), 11, false) << "\n";
+    }
   }
   return os.str();
 }
@@ -510,6 +545,26 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
     rm << csv_field(p.scenario) << ',' << csv_field(p.mode) << ',' << csv_field(p.mac) << ',' << fmt(p.rate_mbps, 6)
        << ',' << p.runs << ',' << fmt(p.crash_rate(), 6) << ',' << fmt(p.near_miss_rate(), 6) << '\n';
   AC_TRY(write("rate_mac.csv", rm.str()));
+
+  if (!rep.awareness.empty()) {
+    std::ostringstream aw;
+    aw << "scenario,mode,penetration,radius_m,runs,awareness_own,awareness_with_received,cp_runs,aoi_mean_ms,cbr_mean,"
+          "objects_per_vehicle_s,ttc_conflicts_per_run\n";
+    std::ostringstream pr;
+    pr << "scenario,mode,penetration,distance_lo_m,distance_hi_m,intended,received,prr\n";
+    for (const auto& a : rep.awareness) {
+      aw << csv_field(a.scenario) << ',' << csv_field(a.mode) << ',' << fmt(a.penetration, 6) << ',' << fmt(a.radius_m, 6) << ','
+         << a.runs << ',' << fmt(a.own_mean, 6) << ',' << fmt(a.combined_mean, 6) << ',' << a.cp_runs << ','
+         << fmt(a.aoi_mean_ms, 6) << ',' << fmt(a.cbr_mean, 6) << ',' << fmt(a.objects_per_vehicle_s, 6) << ','
+         << fmt(a.ttc_conflicts, 6) << '\n';
+      for (const auto& b : a.prr)
+        pr << csv_field(a.scenario) << ',' << csv_field(a.mode) << ',' << fmt(a.penetration, 6) << ',' << fmt(b.lo_m, 6) << ','
+           << fmt(b.hi_m, 6) << ',' << b.intended << ',' << b.received << ','
+           << fmt(static_cast<double>(b.received) / static_cast<double>(b.intended), 6) << '\n';
+    }
+    AC_TRY(write("awareness.csv", aw.str()));
+    AC_TRY(write("prr_distance.csv", pr.str()));
+  }
 
   // One row per run with every parameter as a param.<key> column: what the box plots and pandas read.
   std::vector<std::map<std::string, ParamValue>> params;

@@ -130,6 +130,13 @@ struct AwarenessRow {
   int runs = 0;
   double own_mean = 0.0;         // own sensors
   double combined_mean = 0.0;    // own sensors or received objects
+  // Collective-perception figures (results/cp_metrics.h), means over the runs that have them.
+  int cp_runs = 0;
+  double aoi_mean_ms = 0.0;
+  double cbr_mean = 0.0;
+  double objects_per_vehicle_s = 0.0;
+  double ttc_conflicts = 0.0;    // per run
+  std::vector<PrrDistanceBin> prr;  // pooled over the runs (intended and received summed per bin)
   bool operator==(const AwarenessRow&) const = default;
 };
 

@@ -161,6 +161,32 @@ CREATE TABLE geo (
 CREATE INDEX equipped_run ON equipped (run_id);
 CREATE INDEX rsus_run ON rsus (run_id);
 )sql"},
+    {9, "collective-perception figures per run (age of information, channel busy ratio, objects per vehicle-second, TTC conflicts between equipped vehicles) and PRR vs distance", R"sql(
+CREATE TABLE collective_perception (
+  run_id TEXT PRIMARY KEY NOT NULL,
+  objects_sent INTEGER NOT NULL,
+  vehicle_seconds REAL NOT NULL,
+  aoi_samples INTEGER NOT NULL,
+  aoi_mean_ms REAL NOT NULL,
+  aoi_p95_ms REAL NOT NULL,
+  aoi_max_ms REAL NOT NULL,
+  cbr_samples INTEGER NOT NULL,
+  cbr_mean REAL NOT NULL,
+  cbr_max REAL NOT NULL,
+  ttc_conflicts INTEGER NOT NULL,
+  contacts INTEGER NOT NULL
+);
+CREATE TABLE run_prr (
+  run_id TEXT NOT NULL,
+  distance_lo_m REAL NOT NULL,
+  distance_hi_m REAL NOT NULL,
+  intended INTEGER NOT NULL,
+  received INTEGER NOT NULL
+);
+CREATE INDEX run_prr_run ON run_prr (run_id);
+ALTER TABLE deliveries ADD COLUMN x_m REAL;
+ALTER TABLE deliveries ADD COLUMN y_m REAL;
+)sql"},
 };
 
 // The oldest schema a read-only store may have: reading one without runs.build is supported.
@@ -337,7 +363,7 @@ Store::Store(Store&& o) noexcept
       db_(std::exchange(o.db_, nullptr)),
       has_build_column_(o.has_build_column_),
       has_fingerprint_column_(o.has_fingerprint_column_),
-      has_ssm_columns_(o.has_ssm_columns_) {}
+      has_ssm_columns_(o.has_ssm_columns_), has_delivery_position_(o.has_delivery_position_) {}
 Store& Store::operator=(Store&& o) noexcept {
   if (this != &o) {
     close();
@@ -346,6 +372,7 @@ Store& Store::operator=(Store&& o) noexcept {
     has_build_column_ = o.has_build_column_;
     has_fingerprint_column_ = o.has_fingerprint_column_;
     has_ssm_columns_ = o.has_ssm_columns_;
+    has_delivery_position_ = o.has_delivery_position_;
   }
   return *this;
 }
@@ -410,6 +437,7 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
     store.has_build_column_ = v >= 4;
     store.has_fingerprint_column_ = v >= 5;
     store.has_ssm_columns_ = v >= 6;
+    store.has_delivery_position_ = v >= 9;
   }
   return store;
 }
@@ -440,7 +468,8 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
                           "DELETE FROM schedules WHERE run_id = ?1", "DELETE FROM deliveries WHERE run_id = ?1",
                           "DELETE FROM defense WHERE run_id = ?1", "DELETE FROM awareness WHERE run_id = ?1",
                           "DELETE FROM equipped WHERE run_id = ?1", "DELETE FROM rsus WHERE run_id = ?1",
-                          "DELETE FROM geo WHERE run_id = ?1"}) {
+                          "DELETE FROM geo WHERE run_id = ?1", "DELETE FROM collective_perception WHERE run_id = ?1",
+                          "DELETE FROM run_prr WHERE run_id = ?1"}) {
     Stmt del(db_, sql);
     del.bind(1, run.run_id);
     del.step();
@@ -520,6 +549,37 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write the awareness ratio of " + where);
   }
+  if (result && result->collective_perception) {
+    const CollectivePerception& c = *result->collective_perception;
+    Stmt s(db_, "INSERT INTO collective_perception (run_id, objects_sent, vehicle_seconds, aoi_samples, aoi_mean_ms, "
+                "aoi_p95_ms, aoi_max_ms, cbr_samples, cbr_mean, cbr_max, ttc_conflicts, contacts) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+    s.bind(1, run.run_id);
+    s.bind(2, c.objects_sent);
+    s.bind(3, c.vehicle_seconds);
+    s.bind(4, c.aoi_samples);
+    s.bind(5, c.aoi_mean_ms);
+    s.bind(6, c.aoi_p95_ms);
+    s.bind(7, c.aoi_max_ms);
+    s.bind(8, c.cbr_samples);
+    s.bind(9, c.cbr_mean);
+    s.bind(10, c.cbr_max);
+    s.bind(11, c.ttc_conflicts);
+    s.bind(12, c.contacts);
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the collective-perception figures of " + where);
+    Stmt p(db_, "INSERT INTO run_prr (run_id, distance_lo_m, distance_hi_m, intended, received) VALUES (?1, ?2, ?3, ?4, ?5)");
+    for (const PrrDistanceBin& b : c.prr) {
+      p.reset();
+      p.bind(1, run.run_id);
+      p.bind(2, b.lo_m);
+      p.bind(3, b.hi_m);
+      p.bind(4, b.intended);
+      p.bind(5, b.received);
+      p.step();
+      if (!p.ok()) return sql_error(path_, db_, "cannot write the PRR vs distance of " + where);
+    }
+  }
   for (const std::string& v : extras.equipped) {
     Stmt s(db_, "INSERT INTO equipped (run_id, vehicle) VALUES (?1, ?2)");
     s.bind(1, run.run_id);
@@ -582,8 +642,8 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     }
   }
   {
-    Stmt s(db_, "INSERT INTO deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms) "
-                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+    Stmt s(db_, "INSERT INTO deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms, x_m, y_m) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
     for (std::size_t k = 0; k < deliveries.size(); ++k) {
       const DeliveryRow& r = deliveries[k];
       s.reset();
@@ -595,6 +655,8 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
       s.bind(6, r.bytes);
       s.bind(7, static_cast<std::int64_t>(r.delivered ? 1 : 0));
       s.bind(8, r.latency_ms);
+      s.bind(9, r.x_m);
+      s.bind(10, r.y_m);
       s.step();
       if (!s.ok()) return sql_error(path_, db_, "cannot write delivery row " + std::to_string(k) + " of " + where);
     }
@@ -692,6 +754,21 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
     if (const auto it = index.find(a.text(0)); it != index.end())
       out[it->second].result.awareness_ratio = AwarenessRatio{a.real(1), a.real(2), a.real(3), a.int64(4)};
   if (!a.ok()) return sql_error(path_, db_, "cannot read the awareness ratios");
+  AC_ASSIGN_OR_RETURN(const bool has_cp, table_exists(path_, db_, "collective_perception"));  // from version 9
+  if (!has_cp) return out;
+  Stmt c(db_, "SELECT run_id, objects_sent, vehicle_seconds, aoi_samples, aoi_mean_ms, aoi_p95_ms, aoi_max_ms, "
+              "cbr_samples, cbr_mean, cbr_max, ttc_conflicts, contacts FROM collective_perception");
+  while (c.step())
+    if (const auto it = index.find(c.text(0)); it != index.end())
+      out[it->second].result.collective_perception =
+          CollectivePerception{c.int64(1), c.real(2), c.int64(3), c.real(4), c.real(5), c.real(6), c.int64(7),
+                               c.real(8), c.real(9), c.int64(10), c.int64(11), {}};
+  if (!c.ok()) return sql_error(path_, db_, "cannot read the collective-perception figures");
+  Stmt p(db_, "SELECT run_id, distance_lo_m, distance_hi_m, intended, received FROM run_prr ORDER BY run_id, distance_lo_m");
+  while (p.step())
+    if (const auto it = index.find(p.text(0)); it != index.end() && out[it->second].result.collective_perception)
+      out[it->second].result.collective_perception->prr.push_back({p.real(1), p.real(2), p.int64(3), p.int64(4)});
+  if (!p.ok()) return sql_error(path_, db_, "cannot read the PRR vs distance");
   return out;
 }
 
@@ -750,12 +827,15 @@ Expected<std::vector<ScheduleRow>> Store::load_schedules(const std::string& run_
 Expected<std::vector<DeliveryRow>> Store::load_deliveries(const std::string& run_id) const {
   if (auto has = has_run(run_id); !has.ok() || !*has)
     return has.ok() ? Error{"run id '" + run_id + "' is not in results database '" + path_ + "'"} : has.error();
-  Stmt s(db_, "SELECT t_s, sender, receiver, object, bytes, delivered, latency_ms FROM deliveries "
-              "WHERE run_id = ?1 ORDER BY rowid");
+  const std::string sql = std::string("SELECT t_s, sender, receiver, object, bytes, delivered, latency_ms") +
+                          (has_delivery_position_ ? ", x_m, y_m" : "") + " FROM deliveries WHERE run_id = ?1 ORDER BY rowid";
+  Stmt s(db_, sql.c_str());
   s.bind(1, run_id);
   std::vector<DeliveryRow> out;
-  while (s.step())
-    out.push_back({s.real(0), s.text(1), s.text(2), s.int64(3), s.int64(4), s.int64(5) != 0, s.opt_real(6)});
+  while (s.step()) {
+    out.push_back({s.real(0), s.text(1), s.text(2), s.int64(3), s.int64(4), s.int64(5) != 0, s.opt_real(6),
+                   has_delivery_position_ ? s.opt_real(7) : std::nullopt, has_delivery_position_ ? s.opt_real(8) : std::nullopt});
+  }
   if (!s.ok()) return sql_error(path_, db_, "cannot read the deliveries of run '" + run_id + "'");
   return out;
 }
@@ -802,6 +882,8 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "DELETE FROM main.equipped WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.rsus WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.geo WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.collective_perception WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.run_prr WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
           "status, error, wall_s, sim_s, build, created) SELECT run_id, scenario, mode, params_json, seed, "
           "program_version, status, error, wall_s, sim_s, build, "
@@ -819,8 +901,8 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "INSERT INTO main.schedules (run_id, t_s, frame, sender, object, receivers, reward) SELECT run_id, t_s, "
           "frame, sender, object, receivers, reward FROM src.schedules WHERE run_id IN (SELECT run_id FROM "
           "src.runs) ORDER BY rowid",
-          "INSERT INTO main.deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms) "
-          "SELECT run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms FROM src.deliveries "
+          "INSERT INTO main.deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms, x_m, y_m) "
+          "SELECT run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms, x_m, y_m FROM src.deliveries "
           "WHERE run_id IN (SELECT run_id FROM src.runs) ORDER BY rowid",
           "INSERT INTO main.defense (run_id, malicious, malicious_rejected, honest, honest_rejected) SELECT run_id, "
           "malicious, malicious_rejected, honest, honest_rejected FROM src.defense WHERE run_id IN (SELECT run_id "
@@ -829,6 +911,9 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "INSERT INTO main.equipped (run_id, vehicle) SELECT run_id, vehicle FROM src.equipped ORDER BY rowid",
           "INSERT INTO main.rsus (run_id, rsu, x_m, y_m) SELECT run_id, rsu, x_m, y_m FROM src.rsus ORDER BY rowid",
           "INSERT INTO main.geo SELECT run_id, proj, offset_x_m, offset_y_m FROM src.geo",
+          "INSERT INTO main.collective_perception SELECT * FROM src.collective_perception",
+          "INSERT INTO main.run_prr (run_id, distance_lo_m, distance_hi_m, intended, received) SELECT run_id, "
+          "distance_lo_m, distance_hi_m, intended, received FROM src.run_prr ORDER BY rowid",
       };
       for (const char* sql : kSteps)
         AC_TRY(exec(out_path, db, sql, "cannot merge '" + in + "'"));

@@ -58,6 +58,7 @@ struct DeliveryRow {
   std::int64_t bytes = 0;
   bool delivered = false;
   std::optional<double> latency_ms;    // empty when not delivered
+  std::optional<double> x_m, y_m;      // where the sender's track of the object was (map frame); empty before schema 9
   bool operator==(const DeliveryRow&) const = default;
 };
 
@@ -153,6 +154,7 @@ class Store {
   bool has_build_column_ = true;        // false for a read-only store of schema version 3
   bool has_fingerprint_column_ = true;  // false for a read-only store older than version 5
   bool has_ssm_columns_ = true;         // false for a read-only store older than version 6
+  bool has_delivery_position_ = true;   // false for a read-only store older than version 9
 };
 
 }  // namespace autocast::results

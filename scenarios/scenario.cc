@@ -315,6 +315,8 @@ std::vector<std::string> builtin_scenarios() {
 }
 
 Expected<Scenario> load_scenario(const std::string& name_or_path, const std::vector<std::string>& assignments) {
+  // A SUMO configuration of the user's own (sweep files list them as scenarios too).
+  if (name_or_path.ends_with(".sumocfg")) return sumocfg_scenario(name_or_path, assignments);
   fs::path file;
   if (name_or_path.ends_with(".toml")) {
     file = name_or_path;

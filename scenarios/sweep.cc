@@ -48,6 +48,9 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
   for (const auto& n : *sc) {
     auto s = n.value<std::string>();
     if (!s) return Error{at(path, n) + ": scenarios: expected strings"};
+    // A SUMO configuration is found beside the sweep file, wherever the sweep is started from.
+    if (s->ends_with(".sumocfg") && std::filesystem::path(*s).is_relative())
+      *s = (std::filesystem::absolute(path).parent_path() / *s).lexically_normal().string();
     spec.scenarios.push_back(*s);
   }
   if (const toml::table* axes = root["axes"].as_table()) {

@@ -6,6 +6,8 @@ add_library(autocast_sim
   cooperation.cc
   cooperation_setup.cc
   data_plane.cc
+  cp_metrics.cc
+  cp_metrics_stage.cc
   env_awareness_stage.cc
   fleet.cc
   parallel.cc
@@ -25,7 +27,7 @@ autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test
 autocast_test(autocast_sim_visibility_tests SOURCES test/visibility_agreement_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_ssm_tests SOURCES test/ssm_crosscheck_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_stage_tests
-  SOURCES test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc test/attack_stage_test.cc
+  SOURCES test/cp_metrics_test.cc test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc test/attack_stage_test.cc
   LIBS autocast_sim LABELS unit)
 autocast_test(autocast_sim_penetration_tests SOURCES test/penetration_test.cc LIBS autocast_sim LABELS sumo)
 target_compile_definitions(autocast_sim_penetration_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

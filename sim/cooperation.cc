@@ -159,6 +159,7 @@ Status Cooperation::decide(const WorldSnapshot& world) {
   }
   m.plan_agents(now);
   m.observe_environment(world, now);
+  m.observe_interval(world);
   return ok_status();
 }
 
@@ -218,6 +219,7 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
     }
   const std::vector<Packet> packets = packets_of(problem, schedule, owner_node, sends);
   AC_ASSIGN_OR_RETURN(const std::vector<Reception> receptions, data_plane->transmit(*medium, packets, problem));
+  observe_channel(dp, packets, receptions);
   for (const Reception& r : receptions) {
     const std::optional<SensorSlot> receiver = fleet.slot_of(RadioNode{r.receiver_node});
     if (!receiver) continue;
@@ -227,21 +229,28 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
       if (dp.domain[static_cast<std::size_t>(in.receiver)] == *receiver) y = in.reward;
     if (y <= 0) continue;  // log the receivers the object was scheduled for
     const SensorSlot sender = dp.domain[static_cast<std::size_t>(obj.owner)];
-    results::DeliveryRow d{now.seconds(), fleet[sender].name, fleet[*receiver].name, obj.id.value, obj.size_bytes, r.delivered, {}};
+    results::DeliveryRow d{now.seconds(), fleet[sender].name, fleet[*receiver].name, obj.id.value, obj.size_bytes, r.delivered, {}, {}, {}};
+    const perception::Track* track = nullptr;  // the sender's latest track of that object
+    for (const auto& tr : shared_tracks(sender))
+      if (tr.id.value == obj.id.value) track = &tr;
+    if (track) {
+      d.x_m = track->box.center.x();
+      d.y_m = track->box.center.y();
+    }
     if (d.delivered) {
       d.latency_ms = r.end.seconds() * 1e3;
       stats.delivered += 1;
       stats.delivered_reward += y;
       stats.latency_ms_sum += *d.latency_ms;
-      // The receiver gets the sender's latest cloud of that track, in the sender's frame, with its capture time.
       const FleetVehicle& s = fleet[sender];
-      for (const auto& tr : shared_tracks(sender))
-        if (tr.id.value == obj.id.value) {
-          // Points go out in the sender's frame as it measured them, with the pose it believes it has.
-          perception::SharedObject shared = perception::make_shared(tr, s.id, s.sensor_pose, s.captured);
-          shared.sender_pose = shared_pose(s, interval);
-          fleet[*receiver].inbox[{sender.value, tr.id.value}] = std::move(shared);
-        }
+      cp.add_age((now + r.end - s.captured).seconds() * 1e3);
+      if (track) {
+        // The receiver gets the sender's latest cloud of that track, in the sender's frame as it measured
+        // it, with its capture time and the pose it believes it has.
+        perception::SharedObject shared = perception::make_shared(*track, s.id, s.sensor_pose, s.captured);
+        shared.sender_pose = shared_pose(s, interval);
+        fleet[*receiver].inbox[{sender.value, track->id.value}] = std::move(shared);
+      }
     }
     delivery_rows.push_back(std::move(d));
   }
@@ -378,6 +387,7 @@ void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>&
   if (m.ego_agent) m.awareness.fill(r);
   m.stats.fill(r, m.sharing());
   r.awareness_ratio = m.env_awareness.result();
+  if (r.awareness_ratio) r.collective_perception = m.cp.result();  // the same runs: equipped vehicles were sampled
   schedules = m.schedule_rows;
   deliveries = m.delivery_rows;
 }

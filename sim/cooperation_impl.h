@@ -22,6 +22,7 @@
 #include "sim/control_plane.h"
 #include "sim/cooperation.h"
 #include "sim/core/rng.h"
+#include "sim/cp_metrics.h"
 #include "sim/data_plane.h"
 #include "sim/parallel.h"
 #include "sim/planning.h"
@@ -66,6 +67,7 @@ struct Cooperation::Impl {
   // Outcome bookkeeping.
   results::Awareness awareness;
   results::EnvironmentAwareness env_awareness;
+  CpMetrics cp;  // collective-perception figures (sim/cp_metrics_stage.cc)
   results::V2xStats stats;
   std::vector<results::ScheduleRow> schedule_rows;
   std::vector<results::DeliveryRow> delivery_rows;
@@ -81,7 +83,8 @@ struct Cooperation::Impl {
   Impl(const scenarios::RunConfig& c, perception::LidarConfig lidar, Time period, radio::PerModel p)
       : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p),
         pool(std::make_unique<WorkerPool>(c.execution.threads)),
-        env_awareness(c.equip.awareness_radius_m) {}
+        env_awareness(c.equip.awareness_radius_m), cp(cp_metrics_config(c)) {}
+  static CpMetricsConfig cp_metrics_config(const scenarios::RunConfig& c);
 
   bool sharing() const { return config.mode == scenarios::Mode::kAutocast; }
   bool fuses() const { return config.mode == scenarios::Mode::kAutocast || config.mode == scenarios::Mode::kOracle; }
@@ -104,6 +107,9 @@ struct Cooperation::Impl {
   void oracle_to(SensorSlot receiver, Time now);
   void plan_agents(Time now);
   void observe_environment(const WorldSnapshot& world, Time now);  // sim/env_awareness_stage.cc
+  // sim/cp_metrics_stage.cc: one domain's data-plane interval, then the decision interval's samples.
+  void observe_channel(const DomainProblem& dp, const std::vector<Packet>& packets, const std::vector<Reception>& receptions);
+  void observe_interval(const WorldSnapshot& world);
   void fail_lidar(SensorSlot s);
   Eigen::Isometry3d shared_pose(const FleetVehicle& s, std::uint64_t interval) const;
   Trajectory broadcast_of(SensorSlot s, Time now) const;

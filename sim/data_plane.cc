@@ -53,6 +53,15 @@ Expected<std::vector<Reception>> DataPlane::transmit(radio::Medium& medium, cons
     return static_cast<int>(problem.objects[static_cast<std::size_t>(pk.object)].size_bytes);
   };
   ++intervals_;
+  on_air_.clear();
+  // Every transmission that goes on air, whatever the MAC (the channel busy ratio needs them).
+  struct Listening {
+    radio::Medium& medium;
+    int id;
+    ~Listening() { medium.remove_listener(id); }
+  } listening{medium, medium.add_listener([this](const radio::TxRecord& rec, bool on_air) {
+    if (on_air) on_air_.push_back(rec);
+  })};
   EventQueue q;
   switch (config_.mac) {
     case radio::MacKind::kTdma: {
@@ -93,7 +102,7 @@ Expected<std::vector<Reception>> DataPlane::transmit(radio::Medium& medium, cons
   std::vector<Reception> out;
   for (const auto& o : outcomes) {
     if (o.packet_id < 0) continue;
-    out.push_back({static_cast<int>(o.packet_id), o.receiver, o.delivered && o.end <= config_.interval, o.end});
+    out.push_back({static_cast<int>(o.packet_id), o.receiver, o.delivered && o.end <= config_.interval, o.end, o.distance_m});
   }
   return out;
 }

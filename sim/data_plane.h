@@ -48,6 +48,7 @@ struct Reception {
   int receiver_node = 0;
   bool delivered = false;  // decoded, and ended within the interval
   Time end{};
+  double distance_m = 0.0; // sender to receiver
 };
 
 class DataPlane {
@@ -59,12 +60,15 @@ class DataPlane {
   // Sends one interval's packets; every reception the medium reports, in the MAC's order.
   Expected<std::vector<Reception>> transmit(radio::Medium& medium, const std::vector<Packet>& packets,
                                             const scheduler::SchedulingProblem& problem);
+  // What the latest transmit() put on air (the MAC's clock: 0 = the interval's start), in start order.
+  const std::vector<radio::TxRecord>& last_on_air() const { return on_air_; }
 
  private:
   DataPlaneConfig config_;
   radio::PerModel per_;
   std::unique_ptr<radio::SpsBulkMac> sps_;  // mode-4 reservations persist from interval to interval
   std::uint64_t intervals_ = 0;             // CSMA backoff epoch
+  std::vector<radio::TxRecord> on_air_;
 };
 
 }  // namespace autocast::sim

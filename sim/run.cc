@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "results/fingerprint.h"
+#include "scenarios/sumo_files.h"
 #include "sim/actor_plan.h"
 #include "sim/cooperation.h"
 #include "sim/core/build_info.h"
@@ -27,6 +28,14 @@ std::string run_id(const scenarios::Scenario& sc) {
   std::snprintf(hex, sizeof hex, "%016llx%016llx", static_cast<unsigned long long>(fnv1a64(key)),
                 static_cast<unsigned long long>(fnv1a64("autocast-run\n" + key)));
   return hex;
+}
+
+results::RunExtras run_extras(const scenarios::Scenario& sc, const RunOutput& out) {
+  results::RunExtras extras{out.equipped, out.rsus, std::nullopt};
+  if (!sc.sumocfg.empty())
+    if (auto loc = scenarios::read_net_location(sc.sumocfg_net))
+      extras.geo = results::GeoReference{loc->proj, loc->offset_x_m, loc->offset_y_m};
+  return extras;
 }
 
 results::RunRecord run_record(const scenarios::Scenario& sc) {

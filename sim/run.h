@@ -39,6 +39,9 @@ struct RunOutput {
 // The run id: a hash of the scenario and its resolved parameters (the resume key of a sweep).
 std::string run_id(const scenarios::Scenario& sc);
 std::string program_version();
+// What the store keeps of a run beyond its rows: equipped vehicles, RSUs and, for --sumocfg runs, the
+// network's geo reference (for `autocast export --geojson`).
+results::RunExtras run_extras(const scenarios::Scenario& sc, const RunOutput& out);
 // The `runs` row of a scenario before it has run: id, scenario, mode, parameters, seed, version, build.
 results::RunRecord run_record(const scenarios::Scenario& sc);
 

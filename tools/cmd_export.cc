@@ -30,6 +30,7 @@ void cmd_export(const ExportArgs& a) {
     if (o.run.run_id == a.run) run.result = std::move(o.result);
   run.series = take(store.load_series(a.run));
   run.extras = take(store.load_extras(a.run));
+  run.deliveries = take(store.load_deliveries(a.run));
   auto text = results::geojson(run);
   if (!text) fail("export", "run " + a.run + ": " + text.error().message);
   std::ofstream out(a.geojson, std::ios::binary);
@@ -38,8 +39,10 @@ void cmd_export(const ExportArgs& a) {
   if (!out) fail("export", "cannot write '" + a.geojson + "'", 1);
   std::set<std::string> vehicles;
   for (const auto& s : run.series) vehicles.insert(s.actor);
-  std::printf("%s: %zu vehicle trajectories (%zu equipped), %zu RSUs\n", a.geojson.c_str(), vehicles.size(),
-              run.extras.equipped.size(), run.extras.rsus.size());
+  std::size_t shared = 0;
+  for (const auto& d : run.deliveries) shared += d.delivered && d.x_m ? 1 : 0;
+  std::printf("%s: %zu vehicle trajectories (%zu equipped), %zu RSUs, %zu delivered shared objects\n", a.geojson.c_str(),
+              vehicles.size(), run.extras.equipped.size(), run.extras.rsus.size(), shared);
 }
 
 }  // namespace

@@ -73,12 +73,8 @@ void run_command(const RunArgs& a) {
   }
   auto out = sim::run_scenario(*sc);
   if (!out) fail(out.error(), 1);  // a failed simulation is not bad input
-  results::RunExtras extras{out->equipped, out->rsus, std::nullopt};
-  if (!sc->sumocfg.empty())  // the network's geo reference, for `autocast export --geojson`
-    if (auto loc = scenarios::read_net_location(sc->sumocfg_net))
-      extras.geo = results::GeoReference{loc->proj, loc->offset_x_m, loc->offset_y_m};
   if (store)
-    if (auto st = store->write_run(out->record, out->result, out->series, out->schedules, out->deliveries, extras); !st)
+    if (auto st = store->write_run(out->record, out->result, out->series, out->schedules, out->deliveries, sim::run_extras(*sc, *out)); !st)
       fail(st.error(), 1);
   const auto& r = out->result;
   if (a.json) {

@@ -61,7 +61,7 @@ int run_one(const scenarios::SweepRun& r, results::Store& store, int threads) {
   auto out = sim::run_scenario(*sc);
   Status written = ok_status();
   if (out) {
-    written = store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries);
+    written = store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries, sim::run_extras(*sc, *out));
   } else {
     results::RunRecord rec = sim::run_record(*sc);
     rec.status = results::RunStatus::kFailed;

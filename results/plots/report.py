@@ -198,6 +198,44 @@ def plot_rate_mac(rows, out):
     return save(fig, out, "rate_mac.png")
 
 
+def plot_awareness(rows, prr_rows, out):
+    """Collective perception against market penetration: the environmental awareness ratio by own
+    sensors (dashed) and with what was received (solid), one line per scenario and mode; and PRR vs
+    distance, one line per scenario, mode and penetration. Drawn when there is anything to compare."""
+    paths = []
+    groups = sorted({(r["scenario"], r["mode"]) for r in rows}, key=lambda g: (g[0], mode_key(g[1])))
+    if any(len({r["penetration"] for r in rows if (r["scenario"], r["mode"]) == g}) > 1 for g in groups):
+        fig, ax = plt.subplots(figsize=(6.0, 4.0))
+        for k, g in enumerate(groups):
+            mine = sorted((r for r in rows if (r["scenario"], r["mode"]) == g), key=lambda r: float(r["penetration"]))
+            x = [100 * float(r["penetration"]) for r in mine]
+            ax.plot(x, [float(r["awareness_with_received"]) for r in mine], "-o", color="C%d" % k,
+                    label="%s %s, with received" % g)
+            ax.plot(x, [float(r["awareness_own"]) for r in mine], "--", color="C%d" % k, label="%s %s, own sensors" % g)
+        ax.set_xlabel("market penetration (% of vehicles equipped)")
+        ax.set_ylabel("environmental awareness ratio")
+        ax.set_ylim(0, 1.02)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        paths.append(save(fig, out, "awareness_penetration.png"))
+    if prr_rows:
+        fig, ax = plt.subplots(figsize=(6.0, 4.0))
+        lines = sorted({(r["scenario"], r["mode"], r["penetration"]) for r in prr_rows})
+        for k, g in enumerate(lines):
+            mine = sorted((r for r in prr_rows if (r["scenario"], r["mode"], r["penetration"]) == g),
+                          key=lambda r: float(r["distance_lo_m"]))
+            x = [(float(r["distance_lo_m"]) + float(r["distance_hi_m"])) / 2 for r in mine]
+            ax.plot(x, [float(r["prr"]) for r in mine], "-o", markersize=3, color="C%d" % (k % 10),
+                    label="%s %s p=%g" % (g[0], g[1], float(g[2])))
+        ax.set_xlabel("sender-receiver distance (m)")
+        ax.set_ylabel("PRR of data-plane packets")
+        ax.set_ylim(0, 1.02)
+        ax.legend(fontsize=6)
+        fig.tight_layout()
+        paths.append(save(fig, out, "prr_distance.png"))
+    return paths
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--csv-dir", required=True)
@@ -213,6 +251,10 @@ def main():
     rate_mac = os.path.join(args.csv_dir, "rate_mac.csv")
     if os.path.exists(rate_mac):
         written.append(plot_rate_mac(read_csv(rate_mac), args.out))
+    awareness = os.path.join(args.csv_dir, "awareness.csv")
+    if os.path.exists(awareness):
+        prr = os.path.join(args.csv_dir, "prr_distance.csv")
+        written += plot_awareness(read_csv(awareness), read_csv(prr) if os.path.exists(prr) else [], args.out)
     written = [p for p in written if p]
     if args.list:
         with open(args.list, "w") as f:

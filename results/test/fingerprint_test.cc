@@ -7,7 +7,7 @@ namespace {
 
 TEST(Fingerprint, SameBehaviourSameHashAnyChangeAnother) {
   const std::vector<SeriesRow> series = {{0.1, "ego", 10.0, -1.6, 0.0, 5.0}, {0.1, "collider", 40.0, 1.6, 3.14, 8.0}};
-  const std::vector<DeliveryRow> deliveries = {{0.2, "collider", "ego", 3, 1200, true, 2.5}};
+  const std::vector<DeliveryRow> deliveries = {{0.2, "collider", "ego", 3, 1200, true, 2.5, {}, {}}};
   const std::string f = fingerprint(series, deliveries);
   EXPECT_EQ(f.size(), 32u);
   EXPECT_EQ(f, fingerprint(series, deliveries));

@@ -85,5 +85,28 @@ TEST(GeoJson, TrajectoriesAreLineStringsWithTimesAndRsusArePoints) {
   EXPECT_FALSE(geojson(run));
 }
 
+TEST(GeoJson, DeliveredSharedObjectsArePointsWhereTheSenderSawThem) {
+  auto loc = scenarios::read_net_location(kNet);
+  ASSERT_TRUE(loc);
+  GeoRun run;
+  run.run.run_id = "r1";
+  run.extras.geo = reference_of(*loc);
+  DeliveryRow got{0.3, "a", "b", 7, 2400, true, 12.5, 10.0, 10.0};
+  DeliveryRow lost{0.3, "a", "c", 7, 2400, false, std::nullopt, 10.0, 10.0};
+  DeliveryRow old{0.4, "a", "b", 8, 2400, true, 20.0, std::nullopt, std::nullopt};  // stored before positions were
+  run.deliveries = {got, lost, old};
+  auto text = geojson(run);
+  ASSERT_TRUE(text) << text.error().message;
+  const auto j = nlohmann::json::parse(*text);
+  ASSERT_EQ(j["features"].size(), 1u);
+  const auto& f = j["features"][0];
+  EXPECT_EQ(f["geometry"]["type"], "Point");
+  EXPECT_EQ(f["properties"]["role"], "shared_object");
+  EXPECT_EQ(f["properties"]["receiver"], "b");
+  EXPECT_EQ(f["properties"]["latency_ms"], 12.5);
+  EXPECT_NEAR(f["geometry"]["coordinates"][0].get<double>(), 11.5701, 0.001);  // as the trajectory test's (10, 10)
+  EXPECT_NEAR(f["geometry"]["coordinates"][1].get<double>(), 48.1401, 0.001);
+}
+
 }  // namespace
 }  // namespace autocast::results

@@ -269,5 +269,60 @@ TEST(Report, WritesCsvsAndPlots) {
   }
 }
 
+// Awareness and the collective-perception figures against market penetration (issue 14 item 4):
+// means per penetration, PRR pooled over runs bin by bin, the CSVs and the penetration plot.
+TEST(Report, CollectivePerceptionByPenetration) {
+  StoreContents c;
+  const auto cp_run = [&](const std::string& id, double pen, double own, double comb, double cbr, std::int64_t sent,
+                          std::int64_t received_near) {
+    add(c, id, "sumocfg:city.sumocfg", "autocast", "{\"penetration\": " + std::to_string(pen) + "}", Outcome::kSafe, 10.0);
+    RunResult& r = c.outcomes.back().result;
+    r.awareness_ratio = AwarenessRatio{100.0, own, comb, 50};
+    CollectivePerception cp;
+    cp.objects_sent = sent;
+    cp.vehicle_seconds = 10.0;
+    cp.aoi_mean_ms = 40.0 + pen * 10;
+    cp.cbr_mean = cbr;
+    cp.ttc_conflicts = 2;
+    cp.prr = {{0, 25, 10, received_near}, {200, 225, 4, 1}};
+    r.collective_perception = cp;
+  };
+  cp_run("p3a", 0.3, 0.5, 0.6, 0.1, 20, 10);
+  cp_run("p3b", 0.3, 0.7, 0.8, 0.3, 40, 8);
+  cp_run("p10", 1.0, 0.6, 0.9, 0.5, 100, 9);
+  auto rep = build_report(c);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  ASSERT_EQ(rep->awareness.size(), 2u);
+  const AwarenessRow& low = rep->awareness[0];
+  EXPECT_NEAR(low.penetration, 0.3, kTol);
+  EXPECT_EQ(low.cp_runs, 2);
+  EXPECT_NEAR(low.combined_mean, 0.7, kTol);
+  EXPECT_NEAR(low.cbr_mean, 0.2, kTol);
+  EXPECT_NEAR(low.objects_per_vehicle_s, 3.0, kTol);  // (2 + 4) / 2 objects per vehicle-second
+  EXPECT_NEAR(low.ttc_conflicts, 2.0, kTol);
+  ASSERT_EQ(low.prr.size(), 2u);
+  EXPECT_EQ(low.prr[0], (PrrDistanceBin{0, 25, 20, 18}));  // pooled, not averaged
+  const std::string text = format_report_text(*rep);
+  EXPECT_NE(text.find("Collective perception"), std::string::npos) << text;
+  EXPECT_NE(text.find("0.900"), std::string::npos) << text;  // p=0.3 PRR < 100 m: 18 of 20
+
+  const std::string dir = std::filesystem::path(temp_path("x")).parent_path() / "report_cp";
+  std::filesystem::remove_all(dir);
+  ReportOptions opt;
+  opt.plots = find_python("matplotlib").ok();
+  auto files = write_report_files(*rep, c, dir, opt);
+  ASSERT_TRUE(files.ok()) << files.error().message;
+  const std::string aw = read(dir + "/awareness.csv");
+  EXPECT_NE(aw.find("sumocfg:city.sumocfg,autocast,0.300000,100.000000,2,0.600000,0.700000,2,43.000000,0.200000,3.000000,2.000000"),
+            std::string::npos) << aw;
+  const std::string pr = read(dir + "/prr_distance.csv");
+  EXPECT_NE(pr.find("sumocfg:city.sumocfg,autocast,1.000000,200.000000,225.000000,4,1,0.250000"), std::string::npos) << pr;
+  if (opt.plots) {
+    bool drawn = false;
+    for (const auto& png : files->pngs) drawn = drawn || png.ends_with("awareness_penetration.png");
+    EXPECT_TRUE(drawn);
+  }
+}
+
 }  // namespace
 }  // namespace autocast::results

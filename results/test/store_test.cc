@@ -116,8 +116,8 @@ TEST(Store, RoundTrip) {
   res.staleness_ms = 80.0;
   const auto series = sample_series(0.0);
   const std::vector<ScheduleRow> schedules = {{0.1, 0, "truck", 3, {"ego", "rsu"}, 0.8}, {0.1, 1, "bg7", 1, {}, 0.0}};
-  const std::vector<DeliveryRow> deliveries = {{0.12, "truck", "ego", 3, 4800, true, 20.0},
-                                               {0.12, "truck", "rsu", 3, 4800, false, std::nullopt}};
+  const std::vector<DeliveryRow> deliveries = {{0.12, "truck", "ego", 3, 4800, true, 20.0, 31.5, -2.25},
+                                               {0.12, "truck", "rsu", 3, 4800, false, std::nullopt, {}, {}}};
   ASSERT_TRUE(store->write_run(run, res, series, schedules, deliveries).ok());
 
   RunRecord safe = sample_run("never-met");
@@ -199,6 +199,8 @@ TEST(Store, AwarenessAndExtrasRoundTripReplaceAndMerge) {
   const std::string path = temp_path("extras.sqlite"), out = temp_path("extras_merged.sqlite");
   RunResult r = sample_result();
   r.awareness_ratio = AwarenessRatio{100.0, 0.25, 0.75, 420};
+  r.collective_perception = CollectivePerception{120, 30.5, 80, 42.5, 95.0, 140.0, 305, 0.125, 0.5, 3, 1,
+                                                 {{0, 25, 40, 39}, {100, 125, 12, 7}}};
   const RunExtras extras{{"f.0", "f.3"}, {{"rsu_0", 1.5, -2.5}}, GeoReference{"+proj=utm +zone=32", -691184.23, -5335055.29}};
   {
     auto store = Store::open(path);
@@ -214,6 +216,9 @@ TEST(Store, AwarenessAndExtrasRoundTripReplaceAndMerge) {
     ASSERT_TRUE(store->write_run(sample_run("a"), r, {}, {}, {}, extras).ok());  // replaced, not doubled
     EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM equipped"), 2);
     EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM awareness"), 1);
+    EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM collective_perception"), 1);
+    EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM run_prr"), 2);
+    EXPECT_FALSE(rows->at(1).result.collective_perception);
     EXPECT_FALSE(store->load_extras("nope"));
   }
   ASSERT_TRUE(Store::merge_into(out, {path}).ok());
@@ -223,6 +228,7 @@ TEST(Store, AwarenessAndExtrasRoundTripReplaceAndMerge) {
   const auto rows = merged->load_outcomes();
   ASSERT_TRUE(rows.ok());
   EXPECT_EQ(rows->at(1).result.awareness_ratio, r.awareness_ratio);
+  EXPECT_EQ(rows->at(1).result.collective_perception, r.collective_perception);
 }
 
 TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
@@ -236,7 +242,7 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
-                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; "
+                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
                                "DELETE FROM schema_version WHERE version >= 3;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -266,7 +272,7 @@ TEST(Store, VersionThreeStoreReadsWithAnEmptyBuild) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; "
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
                                "DELETE FROM schema_version WHERE version >= 4; "
                                "PRAGMA journal_mode = DELETE;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
@@ -402,7 +408,7 @@ TEST(Store, MergeHasNoDuplicates) {
     auto sb = Store::open(b);
     ASSERT_TRUE(sb.ok());
     ASSERT_TRUE(sb->write_run(sample_run("B"), sample_result(Outcome::kNearMiss, 1.0), sample_series(2.0),
-                              {{0.1, 0, "truck", 1, {"ego"}, 1.0}}, {{0.1, "truck", "ego", 1, 240, true, 5.0}}).ok());
+                              {{0.1, 0, "truck", 1, {"ego"}, 1.0}}, {{0.1, "truck", "ego", 1, 240, true, 5.0, {}, {}}}).ok());
     RunRecord c = sample_run("C");
     c.build = "0123456789ab-dirty";
     ASSERT_TRUE(sb->write_run(c, sample_result(), sample_series(3.0)).ok());

@@ -49,5 +49,36 @@ TEST(Penetration, EquippedTypesLimitsWhoIsEquipped) {
   for (const auto& v : out.equipped) EXPECT_EQ(v.rfind("se.", 0), 0u) << v;  // the lorry flow
 }
 
+// The collective-perception figures of issue 14 item 4, measured on the same junction: with more
+// equipped vehicles more objects go on air and the channel is busier; nothing is sent without sharing.
+TEST(Penetration, CollectivePerceptionFiguresFollowTheLoad) {
+  const RunOutput low = run_at("0.3", {"timeout_s=12"});
+  const RunOutput high = run_at("1.0", {"timeout_s=12"});
+  const RunOutput single = run_at("1.0", {"timeout_s=12", "mode=single"});
+  for (const RunOutput* o : {&low, &high, &single}) ASSERT_TRUE(o->result.collective_perception);
+  const auto& l = *low.result.collective_perception;
+  const auto& h = *high.result.collective_perception;
+  const auto& s = *single.result.collective_perception;
+  std::printf("p=0.3: %.2f objects/vehicle/s, CBR %.3f, AoI %.1f ms (%lld), conflicts %lld\n", l.objects_per_vehicle_s(), l.cbr_mean,
+              l.aoi_mean_ms, static_cast<long long>(l.aoi_samples), static_cast<long long>(l.ttc_conflicts));
+  std::printf("p=1.0: %.2f objects/vehicle/s, CBR %.3f, AoI %.1f ms (%lld), conflicts %lld\n", h.objects_per_vehicle_s(), h.cbr_mean,
+              h.aoi_mean_ms, static_cast<long long>(h.aoi_samples), static_cast<long long>(h.ttc_conflicts));
+  for (const auto& b : h.prr) std::printf("  PRR %3.0f-%3.0f m: %.3f of %lld\n", b.lo_m, b.hi_m, double(b.received) / b.intended, static_cast<long long>(b.intended));
+  EXPECT_GT(h.objects_sent, l.objects_sent);
+  EXPECT_GT(h.cbr_mean, l.cbr_mean);
+  EXPECT_GT(h.cbr_mean, 0.0);
+  EXPECT_LE(h.cbr_max, 1.0);
+  // An object is at least as old as one data-plane slot and no older than its frame period plus the
+  // interval (10 Hz LiDAR, delivered within the 100 ms interval after the decision that scheduled it).
+  EXPECT_GT(h.aoi_mean_ms, 0.0);
+  EXPECT_LE(h.aoi_max_ms, 200.0 + 1e-6);
+  ASSERT_FALSE(h.prr.empty());
+  EXPECT_GT(*h.prr_between(0, 50), 0.9);  // a scheduled TDMA slot at short range is decoded
+  EXPECT_EQ(s.objects_sent, 0);
+  EXPECT_EQ(s.cbr_mean, 0.0);
+  EXPECT_TRUE(s.prr.empty());
+  EXPECT_GT(s.cbr_samples, 0);
+}
+
 }  // namespace
 }  // namespace autocast::sim

@@ -1,0 +1,51 @@
+// The collective-perception figures of a run (issue 14 item 4), as V2X studies of collective
+// perception report them (e.g. ETSI TR 103 562 and the Artery / ms-van3t CPM studies): how old
+// shared objects are when they arrive, how many objects each vehicle puts on air, how busy the
+// channel is, how packet reception falls with distance, and how often equipped vehicles came close
+// to a collision. The environmental awareness ratio is results/env_awareness.h.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace autocast::results {
+
+// Packets of the data plane that reached (or not) every other vehicle at a distance in [lo, hi):
+// TR 36.885's PRR, every other equipped vehicle counts as an intended receiver.
+struct PrrDistanceBin {
+  double lo_m = 0.0;
+  double hi_m = 0.0;
+  std::int64_t intended = 0;
+  std::int64_t received = 0;
+  bool operator==(const PrrDistanceBin&) const = default;
+};
+
+struct CollectivePerception {
+  std::int64_t objects_sent = 0;     // object point clouds put on air by vehicles
+  double vehicle_seconds = 0.0;      // equipped vehicles present x time (the rate's denominator)
+  // Age of information of shared objects at delivery: arrival - the sender's LiDAR capture time.
+  std::int64_t aoi_samples = 0;
+  double aoi_mean_ms = 0.0;
+  double aoi_p95_ms = 0.0;
+  double aoi_max_ms = 0.0;
+  // Channel busy ratio: per equipped vehicle and decision interval, the share of the interval in
+  // which some other vehicle's data-plane packet reached it at >= the CBR threshold (control
+  // messages are not on the modelled channel); mean and max over those samples.
+  std::int64_t cbr_samples = 0;
+  double cbr_mean = 0.0;
+  double cbr_max = 0.0;
+  // Surrogate safety between equipped vehicles (any pair, not only ego-collider): pairs whose
+  // time-to-collision at some decision interval was <= the near-miss TTC threshold, and pairs that
+  // touched. TTC only: PET needs every pair's swept paths, which is too costly for 100+ vehicles.
+  std::int64_t ttc_conflicts = 0;
+  std::int64_t contacts = 0;
+  std::vector<PrrDistanceBin> prr;   // by distance; bins that had an intended receiver
+
+  double objects_per_vehicle_s() const { return vehicle_seconds > 0 ? objects_sent / vehicle_seconds : 0.0; }
+  // PRR over the bins within [lo, hi) (empty when no intended receiver there).
+  std::optional<double> prr_between(double lo_m, double hi_m) const;
+  bool operator==(const CollectivePerception&) const = default;
+};
+
+}  // namespace autocast::results
