@@ -78,6 +78,11 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("penetration", 1.0, 0.0, 1.0, "share of SUMO-driven vehicles equipped with LiDAR + radio, drawn per vehicle from (seed, its SUMO id)"),
       choice("equipped_types", "", {}, "comma-separated vType ids or SUMO vClasses (passenger, truck, ...) that may be equipped; empty = every type"),
       dbl("awareness.radius_m", 100.0, 0.0, 5000.0, "environmental awareness ratio: the vehicles within this distance of each equipped vehicle are the ones it should know", true),
+      // Occluders from the scenario's SUMO polygons (its additional-files, e.g. polyconvert's .poly.xml).
+      choice("buildings.types", "building", {},
+             "comma-separated SUMO polygon type prefixes that are buildings (LiDAR and radio occluders; polyconvert writes building, building.yes, ...); empty = no polygon occludes"),
+      dbl("buildings.default_height_m", 10.0, 0.0, 1000.0, "height of a building polygon with neither a height nor a building:levels param", true),
+      dbl("buildings.level_height_m", 3.0, 0.0, 100.0, "height per OSM building:levels (used when a building polygon has no height param)", true),
       integer("background_count", 0, 0, 2000,
               "with background: keep this many background vehicles in the network (one enters, on the scenario's next background route, whenever fewer are in or waiting to enter); 0 = Poisson arrivals at background_veh_per_h"),
       // Perception (modes single, autocast, oracle).

@@ -93,6 +93,19 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
       from = comma + 1;
     }
 
+  c.buildings.types.clear();
+  if (const std::string& list = p.get_string("buildings.types"); !list.empty())
+    for (std::size_t from = 0;;) {
+      const std::size_t comma = std::min(list.find(',', from), list.size());
+      if (comma == from)
+        return Error{where + ": buildings.types = '" + list + "': expected SUMO polygon type prefixes separated by commas (e.g. building,amenity.parking)"};
+      c.buildings.types.push_back(list.substr(from, comma - from));
+      if (comma == list.size()) break;
+      from = comma + 1;
+    }
+  c.buildings.default_height_m = p.get_double("buildings.default_height_m");
+  c.buildings.level_height_m = p.get_double("buildings.level_height_m");
+
   PerceptionConfig& pc = c.perception;
   pc.lidar_model = p.get_string("lidar.model");
   pc.azimuth_deg = p.get_double("lidar.azimuth_deg");

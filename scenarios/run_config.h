@@ -80,6 +80,14 @@ struct EquipConfig {
   bool operator==(const EquipConfig&) const = default;
 };
 
+// Which of a SUMO configuration's polygons are buildings and how tall (sim/sumo_traffic.h BuildingRules).
+struct BuildingConfig {
+  std::vector<std::string> types{"building"};  // polygon type prefixes; empty = none occludes
+  double default_height_m = 10.0;
+  double level_height_m = 3.0;                  // per building:levels
+  bool operator==(const BuildingConfig&) const = default;
+};
+
 struct PerceptionConfig {
   std::string lidar_model = "HDL-64E";
   double azimuth_deg = 0.4;
@@ -195,6 +203,7 @@ struct RunConfig {
   OutcomeConfig outcome;
   BackgroundConfig background;
   EquipConfig equip;
+  BuildingConfig buildings;
   PerceptionConfig perception;
   CooperationConfig cooperation;
   RadioConfig radio;

@@ -51,15 +51,32 @@ results::MetricsParams metrics_params(const scenarios::OutcomeConfig& o) {
   return mp;
 }
 
-Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
+BuildingRules building_rules(const scenarios::BuildingConfig& b) { return {b.types, b.default_height_m, b.level_height_m}; }
+
+// SUMO started and the network read: a failure here is the inputs' (*input_error).
+Expected<std::unique_ptr<SumoTraffic>> load_traffic(const SumoOptions& opt, const scenarios::BuildingConfig& buildings,
+                                                    RoadNetwork& net, bool* input_error) {
+  auto traffic = SumoTraffic::start(opt);
+  if (traffic) {
+    auto read = (*traffic)->read_network(building_rules(buildings));
+    if (read) {
+      net = std::move(*read);
+      return traffic;
+    }
+    traffic = read.error();
+  }
+  if (input_error) *input_error = true;
+  return traffic.error();
+}
+
+Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out, bool* input_error) {
   SumoOptions opt;
   opt.sumocfg = sc.sumocfg;
   opt.step = sc.config.run.traffic_step;
   opt.seed = sc.config.run.seed;
-  auto traffic = SumoTraffic::start(opt);
+  RoadNetwork net;
+  auto traffic = load_traffic(opt, sc.config.buildings, net, input_error);
   if (!traffic) return traffic.error();
-  auto net = (*traffic)->read_network();
-  if (!net) return net.error();
   const Time end = sc.config.run.timeout;
   results::MetricsParams mp = metrics_params(sc.config.outcome);
   mp.series_all_vehicles = true;
@@ -96,7 +113,7 @@ const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
 CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : CooperationFrame{}; }
 
 Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc,
-                                                         std::vector<std::string> extra_sumo_args) {
+                                                         std::vector<std::string> extra_sumo_args, bool* input_error) {
   std::unique_ptr<ScenarioRun> r(new ScenarioRun());
   r->wall_start_s_ = wall_now_s();
   r->sc_ = sc;
@@ -113,9 +130,8 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   opt.step = c.run.traffic_step;
   opt.seed = c.run.seed;
   opt.extra_args = std::move(extra_sumo_args);
-  AC_ASSIGN_OR_RETURN(r->traffic_, SumoTraffic::start(opt));
+  AC_ASSIGN_OR_RETURN(r->traffic_, load_traffic(opt, c.buildings, r->network_, input_error));
   SumoTraffic& traffic = *r->traffic_;
-  AC_ASSIGN_OR_RETURN(r->network_, traffic.read_network());
   if (sc.sumocfg.empty()) {
     AC_ASSIGN_OR_RETURN(r->plan_, plan_scenario(sc, r->network_));
   }
@@ -342,16 +358,17 @@ Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s) {
   return scene_when(sc, [at](const WorldSnapshot& w, const ScenarioPlan&) { return w.time >= at; });
 }
 
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
+Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error) {
+  if (input_error) *input_error = false;
   if (!sc.sumocfg.empty() && sc.config.mode == scenarios::Mode::kNone) {  // traffic only: no sensing
     RunOutput out;
     const double t0 = wall_now_s();
     out.record = run_record(sc);
-    auto r = run_sumocfg(sc, std::move(out));
+    auto r = run_sumocfg(sc, std::move(out), input_error);
     if (r) r->record.wall_s = wall_now_s() - t0;
     return r;
   }
-  auto run = ScenarioRun::start(sc);
+  auto run = ScenarioRun::start(sc, {}, input_error);
   if (!run) return run.error();
   while (!(*run)->finished())
     if (auto st = (*run)->step(); !st) return st.error();

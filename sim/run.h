@@ -54,9 +54,11 @@ struct CooperationFrame;  // sim/cooperation.h
 // the end.
 class ScenarioRun {
  public:
-  // extra_sumo_args go to SUMO's command line (e.g. its SSM device, for cross-checks).
+  // extra_sumo_args go to SUMO's command line (e.g. its SSM device, for cross-checks). *input_error
+  // (when given) is set when the error is the inputs' (see run_scenario).
   static Expected<std::unique_ptr<ScenarioRun>> start(const scenarios::Scenario& sc,
-                                                      std::vector<std::string> extra_sumo_args = {});
+                                                      std::vector<std::string> extra_sumo_args = {},
+                                                      bool* input_error = nullptr);
   ~ScenarioRun();
 
   // Runs the events up to and including the next traffic step's end-of-step check.
@@ -136,7 +138,10 @@ Expected<SceneAt> scene_when(const scenarios::Scenario& sc,
 Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s);
 
 // Runs one scenario to its end (timeout, or both ego and collider done). Errors (SUMO, network,
-// placement) come back as Error; the caller records a failed run.
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc);
+// placement) come back as Error; the caller records a failed run. *input_error (when given) tells
+// whether the run failed on its inputs before anything ran: SUMO could not load the configuration or
+// one of its files (a .poly.xml that does not parse), or a building polygon's height is not a number.
+// The CLI treats those as bad input (exit 2), the rest as a failed run.
+Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error = nullptr);
 
 }  // namespace autocast::sim

@@ -1,8 +1,14 @@
 #include "sim/sumo_traffic.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <iostream>
+#include <optional>
 #include <set>
 
 #include <libsumo/libsumo.h>
@@ -34,6 +40,141 @@ Status guarded(const std::string& what, F&& f) {
   return ok_status();
 }
 
+// SUMO prints why it cannot load a configuration to stderr, over several lines ("Error: expected end of
+// tag 'poly'" / " In file '...'" / " At line/column 5/3."), and libsumo then throws a bare "Process
+// Error". While SUMO starts, fd 2 goes to a temporary file, so a failure can be one line with SUMO's
+// words; on success whatever SUMO printed is passed on unchanged.
+class StderrCapture {
+ public:
+  StderrCapture() {
+    std::fflush(stderr);
+    std::cerr.flush();
+    file_ = std::tmpfile();
+    if (file_) saved_ = ::dup(2);
+    if (saved_ >= 0 && ::dup2(::fileno(file_), 2) < 0) {
+      ::close(saved_);
+      saved_ = -1;
+    }
+  }
+  ~StderrCapture() {
+    restore();
+    if (file_) std::fclose(file_);
+  }
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+
+  // Restores stderr and returns what was written to it meanwhile.
+  std::string finish() {
+    restore();
+    std::string text;
+    if (!file_) return text;
+    std::rewind(file_);
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, file_)) > 0;) text.append(buf, n);
+    return text;
+  }
+
+ private:
+  void restore() {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    std::cerr.flush();
+    ::dup2(saved_, 2);
+    ::close(saved_);
+    saved_ = -1;
+  }
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+// SUMO's "Error: ..." messages (each with its indented continuation lines) as one line.
+std::string sumo_errors(const std::string& text) {
+  std::string out;
+  bool in_error = false;
+  std::size_t from = 0;
+  while (from < text.size()) {
+    std::size_t to = text.find('\n', from);
+    if (to == std::string::npos) to = text.size();
+    std::string line = text.substr(from, to - from);
+    from = to + 1;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    if (line.rfind("Error: ", 0) == 0) {
+      out += (out.empty() ? "" : "; ") + line.substr(7);
+      in_error = true;
+    } else if (in_error && !line.empty() && line[0] == ' ') {
+      out += line;  // " In file '...'", " At line/column ..."
+    } else {
+      in_error = false;
+    }
+  }
+  return out;
+}
+
+// A polygon's `height` (metres: "12", "12.5", "12 m" as OSM writes it) or `building:levels` value.
+std::optional<double> metres(std::string v, bool allow_unit) {
+  while (!v.empty() && v.back() == ' ') v.pop_back();
+  if (allow_unit && v.size() > 1 && v.back() == 'm') {
+    v.pop_back();
+    while (!v.empty() && v.back() == ' ') v.pop_back();
+  }
+  std::size_t lead = 0;
+  while (lead < v.size() && v[lead] == ' ') ++lead;
+  double x = 0;
+  const char* first = v.data() + lead;
+  const char* last = v.data() + v.size();
+  auto [end, ec] = std::from_chars(first, last, x);
+  if (first == last || ec != std::errc() || end != last || !std::isfinite(x) || x < 0) return std::nullopt;
+  return x;
+}
+
+bool is_building_type(const std::string& type, const std::vector<std::string>& prefixes) {
+  for (const auto& p : prefixes)
+    if (type.rfind(p, 0) == 0) return true;
+  return false;
+}
+
+double ring_area(const std::vector<Eigen::Vector2d>& ring) {
+  double a = 0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const auto& p = ring[i];
+    const auto& q = ring[(i + 1) % ring.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return a / 2.0;
+}
+
+// A polygon read through libsumo as a Building, or nothing when it is not an occluder (its type, an open
+// line, fewer than 3 distinct points, no area, 0 m tall).
+Expected<std::optional<Building>> building_of(const std::string& id, const BuildingRules& rules, const std::string& where) {
+  if (!is_building_type(libsumo::Polygon::getType(id), rules.types)) return std::optional<Building>{};
+  const auto shape = libsumo::Polygon::getShape(id).value;
+  std::vector<Eigen::Vector2d> ring;
+  for (const auto& p : shape)
+    if (ring.empty() || (Eigen::Vector2d(p.x, p.y) - ring.back()).norm() > 1e-6) ring.emplace_back(p.x, p.y);
+  // An outline (fill="0") is a building when it closes on itself; a filled polygon is closed by SUMO.
+  const bool closed = ring.size() > 1 && (ring.front() - ring.back()).norm() <= 1e-6;
+  if (!libsumo::Polygon::getFilled(id) && !closed) return std::optional<Building>{};
+  if (closed) ring.pop_back();
+  if (ring.size() < 3 || std::abs(ring_area(ring)) < 1e-6) return std::optional<Building>{};
+  Building b;
+  b.id = id;
+  b.footprint = std::move(ring);
+  const std::string height = libsumo::Polygon::getParameter(id, "height");
+  const std::string levels = libsumo::Polygon::getParameter(id, "building:levels");
+  if (!height.empty()) {
+    const auto h = metres(height, true);
+    if (!h) return Error{where + ": polygon '" + id + "': height = '" + height + "': expected metres >= 0 (e.g. 12 or 12 m)"};
+    b.height_m = *h;
+  } else if (!levels.empty()) {
+    const auto n = metres(levels, false);
+    if (!n) return Error{where + ": polygon '" + id + "': building:levels = '" + levels + "': expected a number >= 0"};
+    b.height_m = *n * rules.level_height_m;
+  } else {
+    b.height_m = rules.default_height_m;
+  }
+  if (b.height_m <= 0) return std::optional<Building>{};
+  return std::optional<Building>{std::move(b)};
+}
 
 }  // namespace
 
@@ -55,7 +196,15 @@ Expected<std::unique_ptr<SumoTraffic>> SumoTraffic::start(const SumoOptions& o) 
   args.insert(args.end(), o.extra_args.begin(), o.extra_args.end());
   std::unique_ptr<SumoTraffic> t(new SumoTraffic());
   t->step_ = o.step;
-  if (auto st = guarded("start", [&] { libsumo::Simulation::start(args); }); !st) return st.error();
+  t->source_ = o.sumocfg.empty() ? o.net_file.string() : o.sumocfg.string();
+  StderrCapture capture;
+  Status st = guarded("start", [&] { libsumo::Simulation::start(args); });
+  const std::string printed = capture.finish();
+  if (!st) {
+    const std::string why = sumo_errors(printed);
+    return Error{"SUMO cannot load " + t->source_ + ": " + (why.empty() ? st.error().message : why)};
+  }
+  std::cerr << printed << std::flush;
   g_running = true;
   return t;
 }
@@ -69,8 +218,9 @@ SumoTraffic::~SumoTraffic() {
   g_running = false;
 }
 
-Expected<RoadNetwork> SumoTraffic::read_network() const {
+Expected<RoadNetwork> SumoTraffic::read_network(const BuildingRules& rules) const {
   RoadNetwork net;
+  std::optional<Error> bad;
   Status st = guarded("reading the network", [&] {
     for (const auto& id : libsumo::Lane::getIDList()) {
       Lane l;
@@ -101,14 +251,12 @@ Expected<RoadNetwork> SumoTraffic::read_network() const {
       net.junctions.push_back(std::move(j));
     }
     for (const auto& id : libsumo::Polygon::getIDList()) {
-      if (!libsumo::Polygon::getFilled(id)) continue;
-      Building b;
-      b.id = id;
-      for (const auto& p : libsumo::Polygon::getShape(id).value) b.footprint.emplace_back(p.x, p.y);
-      if (b.footprint.size() > 1 && (b.footprint.front() - b.footprint.back()).norm() < 1e-9) b.footprint.pop_back();
-      const std::string h = libsumo::Polygon::getParameter(id, "height");
-      if (!h.empty()) b.height_m = std::atof(h.c_str());
-      if (b.footprint.size() >= 3) net.buildings.push_back(std::move(b));
+      auto b = building_of(id, rules, source_);
+      if (!b) {
+        bad = b.error();
+        return;
+      }
+      if (*b) net.buildings.push_back(std::move(**b));
     }
     const auto bounds = libsumo::Simulation::getNetBoundary().value;
     if (bounds.size() == 2) {
@@ -117,7 +265,9 @@ Expected<RoadNetwork> SumoTraffic::read_network() const {
     }
   });
   if (!st) return st.error();
+  if (bad) return *bad;
   std::sort(net.lanes.begin(), net.lanes.end(), [](const Lane& a, const Lane& b) { return a.id < b.id; });
+  std::sort(net.buildings.begin(), net.buildings.end(), [](const Building& a, const Building& b) { return a.id < b.id; });
   return net;
 }
 

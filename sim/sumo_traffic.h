@@ -27,6 +27,18 @@ struct SumoOptions {
   std::vector<std::string> extra_args;
 };
 
+// Which of the scenario's SUMO polygons (its additional-files, e.g. the .poly.xml polyconvert writes from
+// OpenStreetMap) are occluders, and how tall: a polygon whose type starts with one of `types` (polyconvert
+// writes building, building.yes, building.house, ...) that is filled or a closed outline, with at least 3
+// distinct points and a non-zero area, becomes an extruded Building. Height: its `height` param (metres,
+// "12" or "12 m"), else `building:levels` x level_height_m, else default_height_m. Everything else
+// (landuse.grass, amenity.parking, open lines) is scenery and blocks nothing.
+struct BuildingRules {
+  std::vector<std::string> types{"building"};  // type prefixes; empty = no polygon occludes
+  double default_height_m = 10.0;
+  double level_height_m = 3.0;                  // per OSM building:levels (issue 14)
+};
+
 struct VTypeDims {
   std::string sumo_vclass = "passenger";
   double length_m = 4.6;
@@ -42,8 +54,10 @@ class SumoTraffic {
   SumoTraffic(const SumoTraffic&) = delete;
   SumoTraffic& operator=(const SumoTraffic&) = delete;
 
-  // Lanes (with links), junctions and polygons of the loaded network.
-  Expected<RoadNetwork> read_network() const;
+  // Lanes (with links), junctions and the buildings among the loaded polygons (BuildingRules). Errors
+  // name the configuration, the polygon, the param and its value when a height or building:levels is not a number >= 0;
+  // a building 0 m tall is left out (nothing to occlude).
+  Expected<RoadNetwork> read_network(const BuildingRules& buildings = {}) const;
 
   Status add_vtype(const std::string& id, const VTypeDims& dims);
   // Registers an actor: a SUMO vehicle on `edges` that we place every step (safety checks off).
@@ -79,6 +93,7 @@ class SumoTraffic {
   Status read_world();
 
   Time step_{};
+  std::string source_;  // the configuration or network SUMO loaded (for messages)
   std::map<std::string, VTypeDims> vtypes_;
   std::map<std::string, Actor> actors_;
   std::map<std::string, VehicleId> ids_;

@@ -71,8 +71,9 @@ void run_command(const RunArgs& a) {
     if (!s) fail(s.error());
     store.emplace(std::move(*s));
   }
-  auto out = sim::run_scenario(*sc);
-  if (!out) fail(out.error(), 1);  // a failed simulation is not bad input
+  bool input_error = false;
+  auto out = sim::run_scenario(*sc, &input_error);
+  if (!out) fail(out.error(), input_error ? 2 : 1);  // a failed simulation is not bad input; files SUMO cannot load are
   results::RunExtras extras{out->equipped, out->rsus, std::nullopt};
   if (!sc->sumocfg.empty())  // the network's geo reference, for `autocast export --geojson`
     if (auto loc = scenarios::read_net_location(sc->sumocfg_net))

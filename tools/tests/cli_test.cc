@@ -56,7 +56,16 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=-0.1",
              "penetration = -0.1: expected a number >= 0 and <= 1"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=cluster_head",
-             "rsu = cluster_head: a --sumocfg run has no ego"}));
+             "rsu = cluster_head: a --sumocfg run has no ego"},
+    // A polygon file SUMO cannot parse, in both run paths (traffic only, and sensing).
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg",
+             "expected end of tag 'poly' In file '" AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad.poly.xml'"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg --set mode=autocast",
+             "SUMO cannot load " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg: expected end of tag 'poly' In file '"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_height.sumocfg --set mode=single",
+             "bad_height.sumocfg: polygon 'corner': height = 'tall': expected metres >= 0"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/buildings.sumocfg --set buildings.default_height_m=0",
+             "buildings.default_height_m = 0: expected a number > 0"}));
 
 // A SUMO configuration in mode autocast: stored with its awareness ratio, equipped vehicles and RSUs;
 // exported as GeoJSON when its network is geo-referenced, refused (exit 2, one line) when not.

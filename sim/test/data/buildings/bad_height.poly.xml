@@ -1,0 +1,7 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Bad input: a building whose height is not a number of metres. -->
+<additional>
+  <poly id="corner" type="building.yes" color="255,230,230" fill="1" shape="105,105 141,105 141,141 105,141">
+    <param key="height" value="tall"/>
+  </poly>
+</additional>
