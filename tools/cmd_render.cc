@@ -1,4 +1,4 @@
-// `autocast render --db FILE --run ID --out FILE.{png,mp4} [--at SECONDS] [--alone]`: a bird's-eye view
+// `autocast render --db FILE --run ID --out FILE.{png,mp4} [--at SECONDS] [--alone] [--sumocfg F] [--view X0,Y0,X1,Y1]`: a bird's-eye view
 // of a stored run like the chapter's Fig. 4.6-4.8. Runs are deterministic, so the stored configuration
 // is run again step by step and every 100 ms decision interval is recorded: roads, vehicles by role,
 // each planning vehicle's visible area and planned path, and the objects the ego holds from others.
@@ -10,11 +10,13 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tools/render/bev_canvas.h"
@@ -60,8 +62,19 @@ struct Replay {
 
 // The scenario a stored run ran: the named scenario with every stored parameter applied, checked
 // against the stored run id (which hashes exactly these).
-scenarios::Scenario rebuild_scenario(const results::RunRecord& rec) {
-  auto sc = scenarios::load_scenario(rec.scenario);
+// A --sumocfg run is stored under "sumocfg:<file name>" (its run id hashes that name, not the path),
+// so its configuration is given again with --sumocfg.
+scenarios::Scenario rebuild_scenario(const results::RunRecord& rec, const std::string& sumocfg) {
+  constexpr std::string_view kSumocfg = "sumocfg:";
+  const bool from_sumocfg = rec.scenario.rfind(kSumocfg, 0) == 0;
+  if (from_sumocfg && sumocfg.empty())
+    fail(Error{"run " + rec.run_id + " ran the SUMO configuration '" + rec.scenario.substr(kSumocfg.size()) +
+               "': give its path with --sumocfg FILE"});
+  if (!from_sumocfg && !sumocfg.empty())
+    fail(Error{"--sumocfg " + sumocfg + ": run " + rec.run_id + " ran scenario '" + rec.scenario + "', not a SUMO configuration"});
+  if (from_sumocfg && fs::path(sumocfg).filename().string() != rec.scenario.substr(kSumocfg.size()))
+    fail(Error{"--sumocfg " + sumocfg + ": run " + rec.run_id + " ran '" + rec.scenario.substr(kSumocfg.size()) + "'"});
+  auto sc = from_sumocfg ? scenarios::sumocfg_scenario(sumocfg, {}) : scenarios::load_scenario(rec.scenario);
   if (!sc) fail(Error{"run " + rec.run_id + ": scenario '" + rec.scenario + "' cannot be loaded: " + sc.error().message});
   const auto params = take(results::flatten_params(rec.params_json));
   const std::string where = "params_json of run " + rec.run_id;
@@ -79,8 +92,8 @@ bool same_distance(double a, double b) {
   return std::abs(a - b) <= 1e-6;
 }
 
-Replay replay(const results::RunRecord& rec, const results::RunResult& stored) {
-  const scenarios::Scenario sc = rebuild_scenario(rec);
+Replay replay(const results::RunRecord& rec, const results::RunResult& stored, const std::string& sumocfg) {
+  const scenarios::Scenario sc = rebuild_scenario(rec, sumocfg);
   Replay r;
   r.record = rec;
   r.result = stored;
@@ -168,27 +181,48 @@ std::string mode_title(const results::RunRecord& rec) {
   return "None (scripted actors, no perception)";
 }
 
+std::size_t nearest_frame(const Replay& r, double t_s) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < r.frames.size(); ++i)
+    if (std::abs(r.frames[i].world.time.seconds() - t_s) < std::abs(r.frames[best].world.time.seconds() - t_s)) best = i;
+  return best;
+}
+
 struct View {
   Eigen::Vector2d min_xy, max_xy;
   double mpp = 0.2;
 };
 
-// The rectangle around every scenario actor (not the background stream) over both runs, padded.
-View choose_view(const std::vector<const Replay*>& replays) {
+// The rectangle around every scenario actor (not the background stream) over both runs, padded. A
+// SUMO configuration's run has no actors: the rectangle around every vehicle of the frames drawn
+// (`moment`: the PNG's time; none: every frame). `given`: --view, used as it is.
+View choose_view(const std::vector<const Replay*>& replays, std::optional<double> moment,
+                 const std::optional<std::array<double, 4>>& given) {
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-  for (const Replay* r : replays)
-    for (const Frame& f : r->frames)
-      for (const auto& v : f.world.vehicles) {
-        if (v.role == Role::kBackground) continue;
-        for (const auto& c : v.box().corners()) {
-          lo = lo.cwiseMin(c);
-          hi = hi.cwiseMax(c);
+  for (const bool background : {false, true}) {
+    for (const Replay* r : replays)
+      for (const Frame& f : r->frames) {
+        if (background && moment && &f != &r->frames[nearest_frame(*r, *moment)]) continue;
+        for (const auto& v : f.world.vehicles) {
+          if ((v.role == Role::kBackground) != background) continue;
+          for (const auto& c : v.box().corners()) {
+            lo = lo.cwiseMin(c);
+            hi = hi.cwiseMax(c);
+          }
         }
       }
+    if (lo.x() <= hi.x()) break;
+  }
+  if (given) {
+    lo = {(*given)[0], (*given)[1]};
+    hi = {(*given)[2], (*given)[3]};
+  }
   if (lo.x() > hi.x()) lo = hi = Eigen::Vector2d(0, 0);
   constexpr double kPadM = 15.0, kMinSideM = 70.0;
-  lo -= Eigen::Vector2d(kPadM, kPadM);
-  hi += Eigen::Vector2d(kPadM, kPadM);
+  if (!given) {
+    lo -= Eigen::Vector2d(kPadM, kPadM);
+    hi += Eigen::Vector2d(kPadM, kPadM);
+  }
   // Sides of at least kMinSideM, and a panel no narrower than 0.9 of its height (room for the header)
   // nor flatter than a third of its width.
   auto widen = [&](int k, double side) {
@@ -433,13 +467,6 @@ Image compose(const std::vector<Image>& panels, const View& view) {
   return perception::even_sized(perception::stacked({row, draw_legend(row.width)}, 2, palette::kGap), palette::kGap);
 }
 
-std::size_t nearest_frame(const Replay& r, double t_s) {
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < r.frames.size(); ++i)
-    if (std::abs(r.frames[i].world.time.seconds() - t_s) < std::abs(r.frames[best].world.time.seconds() - t_s)) best = i;
-  return best;
-}
-
 // ---------------------------------------------------------------------------------------------
 // The command.
 
@@ -450,7 +477,26 @@ struct RenderArgs {
   double at_s = -1.0;
   bool at_given = false;
   bool alone = false;
+  std::string sumocfg;  // the configuration of a --sumocfg run
+  std::string view;     // "XMIN,YMIN,XMAX,YMAX" in map metres
 };
+
+std::optional<std::array<double, 4>> parse_view(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  std::array<double, 4> v{};
+  std::size_t from = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t comma = k < 3 ? text.find(',', from) : text.size();
+    const std::string part = comma == std::string::npos ? "" : text.substr(from, comma - from);
+    char* end = nullptr;
+    v[static_cast<std::size_t>(k)] = part.empty() ? 0.0 : std::strtod(part.c_str(), &end);
+    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(v[static_cast<std::size_t>(k)]))
+      fail(Error{"--view '" + text + "': expected XMIN,YMIN,XMAX,YMAX in map metres"});
+    from = comma + 1;
+  }
+  if (!(v[0] < v[2] && v[1] < v[3])) fail(Error{"--view '" + text + "': expected XMIN < XMAX and YMIN < YMAX"});
+  return v;
+}
 
 // The output is written under a temporary name in the same directory (same extension, so OpenCV
 // picks the format) and renamed at the end; an error on the way removes it.
@@ -485,6 +531,7 @@ void render_command(const RenderArgs& a) {
   if (a.at_given && ext == ".mp4") fail(Error{"--at " + seconds_text(a.at_s) + ": only for a .png (an .mp4 shows the whole run)"});
   if (a.at_given && !(a.at_s >= 0)) fail(Error{"--at " + seconds_text(a.at_s) + ": expected seconds >= 0"});
 
+  const auto given_view = parse_view(a.view);
   auto store = take(results::Store::open(a.db, results::Store::Mode::kExisting));
   const results::RunRecord rec = take(store.load_run(a.run));
   if (rec.status != results::RunStatus::kOk) fail(Error{"run " + rec.run_id + " failed (" + rec.error + "): nothing to render"});
@@ -504,17 +551,17 @@ void render_command(const RenderArgs& a) {
   TempOutput tmp(out);
   // libsumo runs one simulation per process: one replay after the other.
   std::vector<Replay> replays;
-  for (const auto& r : runs) replays.push_back(replay(r.run, r.result));
+  for (const auto& r : runs) replays.push_back(replay(r.run, r.result, a.sumocfg));
   const Replay& primary = *std::find_if(replays.begin(), replays.end(), [&](const Replay& r) { return r.record.run_id == rec.run_id; });
   std::vector<const Replay*> all;
   for (const auto& r : replays) all.push_back(&r);
-  const View view = choose_view(all);
 
   if (ext == ".png") {
     const double end_s = primary.frames.back().world.time.seconds();
     if (a.at_given && a.at_s > end_s + 0.05)
       fail(Error{"--at " + seconds_text(a.at_s) + ": run " + rec.run_id + " ends at " + seconds_text(end_s) + " s"});
     const double t = a.at_given ? a.at_s : primary.closest_time_s;
+    const View view = choose_view(all, t, given_view);
     std::vector<Image> panels;
     for (const auto& r : replays) {
       const std::size_t i = nearest_frame(r, t);
@@ -527,6 +574,7 @@ void render_command(const RenderArgs& a) {
                 a.at_given ? "--at" : "closest approach");
     return;
   }
+  const View view = choose_view(all, std::nullopt, given_view);
   std::size_t frames = 0;
   for (const auto& r : replays) frames = std::max(frames, r.frames.size());
   std::optional<perception::Mp4Writer> video;
@@ -556,6 +604,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--out", args.out, "output file: .png (one moment) or .mp4 (one frame per 100 ms)")->required();
   cmd->add_option("--at", args.at_s, "PNG: the moment in seconds (default: closest ego-collider approach)");
   cmd->add_flag("--alone", args.alone, "draw only this run, even when its Single/AutoCast counterpart is stored");
+  cmd->add_option("--sumocfg", args.sumocfg, "the SUMO configuration of a --sumocfg run (the store keeps only its file name)");
+  cmd->add_option("--view", args.view,
+                  "XMIN,YMIN,XMAX,YMAX: the map rectangle to draw, metres (default: around the scenario's actors; a --sumocfg run: around every vehicle)");
   cmd->callback([cmd] {
     args.at_given = cmd->count("--at") > 0;
     render_command(args);

@@ -100,6 +100,28 @@ TEST(Cli, SumocfgAutocastRunExportsGeoJsonOnlyWithAGeoReference) {
   EXPECT_EQ(std::count(refused.out.begin(), refused.out.end(), '\n'), 1) << refused.out;
 }
 
+// A --sumocfg run with buildings renders when its configuration is given again (the store keeps only
+// the file name); without it, one line saying so and exit 2.
+TEST(Cli, SumocfgRunWithBuildingsRendersGivenItsConfiguration) {
+  const fs::path db = temp_db("buildings.sqlite");
+  const std::string cfg = AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/buildings.sumocfg";
+  const Result r = run("run --sumocfg " + cfg + " --set mode=single --set lidar.model=VLP-16 --set timeout_s=1 --json --db " + db.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto at = r.out.find("\"run_id\":\"") + 10;
+  const std::string id = r.out.substr(at, r.out.find('"', at) - at);
+  const fs::path png = temp_db("buildings.png");
+  const Result missing = run("render --db " + db.string() + " --run " + id + " --out " + png.string() + " --at 0.5");
+  EXPECT_EQ(missing.code, 2) << missing.out;
+  EXPECT_NE(missing.out.find("ran the SUMO configuration 'buildings.sumocfg': give its path with --sumocfg FILE"), std::string::npos)
+      << missing.out;
+  EXPECT_EQ(std::count(missing.out.begin(), missing.out.end(), '\n'), 1) << missing.out;
+  EXPECT_FALSE(fs::exists(png));
+  const Result ok = run("render --db " + db.string() + " --run " + id + " --sumocfg " + cfg + " --view 80,80,220,220 --at 0.5 --out " + png.string());
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_GT(fs::file_size(png), 1000u);
+}
+
 TEST(Cli, RunStoresOneRowAndPrintsJson) {
   const fs::path db = temp_db("ok.sqlite");
   const Result r = run("run --scenario left_turn --set delta_s=2 --json --db " + db.string());
