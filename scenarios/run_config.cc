@@ -99,7 +99,12 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
       const std::size_t comma = std::min(list.find(',', from), list.size());
       if (comma == from)
         return Error{where + ": buildings.types = '" + list + "': expected SUMO polygon type prefixes separated by commas (e.g. building,amenity.parking)"};
-      c.buildings.types.push_back(list.substr(from, comma - from));
+      std::string type = list.substr(from, comma - from);
+      type.erase(0, type.find_first_not_of(' '));
+      type.erase(type.find_last_not_of(' ') + 1);
+      if (type.empty())
+        return Error{where + ": buildings.types = '" + list + "': expected SUMO polygon type prefixes separated by commas (e.g. building,amenity.parking)"};
+      c.buildings.types.push_back(std::move(type));
       if (comma == list.size()) break;
       from = comma + 1;
     }

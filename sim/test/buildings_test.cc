@@ -96,7 +96,7 @@ TEST(Buildings, HeightFromHeightThenLevelsThenDefault) {
 }
 
 TEST(Buildings, TypesSelectWhichPolygonsOcclude) {
-  const auto h = heights(at_start("buildings.sumocfg", {"buildings.types=building.yes,amenity.parking"}).network);
+  const auto h = heights(at_start("buildings.sumocfg", {"buildings.types=building.yes, amenity.parking"}).network);
   EXPECT_EQ(h, (std::map<std::string, double>{{"corner", 25.0}, {"parking", 10.0}}));
   EXPECT_TRUE(at_start("buildings.sumocfg", {"buildings.types="}).network.buildings.empty());
   // Grass made an occluder by the filter hides the car as the building does.
