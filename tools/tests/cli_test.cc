@@ -56,7 +56,16 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=-0.1",
              "penetration = -0.1: expected a number >= 0 and <= 1"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=cluster_head",
-             "rsu = cluster_head: a --sumocfg run has no ego"}));
+             "rsu = cluster_head: a --sumocfg run has no ego"},
+    // A polygon file SUMO cannot parse, in both run paths (traffic only, and sensing).
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg",
+             "expected end of tag 'poly' In file '" AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad.poly.xml'"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg --set mode=autocast",
+             "SUMO cannot load " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg: expected end of tag 'poly' In file '"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_height.sumocfg --set mode=single",
+             "bad_height.sumocfg: polygon 'corner': height = 'tall': expected metres >= 0"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/buildings.sumocfg --set buildings.default_height_m=0",
+             "buildings.default_height_m = 0: expected a number > 0"}));
 
 // A SUMO configuration in mode autocast: stored with its awareness ratio, equipped vehicles and RSUs;
 // exported as GeoJSON when its network is geo-referenced, refused (exit 2, one line) when not.
@@ -89,6 +98,28 @@ TEST(Cli, SumocfgAutocastRunExportsGeoJsonOnlyWithAGeoReference) {
   EXPECT_EQ(refused.code, 2) << refused.out;
   EXPECT_NE(refused.out.find("no geo reference"), std::string::npos) << refused.out;
   EXPECT_EQ(std::count(refused.out.begin(), refused.out.end(), '\n'), 1) << refused.out;
+}
+
+// A --sumocfg run with buildings renders when its configuration is given again (the store keeps only
+// the file name); without it, one line saying so and exit 2.
+TEST(Cli, SumocfgRunWithBuildingsRendersGivenItsConfiguration) {
+  const fs::path db = temp_db("buildings.sqlite");
+  const std::string cfg = AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/buildings.sumocfg";
+  const Result r = run("run --sumocfg " + cfg + " --set mode=single --set lidar.model=VLP-16 --set timeout_s=1 --json --db " + db.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto at = r.out.find("\"run_id\":\"") + 10;
+  const std::string id = r.out.substr(at, r.out.find('"', at) - at);
+  const fs::path png = temp_db("buildings.png");
+  const Result missing = run("render --db " + db.string() + " --run " + id + " --out " + png.string() + " --at 0.5");
+  EXPECT_EQ(missing.code, 2) << missing.out;
+  EXPECT_NE(missing.out.find("ran the SUMO configuration 'buildings.sumocfg': give its path with --sumocfg FILE"), std::string::npos)
+      << missing.out;
+  EXPECT_EQ(std::count(missing.out.begin(), missing.out.end(), '\n'), 1) << missing.out;
+  EXPECT_FALSE(fs::exists(png));
+  const Result ok = run("render --db " + db.string() + " --run " + id + " --sumocfg " + cfg + " --view 80,80,220,220 --at 0.5 --out " + png.string());
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_GT(fs::file_size(png), 1000u);
 }
 
 TEST(Cli, RunStoresOneRowAndPrintsJson) {
