@@ -26,7 +26,8 @@ double bounding_radius_m(const VehicleState& v) { return 0.5 * std::hypot(v.leng
 }  // namespace
 
 Metrics::Metrics(MetricsParams params)
-    : params_(params), closest_m_(std::numeric_limits<double>::infinity()) {
+    : params_(params), closest_m_(std::numeric_limits<double>::infinity()),
+      ssm_(params.ego_vs_all ? params.ego_crossing_deg : 0.0) {
   AC_CHECK_GE(params_.series_period_s, 0.0);
   AC_CHECK_GE(params_.deadlock_after_s, 0.0);
 }
@@ -46,6 +47,14 @@ void Metrics::observe(const WorldSnapshot& world) {
 void Metrics::update_ssm(const WorldSnapshot& world, double t_s) {
   for (const auto& e : world.vehicles) {
     if (e.role != Role::kEgo) continue;
+    if (params_.ego_vs_all) {
+      const MovingBox me = moving_box(e);
+      ssm_.observe_ego(t_s, me);
+      for (const auto& c : world.vehicles)
+        if (c.id != e.id && std::hypot(c.pose.x_m - e.pose.x_m, c.pose.y_m - e.pose.y_m) <= params_.ego_ssm_range_m)
+          ssm_.observe(t_s, me, c.id.value, moving_box(c));
+      continue;
+    }
     for (const auto& c : world.vehicles)
       if (c.role == Role::kCollider) ssm_.observe(t_s, moving_box(e), c.id.value, moving_box(c));
   }
@@ -84,7 +93,10 @@ void Metrics::update_closest(const WorldSnapshot& world, double t_s) {
   for (const auto& e : world.vehicles) {
     if (e.role != Role::kEgo) continue;
     for (const auto& c : world.vehicles) {
-      if (c.role != Role::kCollider) continue;
+      if (params_.ego_vs_all ? c.id == e.id : c.role != Role::kCollider) continue;
+      if (params_.ego_vs_all &&  // cheap pre-test: the boxes cannot be closer than this
+          std::hypot(c.pose.x_m - e.pose.x_m, c.pose.y_m - e.pose.y_m) - bounding_radius_m(e) - bounding_radius_m(c) >= closest_m_)
+        continue;
       const double d = box_distance(e.box(), c.box());
       if (d < closest_m_) {
         closest_m_ = d;

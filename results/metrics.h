@@ -28,6 +28,13 @@ struct MetricsParams {
   bool crash_requires_ego = true;
   double series_period_s = 0.1;      // actor states are sampled at most this often (0 = every step)
   bool series_all_vehicles = false;  // sample every vehicle, not only the scenario actors (sumocfg runs)
+  // The ego against every other vehicle, not only the colliders (--sumocfg with --set ego): the
+  // closest distance is to the nearest one; the surrogate safety measures are kept per pair for each
+  // vehicle within ego_ssm_range_m of it (centre to centre) and the worst over the pairs decides a
+  // near miss, with PET and the in-conflict distance over crossing cells only (ego_crossing_deg).
+  bool ego_vs_all = false;
+  double ego_ssm_range_m = 60.0;     // TTC <= 1.5 s or PET <= 1.5 s at <= 20 m/s each: within 60 m
+  double ego_crossing_deg = 30.0;    // SSAM: under 30 degrees a conflict is rear-end (judged by TTC)
   bool operator==(const MetricsParams&) const = default;
 };
 

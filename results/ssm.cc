@@ -80,18 +80,21 @@ void SsmSummary::merge(const SsmSummary& o) {
 
 void SsmTracker::mark(Raster& raster, const OrientedBox2& box, double t_s) {
   for_cells(box, [&](std::uint64_t k) {
-    auto [it, fresh] = raster.try_emplace(k, Occupancy{t_s, t_s});
+    auto [it, fresh] = raster.try_emplace(k, Occupancy{t_s, t_s, box.heading_rad});
     if (!fresh) it->second.last_s = t_s;
   });
 }
 
 MovingBox moving_box(const VehicleState& v) { return {v.box(), v.speed_mps * v.pose.forward()}; }
 
+void SsmTracker::observe_ego(double t_s, const MovingBox& ego) {
+  if (t_s <= ego_last_t_) return;
+  mark(ego_cells_, ego.box, t_s);
+  ego_last_t_ = t_s;
+}
+
 void SsmTracker::observe(double t_s, const MovingBox& ego, int other, const MovingBox& other_box) {
-  if (t_s > ego_last_t_) {
-    mark(ego_cells_, ego.box, t_s);
-    ego_last_t_ = t_s;
-  }
+  observe_ego(t_s, ego);
   Pair& p = pairs_[other];
   mark(p.other_cells, other_box.box, t_s);
   p.samples.push_back({t_s, ego.box, other_box.box});
@@ -115,8 +118,9 @@ SsmSummary SsmTracker::pair_summary(int other) const {
   for (const auto& [k, oc] : p.other_cells) {
     const auto e = ego_cells_.find(k);
     if (e == ego_cells_.end()) continue;
-    conflict.insert(k);
     const Occupancy& eo = e->second;
+    if (min_crossing_rad_ > 0 && std::abs(wrap_angle(eo.heading_rad - oc.heading_rad)) < min_crossing_rad_) continue;
+    conflict.insert(k);
     const double gap = std::max(eo.first_s, oc.first_s) - std::min(eo.last_s, oc.last_s);
     s.pet_s = std::min(s.pet_s, std::max(0.0, gap));
   }

@@ -56,6 +56,12 @@ struct SsmSummary {
 // Feed one sample per traffic step; summary() evaluates what was seen so far.
 class SsmTracker {
  public:
+  // min_crossing_deg > 0: a cell counts for PET and the in-conflict distance only when the two
+  // vehicles entered it at headings at least this far apart (SSAM classes conflicts under 30 degrees
+  // as rear-end, which it judges by TTC: a follower in a queue is no crossing). 0: every shared cell.
+  explicit SsmTracker(double min_crossing_deg = 0.0) : min_crossing_rad_(min_crossing_deg * kPi / 180.0) {}
+  // Marks where the ego is at t_s, for steps where no other vehicle is observed with it.
+  void observe_ego(double t_s, const MovingBox& ego);
   // `other` names the pair (a vehicle id); its samples must come in increasing time.
   void observe(double t_s, const MovingBox& ego, int other, const MovingBox& other_box);
   SsmSummary summary() const;                  // worst over the pairs
@@ -65,6 +71,7 @@ class SsmTracker {
   struct Occupancy {
     double first_s = 0.0;
     double last_s = 0.0;
+    double heading_rad = 0.0;  // of the box that entered first
   };
   using Raster = std::unordered_map<std::uint64_t, Occupancy>;
   struct Sample {
@@ -82,6 +89,7 @@ class SsmTracker {
   Raster ego_cells_;
   double ego_last_t_ = -SsmSummary::kInf;
   std::map<int, Pair> pairs_;
+  double min_crossing_rad_ = 0.0;
 };
 
 }  // namespace autocast::results

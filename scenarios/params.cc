@@ -77,6 +77,8 @@ const std::vector<ParamSpec>& param_schema() {
       // Market penetration (--sumocfg runs, and the scenarios' background stream).
       dbl("penetration", 1.0, 0.0, 1.0, "share of SUMO-driven vehicles equipped with LiDAR + radio, drawn per vehicle from (seed, its SUMO id)"),
       choice("equipped_types", "", {}, "comma-separated vType ids or SUMO vClasses (passenger, truck, ...) that may be equipped; empty = every type"),
+      choice("ego", "", {},
+             "--sumocfg with mode single/autocast/oracle: the SUMO vehicle id that the AutoCast planner drives from its departure (always equipped; judged against every other vehicle); empty = SUMO drives everyone"),
       dbl("awareness.radius_m", 100.0, 0.0, 5000.0, "environmental awareness ratio: the vehicles within this distance of each equipped vehicle are the ones it should know", true),
       integer("background_count", 0, 0, 2000,
               "with background: keep this many background vehicles in the network (one enters, on the scenario's next background route, whenever fewer are in or waiting to enter); 0 = Poisson arrivals at background_veh_per_h"),

@@ -84,6 +84,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
 
   c.equip.penetration = p.get_double("penetration");
   c.equip.awareness_radius_m = p.get_double("awareness.radius_m");
+  c.equip.ego = p.get_string("ego");
   if (const std::string& list = p.get_string("equipped_types"); !list.empty())
     for (std::size_t from = 0;;) {
       const std::size_t comma = std::min(list.find(',', from), list.size());

@@ -76,6 +76,7 @@ struct BackgroundConfig {
 struct EquipConfig {
   double penetration = 1.0;                 // share equipped, drawn per vehicle
   std::vector<std::string> types;           // vType ids / SUMO vClasses; empty = any
+  std::string ego;                          // --sumocfg: SUMO id of the vehicle the planner drives; empty = none
   double awareness_radius_m = 100.0;        // the awareness ratio counts vehicles this close
   bool operator==(const EquipConfig&) const = default;
 };

@@ -29,3 +29,5 @@ autocast_test(autocast_sim_stage_tests
   LIBS autocast_sim LABELS unit)
 autocast_test(autocast_sim_penetration_tests SOURCES test/penetration_test.cc LIBS autocast_sim LABELS sumo)
 target_compile_definitions(autocast_sim_penetration_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+autocast_test(autocast_sim_ego_tests SOURCES test/sumo_ego_test.cc LIBS autocast_sim LABELS sumo)
+target_compile_definitions(autocast_sim_ego_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -171,4 +171,65 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
   return plan;
 }
 
+Expected<RouteLanes> route_lanes(const RoadNetwork& net, const std::string& lane, const std::vector<std::string>& edges) {
+  const auto on_edge = [&](const std::string& edge) {
+    std::vector<const Lane*> out;
+    for (const auto& l : net.lanes)
+      if (l.edge == edge) out.push_back(&l);
+    return out;
+  };
+  // The connections of `from` into `edge`, in SUMO's link order.
+  const auto links_into = [&](const Lane& from, const std::string& edge) {
+    std::vector<const LaneLink*> out;
+    for (const auto& k : from.links)
+      if (const Lane* to = net.find_lane(k.to_lane); to && to->edge == edge) out.push_back(&k);
+    return out;
+  };
+  if (edges.empty()) return Error{"route of lane " + lane + ": no edges"};
+  const Lane* cur = net.find_lane(lane);
+  if (cur && cur->internal) {  // inside a junction: start from the lane it leads to
+    cur = cur->links.empty() ? nullptr : net.find_lane(cur->links.front().to_lane);
+  }
+  if (!cur || cur->edge != edges.front()) {
+    const auto lanes = on_edge(edges.front());
+    if (lanes.empty()) return Error{"route edge " + edges.front() + " is not in the network"};
+    cur = lanes.front();
+  }
+  if (edges.size() > 1 && links_into(*cur, edges[1]).empty())
+    for (const Lane* l : on_edge(edges.front()))
+      if (!links_into(*l, edges[1]).empty()) {
+        cur = l;
+        break;
+      }
+  RouteLanes r;
+  r.normal.push_back(cur->id);
+  r.with_internal.push_back(cur->id);
+  for (std::size_t i = 1; i < edges.size(); ++i) {
+    const auto links = links_into(*cur, edges[i]);
+    if (links.empty())
+      return Error{"route: lane " + cur->id + " has no connection to edge " + edges[i] +
+                   " (the route needs a lane change, which the planner does not make)"};
+    const LaneLink* pick = links.front();
+    if (i + 1 < edges.size())
+      for (const LaneLink* k : links)
+        if (!links_into(*net.find_lane(k->to_lane), edges[i + 1]).empty()) {
+          pick = k;
+          break;
+        }
+    // The junction lanes of the connection (a left turn can pass an internal junction: two of them).
+    std::string via = pick->via_lane;
+    for (int guard = 0; !via.empty() && via != pick->to_lane && guard < 8; ++guard) {
+      const Lane* internal = net.find_lane(via);
+      if (!internal) break;
+      r.with_internal.push_back(via);
+      via = internal->links.empty() ? "" : internal->links.front().via_lane.empty() ? internal->links.front().to_lane
+                                                                                    : internal->links.front().via_lane;
+    }
+    cur = net.find_lane(pick->to_lane);
+    r.normal.push_back(cur->id);
+    r.with_internal.push_back(cur->id);
+  }
+  return r;
+}
+
 }  // namespace autocast::sim

@@ -35,4 +35,17 @@ struct ScenarioPlan {
 
 Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNetwork& net);
 
+// The lanes a SUMO vehicle drives along its route: from `lane` (where it is), one lane per edge of
+// `edges` (its route from its current edge on), each reached by a connection of the previous one
+// (the first in SUMO's link order, preferring one from which the edge after is reachable). A start
+// lane without a connection to the next edge is swapped for one of its edge's lanes that has one (a
+// vehicle that just departed); later, a route that needs a lane change is refused (the planner keeps
+// one lane per edge). `normal` has the edges' lanes (sim::lane_chain_path's input), `with_internal`
+// also the junction lanes between them, in driving order (planner::Agent's route).
+struct RouteLanes {
+  std::vector<std::string> normal;
+  std::vector<std::string> with_internal;
+};
+Expected<RouteLanes> route_lanes(const RoadNetwork& net, const std::string& lane, const std::vector<std::string>& edges);
+
 }  // namespace autocast::sim

@@ -10,6 +10,14 @@
 
 namespace autocast::sim {
 
+namespace {
+// Whether the run has a collider to be aware of (a --sumocfg ego has none: slot 0 is the ego itself).
+bool run_has_collider(const Cooperation::Impl& m) {
+  const auto k = static_cast<std::size_t>(m.collider_sensor.value);
+  return k < m.plan->actors.size() && m.plan->actors[k].role == Role::kCollider;
+}
+}  // namespace
+
 Cooperation::Cooperation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Cooperation::~Cooperation() = default;
 
@@ -249,7 +257,7 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
 }
 
 void Cooperation::Impl::oracle(Time now) {
-  if (plan->actors.empty()) {  // a SUMO configuration without an ego: every equipped vehicle is one
+  if (plan->actors.empty() || !config.equip.ego.empty()) {  // a SUMO configuration: every equipped vehicle is one
     for (std::size_t k = 0; k < fleet.size(); ++k)
       if (fleet.vehicles()[k].present) oracle_to(SensorSlot{static_cast<int>(k)}, now);
     return;
@@ -358,8 +366,10 @@ void Cooperation::Impl::plan_agents(Time now) {
                                         : own_input(self);
     if (is_ego) {
       count_defense(in);
-      const ColliderSeen seen = collider_seen(in, fleet[collider_sensor].id);
-      awareness.observe(now, seen.own, seen.shared);
+      if (run_has_collider(*this)) {  // a --sumocfg ego has none: no awareness or reaction time
+        const ColliderSeen seen = collider_seen(in, fleet[collider_sensor].id);
+        awareness.observe(now, seen.own, seen.shared);
+      }
       stats.fused += in.shared;
       stats.staleness_ms_sum += in.staleness_ms_sum;
     }
@@ -375,7 +385,7 @@ void Cooperation::Impl::plan_agents(Time now) {
 void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>& schedules,
                        std::vector<results::DeliveryRow>& deliveries) const {
   const Impl& m = *impl_;
-  if (m.ego_agent) m.awareness.fill(r);
+  if (m.ego_agent && run_has_collider(m)) m.awareness.fill(r);
   m.stats.fill(r, m.sharing());
   r.awareness_ratio = m.env_awareness.result();
   schedules = m.schedule_rows;

@@ -79,6 +79,11 @@ class Cooperation {
                                                        const ScenarioPlan& plan);
   ~Cooperation();
 
+  // --sumocfg with --set ego: the reserved ego (actor 0, its slot from the start) has departed; from
+  // now on its planner drives it along `route_lanes` (with the junction lanes) at up to
+  // target_speed_mps, and it fuses received objects outside mode single, like a scenario's ego.
+  Status add_ego(const RoadNetwork& net, const std::vector<std::string>& route_lanes, const VehicleState& now,
+                 double target_speed_mps);
   // Which actors this drives (the rest stay on their scripted paths).
   bool drives(std::size_t actor) const;
   // Commands for the driven actors over the next traffic step of length dt.

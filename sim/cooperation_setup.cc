@@ -189,6 +189,25 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   return std::unique_ptr<Cooperation>(new Cooperation(std::move(impl)));
 }
 
+Status Cooperation::add_ego(const RoadNetwork& net, const std::vector<std::string>& route_lanes, const VehicleState& now,
+                            double target_speed_mps) {
+  Impl& m = *impl_;
+  AC_CHECK_MSG(!m.ego_agent && !m.plan->actors.empty() && m.plan->actors.front().role == Role::kEgo, "add_ego: no reserved ego");
+  scenarios::ActorSpec spec;  // avoid everything, keep its lanes (it drives among SUMO's traffic)
+  spec.avoid = true;
+  spec.keep_lane = true;
+  scenarios::VTypeSpec vt;
+  vt.length_m = now.length_m;
+  vt.width_m = now.width_m;
+  vt.height_m = now.height_m;
+  auto agent = planner::Agent::create(net, route_lanes, now, agent_params(m.config, spec, vt, target_speed_mps));
+  if (!agent) return Error{"ego = " + now.name + ": planner: " + agent.error().message};
+  m.ego_agent = m.agents.size();
+  m.agents.push_back(AgentSlot{0, m.ego_sensor, std::move(*agent)});
+  m.equipped.insert(now.name);  // whatever penetration and equipped_types say
+  return ok_status();
+}
+
 CooperationFrame Cooperation::frame() const {
   const Impl& m = *impl_;
   CooperationFrame f;

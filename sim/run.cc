@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <set>
+#include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
 
 #include "results/fingerprint.h"
+#include "scenarios/sumo_files.h"
 #include "sim/actor_plan.h"
 #include "sim/cooperation.h"
 #include "sim/core/build_info.h"
@@ -84,6 +88,108 @@ Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out) {
 }  // namespace
 
 namespace {
+
+// The opening tags <vehicle ...>, <trip ...> and <flow ...> of a SUMO route file (outside comments),
+// as the text up to their '>'.
+std::vector<std::pair<std::string, std::string>> demand_elements(const std::string& xml) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (std::size_t at = 0; (at = xml.find('<', at)) != std::string::npos;) {
+    if (xml.compare(at, 4, "<!--") == 0) {
+      const std::size_t end = xml.find("-->", at);
+      at = end == std::string::npos ? xml.size() : end + 3;
+      continue;
+    }
+    const std::size_t end = std::min(xml.find('>', at), xml.size());
+    for (const char* tag : {"vehicle", "trip", "flow"}) {
+      const std::size_t n = std::char_traits<char>::length(tag);
+      if (xml.compare(at + 1, n, tag) != 0 || at + 1 + n >= xml.size()) continue;
+      const char next = xml[at + 1 + n];
+      if (next == ' ' || next == '\t' || next == '\n' || next == '\r') out.emplace_back(tag, xml.substr(at, end - at));
+    }
+    at = end;
+  }
+  return out;
+}
+
+std::optional<std::string> xml_attribute(const std::string& elem, const std::string& name) {
+  for (const char q : {'"', '\''}) {
+    for (std::size_t at = 0; (at = elem.find(name + "=" + q, at)) != std::string::npos; at += name.size()) {
+      const char before = at == 0 ? ' ' : elem[at - 1];
+      if (before != ' ' && before != '\t' && before != '\n' && before != '\r') continue;
+      const std::size_t from = at + name.size() + 2;
+      const std::size_t to = elem.find(q, from);
+      if (to != std::string::npos) return elem.substr(from, to - from);
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<double> number(const std::optional<std::string>& text) {
+  if (!text || text->empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text->c_str(), &end);
+  if (end != text->c_str() + text->size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+Status check_sumocfg_ego(const scenarios::Scenario& sc) {
+  const std::string& ego = sc.config.equip.ego;
+  if (ego.empty()) return ok_status();
+  if (sc.sumocfg.empty())
+    return Error{"--set ego = " + ego + ": only for --sumocfg runs (scenario " + sc.name + " has its own ego)"};
+  const std::string where = "--set ego = " + ego + " (" + sc.sumocfg.string() + ")";
+  if (sc.config.mode == scenarios::Mode::kNone)
+    return Error{where + ": mode none senses and plans nothing; use --set mode=single, autocast or oracle"};
+  AC_ASSIGN_OR_RETURN(const scenarios::SumoConfigFiles files, scenarios::read_sumocfg(sc.sumocfg));
+  std::vector<std::filesystem::path> demand = files.routes;
+  demand.insert(demand.end(), files.additionals.begin(), files.additionals.end());
+  const double timeout_s = sc.config.run.timeout.seconds();
+  const auto too_late = [&](double depart_s, const std::string& how) -> Status {
+    if (depart_s <= timeout_s) return ok_status();
+    return Error{where + ": departs at " + std::to_string(depart_s) + " s (" + how + "), after timeout_s = " +
+                 std::to_string(timeout_s) + ": it would never be driven"};
+  };
+  for (const auto& file : demand) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return Error{file.string() + ": cannot read the route file"};
+    std::ostringstream text;
+    text << in.rdbuf();
+    for (const auto& [tag, elem] : demand_elements(text.str())) {
+      const std::optional<std::string> id = xml_attribute(elem, "id");
+      if (!id) continue;
+      if (tag != "flow") {
+        if (*id != ego) continue;
+        // depart="triggered" or similar: only the run can tell.
+        if (const auto d = number(xml_attribute(elem, "depart"))) return too_late(*d, "its depart in " + file.filename().string());
+        return ok_status();
+      }
+      // Flow FLOW's vehicles are FLOW.0, FLOW.1, ... (SUMO's naming), the n-th at begin + n periods.
+      if (ego.size() <= id->size() + 1 || ego.compare(0, id->size(), *id) != 0 || ego[id->size()] != '.') continue;
+      const std::string tail = ego.substr(id->size() + 1);
+      if (tail.find_first_not_of("0123456789") != std::string::npos) continue;
+      const double n = std::strtod(tail.c_str(), nullptr);
+      const double begin = number(xml_attribute(elem, "begin")).value_or(0.0);
+      const std::optional<double> end = number(xml_attribute(elem, "end"));
+      const std::optional<double> count = number(xml_attribute(elem, "number"));
+      std::optional<double> period = number(xml_attribute(elem, "period"));
+      if (!period)
+        if (const auto vph = number(xml_attribute(elem, "vehsPerHour")); vph && *vph > 0) period = 3600.0 / *vph;
+      if (!period && count && end && *count > 0) period = (*end - begin) / *count;
+      if (count && n >= *count)
+        return Error{where + ": flow " + *id + " in " + file.filename().string() + " has only " + std::to_string(static_cast<long long>(*count)) + " vehicles"};
+      if (!period) return ok_status();  // a random flow (probability, exp period): only the run can tell
+      const double depart = begin + n * *period;
+      if (end && depart >= *end)
+        return Error{where + ": flow " + *id + " in " + file.filename().string() + " ends at " + std::to_string(*end) + " s, before its vehicle " + tail};
+      return too_late(depart, "flow " + *id + ": begin + " + tail + " x " + std::to_string(*period) + " s");
+    }
+  }
+  return Error{where + ": no vehicle, trip or flow of the route files defines it"};
+}
+
+namespace {
 double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -97,6 +203,7 @@ CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : Co
 
 Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc,
                                                          std::vector<std::string> extra_sumo_args) {
+  AC_TRY(check_sumocfg_ego(sc));
   std::unique_ptr<ScenarioRun> r(new ScenarioRun());
   r->wall_start_s_ = wall_now_s();
   r->sc_ = sc;
@@ -126,6 +233,16 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
     AC_TRY(traffic.add_actor(a.id, a.role, a.vtype, a.edges));
     traffic.place_actor(a.id, a.path.pose_at(a.start_s_m), a.speed_mps);
   }
+  // --set ego: a vehicle of the user's routes, actor 0 from the start (VehicleId 0, the fleet's slot
+  // 0, always equipped); its route and planner come when it departs (take_over_ego).
+  if (!sc.sumocfg.empty() && !c.equip.ego.empty()) {
+    traffic.reserve(c.equip.ego, Role::kEgo);
+    ActorPlan ego;
+    ego.id = c.equip.ego;
+    ego.role = Role::kEgo;
+    r->plan_.actors.push_back(std::move(ego));
+    r->sumo_ego_ = true;
+  }
   // Background stream: Poisson arrivals from our own stream (SUMO's flows would draw from SUMO's RNG).
   if (c.background.enabled && c.background.count == 0 && !sc.background.edges.empty()) {
     r->background_rng_.emplace(c.run.seed, "background");
@@ -134,6 +251,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   }
   results::MetricsParams mp = metrics_params(c.outcome);
   mp.series_all_vehicles = !sc.sumocfg.empty();  // no actors: the series is everyone's (GeoJSON export)
+  mp.ego_vs_all = r->sumo_ego_;                  // no collider: the ego against everyone
   r->metrics_ = std::make_unique<results::Metrics>(mp);
   r->step_ = opt.step;
   r->end_ = c.run.timeout;
@@ -199,7 +317,7 @@ void ScenarioRun::traffic_step() {
   };
   for (std::size_t k = 0; k < plan_.actors.size(); ++k) {
     const ActorPlan& a = plan_.actors[k];
-    if (done_[k]) continue;
+    if (done_[k] || (sumo_ego_ && !ego_driving_)) continue;  // SUMO drives a --set ego until it is taken over
     const ActorCommand* cmd = nullptr;
     for (const auto& c : commands_)
       if (c.actor == k) cmd = &c;
@@ -207,6 +325,7 @@ void ScenarioRun::traffic_step() {
       traffic.place_actor(a.id, cmd->pose, cmd->speed_mps);
       const double s = a.path.project(cmd->pose.position());
       note_ego(a, s);
+      if (sumo_ego_) ego_last_s_m_ = s;
       if (s < a.path.length_m() - oc.route_end_margin_m) moving_left = true;
       if (a.conflict_s_m >= 0 && s < a.conflict_s_m + oc.clear_past_conflict_m) both_clear = false;
       continue;
@@ -239,14 +358,26 @@ void ScenarioRun::traffic_step() {
   // Decision intervals: at the first step, then every T_d.
   if (coop_ && (first_decision_ || now.ns % sc_.config.run.decision_interval.ns == 0)) {
     queue_.schedule(now, kFleet, [this] { join_fleet(); });
-    queue_.schedule(now, kDecision, [this] { fail(coop_->decide(traffic_->world())); });
+    queue_.schedule(now, kDecision, [this] {
+      if (sumo_ego_ && !ego_driving_) take_over_ego();
+      fail(coop_->decide(traffic_->world()));
+    });
   }
   // The outcome is settled a while after a crash, or once no scripted actor is still moving. A
   // standoff runs on: it is a deadlock only if the ego never gets through.
   queue_.schedule(now, kStepEnd, [this, moving_left, both_clear] {
     if (metrics_->crashed() && !stop_at_) stop_at_ = queue_.now() + Time::from_seconds(sc_.config.outcome.settle_after_crash_s);
-    // A SUMO configuration has no scripted actors: it runs to the timeout.
-    const bool settled = sc_.sumocfg.empty() && ((stop_at_ && queue_.now() >= *stop_at_) || !moving_left || both_clear);
+    // A SUMO configuration has no scripted actors: it runs to the timeout, or with --set ego until the
+    // ego reached its route's end (or left: SUMO let it arrive) or a while after it crashed.
+    const bool crash_settled = stop_at_ && queue_.now() >= *stop_at_;
+    // SUMO lets a taken-over vehicle arrive once its front passes its route's end (it keeps its route).
+    if (ego_driving_ && !traffic_->world().find(VehicleId{0}) && !plan_.actors.empty()) {
+      const ActorPlan& ego = plan_.actors.front();
+      if (ego_last_s_m_ >= ego.path.length_m() - ego_length_m_ - sc_.config.outcome.route_end_margin_m) ego_cleared_ = true;
+    }
+    const bool settled = sc_.sumocfg.empty()
+                             ? crash_settled || !moving_left || both_clear
+                             : ego_driving_ && (crash_settled || ego_cleared_ || !traffic_->world().find(VehicleId{0}));
     if (settled || queue_.now() >= end_) finished_ = true;
     step_done_ = true;
   });
@@ -259,6 +390,12 @@ void ScenarioRun::join_fleet() {
   auto joined = coop_->update_fleet(traffic_->world());
   if (!joined) return fail(joined.error());
   const Time now = queue_.now();
+  // A --set ego's slot is an actor's: its frames start with the first decision interval it is in the
+  // world (at the first interval with everyone's, if it is there; a frame of an absent vehicle ends its chain).
+  if (sumo_ego_ && !ego_frames_ && traffic_->world().find(VehicleId{0})) {
+    ego_frames_ = true;
+    if (!first_decision_) joined->push_back(SensorSlot{0});
+  }
   for (SensorSlot s : *joined) {
     const Time at = first_decision_ ? now : coop_->next_frame(s, now);
     const std::uint64_t tenure = coop_->tenure(s);
@@ -304,6 +441,37 @@ void ScenarioRun::sense_pending() {
   }
 }
 
+// The --set ego departed: from now on the planner drives it along its SUMO route's lanes, at the
+// lowest speed limit of its route's lanes (the planner has one target speed), at most its vType's maxSpeed.
+void ScenarioRun::take_over_ego() {
+  const VehicleState* found = traffic_->world().find(VehicleId{0});
+  if (!found) return;
+  const VehicleState v = *found;
+  const std::string where = "--set ego = " + v.name + " (" + sc_.sumocfg.string() + ")";
+  auto route = traffic_->take_over(v.name);
+  if (!route) return fail(route.error());
+  auto lanes = route_lanes(network_, route->lane, route->edges);
+  if (!lanes) return fail(Error{where + ": " + lanes.error().message});
+  auto path = lane_chain_path(network_, lanes->normal);
+  if (!path) return fail(Error{where + ": " + path.error().message});
+  ActorPlan& a = plan_.actors.front();
+  a.vtype = v.vtype;
+  a.edges = route->edges;
+  a.path = std::move(*path);
+  a.start_s_m = a.path.project(v.pose.position());
+  double speed = route->max_speed_mps;
+  for (const auto& id : lanes->normal) speed = std::min(speed, network_.find_lane(id)->speed_limit_mps);
+  ego_driving_ = true;
+  ego_length_m_ = v.length_m;
+  fail(coop_->add_ego(network_, lanes->with_internal, v, speed));
+}
+
+Status ScenarioRun::ego_status() const {
+  if (!sumo_ego_ || ego_driving_) return ok_status();
+  return Error{"--set ego = " + sc_.config.equip.ego + " (" + sc_.sumocfg.string() + "): did not depart by the run's end at " +
+               std::to_string(traffic_->now().seconds()) + " s (timeout_s = " + std::to_string(sc_.config.run.timeout.seconds()) + ")"};
+}
+
 Status ScenarioRun::step() {
   step_done_ = false;
   while (!step_done_ && status_.ok() && queue_.run_next()) {}
@@ -342,7 +510,11 @@ Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s) {
   return scene_when(sc, [at](const WorldSnapshot& w, const ScenarioPlan&) { return w.time >= at; });
 }
 
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
+Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* bad_input) {
+  if (auto st = check_sumocfg_ego(sc); !st) {
+    if (bad_input) *bad_input = true;
+    return st.error();
+  }
   if (!sc.sumocfg.empty() && sc.config.mode == scenarios::Mode::kNone) {  // traffic only: no sensing
     RunOutput out;
     const double t0 = wall_now_s();
@@ -355,6 +527,10 @@ Expected<RunOutput> run_scenario(const scenarios::Scenario& sc) {
   if (!run) return run.error();
   while (!(*run)->finished())
     if (auto st = (*run)->step(); !st) return st.error();
+  if (auto st = (*run)->ego_status(); !st) {
+    if (bad_input) *bad_input = true;
+    return st.error();
+  }
   return (*run)->finish();
 }
 

@@ -77,6 +77,8 @@ class ScenarioRun {
   const std::vector<SensorFrame>& sensor_frames() const { return frames_; }
   // Closest ego<->collider approach so far (distance and when), as the metrics see it.
   const results::Metrics& metrics() const { return *metrics_; }
+  // --sumocfg with --set ego: an error when the ego never departed (call after the last step).
+  Status ego_status() const;
   // Outcome and everything the store keeps; call once, after the last step.
   RunOutput finish();
 
@@ -90,6 +92,7 @@ class ScenarioRun {
   void sensor_frame(std::size_t slot, std::uint64_t tenure);
   void sense_pending();
   void fail(Status st);
+  void take_over_ego();
 
   scenarios::Scenario sc_;
   std::unique_ptr<SumoTraffic> traffic_;
@@ -123,6 +126,13 @@ class ScenarioRun {
   std::map<std::string, bool> background_alive_;  // background_count: name -> seen in the world yet
   double wall_start_s_ = 0.0;
   std::set<std::string> departed_;     // sumocfg runs: every vehicle seen
+  // --sumocfg with --set ego: actor 0 is that SUMO vehicle; SUMO drives it until the first decision
+  // interval after it departs, the planner from then on.
+  bool sumo_ego_ = false;
+  bool ego_driving_ = false;
+  bool ego_frames_ = false;            // its LiDAR frames are scheduled
+  double ego_last_s_m_ = 0.0;          // where along its route it was last placed
+  double ego_length_m_ = 0.0;
 };
 
 // The network and world at the first traffic step where `stop` holds (or at the end of the run).
@@ -135,8 +145,16 @@ Expected<SceneAt> scene_when(const scenarios::Scenario& sc,
                              const std::function<bool(const WorldSnapshot&, const ScenarioPlan&)>& stop);
 Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s);
 
+// --set ego, checked before a run: only with --sumocfg and a mode that senses (single, autocast,
+// oracle), and the id must be in the configuration's route (or additional) files as a vehicle or
+// trip, or as FLOW.N of a flow, departing no later than timeout_s where the files say when (a fixed
+// depart, or a flow's begin + N periods). Whether a vehicle of a random flow departs in time is only
+// known at the end: run_scenario fails then.
+Status check_sumocfg_ego(const scenarios::Scenario& sc);
+
 // Runs one scenario to its end (timeout, or both ego and collider done). Errors (SUMO, network,
-// placement) come back as Error; the caller records a failed run.
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc);
+// placement) come back as Error; the caller records a failed run. *bad_input is set when the error
+// is the user's input (an ego that is not in the routes or never departs), not the simulation's.
+Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* bad_input = nullptr);
 
 }  // namespace autocast::sim

@@ -181,6 +181,34 @@ Status SumoTraffic::remove_actor(const std::string& name) {
   });
 }
 
+void SumoTraffic::reserve(const std::string& name, Role role) {
+  AC_CHECK_MSG(world_.time.ns == 0, "reserve " + name + " before the first step");
+  id_for(name);
+  reserved_[name] = role;
+}
+
+Expected<SumoTraffic::Route> SumoTraffic::take_over(const std::string& name) {
+  const auto r = reserved_.find(name);
+  AC_CHECK_MSG(r != reserved_.end(), "take_over: " + name + " was not reserved");
+  const auto it = std::find_if(world_.vehicles.begin(), world_.vehicles.end(), [&](const VehicleState& v) { return v.name == name; });
+  if (it == world_.vehicles.end()) return Error{"SUMO: take_over: " + name + " is not in the network"};
+  Route route;
+  Status st = guarded("taking over " + name, [&] {
+    route.lane = libsumo::Vehicle::getLaneID(name);
+    const auto edges = libsumo::Vehicle::getRoute(name);
+    const int at = std::max(0, libsumo::Vehicle::getRouteIndex(name));
+    route.edges.assign(edges.begin() + std::min<std::ptrdiff_t>(at, static_cast<std::ptrdiff_t>(edges.size())), edges.end());
+    route.max_speed_mps = libsumo::VehicleType::getMaxSpeed(it->vtype);
+    libsumo::Vehicle::setSpeedMode(name, 0);  // no safety checks: the planner decides its motion
+    libsumo::Vehicle::setLaneChangeMode(name, 0);
+  });
+  if (!st) return st.error();
+  Actor a{it->id, r->second, it->vtype, it->pose, it->speed_mps, true, false};
+  a.keep_route = 1;
+  actors_[name] = a;
+  return route;
+}
+
 Status SumoTraffic::step() {
   // Actors first: SUMO's position is the front bumper, ours the body centre.
   for (auto& [name, a] : actors_) {
@@ -188,7 +216,7 @@ Status SumoTraffic::step() {
     const double half = vtypes_[a.vtype].length_m / 2.0;
     const Eigen::Vector2d front = a.pose.position() + half * a.pose.forward();
     Status st = guarded("moving " + name + " at t=" + std::to_string(world_.time.seconds()), [&] {
-      libsumo::Vehicle::moveToXY(name, "", -1, front.x(), front.y(), sumo_angle(a.pose.heading_rad), 2);
+      libsumo::Vehicle::moveToXY(name, "", -1, front.x(), front.y(), sumo_angle(a.pose.heading_rad), a.keep_route);
       libsumo::Vehicle::setSpeed(name, a.speed_mps);
     });
     if (!st) return st;
@@ -208,6 +236,7 @@ Status SumoTraffic::read_world() {
       VehicleState v;
       v.name = name;
       v.id = id_for(name);
+      if (const auto r = reserved_.find(name); r != reserved_.end()) v.role = r->second;
       v.vtype = libsumo::Vehicle::getTypeID(name);
       auto dims_it = vtypes_.find(v.vtype);
       if (dims_it == vtypes_.end()) {
@@ -231,6 +260,8 @@ Status SumoTraffic::read_world() {
     if (!arrived.empty()) {
       const std::set<std::string> gone(arrived.begin(), arrived.end());
       std::erase_if(vs, [&](const VehicleState& v) { return gone.contains(v.name); });
+      for (auto& [name, a] : actors_)
+        if (gone.contains(name)) a.removed = true;  // a taken-over vehicle SUMO let arrive at its route's end
     }
     bool reorder = false;
     for (const auto& [name, a] : actors_) {
@@ -264,7 +295,7 @@ Status SumoTraffic::read_world() {
     // Per step, three getters per SUMO-driven vehicle: measured cheaper than copying the subscription
     // result maps (tools/bench/traffic).
     for (auto& v : vs) {
-      if (v.role != Role::kBackground || actors_.contains(v.name)) continue;
+      if (actors_.contains(v.name)) continue;  // ours; SUMO drives the rest (a reserved vehicle until take_over)
       const auto pos = libsumo::Vehicle::getPosition3D(v.name);
       const double h = heading_from_sumo(libsumo::Vehicle::getAngle(v.name));
       v.pose = {pos.x - std::cos(h) * v.length_m / 2, pos.y - std::sin(h) * v.length_m / 2, h};

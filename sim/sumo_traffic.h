@@ -58,6 +58,21 @@ class SumoTraffic {
   // Takes an actor out of the simulation (it reached the end of its path).
   Status remove_actor(const std::string& name);
 
+  // A SUMO vehicle of the user's routes that becomes an actor once it departs (--set ego): call
+  // before the first step; it gets VehicleId 0 and role `role` from its departure on, SUMO drives it
+  // until take_over().
+  void reserve(const std::string& name, Role role);
+  // What the planner needs of a reserved vehicle that has departed: its lane now and the edges of its
+  // route from there on (libsumo Vehicle::getRoute from getRouteIndex), its vType's maxSpeed.
+  struct Route {
+    std::string lane;
+    std::vector<std::string> edges;
+    double max_speed_mps = 0.0;
+  };
+  // From now on we place it every step like an actor (SUMO's car-following and lane changing off,
+  // moveToXY keeping its route); it stays where it is until place_actor().
+  Expected<Route> take_over(const std::string& name);
+
   // Advances one step and reads every vehicle (subscriptions) into the world snapshot.
   Status step();
   const WorldSnapshot& world() const { return world_; }
@@ -74,6 +89,7 @@ class SumoTraffic {
     double speed_mps = 0.0;
     bool placed = false;
     bool removed = false;
+    int keep_route = 2;  // moveToXY: 2 = map anywhere (scenario actors), 1 = onto its route (a taken-over vehicle)
   };
   VehicleId id_for(const std::string& name);
   Status read_world();
@@ -82,6 +98,7 @@ class SumoTraffic {
   std::map<std::string, VTypeDims> vtypes_;
   std::map<std::string, Actor> actors_;
   std::map<std::string, VehicleId> ids_;
+  std::map<std::string, Role> reserved_;  // reserve(): SUMO vehicles that become actors
   int next_id_ = 0;
   int route_counter_ = 0;
   WorldSnapshot world_;

@@ -64,6 +64,7 @@ void run_command(const RunArgs& a) {
   if (a.scenario.empty() == a.sumocfg.empty()) fail(Error{"run: give exactly one of --scenario NAME or --sumocfg FILE"});
   auto sc = a.sumocfg.empty() ? scenarios::load_scenario(a.scenario, a.sets) : scenarios::sumocfg_scenario(a.sumocfg, a.sets);
   if (!sc) fail(sc.error());
+  if (auto st = sim::check_sumocfg_ego(*sc); !st) fail(st.error());  // --set ego: before anything is opened
   // Open the store first: a bad --db path must not cost a whole run.
   std::optional<results::Store> store;
   if (!a.db.empty()) {
@@ -71,8 +72,9 @@ void run_command(const RunArgs& a) {
     if (!s) fail(s.error());
     store.emplace(std::move(*s));
   }
-  auto out = sim::run_scenario(*sc);
-  if (!out) fail(out.error(), 1);  // a failed simulation is not bad input
+  bool bad_input = false;
+  auto out = sim::run_scenario(*sc, &bad_input);
+  if (!out) fail(out.error(), bad_input ? 2 : 1);  // a failed simulation is not bad input; an ego that never departs is
   results::RunExtras extras{out->equipped, out->rsus, std::nullopt};
   if (!sc->sumocfg.empty())  // the network's geo reference, for `autocast export --geojson`
     if (auto loc = scenarios::read_net_location(sc->sumocfg_net))
@@ -125,6 +127,9 @@ void run_command(const RunArgs& a) {
                 out->record.run_id.c_str(), out->record.scenario.c_str(), out->record.mode.c_str(), out->departed,
                 out->max_vehicles, out->equipped.size(), out->rsus.size(), out->traffic_steps, out->record.sim_s,
                 out->record.wall_s);
+    if (!sc->config.equip.ego.empty())
+      std::printf("  ego %s: outcome=%s  closest=%.2f m  min TTC %.2f s  PET %.2f s\n", sc->config.equip.ego.c_str(),
+                  results::outcome_name(r.outcome), r.closest_distance_m, r.min_ttc_s, r.pet_s);
     if (r.awareness_ratio)
       std::printf("  awareness within %.0f m: own sensors %.3f, with received objects %.3f (%lld samples)\n",
                   r.awareness_ratio->radius_m, r.awareness_ratio->own, r.awareness_ratio->combined, r.awareness_ratio->samples);

@@ -56,7 +56,16 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=-0.1",
              "penetration = -0.1: expected a number >= 0 and <= 1"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=cluster_head",
-             "rsu = cluster_head: a --sumocfg run has no ego"}));
+             "rsu = cluster_head: a --sumocfg run has no ego"},
+    // --set ego: an id the routes do not define, one that departs after the timeout, a mode that
+    // senses nothing, a built-in scenario (it has its own ego).
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set ego=nobody",
+             "ego = nobody (" AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg): no vehicle, trip or flow"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set ego=ns.100 --set timeout_s=30",
+             "ego = ns.100 (" AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg): departs at 600"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set ego=ns.0",
+             "mode none senses and plans nothing"},
+    BadInput{"run --scenario left_turn --set mode=autocast --set ego=ns.0", "ego = ns.0: only for --sumocfg runs"}));
 
 // A SUMO configuration in mode autocast: stored with its awareness ratio, equipped vehicles and RSUs;
 // exported as GeoJSON when its network is geo-referenced, refused (exit 2, one line) when not.

@@ -1,0 +1,116 @@
+// --set ego on a user's SUMO configuration (issue 14): the named SUMO vehicle is driven by the AutoCast
+// planner from its departure on, always equipped, and judged against every other vehicle; an ego that
+// is not in the routes, departs after the timeout, or a mode that senses nothing is refused.
+// The scenario is sim/test/data/junction: a signalised four-arm junction (arms 150 m, one lane each,
+// 13.89 m/s), flows from every arm; flow "ns" (600 veh/h, N to S) has its vehicle ns.0 at t = 0 on green.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include "scenarios/scenario.h"
+#include "sim/run.h"
+
+namespace autocast::sim {
+namespace {
+
+const std::string kCfg = std::string(AUTOCAST_SOURCE_DIR) + "/sim/test/data/junction/junction.sumocfg";
+
+scenarios::Scenario scenario(std::vector<std::string> extra) {
+  std::vector<std::string> sets = {"mode=autocast", "penetration=1.0", "seed=1", "timeout_s=40", "lidar.model=VLP-16"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  auto sc = scenarios::sumocfg_scenario(kCfg, sets);
+  EXPECT_TRUE(sc) << sc.error().message;
+  return *sc;
+}
+
+std::map<long long, std::pair<double, double>> track_of(const RunOutput& out, const std::string& name) {
+  std::map<long long, std::pair<double, double>> t;
+  for (const auto& r : out.series)
+    if (r.actor == name) t[std::llround(r.t_s * 1000)] = {r.x_m, r.y_m};
+  return t;
+}
+
+TEST(SumoEgo, PlannerDrivesItToItsRouteEndAndItIsJudgedAgainstEveryone) {
+  // equipped_types=truck: the ego (a car) is equipped all the same.
+  const auto sc = scenario({"ego=ns.0", "equipped_types=truck"});
+  auto out = run_scenario(sc);
+  ASSERT_TRUE(out) << out.error().message;
+  EXPECT_TRUE(std::binary_search(out->equipped.begin(), out->equipped.end(), "ns.0"));
+  for (const auto& v : out->equipped) EXPECT_TRUE(v == "ns.0" || v.rfind("se.", 0) == 0) << v;
+  EXPECT_EQ(out->result.outcome, results::Outcome::kSafe);
+  EXPECT_TRUE(std::isfinite(out->result.closest_distance_m));
+  EXPECT_GT(out->result.closest_distance_m, 0.0);
+  EXPECT_FALSE(out->result.reaction_time_s);  // no collider: nothing made up
+  EXPECT_FALSE(out->result.aware_own_s);
+  EXPECT_FALSE(out->result.aware_shared_s);
+  // It reached its route's end (N to S: (0, -150) in the map's frame, shifted by the net's offset) and
+  // the run stopped there, before the timeout.
+  const auto ego = track_of(*out, "ns.0");
+  if (std::getenv("EGO_DEBUG"))
+    for (const auto& r : out->series)
+      if (std::llround(r.t_s * 10) % 10 == 0) std::printf("%.1f %s %.1f %.1f %.2f\n", r.t_s, r.actor.c_str(), r.x_m, r.y_m, r.speed_mps);
+  ASSERT_FALSE(ego.empty());
+  EXPECT_LT(out->record.sim_s, 40.0);
+
+  // The same run without ego: SUMO drives ns.0 (its own car following, speed factor): elsewhere.
+  auto plain = run_scenario(scenario({"equipped_types=truck"}));
+  ASSERT_TRUE(plain) << plain.error().message;
+  EXPECT_FALSE(std::binary_search(plain->equipped.begin(), plain->equipped.end(), "ns.0"));
+  const auto sumo = track_of(*plain, "ns.0");
+  double apart = 0.0;
+  for (const auto& [t, p] : ego)
+    if (const auto it = sumo.find(t); it != sumo.end())
+      apart = std::max(apart, std::hypot(p.first - it->second.first, p.second - it->second.second));
+  std::printf("deliveries %zu, wall %.2f s\n", out->deliveries.size(), out->record.wall_s);
+  std::printf("ns.0: %s, closest %.2f m, min TTC %.2f s, PET %.2f s, sim %.1f s, %zu equipped; at most %.1f m from SUMO's ns.0\n",
+              results::outcome_name(out->result.outcome), out->result.closest_distance_m, out->result.min_ttc_s, out->result.pet_s, out->record.sim_s,
+              out->equipped.size(), apart);
+  EXPECT_GT(apart, 1.0);
+
+  // Deterministic: the same seed gives the same rows.
+  auto again = run_scenario(sc);
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(again->series, out->series);
+  EXPECT_EQ(again->result, out->result);
+  EXPECT_EQ(again->equipped, out->equipped);
+}
+
+struct Refused {
+  std::vector<std::string> sets;
+  std::string message_part;
+};
+
+class SumoEgoRefused : public ::testing::TestWithParam<Refused> {};
+
+TEST_P(SumoEgoRefused, BeforeAnythingRuns) {
+  const auto sc = scenario(GetParam().sets);
+  bool bad_input = false;
+  auto out = run_scenario(sc, &bad_input);
+  ASSERT_FALSE(out);
+  EXPECT_TRUE(bad_input);
+  EXPECT_NE(out.error().message.find(GetParam().message_part), std::string::npos) << out.error().message;
+  EXPECT_NE(out.error().message.find("junction.sumocfg"), std::string::npos) << out.error().message;
+  EXPECT_EQ(out.error().message.find('\n'), std::string::npos);
+  EXPECT_FALSE(check_sumocfg_ego(sc));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, SumoEgoRefused, ::testing::Values(
+    Refused{{"ego=nobody"}, "ego = nobody"},
+    Refused{{"ego=nobody"}, "no vehicle, trip or flow"},
+    Refused{{"ego=ns.100"}, "departs at 600"},  // begin 0 + 100 x 3600/600 s, after timeout_s = 40
+    Refused{{"ego=ns.0", "mode=none"}, "mode none senses and plans nothing"}));
+
+TEST(SumoEgo, RefusedOnABuiltInScenario) {
+  auto sc = scenarios::load_scenario("left_turn", {"mode=autocast", "ego=ns.0"});
+  ASSERT_TRUE(sc) << sc.error().message;
+  const Status st = check_sumocfg_ego(*sc);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("only for --sumocfg"), std::string::npos) << st.error().message;
+  EXPECT_FALSE(run_scenario(*sc));
+}
+
+}  // namespace
+}  // namespace autocast::sim
