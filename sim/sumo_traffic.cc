@@ -230,6 +230,7 @@ Status SumoTraffic::read_world() {
   return guarded("reading vehicles", [&] {
     world_.time = world_.time + step_;
     auto& vs = world_.vehicles;
+    bool reorder = false;
     // Departures: static fields (id, type, size) are read once per vehicle, not every step.
     for (const auto& name : libsumo::Simulation::getDepartedIDList()) {
       if (actors_.contains(name)) continue;
@@ -254,6 +255,7 @@ Status SumoTraffic::read_world() {
       v.length_m = d.length_m;
       v.width_m = d.width_m;
       v.height_m = d.height_m;
+      reorder = reorder || (!vs.empty() && v.id < vs.back().id);  // a reserved vehicle's id is older than its departure
       vs.push_back(std::move(v));  // new ids are the largest so far: the vector stays ordered by id
     }
     const auto arrived = libsumo::Simulation::getArrivedIDList();
@@ -263,7 +265,6 @@ Status SumoTraffic::read_world() {
       for (auto& [name, a] : actors_)
         if (gone.contains(name)) a.removed = true;  // a taken-over vehicle SUMO let arrive at its route's end
     }
-    bool reorder = false;
     for (const auto& [name, a] : actors_) {
       auto it = std::find_if(vs.begin(), vs.end(), [&](const VehicleState& v) { return v.id == a.id; });
       if (!a.placed || a.removed) {

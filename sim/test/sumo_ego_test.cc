@@ -2,7 +2,7 @@
 // planner from its departure on, always equipped, and judged against every other vehicle; an ego that
 // is not in the routes, departs after the timeout, or a mode that senses nothing is refused.
 // The scenario is sim/test/data/junction: a signalised four-arm junction (arms 150 m, one lane each,
-// 13.89 m/s), flows from every arm; flow "ns" (600 veh/h, N to S) has its vehicle ns.0 at t = 0 on green.
+// 13.89 m/s), flows from every arm; flow "ns" (600 veh/h, N to S) has its vehicle ns.1 at t = 6 s (behind ns.0), on green.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,7 +19,7 @@ namespace {
 const std::string kCfg = std::string(AUTOCAST_SOURCE_DIR) + "/sim/test/data/junction/junction.sumocfg";
 
 scenarios::Scenario scenario(std::vector<std::string> extra) {
-  std::vector<std::string> sets = {"mode=autocast", "penetration=1.0", "seed=1", "timeout_s=40", "lidar.model=VLP-16"};
+  std::vector<std::string> sets = {"mode=autocast", "penetration=1.0", "seed=1", "timeout_s=50", "lidar.model=VLP-16"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   auto sc = scenarios::sumocfg_scenario(kCfg, sets);
   EXPECT_TRUE(sc) << sc.error().message;
@@ -35,11 +35,11 @@ std::map<long long, std::pair<double, double>> track_of(const RunOutput& out, co
 
 TEST(SumoEgo, PlannerDrivesItToItsRouteEndAndItIsJudgedAgainstEveryone) {
   // equipped_types=truck: the ego (a car) is equipped all the same.
-  const auto sc = scenario({"ego=ns.0", "equipped_types=truck"});
+  const auto sc = scenario({"ego=ns.1", "equipped_types=truck"});
   auto out = run_scenario(sc);
   ASSERT_TRUE(out) << out.error().message;
-  EXPECT_TRUE(std::binary_search(out->equipped.begin(), out->equipped.end(), "ns.0"));
-  for (const auto& v : out->equipped) EXPECT_TRUE(v == "ns.0" || v.rfind("se.", 0) == 0) << v;
+  EXPECT_TRUE(std::binary_search(out->equipped.begin(), out->equipped.end(), "ns.1"));
+  for (const auto& v : out->equipped) EXPECT_TRUE(v == "ns.1" || v.rfind("se.", 0) == 0) << v;
   EXPECT_EQ(out->result.outcome, results::Outcome::kSafe);
   EXPECT_TRUE(std::isfinite(out->result.closest_distance_m));
   EXPECT_GT(out->result.closest_distance_m, 0.0);
@@ -48,24 +48,24 @@ TEST(SumoEgo, PlannerDrivesItToItsRouteEndAndItIsJudgedAgainstEveryone) {
   EXPECT_FALSE(out->result.aware_shared_s);
   // It reached its route's end (N to S: (0, -150) in the map's frame, shifted by the net's offset) and
   // the run stopped there, before the timeout.
-  const auto ego = track_of(*out, "ns.0");
+  const auto ego = track_of(*out, "ns.1");
   if (std::getenv("EGO_DEBUG"))
     for (const auto& r : out->series)
       if (std::llround(r.t_s * 10) % 10 == 0) std::printf("%.1f %s %.1f %.1f %.2f\n", r.t_s, r.actor.c_str(), r.x_m, r.y_m, r.speed_mps);
   ASSERT_FALSE(ego.empty());
-  EXPECT_LT(out->record.sim_s, 40.0);
+  EXPECT_LT(out->record.sim_s, 50.0);
 
-  // The same run without ego: SUMO drives ns.0 (its own car following, speed factor): elsewhere.
+  // The same run without ego: SUMO drives ns.1 (its own car following, speed factor): elsewhere.
   auto plain = run_scenario(scenario({"equipped_types=truck"}));
   ASSERT_TRUE(plain) << plain.error().message;
-  EXPECT_FALSE(std::binary_search(plain->equipped.begin(), plain->equipped.end(), "ns.0"));
-  const auto sumo = track_of(*plain, "ns.0");
+  EXPECT_FALSE(std::binary_search(plain->equipped.begin(), plain->equipped.end(), "ns.1"));
+  const auto sumo = track_of(*plain, "ns.1");
   double apart = 0.0;
   for (const auto& [t, p] : ego)
     if (const auto it = sumo.find(t); it != sumo.end())
       apart = std::max(apart, std::hypot(p.first - it->second.first, p.second - it->second.second));
   std::printf("deliveries %zu, wall %.2f s\n", out->deliveries.size(), out->record.wall_s);
-  std::printf("ns.0: %s, closest %.2f m, min TTC %.2f s, PET %.2f s, sim %.1f s, %zu equipped; at most %.1f m from SUMO's ns.0\n",
+  std::printf("ns.1: %s, closest %.2f m, min TTC %.2f s, PET %.2f s, sim %.1f s, %zu equipped; at most %.1f m from SUMO's ns.1\n",
               results::outcome_name(out->result.outcome), out->result.closest_distance_m, out->result.min_ttc_s, out->result.pet_s, out->record.sim_s,
               out->equipped.size(), apart);
   EXPECT_GT(apart, 1.0);
@@ -100,7 +100,7 @@ TEST_P(SumoEgoRefused, BeforeAnythingRuns) {
 INSTANTIATE_TEST_SUITE_P(Cases, SumoEgoRefused, ::testing::Values(
     Refused{{"ego=nobody"}, "ego = nobody"},
     Refused{{"ego=nobody"}, "no vehicle, trip or flow"},
-    Refused{{"ego=ns.100"}, "departs at 600"},  // begin 0 + 100 x 3600/600 s, after timeout_s = 40
+    Refused{{"ego=ns.100"}, "departs at 600"},  // begin 0 + 100 x 3600/600 s, after timeout_s = 50
     Refused{{"ego=ns.0", "mode=none"}, "mode none senses and plans nothing"}));
 
 TEST(SumoEgo, RefusedOnABuiltInScenario) {
