@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "results/metrics.h"
 #include "scenarios/scenario.h"
 #include "sim/run.h"
 
@@ -76,6 +77,58 @@ TEST(SumoEgo, PlannerDrivesItToItsRouteEndAndItIsJudgedAgainstEveryone) {
   EXPECT_EQ(again->series, out->series);
   EXPECT_EQ(again->result, out->result);
   EXPECT_EQ(again->equipped, out->equipped);
+}
+
+// The ego against everyone (results::MetricsParams::ego_vs_all): a leader it follows at 0.54 s
+// through the same cells is no PET conflict (SSAM: under 30 degrees a conflict is rear-end, judged by
+// TTC), a vehicle crossing its path 0.17 s after it is.
+results::RunResult ego_against(const VehicleState& other_at_0, Eigen::Vector2d other_velocity, double crossing_deg) {
+  results::MetricsParams mp;
+  mp.ego_vs_all = true;
+  mp.ego_crossing_deg = crossing_deg;
+  results::Metrics m(mp);
+  for (int k = 1; k <= 60; ++k) {
+    const double t = 0.1 * k;
+    WorldSnapshot w;
+    w.time = Time::from_seconds(t);
+    VehicleState ego;
+    ego.id = VehicleId{0};
+    ego.name = "ego";
+    ego.role = Role::kEgo;
+    ego.pose = {10.0 * t - 20.0, 0.0, 0.0};  // east at 10 m/s
+    ego.speed_mps = 10.0;
+    VehicleState o = other_at_0;
+    o.pose.x_m += other_velocity.x() * t;
+    o.pose.y_m += other_velocity.y() * t;
+    w.vehicles = {ego, o};
+    m.observe(w);
+  }
+  return m.result(/*ego_cleared=*/true);
+}
+
+TEST(SumoEgo, MetricsJudgeCrossingNotFollowingByPet) {
+  VehicleState leader;
+  leader.id = VehicleId{1};
+  leader.name = "leader";
+  leader.pose = {-10.0, 0.0, 0.0};  // 10 m ahead (5.5 m gap), same speed
+  leader.speed_mps = 10.0;
+  const auto follow = ego_against(leader, {10.0, 0.0}, 30.0);
+  EXPECT_NEAR(follow.closest_distance_m, 5.5, 1e-6);
+  EXPECT_FALSE(std::isfinite(follow.pet_s));
+  EXPECT_EQ(follow.outcome, results::Outcome::kSafe);
+  // Every shared cell (the scenarios' rule): the follower's 0.55 s would be a near miss.
+  const auto every_cell = ego_against(leader, {10.0, 0.0}, 0.0);
+  EXPECT_LT(every_cell.pet_s, 0.7);
+  EXPECT_EQ(every_cell.outcome, results::Outcome::kNearMiss);
+
+  VehicleState crossing;  // northbound, its front reaches the ego's path 0.17 s after the ego's rear left it
+  crossing.id = VehicleId{1};
+  crossing.name = "crossing";
+  crossing.pose = {10.0, -38.0, kPi / 2};
+  crossing.speed_mps = 10.0;
+  const auto cross = ego_against(crossing, {0.0, 10.0}, 30.0);
+  EXPECT_LT(cross.pet_s, 1.5);
+  EXPECT_EQ(cross.outcome, results::Outcome::kNearMiss);
 }
 
 struct Refused {
