@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 
 #include "results/metrics.h"
@@ -47,13 +46,12 @@ TEST(SumoEgo, PlannerDrivesItToItsRouteEndAndItIsJudgedAgainstEveryone) {
   EXPECT_FALSE(out->result.reaction_time_s);  // no collider: nothing made up
   EXPECT_FALSE(out->result.aware_own_s);
   EXPECT_FALSE(out->result.aware_shared_s);
-  // It reached its route's end (N to S: (0, -150) in the map's frame, shifted by the net's offset) and
-  // the run stopped there, before the timeout.
+  // It reached its route's end, the south end of lane CS_0 (the net's offset puts node S at (150, 0)),
+  // and the run stopped there, before the timeout.
   const auto ego = track_of(*out, "ns.1");
-  if (std::getenv("EGO_DEBUG"))
-    for (const auto& r : out->series)
-      if (std::llround(r.t_s * 10) % 10 == 0) std::printf("%.1f %s %.1f %.1f %.2f\n", r.t_s, r.actor.c_str(), r.x_m, r.y_m, r.speed_mps);
   ASSERT_FALSE(ego.empty());
+  EXPECT_NEAR(ego.rbegin()->second.first, 148.4, 0.5);
+  EXPECT_LT(ego.rbegin()->second.second, 8.0);
   EXPECT_LT(out->record.sim_s, 50.0);
 
   // The same run without ego: SUMO drives ns.1 (its own car following, speed factor): elsewhere.
