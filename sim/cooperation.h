@@ -17,7 +17,8 @@
 //   decision interval they are in the world and lose both when they leave.
 // - Objects delivered in an interval reach the receiver at that interval's planning (the chapter's
 //   delivery within T_d); a MAC's events run on a queue of the interval's own.
-// - A user's SUMO configuration (--sumocfg) has no actors: the equipped share of SUMO's vehicles
+// - A user's SUMO configuration (--sumocfg) has no actors (but the --set ego, actor 0, once it
+//   departed: add_ego): the equipped share of SUMO's vehicles
 //   (penetration, equipped_types) are the background vehicles above. RSUs stand at every
 //   traffic-light junction (the net's centre when there is none); a vehicle belongs to the nearest
 //   RSU's domain, and each domain is scheduled on its own channel (no interference between domains,
