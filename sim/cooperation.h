@@ -17,7 +17,8 @@
 //   decision interval they are in the world and lose both when they leave.
 // - Objects delivered in an interval reach the receiver at that interval's planning (the chapter's
 //   delivery within T_d); a MAC's events run on a queue of the interval's own.
-// - A user's SUMO configuration (--sumocfg) has no actors: the equipped share of SUMO's vehicles
+// - A user's SUMO configuration (--sumocfg) has no actors (but the --set ego, actor 0, once it
+//   departed: add_ego): the equipped share of SUMO's vehicles
 //   (penetration, equipped_types) are the background vehicles above. RSUs stand at every
 //   traffic-light junction (the net's centre when there is none); a vehicle belongs to the nearest
 //   RSU's domain, and each domain is scheduled on its own channel (no interference between domains,
@@ -79,6 +80,11 @@ class Cooperation {
                                                        const ScenarioPlan& plan);
   ~Cooperation();
 
+  // --sumocfg with --set ego: the reserved ego (actor 0, its slot from the start) has departed; from
+  // now on its planner drives it along `route_lanes` (with the junction lanes) at up to
+  // target_speed_mps, and it fuses received objects outside mode single, like a scenario's ego.
+  Status add_ego(const RoadNetwork& net, const std::vector<std::string>& route_lanes, const VehicleState& now,
+                 double target_speed_mps);
   // Which actors this drives (the rest stay on their scripted paths).
   bool drives(std::size_t actor) const;
   // Commands for the driven actors over the next traffic step of length dt.
