@@ -55,6 +55,22 @@ Expected<LonLat> to_wgs84(const GeoReference& geo, double x_m, double y_m) {
   return out;
 }
 
+Expected<MapXY> from_wgs84(const GeoReference& geo, double lat_deg, double lon_deg) {
+  AC_ASSIGN_OR_RETURN(const Utm u, parse_proj(geo.proj));
+  int zone = 0;
+  bool north = true;
+  double x = 0, y = 0;
+  try {
+    GeographicLib::UTMUPS::Forward(lat_deg, lon_deg, zone, north, x, y, u.zone);
+  } catch (const std::exception& e) {
+    return Error{"latitude " + std::to_string(lat_deg) + ", longitude " + std::to_string(lon_deg) + " cannot be projected in UTM zone " +
+                 std::to_string(u.zone) + ": " + e.what()};
+  }
+  if (north != u.north)
+    return Error{"latitude " + std::to_string(lat_deg) + " is in the other hemisphere than the network's UTM zone " + std::to_string(u.zone)};
+  return MapXY{x + geo.offset_x_m, y + geo.offset_y_m};
+}
+
 Expected<std::string> geojson(const GeoRun& r) {
   if (!r.extras.geo) return Error{"run '" + r.run.run_id + "' has no geo reference (only --sumocfg runs store their network's)"};
   const GeoReference& geo = *r.extras.geo;

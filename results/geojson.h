@@ -24,6 +24,14 @@ struct LonLat {
 // reference) and any other projection are errors naming the projParameter.
 Expected<LonLat> to_wgs84(const GeoReference& geo, double x_m, double y_m);
 
+// WGS84 -> map frame: the forward UTM projection in the network's zone, plus netOffset (the inverse
+// of to_wgs84). Errors as to_wgs84's, and for a point the zone's projection cannot take.
+struct MapXY {
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+Expected<MapXY> from_wgs84(const GeoReference& geo, double lat_deg, double lon_deg);
+
 struct GeoRun {
   RunRecord run;
   std::optional<RunResult> result;

@@ -1,6 +1,7 @@
-add_library(autocast_scenarios params.cc run_config.cc scenario.cc sumo_files.cc sweep.cc)
+add_library(autocast_scenarios params.cc rsu_sites.cc run_config.cc scenario.cc sumo_files.cc sweep.cc)
 # radio_models and scheduler (core-only libraries) for their enums in RunConfig.
-target_link_libraries(autocast_scenarios PUBLIC autocast_core autocast_radio autocast_scheduler PRIVATE tomlplusplus::tomlplusplus)
+# results (core-only in its public headers) for rsu=geo:LAT,LON: the WGS84 -> map conversion (GeographicLib stays in results).
+target_link_libraries(autocast_scenarios PUBLIC autocast_core autocast_radio autocast_scheduler PRIVATE autocast_results tomlplusplus::tomlplusplus)
 target_compile_definitions(autocast_scenarios PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 autocast_test(autocast_scenarios_tests

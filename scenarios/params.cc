@@ -99,7 +99,15 @@ const std::vector<ParamSpec>& param_schema() {
              "data-plane MAC: central TDMA in the RSU's frames (AutoCast), 802.11p CSMA/CA, or LTE-V2X mode 4 sensing-based SPS"),
       integer("radio.mcs", 7, 0, 28, "LTE-V2X MCS of the PER curve (table has 4, 5, 7, 9, 11)"),
       dbl("radio.domain_radius_m", 150.0, 0.0, 5000.0, "RSU scheduling domain radius R/2 (plus the speed-limit guard band)", true),
-      choice("rsu", "auto", {"auto", "junction", "cluster_head"}, "where the scheduler runs: the junction's RSU, or the ego as cluster head; auto = junction when there is one near the conflict point"),
+      choice("rsu", "auto", {},
+             "where the scheduler runs: auto | junction | cluster_head | none | a list. Built-in scenarios: the junction's RSU, or the ego as cluster head; "
+             "auto = junction when there is one near the conflict point. --sumocfg runs: auto/junction = an RSU at each traffic-light junction; "
+             "none = no RSU, every equipped vehicle runs distributed AutoCast; a list = RSUs exactly there, items separated by ';' "
+             "(quote it in a shell), each a junction id (C), map coordinates x,y in metres (120.5,80) or geo:LAT,LON in degrees "
+             "(geo:48.137,11.575; needs a geo-referenced network); vehicles outside every RSU domain run distributed AutoCast (cluster.cell_m)"),
+      dbl("cluster.cell_m", 0.0, 0.0, 100000.0,
+          "distributed AutoCast (chapter 4 §4.5): side R of the grid cells (cell (i,j) on channel (i+j) mod 2), the sharing region's diameter "
+          "(radius R/2 + guard around the leader where it was elected); 0 = 2 x radio.domain_radius_m (the chapter's R/2 domain)"),
       // Constants that change results, named (defaults: the values the code had inline).
       integer("interval_ms", 100, 10, 1000, "AutoCast decision interval T_d: control plane, schedule, data plane and planning run this often"),
       dbl("overtake.clearance_m", 2.0, 0.0, 20.0, "overtaking: gap to the parked vehicle at both ends of the pass"),

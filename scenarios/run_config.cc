@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <string_view>
 #include <thread>
 
 #include "scenarios/params.h"
@@ -30,11 +31,55 @@ Mode parse_mode(const std::string& s) {
   return Mode::kNone;
 }
 
-RsuPlacement parse_rsu(const std::string& s) {
-  if (s == "junction") return RsuPlacement::kJunction;
-  if (s == "cluster_head") return RsuPlacement::kClusterHead;
-  AC_CHECK_MSG(s == "auto", "rsu " + s);
-  return RsuPlacement::kAuto;
+bool parse_number(std::string_view t, double& out) {
+  while (!t.empty() && t.front() == ' ') t.remove_prefix(1);
+  while (!t.empty() && t.back() == ' ') t.remove_suffix(1);
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
+  return !t.empty() && ec == std::errc() && end == t.data() + t.size() && std::isfinite(out);
+}
+
+// rsu: a keyword, or ';'-separated items: geo:LAT,LON | X,Y | a junction id (anything without a comma).
+Status parse_rsu(const std::string& s, const std::string& where, CooperationConfig& co) {
+  const std::string head = where + ": rsu = '" + s + "': ";
+  if (s == "auto") co.rsu = RsuPlacement::kAuto;
+  else if (s == "junction") co.rsu = RsuPlacement::kJunction;
+  else if (s == "cluster_head") co.rsu = RsuPlacement::kClusterHead;
+  else if (s == "none") co.rsu = RsuPlacement::kNone;
+  else {
+    co.rsu = RsuPlacement::kList;
+    for (std::size_t from = 0; from <= s.size();) {
+      const std::size_t end = std::min(s.find(';', from), s.size());
+      std::string item = s.substr(from, end - from);
+      while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+      while (!item.empty() && item.back() == ' ') item.pop_back();
+      from = end + 1;
+      if (item.empty()) {
+        if (end == s.size() && !co.rsu_list.empty()) break;  // a trailing ';'
+        return Error{head + "empty item; expected auto, junction, cluster_head, none, or items separated by ';' "
+                            "(a junction id, x,y in metres, geo:LAT,LON in degrees)"};
+      }
+      RsuItem it;
+      it.text = item;
+      const bool geo = item.rfind("geo:", 0) == 0;
+      const std::string body = geo ? item.substr(4) : item;
+      const auto comma = body.find(',');
+      if (comma == std::string::npos && !geo) {
+        it.kind = RsuItem::Kind::kJunction;
+        it.junction = item;
+      } else {
+        it.kind = geo ? RsuItem::Kind::kGeo : RsuItem::Kind::kMap;
+        const bool two = comma != std::string::npos && body.find(',', comma + 1) == std::string::npos;
+        if (!two || !parse_number(std::string_view(body).substr(0, comma), it.a) || !parse_number(std::string_view(body).substr(comma + 1), it.b))
+          return Error{head + "item '" + item + "': " +
+                       (geo ? "expected geo:LAT,LON in degrees (e.g. geo:48.137,11.575)" : "expected x,y map coordinates in metres (e.g. 120.5,80)")};
+        if (geo && (std::abs(it.a) > 90 || std::abs(it.b) > 180))
+          return Error{head + "item '" + item + "': expected a latitude in [-90, 90] and a longitude in [-180, 180]"};
+      }
+      co.rsu_list.push_back(std::move(it));
+    }
+  }
+  return ok_status();
 }
 
 radio::LinkStateSource parse_link_state(const std::string& s) {
@@ -116,7 +161,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   co.inbox_lifetime = Time::from_seconds(p.get_double("fusion.inbox_lifetime_s"));
   co.duplicate_gate_m = p.get_double("fusion.duplicate_gate_m");
   AC_ASSIGN_OR_RETURN(co.scheduler, scheduler::parse_algorithm(p.get_string("scheduler")));
-  co.rsu = parse_rsu(p.get_string("rsu"));
+  AC_TRY(parse_rsu(p.get_string("rsu"), where, co));
   co.rsu_height_m = p.get_double("rsu.height_m");
   co.rsu_max_offset_m = p.get_double("rsu.max_offset_m");
 
@@ -133,6 +178,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   r.mcs = static_cast<int>(p.get_int("radio.mcs"));
   r.domain_radius_m = p.get_double("radio.domain_radius_m");
   r.guard_speed_mps = p.get_double("radio.guard_speed_mps");
+  co.cluster_cell_m = p.get_double("cluster.cell_m") > 0 ? p.get_double("cluster.cell_m") : 2 * r.domain_radius_m;
 
   PlannerConfig& pl = c.planner;
   pl.moving_speed_mps = p.get_double("planner.moving_speed_mps");

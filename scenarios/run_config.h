@@ -24,7 +24,24 @@ enum class Mode { kNone, kSingle, kAutocast, kOracle };
 const char* mode_name(Mode m);  // "none", "single", "autocast", "oracle"
 
 // Where the AutoCast scheduler runs.
-enum class RsuPlacement { kAuto, kJunction, kClusterHead };
+enum class RsuPlacement { kAuto, kJunction, kClusterHead, kNone, kList };
+
+// One item of `--set rsu=A;B;...` as written (resolved against the network by resolve_rsu_sites).
+struct RsuItem {
+  enum class Kind { kJunction, kMap, kGeo };
+  Kind kind = Kind::kJunction;
+  std::string junction;        // kJunction: the junction id
+  double a = 0.0, b = 0.0;     // kMap: x, y (m); kGeo: latitude, longitude (deg)
+  std::string text;            // the item as given, for messages
+  bool operator==(const RsuItem&) const = default;
+};
+
+// An RSU of the list on the map (scenarios/rsu_sites.h).
+struct RsuSite {
+  std::string junction;        // the junction it stands at; "" for coordinates
+  double x_m = 0.0, y_m = 0.0; // map frame
+  bool operator==(const RsuSite&) const = default;
+};
 
 // When each vehicle's LiDAR completes its frames.
 enum class LidarPhase {
@@ -108,6 +125,8 @@ struct CooperationConfig {
   double duplicate_gate_m = 1.5;        // fusion: a received object this close to an own track is it
   scheduler::Algorithm scheduler = scheduler::Algorithm::kGreedy;
   RsuPlacement rsu = RsuPlacement::kAuto;
+  std::vector<RsuItem> rsu_list;        // rsu = a list (kList)
+  double cluster_cell_m = 300.0;        // distributed AutoCast's grid cell side R (resolved: 0 = 2 x domain radius)
   double rsu_height_m = 5.0;            // RSU antenna height
   double rsu_max_offset_m = 60.0;       // a junction farther from the conflict point has no RSU
   bool operator==(const CooperationConfig&) const = default;

@@ -11,6 +11,7 @@
 
 #include <toml++/toml.h>
 
+#include "scenarios/rsu_sites.h"
 #include "scenarios/sumo_files.h"
 #include "sim/core/check.h"
 #include "sim/core/rng.h"
@@ -329,6 +330,9 @@ Expected<Scenario> load_scenario(const std::string& name_or_path, const std::vec
   auto sc = parse_scenario(file);
   if (!sc) return sc;
   if (auto st = apply_assignments(*sc, assignments); !st) return st.error();
+  if (const auto r = sc->config.cooperation.rsu; r == RsuPlacement::kNone || r == RsuPlacement::kList)
+    return Error{"--set rsu = '" + sc->params.get_string("rsu") + "': none and RSU lists are for --sumocfg runs; " + sc->name +
+                 " takes auto, junction or cluster_head"};
   return sc;
 }
 
@@ -348,6 +352,9 @@ Expected<Scenario> sumocfg_scenario(const fs::path& sumocfg, const std::vector<s
     return Error{"--set rsu = cluster_head: a --sumocfg run has no ego to be cluster head (use auto or junction)"};
   if (sc.config.attack.active())
     return Error{"--sumocfg: attack.* needs scenario actors (the ego, occluders); not supported on a SUMO configuration"};
+  if (sc.config.cooperation.rsu == RsuPlacement::kList) {
+    AC_ASSIGN_OR_RETURN(sc.rsu_sites, resolve_rsu_sites(sc.config.cooperation.rsu_list, sc.params.get_string("rsu"), sc.sumocfg_net));
+  }
   return sc;
 }
 

@@ -79,6 +79,7 @@ struct Scenario {
   BackgroundSpec background;
   Params params;                         // resolved: schema defaults < file [params] < --set
   RunConfig config;                      // the same, typed: what the run reads
+  std::vector<RsuSite> rsu_sites;        // rsu = a list, on a sumocfg run: where they stand (resolved on its network)
 
   // Re-derives `config` (and the actors' speeds) after `params` changed.
   Status resolve(const std::string& where = "--set");

@@ -133,4 +133,30 @@ Expected<NetLocation> read_net_location(const fs::path& net_file) {
   return loc;
 }
 
+Expected<std::vector<NetJunction>> read_net_junctions(const fs::path& net_file) {
+  AC_ASSIGN_OR_RETURN(const std::string xml, slurp(net_file, "the SUMO network"));
+  std::vector<NetJunction> out;
+  // One pass: comments skipped as they come (the file may be large, an OpenStreetMap import).
+  for (std::size_t at = 0; (at = xml.find('<', at)) != std::string::npos;) {
+    if (xml.compare(at, 4, "<!--") == 0) {
+      const std::size_t close = xml.find("-->", at);
+      if (close == std::string::npos) break;
+      at = close + 3;
+      continue;
+    }
+    const std::size_t end = xml.find('>', at);
+    if (end == std::string::npos) break;
+    if (xml.compare(at, 10, "<junction ") == 0) {
+      const std::string e = xml.substr(at, end - at + 1);
+      const auto id = attribute(e, "id"), x = attribute(e, "x"), y = attribute(e, "y");
+      double xy[2];
+      if (!id || !x || !y || !numbers(*x + "," + *y, xy, 2))
+        return Error{net_file.string() + ": a <junction> without id, x and y: " + e.substr(0, 120)};
+      if (!id->empty() && (*id)[0] != ':') out.push_back({*id, attribute(e, "type").value_or(""), xy[0], xy[1]});
+    }
+    at = end + 1;
+  }
+  return out;
+}
+
 }  // namespace autocast::scenarios

@@ -31,4 +31,12 @@ struct NetLocation {
 };
 Expected<NetLocation> read_net_location(const std::filesystem::path& net_file);
 
+// A network's junctions (not the internal ':' ones), in file order: id, type and position (map frame).
+struct NetJunction {
+  std::string id;
+  std::string type;  // "traffic_light", "priority", ...
+  double x_m = 0.0, y_m = 0.0;
+};
+Expected<std::vector<NetJunction>> read_net_junctions(const std::filesystem::path& net_file);
+
 }  // namespace autocast::scenarios

@@ -2,6 +2,7 @@ add_library(autocast_sim
   actor_plan.cc
   bare_traffic.cc
   attack.cc
+  clusters.cc
   control_plane.cc
   cooperation.cc
   cooperation_setup.cc
@@ -25,7 +26,7 @@ autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test
 autocast_test(autocast_sim_visibility_tests SOURCES test/visibility_agreement_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_ssm_tests SOURCES test/ssm_crosscheck_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_stage_tests
-  SOURCES test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc test/attack_stage_test.cc
+  SOURCES test/clusters_test.cc test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc test/attack_stage_test.cc
   LIBS autocast_sim LABELS unit)
-autocast_test(autocast_sim_penetration_tests SOURCES test/penetration_test.cc LIBS autocast_sim LABELS sumo)
+autocast_test(autocast_sim_penetration_tests SOURCES test/penetration_test.cc test/distributed_test.cc LIBS autocast_sim LABELS sumo)
 target_compile_definitions(autocast_sim_penetration_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,8 +31,10 @@ Expected<std::vector<SensorSlot>> Cooperation::update_fleet(const WorldSnapshot&
   Impl& m = *impl_;
   const std::size_t before = m.fleet.size();
   AC_ASSIGN_OR_RETURN(const FleetChanges changes, m.fleet.update(world));
-  for (SensorSlot s : changes.released)
+  for (SensorSlot s : changes.released) {
     for (RsuState& r : m.rsu_states) r.forget(s);
+    for (auto& [id, r] : m.region_states) r.forget(s);
+  }
   for (SensorSlot s : changes.reused) {
     m.medium->reset_node(m.fleet.node_of(s).value);
     m.data_plane->reset_node(m.fleet.node_of(s).value);
@@ -162,21 +164,25 @@ Status Cooperation::decide(const WorldSnapshot& world) {
   return ok_status();
 }
 
-// RSU -> scheduler -> data plane -> the receivers' inboxes, with the interval's rows and figures.
+// RSU -> scheduler -> data plane -> the receivers' inboxes, with the interval's rows and figures;
+// then distributed AutoCast's regions, where no RSU serves.
 Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessage>& messages) {
   const std::optional<SensorSlot> own = rsu_is_ego ? std::optional<SensorSlot>(ego_sensor) : std::nullopt;
-  if (config.fault.rsu_down(now)) return ok_status();  // fault.rsu_down_s: nothing heard, nothing scheduled
-  for (std::size_t r = 0; r < rsu_states.size(); ++r) {
-    const RadioNode node = fleet.rsu_node(static_cast<int>(r));
-    hear_object_maps(rsu_states[r], fleet, messages, own,
-                     [this, node](SensorSlot s) { return control_chance(fleet.node_of(s), node); }, control_rng);
+  if (!config.fault.rsu_down(now)) {  // fault.rsu_down_s: nothing heard, nothing scheduled
+    for (std::size_t r = 0; r < rsu_states.size(); ++r) {
+      const RadioNode node = fleet.rsu_node(static_cast<int>(r));
+      hear_object_maps(rsu_states[r], fleet, messages, own,
+                       [this, node](SensorSlot s) { return control_chance(fleet.node_of(s), node); }, control_rng);
+    }
+    const std::uint64_t interval = intervals++;
+    for (std::size_t r = 0; r < rsu_states.size(); ++r) AC_TRY(schedule_domain(now, r, interval));
   }
-  const std::uint64_t interval = intervals++;
-  for (std::size_t r = 0; r < rsu_states.size(); ++r) AC_TRY(schedule_domain(now, r, interval));
+  if (distributed) AC_TRY(distributed_interval(now, messages));
   return ok_status();
 }
 
-// One RSU's domain: its problem, the schedule over the lossy channel, the data plane, the inboxes.
+// One RSU's domain: its problem, the schedule over the lossy channel, the data plane on the RSU's
+// own channel (no other domain on air), the inboxes.
 Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t interval) {
   const RadioNode rsu_node = fleet.rsu_node(static_cast<int>(r));
   const Eigen::Vector2d rsu_pos = rsu_is_ego ? fleet[ego_sensor].state.pose.position() : rsus[r];
@@ -184,15 +190,28 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
   for (std::size_t o = 0; o < rsus.size(); ++o)
     if (o != r) rc.other_rsus.push_back(rsus[o]);
   AC_ASSIGN_OR_RETURN(auto frames, scheduler::make_frames(config.radio.rate_bps, config.run.decision_interval, config.radio.frames));
-  const DomainProblem dp = scheduling_problem(rsu_states[r], fleet, rsu_pos, rc,
-                                              [this](SensorSlot a, SensorSlot b) { return chance(a, b); }, std::move(frames));
+  DomainProblem dp = scheduling_problem(rsu_states[r], fleet, rsu_pos, rc,
+                                        [this](SensorSlot a, SensorSlot b) { return chance(a, b); }, std::move(frames));
+  if (dp.problem.objects.empty()) return ok_status();
+  // One stream per (interval, RSU); with one RSU the stream of the interval, as before RSUs were many.
+  const std::uint64_t seed = RngStream(config.run.seed, "scheduler", interval * rsu_states.size() + r).next_u64();
+  const std::optional<SensorSlot> own = rsu_is_ego ? std::optional<SensorSlot>(ego_sensor) : std::nullopt;
+  AC_ASSIGN_OR_RETURN(const auto planned, plan_domain(now, std::move(dp), rsu_node, own, seed, control_rng));
+  if (!planned) return ok_status();
+  AC_ASSIGN_OR_RETURN(const std::vector<Reception> receptions, data_plane->transmit(*medium, planned->packets, planned->dp.problem));
+  deliver(now, *planned, receptions, interval);
+  return ok_status();
+}
+
+Expected<std::optional<Cooperation::Impl::PlannedDomain>> Cooperation::Impl::plan_domain(Time now, DomainProblem dp, RadioNode scheduler_node,
+                                                                                       std::optional<SensorSlot> own,
+                                                                                       std::uint64_t scheduler_seed, RngStream& rng) {
   const scheduler::SchedulingProblem& problem = dp.problem;
-  if (problem.objects.empty()) return ok_status();
+  if (problem.objects.empty()) return std::optional<PlannedDomain>();
   for (const auto& o : problem.objects)
     for (const auto& in : o.interests) stats.requested_reward += in.reward;
   scheduler::SchedulerOptions opt;
-  // One stream per (interval, RSU); with one RSU the stream of the interval, as before RSUs were many.
-  opt.seed = RngStream(config.run.seed, "scheduler", interval * rsu_states.size() + r).next_u64();
+  opt.seed = scheduler_seed;
   AC_ASSIGN_OR_RETURN(const scheduler::Schedule schedule, scheduler::run_scheduler(config.cooperation.scheduler, problem, opt));
 
   // The schedule goes out over the lossy channel: a vehicle that misses it does not transmit.
@@ -200,9 +219,8 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
   std::vector<int> owner_node(dp.domain.size());
   for (std::size_t d = 0; d < dp.domain.size(); ++d) {
     owner_node[d] = fleet.node_of(dp.domain[d]).value;
-    sends[d] = (rsu_is_ego && dp.domain[d] == ego_sensor) ||  // the cluster head has its own schedule
-               control_rng.bernoulli(delivery_probability(rsu_node, fleet.node_of(dp.domain[d])) *
-                                     (1.0 - config.fault.schedule_loss));
+    sends[d] = (own && dp.domain[d] == *own) ||  // the cluster head has its own schedule
+               rng.bernoulli(delivery_probability(scheduler_node, fleet.node_of(dp.domain[d])) * (1.0 - config.fault.schedule_loss));
   }
   for (std::size_t f = 0; f < schedule.frames.size(); ++f)
     for (const auto& tx : schedule.frames[f]) {
@@ -216,12 +234,19 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
       stats.intended += static_cast<long long>(obj.interests.size());
       schedule_rows.push_back(std::move(row));
     }
-  const std::vector<Packet> packets = packets_of(problem, schedule, owner_node, sends);
-  AC_ASSIGN_OR_RETURN(const std::vector<Reception> receptions, data_plane->transmit(*medium, packets, problem));
+  PlannedDomain out;
+  out.packets = packets_of(problem, schedule, owner_node, sends);
+  out.dp = std::move(dp);
+  return std::optional<PlannedDomain>(std::move(out));
+}
+
+long long Cooperation::Impl::deliver(Time now, const PlannedDomain& p, const std::vector<Reception>& receptions, std::uint64_t interval) {
+  const DomainProblem& dp = p.dp;
+  long long delivered = 0;
   for (const Reception& r : receptions) {
     const std::optional<SensorSlot> receiver = fleet.slot_of(RadioNode{r.receiver_node});
     if (!receiver) continue;
-    const auto& obj = problem.objects[static_cast<std::size_t>(packets[static_cast<std::size_t>(r.packet)].object)];
+    const auto& obj = dp.problem.objects[static_cast<std::size_t>(p.packets[static_cast<std::size_t>(r.packet)].object)];
     double y = 0;
     for (const auto& in : obj.interests)
       if (dp.domain[static_cast<std::size_t>(in.receiver)] == *receiver) y = in.reward;
@@ -229,6 +254,7 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
     const SensorSlot sender = dp.domain[static_cast<std::size_t>(obj.owner)];
     results::DeliveryRow d{now.seconds(), fleet[sender].name, fleet[*receiver].name, obj.id.value, obj.size_bytes, r.delivered, {}};
     if (d.delivered) {
+      ++delivered;
       d.latency_ms = r.end.seconds() * 1e3;
       stats.delivered += 1;
       stats.delivered_reward += y;
@@ -244,6 +270,65 @@ Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t
         }
     }
     delivery_rows.push_back(std::move(d));
+  }
+  return delivered;
+}
+
+// Distributed AutoCast (chapter 4, §4.5): regions elected and dissolved (sim/clusters.h), each
+// leader hears its region's object maps and schedules it like an RSU; the regions of one channel
+// transmit in the same interval on one medium, so co-channel regions interfere with each other.
+Status Cooperation::Impl::distributed_interval(Time now, const std::vector<ControlMessage>& messages) {
+  const std::uint64_t interval = region_intervals++;
+  std::vector<ClusterVehicle> present;
+  for (std::size_t k = 0; k < fleet.size(); ++k)
+    if (const FleetVehicle& v = fleet.vehicles()[k]; v.present) present.push_back({static_cast<int>(k), v.id, v.state.pose.position()});
+  const double rsu_reach = config.radio.domain_radius_m + config.radio.guard_speed_mps * config.run.decision_interval.seconds();
+  const ClusterStep step = update_clusters(clusters, present, rsus, rsu_reach, cluster_config, now);
+  for (const Region& r : step.dissolved) {
+    region_states.erase(r.id);  // a new leader starts from what it hears itself
+    region_log[static_cast<std::size_t>(r.id)].dissolved_s = now.seconds();
+  }
+  for (const Region& r : clusters.regions)
+    if (std::find(step.elected.begin(), step.elected.end(), r.id) != step.elected.end()) {
+      AC_CHECK(static_cast<std::size_t>(r.id) == region_log.size());  // ids count elections
+      region_log.push_back({r.id, fleet[SensorSlot{r.leader}].name, r.center.x(), r.center.y(), r.cell, r.channel, now.seconds(), {}, 0, 0});
+    }
+  struct Planned {
+    int region;
+    PlannedDomain domain;
+  };
+  std::vector<Planned> planned;
+  for (const Region& r : clusters.regions) {  // by id
+    const SensorSlot leader{r.leader};
+    const RadioNode node = fleet.node_of(leader);
+    RsuState& heard = region_states[r.id];
+    hear_object_maps(heard, fleet, messages, leader, [this, node](SensorSlot s) { return control_chance(fleet.node_of(s), node); },
+                     cluster_rng);
+    std::vector<SensorSlot> members;
+    for (const int s : step.members(r.id)) members.push_back(SensorSlot{s});
+    AC_ASSIGN_OR_RETURN(auto frames, scheduler::make_frames(config.radio.rate_bps, config.run.decision_interval, config.radio.frames));
+    DomainProblem dp = scheduling_problem(heard, fleet, std::move(members), [this](SensorSlot a, SensorSlot b) { return chance(a, b); },
+                                          std::move(frames));
+    const std::uint64_t seed = RngStream(config.run.seed, "cluster_scheduler", interval * 1'000'003ULL + static_cast<std::uint64_t>(r.id)).next_u64();
+    const std::size_t rows_before = schedule_rows.size();
+    AC_ASSIGN_OR_RETURN(auto p, plan_domain(now, std::move(dp), node, leader, seed, cluster_rng));
+    if (!p) continue;
+    for (std::size_t k = rows_before; k < schedule_rows.size(); ++k)
+      region_log[static_cast<std::size_t>(r.id)].scheduled += static_cast<long long>(schedule_rows[k].receivers.size());
+    planned.push_back({r.id, std::move(*p)});
+  }
+  for (const int channel : {0, 1}) {
+    std::vector<DataPlane::Batch> batches;
+    std::vector<const Planned*> of;
+    for (const Planned& p : planned)
+      if (region_log[static_cast<std::size_t>(p.region)].channel == channel) {
+        batches.push_back({&p.domain.packets, &p.domain.dp.problem});
+        of.push_back(&p);
+      }
+    if (batches.empty()) continue;
+    AC_ASSIGN_OR_RETURN(const auto receptions, data_plane->transmit_together(*medium, batches));
+    for (std::size_t b = 0; b < of.size(); ++b)
+      region_log[static_cast<std::size_t>(of[b]->region)].delivered += deliver(now, of[b]->domain, receptions[b], interval);
   }
   return ok_status();
 }

@@ -20,9 +20,12 @@
 // - A user's SUMO configuration (--sumocfg) has no actors: the equipped share of SUMO's vehicles
 //   (penetration, equipped_types) are the background vehicles above. RSUs stand at every
 //   traffic-light junction (the net's centre when there is none); a vehicle belongs to the nearest
-//   RSU's domain, and each domain is scheduled on its own channel (no interference between domains,
-//   as neighbouring cells use different channels in the chapter's §4.5). In oracle mode every
-//   equipped vehicle gets every object relevant to it.
+//   RSU's domain, and each domain is scheduled on its own channel (no interference between domains:
+//   an RSU's channel is its own). Vehicles outside every RSU domain run distributed AutoCast
+//   (sim/clusters.h, §4.5): grid cells on two alternating channels, a leader per region scheduling
+//   it; all regions on one channel transmit together on the one medium (they interfere), the other
+//   channel's regions never reach them. rsu = none / a list changes where RSUs stand. In oracle
+//   mode every equipped vehicle gets every object relevant to it.
 #pragma once
 
 #include <map>
@@ -36,6 +39,7 @@
 #include "results/store.h"
 #include "scenarios/scenario.h"
 #include "sim/actor_plan.h"
+#include "sim/clusters.h"
 #include "sim/core/road_network.h"
 #include "sim/core/status.h"
 #include "sim/core/world.h"
@@ -109,6 +113,8 @@ class Cooperation {
   CooperationFrame frame() const;
   // Where the fixed RSUs stand (none when the ego is cluster head), map frame.
   std::vector<Eigen::Vector2d> rsu_positions() const;
+  // Distributed AutoCast's regions of the run, by id (--sumocfg runs in mode autocast).
+  std::vector<RegionRecord> regions() const;
   // SUMO ids of the SUMO-driven vehicles that got a sensor slot during the run (the equipped ones), sorted.
   std::vector<std::string> equipped_vehicles() const;
 

@@ -19,6 +19,7 @@
 #include "results/awareness.h"
 #include "results/env_awareness.h"
 #include "results/v2x_stats.h"
+#include "sim/clusters.h"
 #include "sim/control_plane.h"
 #include "sim/cooperation.h"
 #include "sim/core/rng.h"
@@ -61,6 +62,15 @@ struct Cooperation::Impl {
   bool rsu_is_ego = false;
   std::vector<RsuState> rsu_states;     // one per RSU (one for the cluster head)
   RngStream control_rng{1};
+  // Distributed AutoCast (sim/clusters.h): --sumocfg runs in mode autocast, for the vehicles outside
+  // every RSU domain. Each region's leader is its scheduler; the two channels are shared by all regions.
+  bool distributed = false;
+  ClusterConfig cluster_config;
+  ClusterState clusters;
+  std::map<int, RsuState> region_states;  // by region id: what its leader heard
+  std::vector<RegionRecord> region_log;    // every region of the run, by id
+  RngStream cluster_rng{2};                // the leaders' hearing and schedule broadcasts
+  std::uint64_t region_intervals = 0;
   std::unique_ptr<WorkerPool> pool;  // the per-vehicle stages (config.execution.threads)
   std::uint64_t intervals = 0;
   // Outcome bookkeeping.
@@ -100,6 +110,17 @@ struct Cooperation::Impl {
   void autocast_interval(Time now);
   Status share_objects(Time now, const std::vector<ControlMessage>& messages);
   Status schedule_domain(Time now, std::size_t r, std::uint64_t interval);
+  // One domain's interval, split so co-channel regions can go on air together: the problem's
+  // schedule, which members got it (drawn from rng; `own` always has it) and the packets; then the
+  // receptions into the inboxes. Returns the deliveries to receivers the object was scheduled for.
+  struct PlannedDomain {
+    DomainProblem dp;
+    std::vector<Packet> packets;
+  };
+  Expected<std::optional<PlannedDomain>> plan_domain(Time now, DomainProblem dp, RadioNode scheduler_node, std::optional<SensorSlot> own,
+                                                     std::uint64_t scheduler_seed, RngStream& rng);
+  long long deliver(Time now, const PlannedDomain& p, const std::vector<Reception>& receptions, std::uint64_t interval);
+  Status distributed_interval(Time now, const std::vector<ControlMessage>& messages);
   void oracle(Time now);
   void oracle_to(SensorSlot receiver, Time now);
   void plan_agents(Time now);

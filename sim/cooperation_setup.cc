@@ -43,14 +43,26 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
 }
 
 // A user's SUMO configuration has no conflict point: one RSU at each traffic-light junction (where
-// operators put roadside units first), or one at the network's centre when it has none.
-Status place_sumocfg_rsus(Cooperation::Impl& m, const RoadNetwork& net) {
-  if (m.config.cooperation.rsu == scenarios::RsuPlacement::kClusterHead)
+// operators put roadside units first), or one at the network's centre when it has none; rsu = none
+// places none, and a list (resolved on the network by scenarios/rsu_sites.h) places them there.
+Status place_sumocfg_rsus(Cooperation::Impl& m, const RoadNetwork& net, const scenarios::Scenario& sc) {
+  const auto placement = m.config.cooperation.rsu;
+  if (placement == scenarios::RsuPlacement::kClusterHead)
     return Error{"--set rsu = cluster_head: a --sumocfg run has no ego to be cluster head (use auto or junction)"};
+  if (placement == scenarios::RsuPlacement::kNone) return ok_status();
+  if (placement == scenarios::RsuPlacement::kList) {
+    for (const scenarios::RsuSite& site : sc.rsu_sites) {
+      Eigen::Vector2d at(site.x_m, site.y_m);
+      for (const auto& j : net.junctions)  // SUMO's own position of the junction, as rsu=auto uses
+        if (!site.junction.empty() && j.id == site.junction) at = j.center;
+      m.rsus.push_back(at);
+    }
+    return ok_status();
+  }
   for (const auto& j : net.junctions)
     if (j.traffic_light && !j.id.empty() && j.id[0] != ':') m.rsus.push_back(j.center);
   if (m.rsus.empty()) {
-    if (m.config.cooperation.rsu == scenarios::RsuPlacement::kJunction)
+    if (placement == scenarios::RsuPlacement::kJunction)
       return Error{"--set rsu = junction: the network has no traffic-light junction"};
     m.rsus.push_back((net.min_xy + net.max_xy) / 2);
   }
@@ -150,13 +162,19 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
 
   // RSUs before the radio: each is a node.
   if (!sc.sumocfg.empty()) {
-    AC_TRY(place_sumocfg_rsus(m, net));
+    AC_TRY(place_sumocfg_rsus(m, net, sc));
     if (c.attack.active())
       return Error{"--sumocfg: attack.* needs scenario actors (the ego, occluders); not supported on a SUMO configuration"};
+    // Where no RSU serves, vehicles run distributed AutoCast (sim/clusters.h). The built-in
+    // scenarios keep their one scheduler (RSU or the ego as cluster head).
+    m.distributed = c.mode == scenarios::Mode::kAutocast;
+    m.cluster_config = ClusterConfig{c.cooperation.cluster_cell_m, c.radio.guard_speed_mps * c.run.decision_interval.seconds()};
+    m.cluster_rng = RngStream(c.run.seed, "cluster_plane");
+    m.rsu_states.resize(m.rsus.size());  // none with rsu = none
   } else {
     AC_TRY(place_rsu(m, net, plan));
+    m.rsu_states.resize(std::max<std::size_t>(m.rsus.size(), 1));  // the cluster head's state when the ego is it
   }
-  m.rsu_states.resize(std::max<std::size_t>(m.rsus.size(), 1));
   m.fleet.set_rsu_count(static_cast<int>(m.rsu_states.size()));
   m.fleet.set_equip_policy(EquipPolicy{c.equip.penetration, c.equip.types});
 
@@ -218,6 +236,8 @@ CooperationFrame Cooperation::frame() const {
 }
 
 std::vector<Eigen::Vector2d> Cooperation::rsu_positions() const { return impl_->rsus; }
+
+std::vector<RegionRecord> Cooperation::regions() const { return impl_->region_log; }
 
 std::vector<std::string> Cooperation::equipped_vehicles() const {
   return std::vector<std::string>(impl_->equipped.begin(), impl_->equipped.end());

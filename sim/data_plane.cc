@@ -1,5 +1,7 @@
 #include "sim/data_plane.h"
 
+#include <algorithm>
+
 #include "radio_models/csma_mac.h"
 #include "radio_models/tdma_mac.h"
 #include "sim/core/event_queue.h"
@@ -47,26 +49,38 @@ void DataPlane::reset_node(int node) {
 
 Expected<std::vector<Reception>> DataPlane::transmit(radio::Medium& medium, const std::vector<Packet>& packets,
                                                      const scheduler::SchedulingProblem& problem) {
+  AC_ASSIGN_OR_RETURN(auto out, transmit_together(medium, {Batch{&packets, &problem}}));
+  return std::move(out.front());
+}
+
+Expected<std::vector<std::vector<Reception>>> DataPlane::transmit_together(radio::Medium& medium, const std::vector<Batch>& batches) {
+  // Packet ids run over all batches in order: batch b's packet k is first[b] + k.
+  std::vector<std::int64_t> first(batches.size() + 1, 0);
+  for (std::size_t b = 0; b < batches.size(); ++b) first[b + 1] = first[b] + static_cast<std::int64_t>(batches[b].packets->size());
   std::vector<radio::RxOutcome> outcomes;
   const auto sink = [&](const radio::RxOutcome& o) { outcomes.push_back(o); };
-  const auto bytes_of = [&](const Packet& pk) {
-    return static_cast<int>(problem.objects[static_cast<std::size_t>(pk.object)].size_bytes);
+  const auto bytes_of = [&](std::size_t b, const Packet& pk) {
+    return static_cast<int>(batches[b].problem->objects[static_cast<std::size_t>(pk.object)].size_bytes);
   };
   ++intervals_;
   EventQueue q;
   switch (config_.mac) {
     case radio::MacKind::kTdma: {
-      radio::TdmaSchedule tdma;
-      tdma.interval = config_.interval;
-      for (std::size_t k = 0; k < packets.size(); ++k)
-        tdma.slots.push_back({packets[k].sender_node, packets[k].start, packets[k].end - packets[k].start, bytes_of(packets[k]),
-                              static_cast<std::int64_t>(k)});
       radio::TdmaParams tp;
       tp.tx_power_dbm = config_.tx_power_dbm;
       tp.rate_bps = config_.rate_bps;
       tp.bandwidth_hz = config_.bandwidth_hz;
-      radio::TdmaMac mac(medium, q, tp, per_, sink);
-      AC_TRY(mac.execute(tdma, Time{}));
+      std::vector<std::unique_ptr<radio::TdmaMac>> macs;  // one per schedule, all on one queue and medium
+      for (std::size_t b = 0; b < batches.size(); ++b) {
+        const std::vector<Packet>& packets = *batches[b].packets;
+        radio::TdmaSchedule tdma;
+        tdma.interval = config_.interval;
+        for (std::size_t k = 0; k < packets.size(); ++k)
+          tdma.slots.push_back({packets[k].sender_node, packets[k].start, packets[k].end - packets[k].start, bytes_of(b, packets[k]),
+                                first[b] + static_cast<std::int64_t>(k)});
+        macs.push_back(std::make_unique<radio::TdmaMac>(medium, q, tp, per_, sink));
+        AC_TRY(macs.back()->execute(tdma, Time{}));
+      }
       while (q.run_next()) {}
       break;
     }
@@ -75,25 +89,33 @@ Expected<std::vector<Reception>> DataPlane::transmit(radio::Medium& medium, cons
       cp.tx_power_dbm = config_.tx_power_dbm;
       cp.rate_bps = config_.rate_bps;
       cp.bandwidth_hz = config_.bandwidth_hz;
-      cp.queue_limit = static_cast<int>(packets.size()) + 1;  // the schedule is the queue: nothing replaced
+      cp.queue_limit = static_cast<int>(first.back()) + 1;  // the schedule is the queue: nothing replaced
       cp.epoch = intervals_;
       radio::CsmaMac mac(medium, q, cp, per_, sink);
-      for (std::size_t k = 0; k < packets.size(); ++k)
-        mac.enqueue(packets[k].sender_node, packets[k].frame_start, bytes_of(packets[k]), static_cast<std::int64_t>(k));
+      for (std::size_t b = 0; b < batches.size(); ++b)
+        for (std::size_t k = 0; k < batches[b].packets->size(); ++k) {
+          const Packet& pk = (*batches[b].packets)[k];
+          mac.enqueue(pk.sender_node, pk.frame_start, bytes_of(b, pk), first[b] + static_cast<std::int64_t>(k));
+        }
       while (q.run_next()) {}  // backlog past the interval runs out, but only what ends within it counts
       break;
     }
     case radio::MacKind::kSps: {
       std::vector<radio::SpsBulkPacket> sp;
-      for (std::size_t k = 0; k < packets.size(); ++k) sp.push_back({packets[k].sender_node, bytes_of(packets[k]), static_cast<std::int64_t>(k)});
+      for (std::size_t b = 0; b < batches.size(); ++b)
+        for (std::size_t k = 0; k < batches[b].packets->size(); ++k) {
+          const Packet& pk = (*batches[b].packets)[k];
+          sp.push_back({pk.sender_node, bytes_of(b, pk), first[b] + static_cast<std::int64_t>(k)});
+        }
       sps_->run_interval(medium, sp, per_, sink);
       break;
     }
   }
-  std::vector<Reception> out;
+  std::vector<std::vector<Reception>> out(batches.size());
   for (const auto& o : outcomes) {
     if (o.packet_id < 0) continue;
-    out.push_back({static_cast<int>(o.packet_id), o.receiver, o.delivered && o.end <= config_.interval, o.end});
+    const auto b = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), o.packet_id) - first.begin() - 1);
+    out[b].push_back({static_cast<int>(o.packet_id - first[b]), o.receiver, o.delivered && o.end <= config_.interval, o.end});
   }
   return out;
 }

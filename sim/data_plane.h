@@ -59,6 +59,16 @@ class DataPlane {
   // Sends one interval's packets; every reception the medium reports, in the MAC's order.
   Expected<std::vector<Reception>> transmit(radio::Medium& medium, const std::vector<Packet>& packets,
                                             const scheduler::SchedulingProblem& problem);
+  // Several schedules on one channel in the same interval (distributed AutoCast's co-channel
+  // regions): all their packets are on air together, so each interferes with the others wherever
+  // they overlap in time (TDMA: each schedule keeps its own slots; CSMA: every sender contends with
+  // every other; SPS: one reservation pool). Result b holds batch b's receptions, with packet
+  // indices into batch b's packets. One batch is transmit().
+  struct Batch {
+    const std::vector<Packet>* packets = nullptr;
+    const scheduler::SchedulingProblem* problem = nullptr;
+  };
+  Expected<std::vector<std::vector<Reception>>> transmit_together(radio::Medium& medium, const std::vector<Batch>& batches);
 
  private:
   DataPlaneConfig config_;

@@ -37,7 +37,7 @@ std::optional<SensorSlot> Fleet::slot_of_actor(std::size_t actor) const {
 }
 
 void Fleet::set_rsu_count(int rsus) {
-  AC_CHECK_MSG(rsus >= 1 && background_slot_.empty(), "RSU count " + std::to_string(rsus) + " set before any background vehicle");
+  AC_CHECK_MSG(rsus >= 0 && background_slot_.empty(), "RSU count " + std::to_string(rsus) + " set before any background vehicle");
   rsus_ = rsus;
 }
 

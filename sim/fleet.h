@@ -3,7 +3,7 @@
 // is first seen at a decision interval and frees it when it has left (the lowest free slot is reused
 // first, so the same run gives the same slots). Only equipped background vehicles take a slot
 // (EquipPolicy: market penetration and vehicle types; everyone by default). Radio nodes: actor
-// slots 0..A-1, the R RSUs at A..A+R-1 (R = 1 unless set_rsu_count), background slot s at s + R. Each vehicle's state here is owned by the run loop and read by the
+// slots 0..A-1, the R RSUs at A..A+R-1 (R = 1 unless set_rsu_count; 0 when no RSU stands, rsu=none), background slot s at s + R. Each vehicle's state here is owned by the run loop and read by the
 // other stages; no stage reaches into another's.
 #pragma once
 

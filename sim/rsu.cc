@@ -20,8 +20,7 @@ void hear_object_maps(RsuState& rsu, const Fleet& fleet, const std::vector<Contr
 
 DomainProblem scheduling_problem(const RsuState& rsu, const Fleet& fleet, const Eigen::Vector2d& rsu_position,
                                  const RsuConfig& config, const LinkChance& chance, std::vector<scheduler::Frame> frames) {
-  DomainProblem out;
-  std::vector<int> index(fleet.size(), -1);  // slot -> problem vehicle index
+  std::vector<SensorSlot> domain;
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const FleetVehicle& v = fleet.vehicles()[i];
     const double d = (v.state.pose.position() - rsu_position).norm();
@@ -29,9 +28,17 @@ DomainProblem scheduling_problem(const RsuState& rsu, const Fleet& fleet, const 
     if (std::any_of(config.other_rsus.begin(), config.other_rsus.end(),
                     [&](const Eigen::Vector2d& o) { return (v.state.pose.position() - o).norm() < d; }))
       continue;
-    index[i] = static_cast<int>(out.domain.size());
-    out.domain.push_back(SensorSlot{static_cast<int>(i)});
+    domain.push_back(SensorSlot{static_cast<int>(i)});
   }
+  return scheduling_problem(rsu, fleet, std::move(domain), chance, std::move(frames));
+}
+
+DomainProblem scheduling_problem(const RsuState& rsu, const Fleet& fleet, std::vector<SensorSlot> domain, const LinkChance& chance,
+                                 std::vector<scheduler::Frame> frames) {
+  DomainProblem out;
+  out.domain = std::move(domain);
+  std::vector<int> index(fleet.size(), -1);  // slot -> problem vehicle index
+  for (std::size_t d = 0; d < out.domain.size(); ++d) index[static_cast<std::size_t>(out.domain[d].value)] = static_cast<int>(d);
   scheduler::SchedulingProblem& problem = out.problem;
   for (SensorSlot s : out.domain) problem.vehicles.push_back(fleet[s].id);
   for (SensorSlot s : out.domain) {

@@ -45,5 +45,9 @@ struct DomainProblem {
 // receivers (sorted by receiver), p between domain vehicles, the given frames.
 DomainProblem scheduling_problem(const RsuState& rsu, const Fleet& fleet, const Eigen::Vector2d& rsu_position,
                                  const RsuConfig& config, const LinkChance& chance, std::vector<scheduler::Frame> frames);
+// The same for a domain given as its slots (ascending): a distributed AutoCast region's members
+// (sim/clusters.h), whose leader schedules them.
+DomainProblem scheduling_problem(const RsuState& rsu, const Fleet& fleet, std::vector<SensorSlot> domain, const LinkChance& chance,
+                                 std::vector<scheduler::Frame> frames);
 
 }  // namespace autocast::sim

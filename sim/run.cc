@@ -317,6 +317,7 @@ RunOutput ScenarioRun::finish() {
   if (coop_) {
     coop_->fill(out_.result, out_.schedules, out_.deliveries);
     out_.equipped = coop_->equipped_vehicles();
+    out_.regions = coop_->regions();
     const auto rsus = coop_->rsu_positions();
     for (std::size_t k = 0; k < rsus.size(); ++k) out_.rsus.push_back({"rsu_" + std::to_string(k), rsus[k].x(), rsus[k].y()});
   }

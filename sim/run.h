@@ -15,6 +15,7 @@
 #include "results/store.h"
 #include "scenarios/scenario.h"
 #include "sim/actor_plan.h"
+#include "sim/clusters.h"
 #include "sim/core/event_queue.h"
 #include "sim/core/rng.h"
 #include "sim/core/road_network.h"
@@ -34,6 +35,7 @@ struct RunOutput {
   int departed = 0;       // vehicles that entered (sumocfg runs)
   std::vector<std::string> equipped;              // SUMO-driven vehicles that got LiDAR + radio
   std::vector<results::RsuRow> rsus;              // fixed RSUs (modes single, autocast, oracle)
+  std::vector<RegionRecord> regions;              // distributed AutoCast's regions (sumocfg runs, mode autocast)
 };
 
 // The run id: a hash of the scenario and its resolved parameters (the resume key of a sweep).

@@ -73,6 +73,32 @@ TEST(RunConfig, RsuOutageWindow) {
   }
 }
 
+TEST(RunConfig, RsuListOfJunctionsCoordinatesAndGeoPositions) {
+  Params p;
+  ASSERT_TRUE(p.set_text("rsu", "C; 120.5,-80 ;geo:48.1,11.5;J_7;", "--set").ok());
+  const auto c = resolve_config(p);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_EQ(c->cooperation.rsu, RsuPlacement::kList);
+  using K = RsuItem::Kind;
+  const std::vector<RsuItem> want{{K::kJunction, "C", 0, 0, "C"}, {K::kMap, "", 120.5, -80, "120.5,-80"},
+                                  {K::kGeo, "", 48.1, 11.5, "geo:48.1,11.5"}, {K::kJunction, "J_7", 0, 0, "J_7"}};
+  EXPECT_EQ(c->cooperation.rsu_list, want);
+  EXPECT_DOUBLE_EQ(c->cooperation.cluster_cell_m, 300.0);  // 2 x radio.domain_radius_m
+  for (const auto& [value, kind] : std::vector<std::pair<const char*, RsuPlacement>>{
+           {"auto", RsuPlacement::kAuto}, {"junction", RsuPlacement::kJunction}, {"none", RsuPlacement::kNone}}) {
+    Params q;
+    ASSERT_TRUE(q.set_text("rsu", value, "--set").ok());
+    EXPECT_EQ(resolve_config(q)->cooperation.rsu, kind) << value;
+  }
+  for (const char* bad : {"", "C;;D", "1,2,3", "1,x", "geo:1", "geo:95,10", "geo:10,181", "nan,1"}) {
+    Params q;
+    ASSERT_TRUE(q.set_text("rsu", bad, "--set").ok());
+    const auto r = resolve_config(q);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error().message.find(std::string("rsu = '") + bad + "'"), std::string::npos) << r.error().message;
+  }
+}
+
 TEST(RunConfig, StepMustDivideTheInterval) {
   Params p;
   ASSERT_TRUE(p.set_text("step_ms", "30", "--set").ok());

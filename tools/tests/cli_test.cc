@@ -56,7 +56,47 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set penetration=-0.1",
              "penetration = -0.1: expected a number >= 0 and <= 1"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=cluster_head",
-             "rsu = cluster_head: a --sumocfg run has no ego"}));
+             "rsu = cluster_head: a --sumocfg run has no ego"},
+    // rsu = a list (issue 14 item 3): ';'-separated junction ids, x,y or geo:LAT,LON, checked on the network.
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set 'rsu=C;Q'",
+             "rsu = 'C;Q': item 'Q': no junction 'Q' in junction.net.xml (junctions: C, E, N, S, W)"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=100,abc",
+             "rsu = '100,abc': item '100,abc': expected x,y map coordinates in metres"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=geo:48.1",
+             "rsu = 'geo:48.1': item 'geo:48.1': expected geo:LAT,LON in degrees"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set rsu=geo:48.14,11.57",
+             "item 'geo:48.14,11.57': junction.net.xml has no geo reference"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set 'rsu=C;900,20'",
+             "item '900,20' at (900.0, 20.0) is outside the network's boundary (0.0, 0.0) .. (300.0, 300.0)"},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/results/test/data/geo/geo.sumocfg --set mode=autocast --set rsu=geo:48.2,11.573",
+             "item 'geo:48.2,11.573' at ("},
+    BadInput{"run --scenario red_light --set rsu=none", "rsu = 'none': none and RSU lists are for --sumocfg runs"}));
+
+// An RSU given as latitude,longitude on a geo-referenced network stands there (map frame stored,
+// WGS84 again in the GeoJSON export).
+TEST(Cli, SumocfgRsuFromLatitudeLongitude) {
+  const fs::path db = temp_db("geo_rsu.sqlite");
+  const Result r = run("run --sumocfg " AUTOCAST_SOURCE_DIR "/results/test/data/geo/geo.sumocfg --set mode=autocast --set rsu=geo:48.1420,11.5730"
+                       " --set lidar.model=VLP-16 --set timeout_s=2 --json --db " + db.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"rsus\":1"), std::string::npos) << r.out;
+  const auto at = r.out.find("\"run_id\":\"") + 10;
+  const std::string id = r.out.substr(at, r.out.find('"', at) - at);
+  const fs::path out = temp_db("geo_rsu.geojson");
+  const Result ex = run("export --db " + db.string() + " --run " + id + " --geojson " + out.string());
+  ASSERT_EQ(ex.code, 0) << ex.out;
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto rsu = text.find("\"role\":\"rsu\"");
+  ASSERT_NE(rsu, std::string::npos);
+  const auto point = text.rfind("\"coordinates\":[", rsu);
+  ASSERT_NE(point, std::string::npos);
+  // Back to WGS84 within ~1 m (1e-5 degrees): the list's position, not a junction's.
+  double lon = 0, lat = 0;
+  ASSERT_EQ(std::sscanf(text.c_str() + point, "\"coordinates\":[%lf,%lf]", &lon, &lat), 2) << text.substr(point, 80);
+  EXPECT_NEAR(lon, 11.5730, 1e-5);
+  EXPECT_NEAR(lat, 48.1420, 1e-5);
+}
 
 // A SUMO configuration in mode autocast: stored with its awareness ratio, equipped vehicles and RSUs;
 // exported as GeoJSON when its network is geo-referenced, refused (exit 2, one line) when not.
