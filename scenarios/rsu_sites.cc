@@ -62,7 +62,7 @@ Expected<std::vector<RsuSite>> resolve_rsu_sites(const std::vector<RsuItem>& ite
     if (site.x_m < loc.conv[0] || site.x_m > loc.conv[2] || site.y_m < loc.conv[1] || site.y_m > loc.conv[3])
       return Error{head + it.text + "' at (" + metres(site.x_m) + ", " + metres(site.y_m) + ") is outside the network's boundary (" +
                    metres(loc.conv[0]) + ", " + metres(loc.conv[1]) + ") .. (" + metres(loc.conv[2]) + ", " + metres(loc.conv[3]) +
-                   ", convBoundary of " + net + ")"};
+                   ") (the convBoundary of " + net + ")"};
     out.push_back(std::move(site));
   }
   return out;

@@ -115,6 +115,10 @@ void run_command(const RunArgs& a) {
       j["departed"] = out->departed;
       j["equipped"] = out->equipped.size();
       j["rsus"] = out->rsus.size();
+      // Distributed AutoCast's regions: how many were elected, and how many leaders' schedules delivered.
+      std::size_t delivering = 0;
+      for (const auto& g : out->regions) delivering += g.delivered > 0 ? 1 : 0;
+      j["regions"] = {{"elected", out->regions.size()}, {"delivered", delivering}};
     }
     if (r.awareness_ratio)
       j["awareness"] = {{"radius_m", r.awareness_ratio->radius_m}, {"own", r.awareness_ratio->own},

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <optional>
 
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
@@ -193,6 +194,54 @@ TEST(DataPlane, SpsSingleSenderDeliversItsPacketsInOrder) {
     (r.packet == 0 ? end0 : end1) = r.end;
   }
   EXPECT_LT(end0, end1);  // a sender's packets go out in the order given
+}
+
+}  // namespace
+}  // namespace autocast::sim
+
+namespace autocast::sim {
+namespace {
+
+// Two schedules on one channel (distributed AutoCast's co-channel regions): node 0 and node 2 each
+// send in their own region's first slot, at the same time; node 1 sits between them, 20 m from both.
+// Alone each packet reaches node 1; together they collide there (SINR ~0 dB). Receptions come back
+// per schedule with the schedule's own packet indices.
+TEST(DataPlane, CoChannelSchedulesOnAirTogetherInterfere) {
+  for (const auto mac : {radio::MacKind::kTdma, radio::MacKind::kSps}) {
+    const scheduler::SchedulingProblem a = problem_of({{0, 9000}}), b = problem_of({{0, 9000}});
+    scheduler::Schedule s;
+    s.frames = {{{0, 0}}, {}, {}, {}};
+    const auto pa = packets_of(a, s, {0, 0, 0}, {true, true, true});
+    const auto pb = packets_of(b, s, {2, 2, 2}, {true, true, true});
+    DataPlaneConfig cfg;
+    cfg.mac = mac;
+    const auto at_node1 = [](const std::vector<Reception>& rx) {
+      for (const Reception& r : rx)
+        if (r.receiver_node == 1) return std::optional<Reception>(r);
+      return std::optional<Reception>();
+    };
+    {
+      radio::Medium medium = line_medium(radio::PathLossModel::kFreeSpace);
+      DataPlane dp(cfg, lte_per(), 4, 1);
+      const auto alone = dp.transmit(medium, pa, a);
+      ASSERT_TRUE(alone.ok()) << alone.error().message;
+      ASSERT_TRUE(at_node1(*alone));
+      EXPECT_TRUE(at_node1(*alone)->delivered);
+    }
+    radio::Medium medium = line_medium(radio::PathLossModel::kFreeSpace);
+    DataPlane dp(cfg, lte_per(), 4, 1);
+    const auto together = dp.transmit_together(medium, {DataPlane::Batch{&pa, &a}, DataPlane::Batch{&pb, &b}});
+    ASSERT_TRUE(together.ok()) << together.error().message;
+    ASSERT_EQ(together->size(), 2u);
+    for (const auto& rx : *together) {
+      const auto r = at_node1(rx);
+      ASSERT_TRUE(r) << radio::mac_kind_name(mac);
+      EXPECT_EQ(r->packet, 0);
+      if (mac == radio::MacKind::kTdma) {
+        EXPECT_FALSE(r->delivered) << "co-channel packets at the same time";
+      }
+    }
+  }
 }
 
 }  // namespace
