@@ -1,5 +1,6 @@
 #include "scenarios/rsu_sites.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "results/geojson.h"
@@ -63,6 +64,10 @@ Expected<std::vector<RsuSite>> resolve_rsu_sites(const std::vector<RsuItem>& ite
       return Error{head + it.text + "' at (" + metres(site.x_m) + ", " + metres(site.y_m) + ") is outside the network's boundary (" +
                    metres(loc.conv[0]) + ", " + metres(loc.conv[1]) + ") .. (" + metres(loc.conv[2]) + ", " + metres(loc.conv[3]) +
                    ") (the convBoundary of " + net + ")"};
+    // Two RSUs on one spot would both claim the same vehicles (neither is nearer).
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (std::hypot(out[k].x_m - site.x_m, out[k].y_m - site.y_m) < 1.0)
+        return Error{head + it.text + "' stands where item " + std::to_string(k + 1) + " does (within 1 m); give each RSU once"};
     out.push_back(std::move(site));
   }
   return out;

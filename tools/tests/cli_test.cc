@@ -70,6 +70,8 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
              "item '900,20' at (900.0, 20.0) is outside the network's boundary (0.0, 0.0) .. (300.0, 300.0)"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/results/test/data/geo/geo.sumocfg --set mode=autocast --set rsu=geo:48.2,11.573",
              "item 'geo:48.2,11.573' at ("},
+    BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg --set mode=autocast --set 'rsu=C;150,150'",
+             "item '150,150' stands where item 1 does"},
     BadInput{"run --scenario red_light --set rsu=none", "rsu = 'none': none and RSU lists are for --sumocfg runs"}));
 
 // An RSU given as latitude,longitude on a geo-referenced network stands there (map frame stored,
