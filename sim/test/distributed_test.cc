@@ -56,6 +56,16 @@ TEST(Distributed, WithoutRsusLeadersScheduleTheirRegionsAndDeliver) {
   EXPECT_GT(out.result.awareness_ratio->combined, out.result.awareness_ratio->own);
 }
 
+// Same configuration, same regions and rows (elections, hearing and schedule draws are seeded).
+TEST(Distributed, SameConfigSameRegionsAndRows) {
+  const RunOutput a = run_with({"rsu=none", "cluster.cell_m=150"}, "6");
+  const RunOutput b = run_with({"rsu=none", "cluster.cell_m=150"}, "6");
+  ASSERT_FALSE(a.regions.empty());
+  EXPECT_EQ(a.regions, b.regions);
+  EXPECT_EQ(a.deliveries, b.deliveries);
+  EXPECT_EQ(a.schedules, b.schedules);
+}
+
 // rsu = C puts the RSU where rsu = auto does (the one traffic light), and the run is the same.
 TEST(Distributed, JunctionIdPlacesTheRsuThereAsAutoDoes) {
   const RunOutput automatic = run_with({}, "6");
