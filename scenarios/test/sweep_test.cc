@@ -28,6 +28,29 @@ TEST(Sweep, DefaultNhtsaSweepHas306Runs) {
   EXPECT_EQ(runs->at(16).assignments.back(), "delta_s=2");
 }
 
+// A sweep over a SUMO configuration of one's own: the path is relative to the sweep file, and every
+// run loads as that configuration with its axis values.
+TEST(Sweep, ASumocfgScenarioIsFoundBesideTheSweepFile) {
+  auto spec = load_sweep((scenario_dir() / "sweeps" / "penetration.toml").string());
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  ASSERT_EQ(spec->scenarios.size(), 1u);
+  EXPECT_EQ(spec->scenarios[0], (std::filesystem::path(AUTOCAST_SOURCE_DIR) / "sim/test/data/junction/junction.sumocfg").string());
+  auto runs = expand_sweep(*spec);
+  ASSERT_TRUE(runs.ok()) << runs.error().message;
+  ASSERT_EQ(runs->size(), 8u);
+  auto sc = load_scenario(runs->back().scenario, runs->back().assignments);
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  EXPECT_EQ(sc->name, "sumocfg:junction.sumocfg");
+  EXPECT_DOUBLE_EQ(sc->config.equip.penetration, 1.0);
+  EXPECT_EQ(sc->config.run.seed, 2u);
+  const std::string missing = write("sweep_missing_cfg.toml", "scenarios = [\"nowhere/x.sumocfg\"]\n");
+  auto bad = load_sweep(missing);
+  ASSERT_TRUE(bad.ok());
+  auto none = expand_sweep(*bad);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("x.sumocfg: file not found"), std::string::npos) << none.error().message;
+}
+
 TEST(Sweep, HugeRangeIsAnErrorNotAnAllocation) {  // found by tools/fuzz (sweep_toml)
   auto spec = load_sweep(write("autocast_huge_range.toml",
                                "scenarios = [\"red_light\"]\n[axes]\ndelta_s = { from = 0.0, to = 1e12, step = 1.0 }\n"));
