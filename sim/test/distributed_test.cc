@@ -3,6 +3,7 @@
 // every arm.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <set>
 
 #include "scenarios/scenario.h"
@@ -89,6 +90,43 @@ TEST(Distributed, CoordinateListPlacesTwoRsus) {
   EXPECT_DOUBLE_EQ(out.rsus[1].y_m, 290.0);
   // The east-west arms are more than 60 m from both RSUs: distributed AutoCast serves them.
   EXPECT_FALSE(out.regions.empty());
+}
+
+// Distributed AutoCast on a motorway (sim/test/data/highway: 2 km straight, two lanes each way, no
+// junction, 1800 veh/h each way at 33 m/s): no RSU anywhere. Leaders are elected cell after cell along
+// the road; neighbouring cells alive at the same time are on different channels; leaders drive out
+// of their regions at motorway speed, so regions dissolve and their cells elect again (hand-over).
+TEST(Distributed, HighwayLeadersAlongTheRoadOnAlternatingChannels) {
+  const std::string cfg = std::string(AUTOCAST_SOURCE_DIR) + "/sim/test/data/highway/highway.sumocfg";
+  auto sc = scenarios::sumocfg_scenario(cfg, {"mode=autocast", "rsu=none", "seed=1", "timeout_s=40", "lidar.model=VLP-16"});
+  ASSERT_TRUE(sc) << sc.error().message;
+  auto out = run_scenario(*sc);
+  ASSERT_TRUE(out) << out.error().message;
+  EXPECT_TRUE(out->rsus.empty());
+  std::set<std::int64_t> columns;
+  std::set<std::string> delivering;
+  int neighbours_alive_together = 0, reelected = 0;
+  for (const RegionRecord& a : out->regions) {
+    EXPECT_EQ(a.channel, ((a.cell.i + a.cell.j) % 2 + 2) % 2);
+    columns.insert(a.cell.i);
+    if (a.delivered > 0) delivering.insert(a.leader);
+    const double a_end = a.dissolved_s.value_or(1e9);
+    for (const RegionRecord& b : out->regions) {
+      if (b.id <= a.id) continue;
+      const bool overlap = b.elected_s < a_end && a.elected_s < b.dissolved_s.value_or(1e9);
+      if (overlap && std::abs(a.cell.i - b.cell.i) + std::abs(a.cell.j - b.cell.j) == 1) {
+        ++neighbours_alive_together;
+        EXPECT_NE(a.channel, b.channel) << "regions " << a.id << " and " << b.id;
+      }
+      if (a.dissolved_s && b.cell == a.cell && b.elected_s >= *a.dissolved_s) ++reelected;
+    }
+  }
+  std::printf("%zu regions in %zu cell columns, %zu leaders delivered, %d neighbour pairs alive together, %d re-elections\n",
+              out->regions.size(), columns.size(), delivering.size(), neighbours_alive_together, reelected);
+  EXPECT_GE(columns.size(), 5u);  // 2 km of 300 m cells: leaders along the whole road
+  EXPECT_GE(delivering.size(), 2u);
+  EXPECT_GT(neighbours_alive_together, 0);
+  EXPECT_GT(reelected, 0);
 }
 
 }  // namespace
