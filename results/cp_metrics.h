@@ -21,6 +21,19 @@ struct PrrDistanceBin {
   bool operator==(const PrrDistanceBin&) const = default;
 };
 
+// One decision interval of a run (table cp_series): the figures over time.
+struct CpIntervalRow {
+  double t_s = 0.0;
+  int equipped = 0;                  // equipped vehicles present
+  std::int64_t awareness_samples = 0;  // of them, those with someone within the awareness radius
+  double awareness_own = 0.0;        // their mean shares (0 without a sample)
+  double awareness_combined = 0.0;
+  double cbr_mean = 0.0;             // over the equipped vehicles present
+  std::int64_t objects_sent = 0;
+  std::int64_t objects_delivered = 0;
+  bool operator==(const CpIntervalRow&) const = default;
+};
+
 struct CollectivePerception {
   std::int64_t objects_sent = 0;     // object point clouds put on air by vehicles
   double vehicle_seconds = 0.0;      // equipped vehicles present x time (the rate's denominator)
@@ -35,12 +48,14 @@ struct CollectivePerception {
   std::int64_t cbr_samples = 0;
   double cbr_mean = 0.0;
   double cbr_max = 0.0;
-  // Surrogate safety between equipped vehicles (any pair, not only ego-collider): pairs whose
-  // time-to-collision at some decision interval was <= the near-miss TTC threshold, and pairs that
-  // touched. TTC only: PET needs every pair's swept paths, which is too costly for 100+ vehicles.
-  std::int64_t ttc_conflicts = 0;
+  // Surrogate safety between equipped vehicles (any pair, not only ego-collider), as the outcome
+  // classes define a near miss: pairs whose TTC <= outcome.ttc_s, or whose PET over a cell both crossed
+  // <= outcome.pet_s (headings >= 30 degrees apart), or that came within outcome.near_miss_m on crossing
+  // paths; and pairs that touched. Sampled every decision interval (sim/cp_metrics.h).
+  std::int64_t conflicts = 0;
   std::int64_t contacts = 0;
   std::vector<PrrDistanceBin> prr;   // by distance; bins that had an intended receiver
+  std::vector<CpIntervalRow> series; // every decision interval, in time order
 
   double objects_per_vehicle_s() const { return vehicle_seconds > 0 ? objects_sent / vehicle_seconds : 0.0; }
   // PRR over the bins within [lo, hi) (empty when no intended receiver there).

@@ -33,6 +33,12 @@ class EnvironmentAwareness {
   void observe(const PlacedVehicle& observer, const std::vector<PlacedVehicle>& everyone, const std::set<int>& own,
                const std::set<int>& received);
   std::optional<AwarenessRatio> result() const;  // empty without a sample
+  // Running sums (own share, combined share, samples), for per-interval figures by difference.
+  struct Totals {
+    double own = 0.0, combined = 0.0;
+    long long samples = 0;
+  };
+  Totals totals() const { return {own_sum_, combined_sum_, samples_}; }
 
  private:
   double radius_m_;

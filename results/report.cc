@@ -231,7 +231,7 @@ void build_awareness_rows(const StoreContents& contents, const std::vector<std::
       r.aoi_mean_ms += cp->aoi_mean_ms;
       r.cbr_mean += cp->cbr_mean;
       r.objects_per_vehicle_s += cp->objects_per_vehicle_s();
-      r.ttc_conflicts += static_cast<double>(cp->ttc_conflicts);
+      r.conflicts += static_cast<double>(cp->conflicts);
       for (const auto& b : cp->prr) {
         auto it = std::find_if(r.prr.begin(), r.prr.end(), [&](const PrrDistanceBin& x) { return x.lo_m == b.lo_m && x.hi_m == b.hi_m; });
         if (it == r.prr.end()) r.prr.push_back(b);
@@ -246,7 +246,7 @@ void build_awareness_rows(const StoreContents& contents, const std::vector<std::
     r.own_mean /= r.runs;
     r.combined_mean /= r.runs;
     if (r.cp_runs > 0)
-      for (double* v : {&r.aoi_mean_ms, &r.cbr_mean, &r.objects_per_vehicle_s, &r.ttc_conflicts}) *v /= r.cp_runs;
+      for (double* v : {&r.aoi_mean_ms, &r.cbr_mean, &r.objects_per_vehicle_s, &r.conflicts}) *v /= r.cp_runs;
     std::sort(r.prr.begin(), r.prr.end(), [](const PrrDistanceBin& a, const PrrDistanceBin& b) { return a.lo_m < b.lo_m; });
     rep.awareness.push_back(std::move(r));
   }
@@ -467,7 +467,7 @@ std::string format_report_text(const Report& rep) {
          << pad(std::to_string(a.runs), 6, false) << pad(fmt(a.own_mean, 3), 8, false) << pad(fmt(a.combined_mean, 3), 15, false)
          << "\n";
     os << "\nCollective perception (means over runs; AoI = arrival - sender's capture; CBR = busy share of each 100 ms;\n"
-          "PRR = data-plane packets decoded by every other vehicle of the domain, by distance; conflicts = equipped pairs with TTC <= threshold)\n";
+          "PRR = data-plane packets decoded by every other vehicle of the domain, by distance; conflicts = equipped pairs in a near miss: TTC, PET or 2 m while crossing)\n";
     os << pad("scenario", 28) << pad("mode", 10) << pad("penetration", 13, false) << pad("aoi_ms", 9, false)
        << pad("cbr", 7, false) << pad("obj/veh/s", 11, false) << pad("prr<100m", 10, false) << pad("prr100-200", 12, false)
        << pad("prr200-300", 12, false) << pad("conflicts", 11, false) << "\n";
@@ -481,7 +481,7 @@ std::string format_report_text(const Report& rep) {
       };
       os << pad(a.scenario, 28) << pad(a.mode, 10) << pad(fmt(a.penetration, 2), 13, false) << pad(fmt(a.aoi_mean_ms, 1), 9, false)
          << pad(fmt(a.cbr_mean, 3), 7, false) << pad(fmt(a.objects_per_vehicle_s, 2), 11, false) << pad(prr(0, 100), 10, false)
-         << pad(prr(100, 200), 12, false) << pad(prr(200, 300), 12, false) << pad(fmt(a.ttc_conflicts, 1), 11, false) << "\n";
+         << pad(prr(100, 200), 12, false) << pad(prr(200, 300), 12, false) << pad(fmt(a.conflicts, 1), 11, false) << "\n";
     }
   }
   return os.str();
@@ -549,14 +549,14 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
   if (!rep.awareness.empty()) {
     std::ostringstream aw;
     aw << "scenario,mode,penetration,radius_m,runs,awareness_own,awareness_with_received,cp_runs,aoi_mean_ms,cbr_mean,"
-          "objects_per_vehicle_s,ttc_conflicts_per_run\n";
+          "objects_per_vehicle_s,conflicts_per_run\n";
     std::ostringstream pr;
     pr << "scenario,mode,penetration,distance_lo_m,distance_hi_m,intended,received,prr\n";
     for (const auto& a : rep.awareness) {
       aw << csv_field(a.scenario) << ',' << csv_field(a.mode) << ',' << fmt(a.penetration, 6) << ',' << fmt(a.radius_m, 6) << ','
          << a.runs << ',' << fmt(a.own_mean, 6) << ',' << fmt(a.combined_mean, 6) << ',' << a.cp_runs << ','
          << fmt(a.aoi_mean_ms, 6) << ',' << fmt(a.cbr_mean, 6) << ',' << fmt(a.objects_per_vehicle_s, 6) << ','
-         << fmt(a.ttc_conflicts, 6) << '\n';
+         << fmt(a.conflicts, 6) << '\n';
       for (const auto& b : a.prr)
         pr << csv_field(a.scenario) << ',' << csv_field(a.mode) << ',' << fmt(a.penetration, 6) << ',' << fmt(b.lo_m, 6) << ','
            << fmt(b.hi_m, 6) << ',' << b.intended << ',' << b.received << ','

@@ -135,7 +135,7 @@ struct AwarenessRow {
   double aoi_mean_ms = 0.0;
   double cbr_mean = 0.0;
   double objects_per_vehicle_s = 0.0;
-  double ttc_conflicts = 0.0;    // per run
+  double conflicts = 0.0;    // per run
   std::vector<PrrDistanceBin> prr;  // pooled over the runs (intended and received summed per bin)
   bool operator==(const AwarenessRow&) const = default;
 };

@@ -173,7 +173,7 @@ CREATE TABLE collective_perception (
   cbr_samples INTEGER NOT NULL,
   cbr_mean REAL NOT NULL,
   cbr_max REAL NOT NULL,
-  ttc_conflicts INTEGER NOT NULL,
+  conflicts INTEGER NOT NULL,
   contacts INTEGER NOT NULL
 );
 CREATE TABLE run_prr (
@@ -184,6 +184,18 @@ CREATE TABLE run_prr (
   received INTEGER NOT NULL
 );
 CREATE INDEX run_prr_run ON run_prr (run_id);
+CREATE TABLE cp_series (
+  run_id TEXT NOT NULL,
+  t_s REAL NOT NULL,
+  equipped INTEGER NOT NULL,
+  awareness_samples INTEGER NOT NULL,
+  awareness_own REAL NOT NULL,
+  awareness_combined REAL NOT NULL,
+  cbr_mean REAL NOT NULL,
+  objects_sent INTEGER NOT NULL,
+  objects_delivered INTEGER NOT NULL
+);
+CREATE INDEX cp_series_run ON cp_series (run_id);
 ALTER TABLE deliveries ADD COLUMN x_m REAL;
 ALTER TABLE deliveries ADD COLUMN y_m REAL;
 )sql"},
@@ -469,7 +481,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
                           "DELETE FROM defense WHERE run_id = ?1", "DELETE FROM awareness WHERE run_id = ?1",
                           "DELETE FROM equipped WHERE run_id = ?1", "DELETE FROM rsus WHERE run_id = ?1",
                           "DELETE FROM geo WHERE run_id = ?1", "DELETE FROM collective_perception WHERE run_id = ?1",
-                          "DELETE FROM run_prr WHERE run_id = ?1"}) {
+                          "DELETE FROM run_prr WHERE run_id = ?1", "DELETE FROM cp_series WHERE run_id = ?1"}) {
     Stmt del(db_, sql);
     del.bind(1, run.run_id);
     del.step();
@@ -552,7 +564,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
   if (result && result->collective_perception) {
     const CollectivePerception& c = *result->collective_perception;
     Stmt s(db_, "INSERT INTO collective_perception (run_id, objects_sent, vehicle_seconds, aoi_samples, aoi_mean_ms, "
-                "aoi_p95_ms, aoi_max_ms, cbr_samples, cbr_mean, cbr_max, ttc_conflicts, contacts) "
+                "aoi_p95_ms, aoi_max_ms, cbr_samples, cbr_mean, cbr_max, conflicts, contacts) "
                 "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
     s.bind(1, run.run_id);
     s.bind(2, c.objects_sent);
@@ -564,7 +576,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(8, c.cbr_samples);
     s.bind(9, c.cbr_mean);
     s.bind(10, c.cbr_max);
-    s.bind(11, c.ttc_conflicts);
+    s.bind(11, c.conflicts);
     s.bind(12, c.contacts);
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write the collective-perception figures of " + where);
@@ -578,6 +590,22 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
       p.bind(5, b.received);
       p.step();
       if (!p.ok()) return sql_error(path_, db_, "cannot write the PRR vs distance of " + where);
+    }
+    Stmt t(db_, "INSERT INTO cp_series (run_id, t_s, equipped, awareness_samples, awareness_own, awareness_combined, "
+                "cbr_mean, objects_sent, objects_delivered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+    for (const CpIntervalRow& row : c.series) {
+      t.reset();
+      t.bind(1, run.run_id);
+      t.bind(2, row.t_s);
+      t.bind(3, static_cast<std::int64_t>(row.equipped));
+      t.bind(4, row.awareness_samples);
+      t.bind(5, row.awareness_own);
+      t.bind(6, row.awareness_combined);
+      t.bind(7, row.cbr_mean);
+      t.bind(8, row.objects_sent);
+      t.bind(9, row.objects_delivered);
+      t.step();
+      if (!t.ok()) return sql_error(path_, db_, "cannot write the collective-perception series of " + where);
     }
   }
   for (const std::string& v : extras.equipped) {
@@ -757,18 +785,25 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
   AC_ASSIGN_OR_RETURN(const bool has_cp, table_exists(path_, db_, "collective_perception"));  // from version 9
   if (!has_cp) return out;
   Stmt c(db_, "SELECT run_id, objects_sent, vehicle_seconds, aoi_samples, aoi_mean_ms, aoi_p95_ms, aoi_max_ms, "
-              "cbr_samples, cbr_mean, cbr_max, ttc_conflicts, contacts FROM collective_perception");
+              "cbr_samples, cbr_mean, cbr_max, conflicts, contacts FROM collective_perception");
   while (c.step())
     if (const auto it = index.find(c.text(0)); it != index.end())
       out[it->second].result.collective_perception =
           CollectivePerception{c.int64(1), c.real(2), c.int64(3), c.real(4), c.real(5), c.real(6), c.int64(7),
-                               c.real(8), c.real(9), c.int64(10), c.int64(11), {}};
+                               c.real(8), c.real(9), c.int64(10), c.int64(11), {}, {}};
   if (!c.ok()) return sql_error(path_, db_, "cannot read the collective-perception figures");
   Stmt p(db_, "SELECT run_id, distance_lo_m, distance_hi_m, intended, received FROM run_prr ORDER BY run_id, distance_lo_m");
   while (p.step())
     if (const auto it = index.find(p.text(0)); it != index.end() && out[it->second].result.collective_perception)
       out[it->second].result.collective_perception->prr.push_back({p.real(1), p.real(2), p.int64(3), p.int64(4)});
   if (!p.ok()) return sql_error(path_, db_, "cannot read the PRR vs distance");
+  Stmt t(db_, "SELECT run_id, t_s, equipped, awareness_samples, awareness_own, awareness_combined, cbr_mean, objects_sent, "
+              "objects_delivered FROM cp_series ORDER BY run_id, t_s");
+  while (t.step())
+    if (const auto it = index.find(t.text(0)); it != index.end() && out[it->second].result.collective_perception)
+      out[it->second].result.collective_perception->series.push_back(
+          {t.real(1), static_cast<int>(t.int64(2)), t.int64(3), t.real(4), t.real(5), t.real(6), t.int64(7), t.int64(8)});
+  if (!t.ok()) return sql_error(path_, db_, "cannot read the collective-perception series");
   return out;
 }
 
@@ -884,6 +919,7 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "DELETE FROM main.geo WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.collective_perception WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.run_prr WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "DELETE FROM main.cp_series WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
           "status, error, wall_s, sim_s, build, created) SELECT run_id, scenario, mode, params_json, seed, "
           "program_version, status, error, wall_s, sim_s, build, "
@@ -914,6 +950,7 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "INSERT INTO main.collective_perception SELECT * FROM src.collective_perception",
           "INSERT INTO main.run_prr (run_id, distance_lo_m, distance_hi_m, intended, received) SELECT run_id, "
           "distance_lo_m, distance_hi_m, intended, received FROM src.run_prr ORDER BY rowid",
+          "INSERT INTO main.cp_series SELECT * FROM src.cp_series ORDER BY rowid",
       };
       for (const char* sql : kSteps)
         AC_TRY(exec(out_path, db, sql, "cannot merge '" + in + "'"));

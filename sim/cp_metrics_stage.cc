@@ -9,6 +9,8 @@ namespace autocast::sim {
 CpMetricsConfig Cooperation::Impl::cp_metrics_config(const scenarios::RunConfig& c) {
   CpMetricsConfig m;
   m.ttc_conflict_s = c.outcome.ttc_s;
+  m.pet_conflict_s = c.outcome.pet_s;
+  m.near_miss_m = c.outcome.near_miss_m;
   // 802.11p counts the channel busy from its CCA threshold (-85 dBm, ETSI TS 102 687 uses the same
   // for its CBR); LTE-V2X from an S-RSSI of -94 dBm (ETSI TS 103 574, as our SPS MAC).
   m.cbr_threshold_dbm = c.radio.mac == radio::MacKind::kCsma ? -85.0 : -94.0;
@@ -38,8 +40,8 @@ void Cooperation::Impl::observe_interval(const WorldSnapshot& world) {
     present.push_back(fleet.node_of(SensorSlot{static_cast<int>(k)}).value);
     if (const VehicleState* s = world.find(v.id)) boxes.emplace_back(v.id.value, results::moving_box(*s));
   }
-  cp.end_interval(present, config.run.decision_interval);
-  cp.observe_pairs(boxes);
+  cp.end_interval(present, config.run.decision_interval, world.time, env_awareness.totals());
+  cp.observe_pairs(boxes, world.time);
 }
 
 }  // namespace autocast::sim

@@ -283,7 +283,7 @@ TEST(Report, CollectivePerceptionByPenetration) {
     cp.vehicle_seconds = 10.0;
     cp.aoi_mean_ms = 40.0 + pen * 10;
     cp.cbr_mean = cbr;
-    cp.ttc_conflicts = 2;
+    cp.conflicts = 2;
     cp.prr = {{0, 25, 10, received_near}, {200, 225, 4, 1}};
     r.collective_perception = cp;
   };
@@ -299,7 +299,7 @@ TEST(Report, CollectivePerceptionByPenetration) {
   EXPECT_NEAR(low.combined_mean, 0.7, kTol);
   EXPECT_NEAR(low.cbr_mean, 0.2, kTol);
   EXPECT_NEAR(low.objects_per_vehicle_s, 3.0, kTol);  // (2 + 4) / 2 objects per vehicle-second
-  EXPECT_NEAR(low.ttc_conflicts, 2.0, kTol);
+  EXPECT_NEAR(low.conflicts, 2.0, kTol);
   ASSERT_EQ(low.prr.size(), 2u);
   EXPECT_EQ(low.prr[0], (PrrDistanceBin{0, 25, 20, 18}));  // pooled, not averaged
   const std::string text = format_report_text(*rep);

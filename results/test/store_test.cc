@@ -200,7 +200,8 @@ TEST(Store, AwarenessAndExtrasRoundTripReplaceAndMerge) {
   RunResult r = sample_result();
   r.awareness_ratio = AwarenessRatio{100.0, 0.25, 0.75, 420};
   r.collective_perception = CollectivePerception{120, 30.5, 80, 42.5, 95.0, 140.0, 305, 0.125, 0.5, 3, 1,
-                                                 {{0, 25, 40, 39}, {100, 125, 12, 7}}};
+                                                 {{0, 25, 40, 39}, {100, 125, 12, 7}},
+                                                 {{0.1, 3, 2, 0.5, 0.75, 0.25, 4, 3}, {0.2, 3, 3, 0.5, 1.0, 0.0, 0, 0}}};
   const RunExtras extras{{"f.0", "f.3"}, {{"rsu_0", 1.5, -2.5}}, GeoReference{"+proj=utm +zone=32", -691184.23, -5335055.29}};
   {
     auto store = Store::open(path);
@@ -218,6 +219,7 @@ TEST(Store, AwarenessAndExtrasRoundTripReplaceAndMerge) {
     EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM awareness"), 1);
     EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM collective_perception"), 1);
     EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM run_prr"), 2);
+    EXPECT_EQ(count_rows(path, "SELECT COUNT(*) FROM cp_series"), 2);
     EXPECT_FALSE(rows->at(1).result.collective_perception);
     EXPECT_FALSE(store->load_extras("nope"));
   }
@@ -242,7 +244,7 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
-                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
+                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; DROP TABLE cp_series; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
                                "DELETE FROM schema_version WHERE version >= 3;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -272,7 +274,7 @@ TEST(Store, VersionThreeStoreReadsWithAnEmptyBuild) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; DROP TABLE cp_series; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
                                "DELETE FROM schema_version WHERE version >= 4; "
                                "PRAGMA journal_mode = DELETE;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);

@@ -60,9 +60,9 @@ TEST(Penetration, CollectivePerceptionFiguresFollowTheLoad) {
   const auto& h = *high.result.collective_perception;
   const auto& s = *single.result.collective_perception;
   std::printf("p=0.3: %.2f objects/vehicle/s, CBR %.3f, AoI %.1f ms (%lld), conflicts %lld\n", l.objects_per_vehicle_s(), l.cbr_mean,
-              l.aoi_mean_ms, static_cast<long long>(l.aoi_samples), static_cast<long long>(l.ttc_conflicts));
+              l.aoi_mean_ms, static_cast<long long>(l.aoi_samples), static_cast<long long>(l.conflicts));
   std::printf("p=1.0: %.2f objects/vehicle/s, CBR %.3f, AoI %.1f ms (%lld), conflicts %lld\n", h.objects_per_vehicle_s(), h.cbr_mean,
-              h.aoi_mean_ms, static_cast<long long>(h.aoi_samples), static_cast<long long>(h.ttc_conflicts));
+              h.aoi_mean_ms, static_cast<long long>(h.aoi_samples), static_cast<long long>(h.conflicts));
   for (const auto& b : h.prr) std::printf("  PRR %3.0f-%3.0f m: %.3f of %lld\n", b.lo_m, b.hi_m, double(b.received) / b.intended, static_cast<long long>(b.intended));
   EXPECT_GT(h.objects_sent, l.objects_sent);
   EXPECT_GT(h.cbr_mean, l.cbr_mean);
@@ -74,6 +74,16 @@ TEST(Penetration, CollectivePerceptionFiguresFollowTheLoad) {
   EXPECT_LE(h.aoi_max_ms, 200.0 + 1e-6);
   ASSERT_FALSE(h.prr.empty());
   EXPECT_GT(*h.prr_between(0, 50), 0.9);  // a scheduled TDMA slot at short range is decoded
+  // Over time: one row per decision interval, summing to the run's figures.
+  ASSERT_GE(h.series.size(), 110u);  // 12 s of 100 ms intervals, from the first vehicle's arrival
+  long long sent = 0, delivered = 0;
+  for (const auto& row : h.series) {
+    sent += row.objects_sent;
+    delivered += row.objects_delivered;
+    EXPECT_LE(row.awareness_own, row.awareness_combined + 1e-12) << row.t_s;
+  }
+  EXPECT_EQ(sent, h.objects_sent);
+  EXPECT_EQ(delivered, h.aoi_samples);
   EXPECT_EQ(s.objects_sent, 0);
   EXPECT_EQ(s.cbr_mean, 0.0);
   EXPECT_TRUE(s.prr.empty());
