@@ -28,7 +28,7 @@ void Cooperation::Impl::observe_channel(const DomainProblem& dp, const std::vect
       if (rx != tx.req.sender && medium->rx_power_dbm(tx.req.sender, rx, tx.req.tx_power_dbm) >= cp.config().cbr_threshold_dbm)
         cp.add_busy(rx, tx.req.start, tx.end());
   for (const Reception& r : receptions)
-    if (members.contains(r.receiver_node) && fleet.slot_of(RadioNode{r.receiver_node})) cp.add_reception(r.distance_m, r.delivered);
+    if (members.contains(r.receiver_node)) cp.add_reception(r.distance_m, r.delivered);  // members are vehicles
 }
 
 void Cooperation::Impl::observe_interval(const WorldSnapshot& world) {

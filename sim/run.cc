@@ -540,11 +540,11 @@ Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s) {
 
 Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error) {
   if (input_error) *input_error = false;
-  if (auto st = check_sumocfg_ego(sc); !st) {
-    if (input_error) *input_error = true;
-    return st.error();
-  }
   if (!sc.sumocfg.empty() && sc.config.mode == scenarios::Mode::kNone) {  // traffic only: no sensing
+    if (auto st = check_sumocfg_ego(sc); !st) {  // ScenarioRun::start checks it on the other path
+      if (input_error) *input_error = true;
+      return st.error();
+    }
     RunOutput out;
     const double t0 = wall_now_s();
     out.record = run_record(sc);
