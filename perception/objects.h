@@ -61,7 +61,7 @@ struct OccupancyGrid {
 
 struct ExtractionConfig {
   double cell_m = 0.4;               // BEV cell edge (sub-metre, §4.4); AutoCast's CARLA runs used 0.5
-  double half_extent_m = 70.0;       // grid covers +-70 m around the sensor, as AutoCast
+  double half_extent_m = 70.0;       // grid covers +-this around the sensor (the run sets its LiDAR's range)
   double ground_clearance_m = 0.3;   // points this far above the road are "above ground"
   double max_height_m = 5.0;         // above this over the road: overhangs, not roadway objects
   int min_points = 3;                // smaller components are noise

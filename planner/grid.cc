@@ -149,24 +149,39 @@ Travel DrivableGrid::travel(int cell, double heading_rad, double tolerance_rad) 
 
 void DrivableGrid::clear_obstacles() { std::fill(blocked_.begin(), blocked_.end(), 0); }
 
-void DrivableGrid::block_box(const OrientedBox2& box, bool hard) {
+BodyDiscs body_discs(double length_m, double width_m) {
+  const double l = std::max(length_m, 0.0), w = std::max(width_m, 0.0);
+  return BodyDiscs{l / 3, std::hypot(l / 6, w / 2)};
+}
+
+void DrivableGrid::block_box(const OrientedBox2& box, bool hard) { block_box(box, 0.0, hard); }
+
+void DrivableGrid::block_box(const OrientedBox2& box, double radius_m, bool hard) {
   const std::uint8_t v = hard ? 2 : 1;
-  for_cells_in_box(*this, box, [&](int cell, const Eigen::Vector2d&) { blocked_[cell] = std::max(blocked_[cell], v); });
+  OrientedBox2 grown = box;
+  grown.length_m += 2 * radius_m;
+  grown.width_m += 2 * radius_m;
+  const Eigen::Vector2d axis(std::cos(box.heading_rad), std::sin(box.heading_rad));
+  for_cells_in_box(*this, grown, [&](int cell, const Eigen::Vector2d& c) {
+    // The box grown by a disc, not by a rectangle: the planner's body discs need radius_m from the
+    // box, and a square-grown corner blocked 0.4 m more than that diagonally (a car pulled out
+    // round a truck's rear corner found every way past it blocked when the box moved 0.1 m).
+    const Eigen::Vector2d r = c - box.center;
+    const double along = std::max(0.0, std::abs(r.dot(axis)) - box.length_m / 2);
+    const double across = std::max(0.0, std::abs(axis.x() * r.y() - axis.y() * r.x()) - box.width_m / 2);
+    if (along * along + across * across <= radius_m * radius_m) blocked_[cell] = std::max(blocked_[cell], v);
+  });
 }
 
 void DrivableGrid::block_tracks(const std::vector<perception::Track>& tracks, Time now, const ObstacleParams& p) {
   for (const auto& t : tracks) {
     if (t.velocity_mps.norm() >= p.moving_speed_mps) continue;
     const double stale_s = std::max(0.0, t.shared ? t.age.seconds() : (now - t.last_update).seconds());
-    const double grow = p.ego_half_width_m + p.clearance_m + (t.shared ? stale_s * p.speed_uncertainty_mps : 0.0);
+    const double grow = p.body_radius_m + p.clearance_m + (t.shared ? stale_s * p.speed_uncertainty_mps : 0.0);
     OrientedBox2 b = t.box;
     b.center += t.velocity_mps * stale_s;
-    b.length_m += 2 * grow;
-    b.width_m += 2 * grow;
-    block_box(b, true);
-    b.length_m += 2 * p.margin_m;
-    b.width_m += 2 * p.margin_m;
-    block_box(b, false);
+    block_box(b, grow, true);
+    block_box(b, grow + p.margin_m, false);
   }
 }
 

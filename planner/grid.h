@@ -27,8 +27,20 @@ enum class Travel : std::uint8_t {
 };
 
 // How objects are turned into blocked cells.
+// Three discs along the body's axis, at the centre and +-offset_m, that together cover a
+// length x width rectangle: each covers a third of the length, so radius = hypot(length / 6,
+// width / 2). The planner checks blocked cells at the disc centres and dilates obstacles by the
+// radius. Discs of half the width at +-(length - width) / 2 left the body's corners 0.4 m outside
+// them, and with corners rounded by the dilation a car cut a truck's rear corner.
+struct BodyDiscs {
+  double offset_m = 0.0;
+  double radius_m = 0.0;
+};
+BodyDiscs body_discs(double length_m, double width_m);
+
 struct ObstacleParams {
-  double ego_half_width_m = 0.9;        // dilation so the planner can treat the ego as its centre point
+  double ego_half_width_m = 0.9;        // the ego's half width (how far it keeps its centre off the road edge)
+  double body_radius_m = 0.9;           // dilation: radius of the discs that cover the ego's body (body_discs)
   double clearance_m = 0.3;             // hard clearance beyond the half width (the controller's tracking error; planner.clearance_m)
   double margin_m = 0.5;                // clearance zone beyond the half width: drivable only at a cost
   double speed_uncertainty_mps = 2.0;   // received objects: unknown motion since capture grows the box by age * this
@@ -74,7 +86,7 @@ class DrivableGrid {
   Eigen::Vector2d center(int ix, int iy) const;
 
   bool drivable(int cell) const { return cells_[cell].lanes > 0 || cells_[cell].open; }
-  // Blocked: the object dilated by half the ego width (the centre there means contact). In the margin:
+  // Blocked: the object dilated (a disc, rounded at the corners) by half the ego width (the centre there means contact). In the margin:
   // within margin_m beyond that (or blocked); the search avoids it at a cost.
   bool blocked(int cell) const { return blocked_[cell] >= 2; }
   bool in_margin(int cell) const { return blocked_[cell] >= 1; }
@@ -86,8 +98,10 @@ class DrivableGrid {
   // Obstacle layer.
   void clear_obstacles();
   void block_box(const OrientedBox2& box, bool hard = true);  // cells whose centre is inside the box
+  // Cells whose centre is within radius_m of the box (the box grown by a disc: rounded corners).
+  void block_box(const OrientedBox2& box, double radius_m, bool hard);
   // Blocks the static objects among tracks (speed below moving_speed_mps), each extrapolated at its
-  // velocity over its staleness (shared: age; own: now - last_update) and dilated by half the ego width
+  // velocity over its staleness (shared: age; own: now - last_update) and dilated (a disc, rounded at the corners) by half the ego width
   // plus, for shared objects, age * speed_uncertainty (blocked), and by the margin beyond that (in_margin).
   void block_tracks(const std::vector<perception::Track>& tracks, Time now, const ObstacleParams& params);
   int blocked_count() const;  // hard-blocked cells

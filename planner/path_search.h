@@ -27,7 +27,9 @@ struct SearchParams {
   bool allow_oncoming = true;                // false: never against a lane's direction (a car that keeps its lane)
   double oncoming_cost_per_m = 3.0;          // extra cost per metre driven against a lane's direction
   double off_reference_cost_per_m = 1.0;     // extra cost per metre outside the reference lane
-  double margin_cost_per_m = 4.0;            // extra cost per metre inside an object's clearance margin
+  // Extra cost per metre inside an object's clearance margin: a path keeps the margin wherever there is
+  // room (at 4 a pull-out hugged a truck's corner, and a 0.1 m change of the truck's box closed it).
+  double margin_cost_per_m = 20.0;
   double lateral_cost_per_m2 = 1.0;          // cost per metre per metre of offset: return to the lane centre early
   double curvature_change_cost = 0.5;        // per change of primitive curvature, per 1/kappa_max
   double heuristic_weight = 1.1;             // weighted A*: at most 1.1x the optimal cost (more lets a lane offset persist)
@@ -36,7 +38,7 @@ struct SearchParams {
   double goal_heading_tolerance_rad = 0.12;  // ~7 degrees: a looser end heading overshoots the lane at speed
   double start_clearance_m = 1.0;            // the first metre may cross blocked cells (ego already there)
   double body_offset_m = 1.35;               // blocked cells are checked at the centre and this far ahead/behind
-                                             // (= length/2 - width/2: discs of half the width cover the body)
+                                             // (body_discs: a third of the length)
   bool operator==(const SearchParams&) const = default;
 };
 

@@ -150,6 +150,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   grid_.clear_obstacles();
   ObstacleParams op = P.obstacles;
   op.ego_half_width_m = ego.width_m / 2;
+  op.body_radius_m = body_discs(ego.length_m, ego.width_m).radius_m;
   grid_.block_tracks(statics, now, op);
   out.blocked_cells = grid_.blocked_count();
 
@@ -169,10 +170,24 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     out.path.found = true;
   } else {
     SearchParams sp = P.search;
-    sp.body_offset_m = std::max(0.0, ego.length_m / 2 - ego.width_m / 2);
+    sp.body_offset_m = body_discs(ego.length_m, ego.width_m).offset_m;
     out.path = search_path(grid_, field_, route_, ego.pose, ego.speed_mps, out.goal_s_m, sp);
     if (!out.path.found)
       if (PathResult kept = continue_path(grid_, last_path_, ego.pose, sp); kept.found) out.path = std::move(kept);
+    // Dead end at full clearance (a truck's box grew or turned a little while the car pulled out
+    // close past its corner, and no forward way was left without reversing): creep on with less.
+    if (!out.path.found && P.crawl_speed_mps > 0 && ego.speed_mps <= P.crawl_speed_mps) {
+      ObstacleParams tight = op;
+      tight.clearance_m = std::min(op.clearance_m, P.crawl_clearance_m);
+      grid_.clear_obstacles();
+      grid_.block_tracks(statics, now, tight);
+      if (PathResult crawl = search_path(grid_, field_, route_, ego.pose, ego.speed_mps, out.goal_s_m, sp); crawl.found) {
+        out.path = std::move(crawl);
+        out.crawl = true;
+      }
+      grid_.clear_obstacles();
+      grid_.block_tracks(statics, now, op);
+    }
   }
   last_path_ = out.path;
   // Stop at the end of the path when it is the route's end or a partial (blocked) path. A partial
@@ -187,6 +202,8 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     out.path.points.erase(past, out.path.points.end());
   }
 
+  SpeedParams speed = P.speed;
+  if (out.crawl) speed.target_speed_mps = std::min(speed.target_speed_mps, P.crawl_speed_mps);
   // How far the vehicle runs at the physical braking limit from its speed now.
   const double brake_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2);
   Resampled rs = resample_path(out.path.points, P.speed.waypoint_spacing_m);
@@ -201,8 +218,8 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
       rs.curvature_1pm.push_back(0.0);
     }
   }
-  const auto v_nom = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, std::nullopt, end_speed, P.speed);
-  out.nominal = make_trajectory(rs, v_nom, now, P.speed);
+  const auto v_nom = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, std::nullopt, end_speed, speed);
+  out.nominal = make_trajectory(rs, v_nom, now, speed);
   out.conflict = first_conflict(out.nominal, trajectory_s(out.nominal), ego.length_m, ego.width_m, out.predicted,
                                 P.conflict);
   // A predicted conflict that vanishes for a moment (a shared object not refreshed for a few
@@ -222,8 +239,8 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     insert_waypoint_at(rs, *out.stop_s_m);  // the trajectory ends exactly at the stop, not at the next station
     // Too close to stop there: the profile brakes at the limit; end it where that brake ends.
     insert_waypoint_at(rs, brake_m);
-    const auto v = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, out.stop_s_m, end_speed, P.speed);
-    out.trajectory = make_trajectory(rs, v, now, P.speed);
+    const auto v = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, out.stop_s_m, end_speed, speed);
+    out.trajectory = make_trajectory(rs, v, now, speed);
   } else {
     out.trajectory = out.nominal;
   }

@@ -40,6 +40,10 @@ struct PlannerParams {
   bool predict_along_lanes = false;
   double conflict_hold_s = 1.0;        // a conflict no longer predicted is kept this long at its place on the route (planner.conflict_hold_s)
   double road_overhang_m = 0.45;       // the body may overhang the road's edge this far (planner.road_overhang_m)
+  // With no way on at full clearance, a car at walking pace may creep on with clearance_m dropped to
+  // crawl_clearance_m, at crawl_speed_mps at most (the clearance covers tracking error at speed).
+  double crawl_speed_mps = 1.5;        // (planner.crawl_speed_mps; 0 = never)
+  double crawl_clearance_m = 0.0;
   bool operator==(const PlannerParams&) const = default;
 };
 
@@ -71,6 +75,7 @@ struct Plan {
   double route_s_m = 0.0;             // ego progress along the route
   double goal_s_m = 0.0;
   int blocked_cells = 0;
+  bool crawl = false;                 // creeping on at crawl clearance and speed (PlannerParams::crawl_speed_mps)
   std::vector<PredictedObject> predicted;  // the moving objects considered
   bool operator==(const Plan&) const = default;
 };

@@ -209,6 +209,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   pl.stop_decel_mps2 = p.get_double("planner.stop_decel_mps2");
   pl.max_brake_mps2 = p.get_double("planner.max_brake_mps2");
   pl.road_overhang_m = p.get_double("planner.road_overhang_m");
+  pl.crawl_speed_mps = p.get_double("planner.crawl_speed_mps");
   pl.use_trajectories = p.get_bool("planner.use_trajectories");
 
   FaultConfig& f = c.fault;

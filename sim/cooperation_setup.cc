@@ -32,7 +32,10 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   ap.planner.obstacles.clearance_m = c.planner.clearance_m;
   ap.planner.obstacles.ego_half_width_m = vt.width_m / 2;
   ap.planner.road_overhang_m = c.planner.road_overhang_m;
-  ap.planner.search.body_offset_m = std::max(0.0, vt.length_m / 2 - vt.width_m / 2);
+  ap.planner.crawl_speed_mps = c.planner.crawl_speed_mps;
+  const planner::BodyDiscs discs = planner::body_discs(vt.length_m, vt.width_m);
+  ap.planner.obstacles.body_radius_m = discs.radius_m;
+  ap.planner.search.body_offset_m = discs.offset_m;
   ap.planner.conflict.time_margin_s = c.planner.time_margin_s;
   // Predict others as far ahead as relevance looks (the chapter's 8 s horizon), so a fast collider
   // is a conflict before the ego reaches the junction, not once it is in it.
@@ -112,6 +115,10 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.map = std::make_unique<perception::DrivableMap>(std::move(dmap));
   perception::ExtractionConfig ex;
   ex.cell_m = c.perception.cell_m;
+  // Objects are extracted as far as the LiDAR reaches (a +-70 m map dropped an oncoming car the truck
+  // saw 70-100 m away: awareness began 2-3 s later at 30-40 km/h).
+  AC_ASSIGN_OR_RETURN(const perception::BeamTable beams, perception::beam_table(lidar_config(c.perception)));
+  ex.half_extent_m = c.perception.range_m > 0 ? c.perception.range_m : beams.max_range_m;
   AC_ASSIGN_OR_RETURN(const double azimuth_step, perception::azimuth_step_deg(lidar_config(c.perception)));
   ex.min_azimuth_span_deg = azimuth_step / 2;  // one column spans none, two span a step
   m.extractor = std::make_unique<perception::ObjectExtractor>(m.map.get(), ex);

@@ -1,5 +1,8 @@
 #include "planner/grid.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "planner/test/fixtures.h"
@@ -79,8 +82,8 @@ TEST(DrivableGrid, ObstaclesDilatedByHalfWidthMarginAndAge) {
   const Time now = Time::from_seconds(10);
   // Parked truck 10 x 2.5 m centred at (50, -1.6).
   g.block_tracks({make_track(1, {50, -1.6}, 10, 2.5, 0, {0, 0}, now)}, now, p);
-  // Test points are cell centres (x.25 / x.75). Blocked: x in [44.1, 55.9], y in [-3.75, 0.55];
-  // margin zone: x in [43.6, 56.4], y in [-4.25, 1.05].
+  // Test points are cell centres (x.25 / x.75). Blocked away from the corners: x in [44.1, 55.9],
+  // y in [-3.75, 0.55]; margin zone: x in [43.6, 56.4], y in [-4.25, 1.05].
   EXPECT_TRUE(g.blocked(g.cell_of({55.75, -1.75})));
   EXPECT_FALSE(g.blocked(g.cell_of({56.25, -1.75})));
   EXPECT_TRUE(g.in_margin(g.cell_of({56.25, -1.75})));
@@ -90,6 +93,11 @@ TEST(DrivableGrid, ObstaclesDilatedByHalfWidthMarginAndAge) {
   EXPECT_TRUE(g.in_margin(g.cell_of({50.25, 0.75})));
   EXPECT_FALSE(g.in_margin(g.cell_of({50.25, 1.25})));
   EXPECT_TRUE(g.blocked(g.cell_of({44.25, -3.25})));
+  // Rounded at the corners: the rear-left corner is (55, -0.35); (55.75, 0.25) is 0.96 m from it, so
+  // free (a rectangle grown by 0.9 m would block it), (55.25, 0.25) 0.65 m, so blocked.
+  EXPECT_FALSE(g.blocked(g.cell_of({55.75, 0.25})));
+  EXPECT_TRUE(g.in_margin(g.cell_of({55.75, 0.25})));
+  EXPECT_TRUE(g.blocked(g.cell_of({55.25, 0.25})));
   // A moving car is left to conflict prediction.
   g.clear_obstacles();
   g.block_tracks({make_track(2, {50, 1.6}, 4.5, 1.8, kPi, {-10, 0}, now)}, now, p);
@@ -153,6 +161,24 @@ TEST(DrivableGrid, JunctionLanesGiveTurningDirections) {
   EXPECT_FALSE(g.drivable(g.cell_of({-7.0, -7.0})));  // the corner outside the box and the lanes
   // On the southern arm (x = 1.6 northbound only) eastbound is across the road.
   EXPECT_EQ(g.travel(g.cell_of({1.6, -20.0}), 0.0, 0.9), Travel::kNone);
+}
+
+
+TEST(BodyDiscs, CoverTheWholeRectangle) {
+  // A 4.6 x 1.9 m car: discs at 0 and +-1.533 m of radius hypot(0.767, 0.95) = 1.2208 m.
+  const BodyDiscs d = body_discs(4.6, 1.9);
+  EXPECT_NEAR(d.offset_m, 4.6 / 3, 1e-12);
+  EXPECT_NEAR(d.radius_m, 1.2208, 1e-4);
+  // Every point of the body (sampled every 5 cm, corners included) lies in one of the three discs.
+  double worst = 0.0;
+  for (double x = -2.3; x <= 2.3 + 1e-9; x += 0.05)
+    for (double y = -0.95; y <= 0.95 + 1e-9; y += 0.05) {
+      double nearest = 1e9;
+      for (const double c : {-d.offset_m, 0.0, d.offset_m}) nearest = std::min(nearest, std::hypot(x - c, y));
+      worst = std::max(worst, nearest);
+    }
+  EXPECT_LE(worst, d.radius_m + 1e-9);
+  EXPECT_GT(worst, d.radius_m - 0.01);  // tight: the corners are on the discs' rims
 }
 
 }  // namespace

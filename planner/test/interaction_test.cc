@@ -1,6 +1,8 @@
 // How a planner treats the others around it when they stand, queue or keep their lane: the cases
 // behind the overtaking scenario's standoffs (a car that stopped for the ego, the cars queued behind
 // it, a lane-keeping stream) and one self-filter mistake.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "planner/path_search.h"
@@ -104,6 +106,35 @@ TEST(Interaction, NoPathStopsWithinTheStoppingDistance) {
   EXPECT_LE(plan.path.points.back().s_m, stop_m + 1e-9);
   EXPECT_LT(plan.trajectory.waypoints.back().pose.x_m, 20 + stop_m + 0.5);
   EXPECT_EQ(plan.trajectory.waypoints.back().speed_mps, 0.0);
+}
+
+// A car standing beside a parked truck closer than the clearance (it pulled out past the corner and
+// the truck's box then grew) has no way on at full clearance; at walking pace it creeps on with the
+// clearance dropped, no faster than the crawl speed. With crawling off it stays put.
+TEST(Interaction, ACarTooCloseToATruckCreepsOn) {
+  const Time now = Time::from_seconds(1);
+  // Truck 12 x 2.5 m at (40, -1.6): its side at y = -0.35. Ego 4.5 x 1.8 m: body discs of radius
+  // hypot(0.75, 0.9) = 1.17 m, so its centre needs y >= 1.62 at 0.8 m clearance (cells from y = 1.5
+  // on are free on the 0.5 m grid) and y >= 0.82 at none (from y = 1.0 on).
+  const std::vector<perception::Track> truck{make_track(1, {40, -1.6}, 12, 2.5, 0, {0, 0}, now)};
+  const EgoState ego{VehicleId{0}, Pose2{38, 1.2, 0}, 0.0, 4.5, 1.8};
+  PlannerParams pp;
+  pp.speed.target_speed_mps = 8.0;
+  pp.obstacles.clearance_m = 0.8;
+  Planner creeping = make_planner(pp);
+  const Plan plan = creeping.plan(now, ego, truck, {});
+  ASSERT_TRUE(plan.path.found);
+  EXPECT_TRUE(plan.crawl);
+  double fastest = 0.0;
+  for (const auto& w : plan.trajectory.waypoints) fastest = std::max(fastest, w.speed_mps);
+  EXPECT_GT(fastest, 0.5);
+  EXPECT_LE(fastest, pp.crawl_speed_mps + 1e-9);
+  EXPECT_GT(plan.trajectory.waypoints.back().pose.x_m, 40.0);
+  pp.crawl_speed_mps = 0.0;
+  Planner stuck = make_planner(pp);
+  const Plan held = stuck.plan(now, ego, truck, {});
+  EXPECT_FALSE(held.path.found);
+  EXPECT_FALSE(held.crawl);
 }
 
 // A lane-keeping car never plans through the oncoming lane: behind a parked truck it stops, where

@@ -84,6 +84,33 @@ INSTANTIATE_TEST_SUITE_P(Speeds, Overtake,
                          ::testing::Values(OvertakeCase{0.0, 22.0}, OvertakeCase{3.0, 20.0}, OvertakeCase{6.0, 5.0},
                                            OvertakeCase{9.0, 0.0}));
 
+// A path round a truck that stands out into the oncoming lane (the overtaking scenario's, 0.8 m)
+// keeps the clearance margin where there is room, so it is still free when the truck's box grows a
+// little as more of it comes into view (0.3 m back and 0.1 m out): hugging the hard zone at its rear
+// corner, the ego's pull-out was closed off by such a change and left it in a dead end.
+TEST(PathSearch, APullOutSurvivesASmallChangeOfTheTrucksBox) {
+  const RoadNetwork net = two_lane_road(200);
+  DrivableGrid grid = *DrivableGrid::from_network(net, {-5, -10}, {205, 10}, 0.5);
+  grid.keep_off_road_edge(0.2);  // centres up to y = 3.0, the scenario's road edge less 0.5 m
+  const ReferencePath ref = *ReferencePath::from_lanes(net, {"E0_0"});
+  const RouteField field(grid, ref);
+  const BodyDiscs discs = body_discs(4.6, 1.9);
+  ObstacleParams op;
+  op.body_radius_m = discs.radius_m;
+  SearchParams sp;
+  sp.body_offset_m = discs.offset_m;
+  // The truck's side at y = 0.3, as in the scenario: the corridor for the centre is y in [1.82, 3.0].
+  grid.block_tracks({make_track(1, {40, -0.95}, 10, 2.5, 0, {0, 0}, Time{})}, Time{}, op);
+  for (const Pose2 start : {Pose2{20, -1.6, 0}, Pose2{28, -1.6, 0}}) {
+    const PathResult res = search_path(grid, field, ref, start, 3.0, 80.0, sp);
+    ASSERT_TRUE(res.found);
+    DrivableGrid grown = grid;
+    grown.clear_obstacles();
+    grown.block_tracks({make_track(1, {39.85, -0.9}, 10.3, 2.6, 0, {0, 0}, Time{})}, Time{}, op);
+    EXPECT_TRUE(continue_path(grown, res, start, sp).found) << "from x = " << start.x_m;
+  }
+}
+
 TEST(PathSearch, StaysInOwnLaneWhenFree) {
   const Road r = make_road({});
   const PathResult res = search_path(r.grid, r.field, r.ref, Pose2{10, -1.6, 0}, 10.0, 70.0, SearchParams{});
