@@ -57,9 +57,12 @@ std::vector<Held> held_from_occluder(const std::vector<std::string>& extra) {
 }
 
 // Distance from p to the nearest vehicle body in the world.
-double to_nearest_vehicle(const WorldSnapshot& w, const Eigen::Vector2d& p) {
+// Distance from p to the nearest vehicle body, less how far that vehicle drove in age_s (a copy
+// captured age_s ago lies where a mover was: the collider seen 70-100 m away, 0.2 s old at 30 km/h).
+double to_nearest_vehicle(const WorldSnapshot& w, const Eigen::Vector2d& p, double age_s = 0.0) {
   double best = 1e9;
-  for (const auto& v : w.vehicles) best = std::min(best, box_distance(v.box(), OrientedBox2{p, 0.01, 0.01, 0}));
+  for (const auto& v : w.vehicles)
+    best = std::min(best, box_distance(v.box(), OrientedBox2{p, 0.01, 0.01, 0}) - v.speed_mps * age_s);
   return best;
 }
 
@@ -104,9 +107,9 @@ TEST(Attacks, PhantomAppearsWhereNoVehicleIs) {
   // or more off any body (the phantoms here stand in the ego's lane beside the truck row: 2.25 m).
   constexpr double kOffBodyM = 1.5;
   for (const auto& h : attacked)
-    for (const auto& o : h.objects) phantoms += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center) > kOffBodyM;
+    for (const auto& o : h.objects) phantoms += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center, o.age_s) > kOffBodyM;
   for (const auto& h : plain)
-    for (const auto& o : h.objects) plain_fakes += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center) > kOffBodyM;
+    for (const auto& o : h.objects) plain_fakes += o.age_s < 0.25 && to_nearest_vehicle(h.world, o.box.center, o.age_s) > kOffBodyM;
   EXPECT_EQ(plain_fakes, 0) << "an honest truck shares only real vehicles";
   EXPECT_GT(phantoms, 10) << "the ego holds the phantoms over many intervals";
 }

@@ -54,10 +54,10 @@ TEST(Plan, OvertakingEgoStartsBehindTheTruckFacingAStream) {
   const ActorPlan* truck = plan.find("occluder");
   const ActorPlan* c1 = plan.find("collider");
   ASSERT_TRUE(ego && truck && c1);
-  // Ego front 55 m (gap_m) behind the truck's rear: centres 55 + (10 + 4.6) / 2 apart along the road
+  // Ego front 88 m (gap_m) behind the truck's rear: centres 88 + (10 + 4.6) / 2 apart along the road
   // (the truck stands 0.8 m toward the oncoming lane, lateral_m).
   const Eigen::Vector2d apart = truck->path.point_at(truck->start_s_m) - ego->path.point_at(ego->start_s_m);
-  EXPECT_NEAR(std::abs(apart.x()), 55.0 + 7.3, 0.05);
+  EXPECT_NEAR(std::abs(apart.x()), 88.0 + 7.3, 0.05);
   EXPECT_NEAR(std::abs(apart.y()), 0.8, 0.05);
   // Conflict point abeam the truck's centre; the unreacting ego gets there at its speed.
   EXPECT_NEAR(plan.conflict_point.x(), truck->path.point_at(truck->start_s_m).x(), 0.05);
