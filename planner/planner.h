@@ -38,7 +38,7 @@ struct PlannerParams {
   // straight on: a lane-keeping car (the reference's stream, CARLA's lane-following agents) brakes
   // for a car that enters its lane, not for one drifting toward the lane line in its own.
   bool predict_along_lanes = false;
-  double conflict_hold_s = 1.0;        // a conflict no longer predicted is kept this long at its place on the route (planner.conflict_hold_s)
+  double conflict_hold_s = 1.5;        // a conflict no longer predicted is kept this long at its place on the route (planner.conflict_hold_s)
   double road_overhang_m = 0.45;       // the body may overhang the road's edge this far (planner.road_overhang_m)
   // With no way on at full clearance, a car at walking pace may creep on with clearance_m dropped to
   // crawl_clearance_m, at crawl_speed_mps at most (the clearance covers tracking error at speed).

@@ -93,6 +93,7 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("lidar.range_m", 100.0, 0.0, 500.0, "LiDAR max range", true),
       dbl("lidar.mount_m", 0.5, 0.0, 5.0, "sensor height above the roof (AutoCast's CARLA set-up: 0.5 m)"),
       dbl("perception.cell_m", 0.4, 0.05, 2.0, "BEV occupancy cell"),
+      dbl("perception.extent_m", 0.0, 0.0, 500.0, "objects are extracted within this distance of the sensor (the BEV grid's half side); 0 = the LiDAR's range"),
       dbl("relevance_horizon_s", 15.0, 0.0, 60.0, "how far ahead r(i,k),j extrapolates trajectories (the chapter: trajectories that can collide at some point; its awareness reaches 13.3 s)", true),
       // V2X (mode autocast). Every one is a sweep axis for channel studies.
       dbl("radio.rate_mbps", 7.2, 0.0, 1000.0, "data-plane PHY rate B (AutoCast: LTE-Direct QPSK 10 MHz ~7.2 Mbps)", true),
@@ -149,7 +150,7 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("planner.clearance_m", 0.3, 0.0, 5.0, "hard clearance around obstacles beyond half the body width (controller tracking error)"),
       dbl("planner.horizon_s", 8.0, 0.0, 60.0, "how far ahead the planner predicts other road users for conflicts (the AutoCast A* agent looks a few seconds ahead; relevance_horizon_s is the control plane's)", true),
       dbl("planner.time_margin_s", 1.0, 0.0, 20.0, "yield at a conflict unless first by this much"),
-      dbl("planner.conflict_hold_s", 1.0, 0.0, 20.0, "a conflict that stops being predicted is held this long at its place"),
+      dbl("planner.conflict_hold_s", 1.5, 0.0, 20.0, "a conflict that stops being predicted is held this long at its place (the 1.5 s PET near-miss threshold: no re-entry sooner)"),
       dbl("planner.road_overhang_m", 0.45, 0.0, 5.0, "how far a planned body may overhang the road's edge (kerb side): the path's centre keeps half the width minus this from the edge"),
       dbl("planner.crawl_speed_mps", 1.5, 0.0, 10.0, "with no way on at full clearance, creep on without planner.clearance_m at up to this speed (0 = never)"),
       dbl("planner.stop_margin_m", 2.0, 0.0, 50.0, "a planner yielding at a conflict stops this far (along its path) before the conflict's onset"),

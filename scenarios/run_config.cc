@@ -167,6 +167,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   pc.dropout = p.get_double("lidar.dropout");
   pc.phase = p.get_string("lidar.phase") == "random" ? LidarPhase::kRandom : LidarPhase::kAligned;
   pc.cell_m = p.get_double("perception.cell_m");
+  pc.extent_m = p.get_double("perception.extent_m");
   pc.drivable_cell_m = p.get_double("perception.drivable_cell_m");
   pc.drivable_margin_m = p.get_double("perception.drivable_margin_m");
   pc.steady_min_hits = static_cast<int>(p.get_int("perception.steady_min_hits"));

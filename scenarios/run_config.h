@@ -116,6 +116,7 @@ struct PerceptionConfig {
   double dropout = 0.0;
   LidarPhase phase = LidarPhase::kAligned;
   double cell_m = 0.4;                 // BEV occupancy cell
+  double extent_m = 0.0;               // BEV grid half side; 0 = the LiDAR's range
   double drivable_cell_m = 0.25;       // drivable-map raster
   double drivable_margin_m = 0.5;      // lanes widened by this on both sides (kerbs)
   // A track's velocity counts after this many frames, when known to steady_sigma_ratio of its
@@ -162,7 +163,7 @@ struct PlannerConfig {
   double clearance_m = 0.3;             // hard clearance beyond half the body width
   double horizon_s = 8.0;               // conflict prediction horizon
   double time_margin_s = 1.0;           // yield unless first by this much
-  double conflict_hold_s = 1.0;         // a vanished conflict is held this long
+  double conflict_hold_s = 1.5;         // a vanished conflict is held this long (the PET near-miss threshold)
   double stop_margin_m = 2.0;           // stop this far before a conflict's onset
   double stop_decel_mps2 = 2.0;         // planned stops brake at this rate (comfort)
   double max_brake_mps2 = 6.0;          // braking limit (controller and reaction time)

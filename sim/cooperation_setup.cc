@@ -118,7 +118,7 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   // Objects are extracted as far as the LiDAR reaches (a +-70 m map dropped an oncoming car the truck
   // saw 70-100 m away: awareness began 2-3 s later at 30-40 km/h).
   AC_ASSIGN_OR_RETURN(const perception::BeamTable beams, perception::beam_table(lidar_config(c.perception)));
-  ex.half_extent_m = c.perception.range_m > 0 ? c.perception.range_m : beams.max_range_m;
+  ex.half_extent_m = c.perception.extent_m > 0 ? c.perception.extent_m : c.perception.range_m > 0 ? c.perception.range_m : beams.max_range_m;
   AC_ASSIGN_OR_RETURN(const double azimuth_step, perception::azimuth_step_deg(lidar_config(c.perception)));
   ex.min_azimuth_span_deg = azimuth_step / 2;  // one column spans none, two span a step
   m.extractor = std::make_unique<perception::ObjectExtractor>(m.map.get(), ex);
