@@ -26,7 +26,6 @@ enum class Travel : std::uint8_t {
   kOncoming,  // along a lane against its direction of travel
 };
 
-// How objects are turned into blocked cells.
 // Three discs along the body's axis, at the centre and +-offset_m, that together cover a
 // length x width rectangle: each covers a third of the length, so radius = hypot(length / 6,
 // width / 2). The planner checks blocked cells at the disc centres and dilates obstacles by the
@@ -38,11 +37,12 @@ struct BodyDiscs {
 };
 BodyDiscs body_discs(double length_m, double width_m);
 
+// How objects are turned into blocked cells.
 struct ObstacleParams {
   double ego_half_width_m = 0.9;        // the ego's half width (how far it keeps its centre off the road edge)
   double body_radius_m = 0.9;           // dilation: radius of the discs that cover the ego's body (body_discs)
-  double clearance_m = 0.3;             // hard clearance beyond the half width (the controller's tracking error; planner.clearance_m)
-  double margin_m = 0.5;                // clearance zone beyond the half width: drivable only at a cost
+  double clearance_m = 0.3;             // hard clearance beyond the body radius (the controller's tracking error; planner.clearance_m)
+  double margin_m = 0.5;                // clearance zone beyond the hard one: drivable only at a cost
   double speed_uncertainty_mps = 2.0;   // received objects: unknown motion since capture grows the box by age * this
   double moving_speed_mps = 2.5;        // faster objects are left to conflict prediction instead of the grid (planner.moving_speed_mps)
   bool operator==(const ObstacleParams&) const = default;
@@ -86,7 +86,8 @@ class DrivableGrid {
   Eigen::Vector2d center(int ix, int iy) const;
 
   bool drivable(int cell) const { return cells_[cell].lanes > 0 || cells_[cell].open; }
-  // Blocked: the object dilated (a disc, rounded at the corners) by half the ego width (the centre there means contact). In the margin:
+  // Blocked: the object dilated (by a disc: rounded corners) by the body radius and clearance (a body
+  // disc centred there touches it). In the margin:
   // within margin_m beyond that (or blocked); the search avoids it at a cost.
   bool blocked(int cell) const { return blocked_[cell] >= 2; }
   bool in_margin(int cell) const { return blocked_[cell] >= 1; }
@@ -101,8 +102,8 @@ class DrivableGrid {
   // Cells whose centre is within radius_m of the box (the box grown by a disc: rounded corners).
   void block_box(const OrientedBox2& box, double radius_m, bool hard);
   // Blocks the static objects among tracks (speed below moving_speed_mps), each extrapolated at its
-  // velocity over its staleness (shared: age; own: now - last_update) and dilated (a disc, rounded at the corners) by half the ego width
-  // plus, for shared objects, age * speed_uncertainty (blocked), and by the margin beyond that (in_margin).
+  // velocity over its staleness (shared: age; own: now - last_update) and dilated (by a disc) by the body radius plus
+  // the clearance plus, for shared objects, age * speed_uncertainty (blocked), and by the margin beyond that (in_margin).
   void block_tracks(const std::vector<perception::Track>& tracks, Time now, const ObstacleParams& params);
   int blocked_count() const;  // hard-blocked cells
 

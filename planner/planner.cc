@@ -150,7 +150,8 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   grid_.clear_obstacles();
   ObstacleParams op = P.obstacles;
   op.ego_half_width_m = ego.width_m / 2;
-  op.body_radius_m = body_discs(ego.length_m, ego.width_m).radius_m;
+  const BodyDiscs discs = body_discs(ego.length_m, ego.width_m);
+  op.body_radius_m = discs.radius_m;
   grid_.block_tracks(statics, now, op);
   out.blocked_cells = grid_.blocked_count();
 
@@ -170,7 +171,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     out.path.found = true;
   } else {
     SearchParams sp = P.search;
-    sp.body_offset_m = body_discs(ego.length_m, ego.width_m).offset_m;
+    sp.body_offset_m = discs.offset_m;
     out.path = search_path(grid_, field_, route_, ego.pose, ego.speed_mps, out.goal_s_m, sp);
     if (!out.path.found)
       if (PathResult kept = continue_path(grid_, last_path_, ego.pose, sp); kept.found) out.path = std::move(kept);

@@ -163,7 +163,6 @@ TEST(DrivableGrid, JunctionLanesGiveTurningDirections) {
   EXPECT_EQ(g.travel(g.cell_of({1.6, -20.0}), 0.0, 0.9), Travel::kNone);
 }
 
-
 TEST(BodyDiscs, CoverTheWholeRectangle) {
   // A 4.6 x 1.9 m car: discs at 0 and +-1.533 m of radius hypot(0.767, 0.95) = 1.2208 m.
   const BodyDiscs d = body_discs(4.6, 1.9);
