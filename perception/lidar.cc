@@ -169,7 +169,6 @@ void Lidar::update_self_mask(const VehicleState& self) {
 }
 
 void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointCloud& pc) {
-  pc.points_sensor.clear();
   pc.points_world.clear();
   pc.tags.clear();
   pc.time = t;
@@ -184,14 +183,12 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
   const std::size_t nb = elevations_rad_.size();
   const float tfar = static_cast<float>(max_range_m_);
   rays_.clear();
-  ray_index_.clear();
   for (int c = 0; c < columns_; ++c) {
     const float cx = ch * cos_az_[c] - sh * sin_az_[c], cy = sh * cos_az_[c] + ch * sin_az_[c];
     const std::size_t base = static_cast<std::size_t>(c) * nb;
     for (std::size_t b = 0; b < nb; ++b) {
       if (self_mask_[base + b]) continue;
       rays_.push_back(Ray{o, Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]), 0.0f, tfar});
-      ray_index_.push_back(static_cast<std::uint32_t>(base + b));
     }
   }
   hits_.resize(rays_.size());
@@ -204,12 +201,9 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
     if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body (beyond the mask)
     if (drops && rng_.bernoulli(config_.dropout)) continue;
     float r = h.t;
-    if (noisy) r += static_cast<float>(rng_.normal(0.0, config_.range_noise_m));
+    if (noisy) r += static_cast<float>(config_.range_noise_m * rng_.ziggurat_normal());
     if (r < min_r || r > max_r) continue;
     pc.points_world.push_back(o + rays_[i].dir * r);
-    const std::uint32_t k = ray_index_[i];
-    const std::size_t c = k / nb, b = k % nb;
-    pc.points_sensor.emplace_back(cos_az_[c] * cos_el_[b] * r, sin_az_[c] * cos_el_[b] * r, sin_el_[b] * r);
     pc.tags.push_back(h.tag);
   }
 }

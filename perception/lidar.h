@@ -87,7 +87,6 @@ class Lidar {
   double max_range_m_ = 0.0;
   std::vector<Ray> rays_;   // scratch, reused across frames
   std::vector<Hit> hits_;
-  std::vector<std::uint32_t> ray_index_;  // column * beams + beam of each traced ray
   std::vector<std::uint8_t> self_mask_;   // rays blocked by the own body, for self_key_'s body
   std::array<double, 4> self_key_{};      // class, length, width, height
 };

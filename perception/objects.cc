@@ -10,6 +10,7 @@
 #include <string>
 
 #include "perception/spatial.h"
+#include "sim/core/check.h"
 
 namespace autocast::perception {
 
@@ -73,6 +74,7 @@ Expected<DrivableMap> DrivableMap::build(const RoadNetwork& net, double cell_m, 
   }
   m.mask_.assign(mask.datastart, mask.dataend);
   m.z_.assign(reinterpret_cast<const float*>(z.datastart), reinterpret_cast<const float*>(z.dataend));
+  m.flat_ = std::all_of(m.z_.begin(), m.z_.end(), [&](float v) { return static_cast<double>(v) == m.base_z_; });
   return m;
 }
 
@@ -135,17 +137,21 @@ namespace {
 // 1 / max(d, d0). The best theta puts the points on two edges, as a LiDAR sees a vehicle.
 double closeness(std::span<const Eigen::Vector2d> xy, double theta) {
   constexpr double kD0 = 0.01;  // the paper's d0, metres
-  const Eigen::Vector2d e1(std::cos(theta), std::sin(theta)), e2(-e1.y(), e1.x());
+  constexpr std::size_t kMax = 64;  // fit_box passes at most this many points
+  const double ux = std::cos(theta), uy = std::sin(theta);
+  double c1[kMax], c2[kMax];  // each point's projections, kept for the second pass
+  AC_CHECK_LE(xy.size(), kMax);
+  const std::size_t n = xy.size();
   double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = hi1;
-  for (const auto& p : xy) {
-    const double c1 = p.dot(e1), c2 = p.dot(e2);
-    lo1 = std::min(lo1, c1); hi1 = std::max(hi1, c1);
-    lo2 = std::min(lo2, c2); hi2 = std::max(hi2, c2);
+  for (std::size_t i = 0; i < n; ++i) {
+    c1[i] = xy[i].x() * ux + xy[i].y() * uy;
+    c2[i] = xy[i].x() * -uy + xy[i].y() * ux;
+    lo1 = std::min(lo1, c1[i]); hi1 = std::max(hi1, c1[i]);
+    lo2 = std::min(lo2, c2[i]); hi2 = std::max(hi2, c2[i]);
   }
   double score = 0;
-  for (const auto& p : xy) {
-    const double c1 = p.dot(e1), c2 = p.dot(e2);
-    const double d1 = std::min(hi1 - c1, c1 - lo1), d2 = std::min(hi2 - c2, c2 - lo2);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d1 = std::min(hi1 - c1[i], c1[i] - lo1), d2 = std::min(hi2 - c2[i], c2[i] - lo2);
     score += 1.0 / std::max(std::min(d1, d2), kD0);
   }
   return score;
@@ -163,7 +169,7 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
   // Orientation: the closeness search over at most 64 evenly strided points (relative to the mean, for
   // precision), 2 degree steps over [0, 90) plus OpenCV's minimum-area angle, refined in 0.2 degree steps.
   // minAreaRect alone is ambiguous on an L: the rectangle along the L's hypotenuse has the same area.
-  constexpr std::size_t kMaxSearchPoints = 64;
+  constexpr std::size_t kMaxSearchPoints = 64;  // closeness() keeps its projections for as many
   const std::size_t stride = (points.size() + kMaxSearchPoints - 1) / kMaxSearchPoints;
   std::vector<Eigen::Vector2d> xy;
   std::vector<cv::Point2f> cv_xy;
@@ -268,7 +274,11 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   // Snap the window to whole cells of the map frame so the grid does not shimmer as the sensor moves.
   g.origin = ((s.array() - c.half_extent_m) / c.cell_m).floor() * c.cell_m;
   const std::size_t ncell = static_cast<std::size_t>(g.size) * g.size;
-  g.cells.assign(ncell, CellState::kUnknown);
+  // The cell states are only for callers that want the grid; extraction needs only the object layer
+  // (occ below), and skipping them spares a random write per ground point.
+  const bool want_cells = grid_out != nullptr;
+  if (want_cells) g.cells.assign(ncell, CellState::kUnknown);
+  else g.cells.clear();
   // The per-cell drivable layer is only for callers that want the grid (rendering, fusion, planning);
   // extraction itself looks up drivable space per above-ground point, which is far cheaper.
   if (grid_out) {
@@ -285,6 +295,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   cv::Mat occ(g.size, g.size, CV_8U, cv::Scalar(0));
   std::vector<std::int32_t> point_cell(cloud.points_world.size(), -1);
   const double inv_cell = 1.0 / c.cell_m;
+  const bool flat_map = map_ && map_->flat();
   int col_lo = g.size, col_hi = -1, row_lo = g.size, row_hi = -1;  // object cells' bounding window
   for (std::size_t i = 0; i < cloud.points_world.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_world[i];
@@ -292,15 +303,16 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     const int row = floor_int((p.y() - g.origin.y()) * inv_cell);
     if (col < 0 || row < 0 || col >= g.size || row >= g.size) continue;
     const std::size_t k = static_cast<std::size_t>(row) * g.size + col;
-    const std::ptrdiff_t map_cell = map_ ? map_->cell(p.x(), p.y()) : -1;
-    const double h = p.z() - (map_ ? map_->ground_z_at(map_cell) : 0.0);
+    // Most points are ground: on a flat map they need no look-up at all.
+    const std::ptrdiff_t map_cell = map_ && !flat_map ? map_->cell(p.x(), p.y()) : -1;
+    const double h = p.z() - (!map_ ? 0.0 : flat_map ? map_->base_z() : map_->ground_z_at(map_cell));
     if (h < c.ground_clearance_m) {
-      if (g.cells[k] == CellState::kUnknown) g.cells[k] = CellState::kGround;
+      if (want_cells && g.cells[k] == CellState::kUnknown) g.cells[k] = CellState::kGround;
       continue;
     }
     if (h > c.max_height_m) continue;
-    if (c.drivable_only && map_ && !map_->drivable_at(map_cell)) continue;
-    g.cells[k] = CellState::kObject;
+    if (c.drivable_only && map_ && !map_->drivable_at(flat_map ? map_->cell(p.x(), p.y()) : map_cell)) continue;
+    if (want_cells) g.cells[k] = CellState::kObject;
     occ.at<std::uint8_t>(row, col) = 255;
     point_cell[i] = static_cast<std::int32_t>(k);
     col_lo = std::min(col_lo, col), col_hi = std::max(col_hi, col);
@@ -374,7 +386,9 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
                               (box_distance(raw[a], raw[b]) <= c.fragment_gap_m ||
                                (segment_hits_box(s, raw[b].center, raw[a]) && box_distance(boxes[a], raw[b]) <= c.fragment_gap_m));
         if (!fragment && !in_line(a, b)) continue;
-        members[a].insert(members[a].end(), members[b].begin(), members[b].end());
+        // Both hold their points in cloud order; so does the union (the box a refit gives is final).
+        const auto mid = members[a].insert(members[a].end(), members[b].begin(), members[b].end());
+        std::inplace_merge(members[a].begin(), mid, members[a].end());
         members[b].clear();
         refit(a);
         joined = true;
@@ -382,8 +396,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   }
   std::vector<DetectedObject> out;
   for (int l = 1; l < n; ++l) {
-    auto& idx = members[l];
-    std::sort(idx.begin(), idx.end());
+    const auto& idx = members[l];  // in cloud order, as refit saw them: boxes[l] is this object's box
     if (static_cast<int>(idx.size()) < c.min_points) continue;
     DetectedObject o;
     o.id = ObjectId{static_cast<std::int32_t>(out.size())};
@@ -402,7 +415,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     for (const auto& [v, k] : votes)
       if (k > best) { best = k; o.truth_vehicle = VehicleId{v}; }
     if (!spans_azimuth(o.points_world, s, c.min_azimuth_span_deg * kPi / 180.0)) continue;
-    o.box = complete_box(fit_box(o.points_world), o.points_world, s, c.min_width_m);
+    o.box = boxes[l];
     // Close up, the top beam passes a tall face just above the sensor: reaching over the sensor's
     // own height (a car's roof is below it) is as good as reaching tall_height_m.
     const double ground = map_ ? map_->ground_z(o.box.center.x(), o.box.center.y()) : 0.0;

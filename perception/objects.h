@@ -28,6 +28,10 @@ class DrivableMap {
   std::ptrdiff_t cell(double x_m, double y_m) const;
   bool drivable_at(std::ptrdiff_t cell) const { return cell >= 0 && mask_[static_cast<std::size_t>(cell)] != 0; }
   double ground_z_at(std::ptrdiff_t cell) const { return cell >= 0 ? z_[static_cast<std::size_t>(cell)] : base_z_; }
+  // True when every cell's road height equals the height outside (a flat network): ground_z is then
+  // one number, and extraction skips the per-point look-up.
+  bool flat() const { return flat_; }
+  double base_z() const { return base_z_; }
   double cell_m() const { return cell_m_; }
   Eigen::Vector2d origin() const { return origin_; }
   int width() const { return w_; }
@@ -39,6 +43,7 @@ class DrivableMap {
   Eigen::Vector2d origin_{0, 0};
   int w_ = 0, h_ = 0;
   double base_z_ = 0.0;
+  bool flat_ = true;
   std::vector<std::uint8_t> mask_;
   std::vector<float> z_;
 };

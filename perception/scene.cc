@@ -192,7 +192,7 @@ Expected<std::unique_ptr<Scene>> Scene::build(const RoadNetwork& net, const Scen
   auto impl = std::make_unique<Impl>();
   // Pin Embree's kernels to AVX2 at most: it picks its ISA at run time, and AVX-512 and AVX2 kernels
   // may round hit distances differently, which would make results depend on the machine's CPU.
-  impl->device = rtcNewDevice("max_isa=avx2");
+  impl->device = rtcNewDevice("max_isa=avx2,threads=1");
   if (!impl->device) return Error{"embree: rtcNewDevice failed (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")"};
 
   // Ground: elevation spread of the lanes decides flat (analytic) or traced ground.

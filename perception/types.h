@@ -26,8 +26,7 @@ struct HitTag {
 struct PointCloud {
   Time time;
   VehicleId sensor_vehicle;
-  Eigen::Isometry3d sensor_pose = Eigen::Isometry3d::Identity();  // sensor frame -> map frame
-  std::vector<Eigen::Vector3f> points_sensor;  // sensor frame
+  Eigen::Isometry3d sensor_pose = Eigen::Isometry3d::Identity();  // sensor frame -> map frame (its inverse gives sensor-frame points)
   std::vector<Eigen::Vector3f> points_world;   // map frame
   std::vector<HitTag> tags;                    // one per point
   std::size_t rays_cast = 0;

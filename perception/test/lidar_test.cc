@@ -230,8 +230,9 @@ TEST(Lidar, RangeNoiseAndDropoutStatistics) {
   // Ground returns: the true range along each ray is hs / -sin(el); the residual is the noise.
   double sum = 0, sum2 = 0;
   int n = 0;
-  for (std::size_t i = 0; i < pc.points_sensor.size(); ++i) {
-    const Eigen::Vector3d p = pc.points_sensor[i].cast<double>();
+  const Eigen::Vector3d origin = pc.sensor_pose.translation();
+  for (std::size_t i = 0; i < pc.points_world.size(); ++i) {
+    const Eigen::Vector3d p = pc.points_world[i].cast<double>() - origin;  // the sensor frame turned by the heading
     const double s = -p.z() / p.norm();  // -sin(elevation): exact, noise moves the point along its ray
     if (s < 0.05 || pc.tags[i].kind != HitKind::kGround) continue;
     // True range hs / s; the noisy point sits at z = hs - s (hs / s + dr) = -s dr above the ground.
@@ -273,7 +274,6 @@ TEST(Lidar, TagsMatchGeometryAndOwnBodyIsSkipped) {
         EXPECT_LE(pc.points_world[i].z(), w.vehicles[v].height_m + 1e-3);
       }
   }
-  EXPECT_EQ(pc.points_world.size(), pc.points_sensor.size());
   EXPECT_EQ(pc.points_world.size(), pc.tags.size());
   EXPECT_EQ(pc.rays_cast, lidar->rays_per_frame());
 }

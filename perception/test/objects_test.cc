@@ -51,7 +51,6 @@ TEST_P(SeparatedBoxes, OneObjectPerBox) {
     sample_box(b, rng.uniform(1.4, 3.5), pc.points_world, pc.tags, static_cast<int>(truth.size()));
     truth.push_back(b);
   }
-  pc.points_sensor = pc.points_world;
   ExtractionConfig c;
   c.cell_m = cell;
   ObjectExtractor ex(nullptr, c);
@@ -134,6 +133,43 @@ TEST(Objects, OffRoadAndGroundPointsAreNotObjects) {
   EXPECT_FALSE(ObjectExtractor(&*map, everywhere).extract(pc).empty()) << "the wall is an object off the drivable mask";
 }
 
+// On a road that climbs 10 m over 200 m the ground is the road's height, not one level: points just
+// above the climbing surface are ground, a car-sized box on it is one object. A flat network gives a
+// flat map (extraction then skips the per-point height look-up) with the same answer.
+TEST(Objects, GroundFollowsTheRoadOnASlope) {
+  auto road = [](double rise) {
+    RoadNetwork net;
+    Lane l;
+    l.id = "up_0";
+    for (double x = -100; x <= 100; x += 2) l.shape.emplace_back(x, 0, rise * (x + 100) / 200);  // a height per segment
+    net.lanes.push_back(l);
+    net.min_xy = {-110, -10};
+    net.max_xy = {110, 10};
+    return net;
+  };
+  for (const double rise : {0.0, 10.0}) {
+    auto map = DrivableMap::build(road(rise), 0.25);
+    ASSERT_TRUE(map.ok());
+    EXPECT_EQ(map->flat(), rise == 0.0);
+    auto surface = [&](double x) { return rise * (x + 100) / 200; };
+    PointCloud pc;
+    pc.sensor_pose.translation() = Eigen::Vector3d(0, 0, surface(0) + 2);
+    for (double x = 20; x <= 40; x += 0.1)
+      for (double y = -1.5; y <= 1.5; y += 0.5) pc.points_world.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(surface(x) + 0.05));
+    const std::size_t ground_points = pc.points_world.size();
+    pc.tags.assign(ground_points, HitTag{});
+    const OrientedBox2 car{{30, 0}, 4.5, 1.8, 0};
+    sample_box(car, 1.5, pc.points_world, pc.tags, 1);
+    for (std::size_t i = ground_points; i < pc.points_world.size(); ++i) pc.points_world[i].z() += static_cast<float>(surface(30));
+    ExtractionConfig c;
+    c.min_azimuth_span_deg = 0;
+    const auto objs = ObjectExtractor(&*map, c).extract(pc);
+    ASSERT_EQ(objs.size(), 1u) << "rise " << rise;
+    EXPECT_EQ(objs[0].truth_vehicle, VehicleId{1});
+    EXPECT_NEAR(objs[0].box.center.x(), 30, 0.5);
+  }
+}
+
 TEST(Objects, FitBox) {
   std::vector<Eigen::Vector3f> pts;
   std::vector<HitTag> tags;
@@ -156,7 +192,6 @@ TEST(Objects, ALoneLidarColumnIsNotAnObject) {
     pc.points_world.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(0.5 + 0.4 * k));
     pc.tags.push_back(HitTag{HitKind::kVehicle, VehicleId{0}});
   }
-  pc.points_sensor = pc.points_world;
   ExtractionConfig c;
   c.min_azimuth_span_deg = 0.1;
   EXPECT_TRUE(ObjectExtractor(nullptr, c).extract(pc).empty());
@@ -169,7 +204,6 @@ TEST(Objects, ALoneLidarColumnIsNotAnObject) {
     pc.points_world.emplace_back(static_cast<float>(60.2 * std::cos(a)), static_cast<float>(60.2 * std::sin(a)), static_cast<float>(0.5 + 0.4 * k));
     pc.tags.push_back(HitTag{HitKind::kVehicle, VehicleId{0}});
   }
-  pc.points_sensor = pc.points_world;
   c.min_azimuth_span_deg = 0.1;
   EXPECT_EQ(ObjectExtractor(nullptr, c).extract(pc).size(), 1u);
   EXPECT_TRUE(spans_azimuth(pc.points_world, {0, 0}, 0.1 * kPi / 180));

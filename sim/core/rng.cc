@@ -5,10 +5,6 @@
 #include "sim/core/check.h"
 
 namespace autocast {
-namespace {
-constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-}  // namespace
-
 RngStream::RngStream(std::uint64_t run_seed, std::string_view component, std::uint64_t entity) {
   std::uint64_t mix = run_seed;
   std::uint64_t a = splitmix64(mix) ^ fnv1a64(component);
@@ -21,19 +17,6 @@ RngStream::RngStream(std::uint64_t seed) { seed_from(seed); }
 void RngStream::seed_from(std::uint64_t seed) {
   std::uint64_t st = seed;
   for (auto& w : s_) w = splitmix64(st);
-}
-
-// xoshiro256** (Blackman, Vigna 2018).
-std::uint64_t RngStream::next_u64() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
 }
 
 double RngStream::uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
@@ -67,6 +50,35 @@ double RngStream::normal(double mean, double stddev) {
   spare_normal_ = v * f;
   has_spare_normal_ = true;
   return mean + stddev * u * f;
+}
+
+// Layers of equal area v over f(x) = exp(-x^2 / 2) (Marsaglia, Tsang 2000, J. Stat. Softw. 5(8),
+// Section 3): x[1] = r is the base strip's right edge, x[0] = v / f(r) the width that gives the base
+// strip (its rectangle and the tail beyond r) the same area, x[i + 1] = f^-1(v / x[i] + f(x[i])),
+// x[128] = 0.
+ZigguratLayers::ZigguratLayers() {
+  auto pdf = [](double t) { return std::exp(-0.5 * t * t); };
+  x[0] = kV / pdf(kR);
+  x[1] = kR;
+  for (int i = 1; i < kLayers - 1; ++i) x[i + 1] = std::sqrt(-2.0 * std::log(kV / x[i] + pdf(x[i])));
+  x[kLayers] = 0.0;
+  for (int i = 0; i <= kLayers; ++i) f[i] = pdf(x[i]);
+}
+const ZigguratLayers kZigguratNormal;
+
+double RngStream::ziggurat_edge(int i, double x, double sign) {
+  const ZigguratLayers& z = kZigguratNormal;
+  if (i == 0) {  // the tail beyond r (Marsaglia 1964)
+    double a, b;
+    do {
+      a = -std::log1p(-uniform01()) / ZigguratLayers::kR;
+      b = -std::log1p(-uniform01());
+    } while (b + b < a * a);
+    return sign * (ZigguratLayers::kR + a);
+  }
+  // The wedge between the rectangle and the curve: accept under f, else draw afresh.
+  if (z.f[i] + uniform01() * (z.f[i + 1] - z.f[i]) < std::exp(-0.5 * x * x)) return sign * x;
+  return ziggurat_normal();
 }
 
 double RngStream::exponential(double rate) {

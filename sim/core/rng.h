@@ -31,20 +31,58 @@ class RngStream {
   // A stream straight from a 64-bit seed (tests, sub-streams).
   explicit RngStream(std::uint64_t seed);
 
-  std::uint64_t next_u64();
+  inline std::uint64_t next_u64();
   double uniform01();                                   // [0, 1), 53 random bits
   double uniform(double lo, double hi);                 // [lo, hi)
   std::int64_t uniform_int(std::int64_t lo, std::int64_t hi);  // inclusive, unbiased (rejection)
   bool bernoulli(double p);
   double normal(double mean = 0.0, double stddev = 1.0);  // Box-Muller, polar form
+  // A standard normal by the ziggurat method (Marsaglia, Tsang 2000, J. Stat. Softw. 5(8)): one
+  // 64-bit draw and no logarithm in 98.8% of calls, several times cheaper than normal(). For hot
+  // loops (LiDAR range noise); a different sequence from normal(), so streams keep one or the other.
+  inline double ziggurat_normal();
   double exponential(double rate);
   double rayleigh_power();  // |h|^2 of a unit-mean Rayleigh channel, i.e. Exp(1)
 
  private:
+  double ziggurat_edge(int layer, double x, double sign);  // the wedge and tail cases (1.2% of draws)
   void seed_from(std::uint64_t seed);
   std::uint64_t s_[4]{};
   bool has_spare_normal_ = false;
   double spare_normal_ = 0.0;
 };
+
+// xoshiro256** (Blackman, Vigna 2018); inline, as every draw starts here.
+std::uint64_t RngStream::next_u64() {
+  auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
+  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+  const std::uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = rotl(s_[3], 45);
+  return result;
+}
+
+// The ziggurat's 128 layers (rng.cc): x[i] the right edge of layer i, f[i] = exp(-x[i]^2 / 2).
+struct ZigguratLayers {
+  static constexpr int kLayers = 128;
+  static constexpr double kR = 3.442619855899, kV = 9.91256303526217e-3;  // Marsaglia, Tsang 2000
+  double x[kLayers + 1], f[kLayers + 1];
+  ZigguratLayers();
+};
+extern const ZigguratLayers kZigguratNormal;
+
+// Inline: the LiDAR draws one per return, and the common case is a multiply and a compare.
+double RngStream::ziggurat_normal() {
+  const std::uint64_t bits = next_u64();
+  const int i = static_cast<int>(bits & 127u);                  // layer: bits 0-6
+  const double sign = (bits & 128u) ? -1.0 : 1.0;                // bit 7
+  const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * kZigguratNormal.x[i];  // bits 11-63
+  if (x < kZigguratNormal.x[i + 1]) return sign * x;            // inside the rectangle under the next layer
+  return ziggurat_edge(i, x, sign);
+}
 
 }  // namespace autocast

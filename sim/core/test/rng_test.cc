@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -54,6 +55,30 @@ TEST(RngStream, NormalMomentsWithinTolerance) {
   const double mean = sum / n, var = sum2 / n - mean * mean;
   EXPECT_NEAR(mean, 3.0, 0.02);            // 5 sigma of the mean is 0.022
   EXPECT_NEAR(std::sqrt(var), 2.0, 0.02);
+}
+
+// The ziggurat sampler against the normal CDF: Kolmogorov-Smirnov distance over 200,000 draws below
+// 1.63 / sqrt(n) (the 1% critical value), and the tail beyond the base strip's edge r = 3.4426 (which
+// takes its own branch) as often as P(|Z| > r) = 5.76e-4 within 5 sigma.
+TEST(RngStream, ZigguratNormalFollowsTheNormalCdf) {
+  RngStream s(2024, "ziggurat");
+  const int n = 200000;
+  std::vector<double> x(n);
+  int tail = 0;
+  for (double& v : x) {
+    v = s.ziggurat_normal();
+    tail += std::abs(v) > 3.442619855899;
+  }
+  std::sort(x.begin(), x.end());
+  double d = 0;
+  for (int i = 0; i < n; ++i) {
+    const double cdf = 0.5 * std::erfc(-x[i] / std::sqrt(2.0));
+    d = std::max({d, std::abs(cdf - static_cast<double>(i) / n), std::abs(cdf - static_cast<double>(i + 1) / n)});
+  }
+  EXPECT_LT(d, 1.63 / std::sqrt(n));
+  const double p_tail = std::erfc(3.442619855899 / std::sqrt(2.0));
+  EXPECT_NEAR(tail, n * p_tail, 5 * std::sqrt(n * p_tail));
+  EXPECT_GT(tail, 0);
 }
 
 TEST(RngStream, UniformIntCoversRangeEvenly) {
