@@ -372,8 +372,14 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     const double strip = A.width_m / 2 + c.cell_m;
     return lat_hi >= -strip && lat_lo <= strip && along > A.length_m / 2;
   };
+  // within(A, B, gap): box_distance(A, B) <= gap, its costly part skipped where the circumscribed
+  // circles are already farther apart than gap (most pairs of a busy frame).
+  auto within = [](const OrientedBox2& A, const OrientedBox2& B, double gap) {
+    const double r = 0.5 * (std::hypot(A.length_m, A.width_m) + std::hypot(B.length_m, B.width_m)) + gap;
+    return (A.center - B.center).squaredNorm() <= r * r && box_distance(A, B) <= gap;
+  };
   auto in_line = [&](int a, int b) {
-    return box_distance(raw[a], raw[b]) <= c.along_gap_m && (beyond_end(raw[a], raw[b]) || beyond_end(raw[b], raw[a]));
+    return within(raw[a], raw[b], c.along_gap_m) && (beyond_end(raw[a], raw[b]) || beyond_end(raw[b], raw[a]));
   };
   for (bool joined = true; joined;) {  // until no pair joins; a joined component is refitted at once
     joined = false;
@@ -383,8 +389,8 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
         if (members[b].size() == members[a].size() && b < a) continue;  // equal sizes: the lower label keeps
         // A small piece near a, or seen through a gap of a (in a's 2-D shadow) near a's completed body.
         const bool fragment = static_cast<int>(members[b].size()) <= c.fragment_points &&
-                              (box_distance(raw[a], raw[b]) <= c.fragment_gap_m ||
-                               (segment_hits_box(s, raw[b].center, raw[a]) && box_distance(boxes[a], raw[b]) <= c.fragment_gap_m));
+                              (within(raw[a], raw[b], c.fragment_gap_m) ||
+                               (segment_hits_box(s, raw[b].center, raw[a]) && within(boxes[a], raw[b], c.fragment_gap_m)));
         if (!fragment && !in_line(a, b)) continue;
         // Both hold their points in cloud order; so does the union (the box a refit gives is final).
         const auto mid = members[a].insert(members[a].end(), members[b].begin(), members[b].end());

@@ -192,7 +192,9 @@ Expected<std::unique_ptr<Scene>> Scene::build(const RoadNetwork& net, const Scen
   auto impl = std::make_unique<Impl>();
   // Pin Embree's kernels to AVX2 at most: it picks its ISA at run time, and AVX-512 and AVX2 kernels
   // may round hit distances differently, which would make results depend on the machine's CPU.
-  impl->device = rtcNewDevice("max_isa=avx2,threads=1");
+  const std::string device_config =
+      "max_isa=avx2" + (config.build_threads > 0 ? ",threads=" + std::to_string(config.build_threads) : std::string());
+  impl->device = rtcNewDevice(device_config.c_str());
   if (!impl->device) return Error{"embree: rtcNewDevice failed (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")"};
 
   // Ground: elevation spread of the lanes decides flat (analytic) or traced ground.

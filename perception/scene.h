@@ -26,6 +26,10 @@ struct SceneConfig {
   double ground_margin_m = 300.0;     // the ground plane extends this far beyond the network's bounding box
   double flat_tolerance_m = 0.05;     // lanes whose z spread is below this are a flat ground (analytic)
   bool road_surface = true;           // triangulated lane strips and junction polygons (elevation kept)
+  // Embree's build threads (0: every core). Embree caps the process's oneTBB parallelism at this
+  // number, so a run gives its own thread count; with 1 the builds stay on the calling thread and no
+  // idle Embree workers spin beside a sweep's other workers.
+  int build_threads = 0;
   bool operator==(const SceneConfig&) const = default;
 };
 

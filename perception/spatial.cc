@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "perception/objects.h"
 #include "sim/core/check.h"
@@ -295,8 +296,11 @@ RelevanceProbe::Target::Target(const Track& k, const RelevanceConfig& c) : box(k
     }
     const double h = std::atan2(u.y(), u.x());
     f = Eigen::Vector2d(std::cos(h), std::sin(h));
+    // The swept box grows along u by ahead - back <= 2 speed slack (relevance() below).
+    reach = 0.5 * std::hypot(hi_u - lo_u + 2 * speed * c.time_slack_s, hi_n - lo_n) + 1e-6;
   } else {
     f = Eigen::Vector2d(std::cos(box.heading_rad), std::sin(box.heading_rad));
+    reach = 0.5 * std::hypot(box.length_m, box.width_m) + 1e-6;
   }
   // Every swept box lies within 1.5 half-diagonals (more than sqrt 2) of the centre's path from now to
   // the last step plus the slack; 1 mm more for rounding.
@@ -318,6 +322,7 @@ RelevanceProbe::RelevanceProbe(const Trajectory& tj, double j_length_m, double j
     coarse_hi_ = coarse_hi_.cwiseMax(w.pose.position());
   }
   const double reach = 0.5 * std::hypot(j_length_m + 2 * c.margin_m, j_width_m + 2 * c.margin_m) + 1e-3;
+  reach_ = reach;
   coarse_lo_.array() -= reach;
   coarse_hi_.array() += reach;
 }
@@ -335,30 +340,56 @@ void RelevanceProbe::make_steps() {
     const double dt = s * c.step_s;
     const Pose2 pj = tj.at(now_ + Time::from_seconds(dt));
     const OrientedBox2 bj{pj.position(), length_m_ + 2 * c.margin_m, width_m_ + 2 * c.margin_m, pj.heading_rad};
-    Step st{bj.corners(), Eigen::Vector2d(std::cos(bj.heading_rad), std::sin(bj.heading_rad))};
+    const Eigen::Vector2d f(std::cos(bj.heading_rad), std::sin(bj.heading_rad));  // once: corners() would redo it
+    Step st{corners_of(bj.center, bj.length_m, bj.width_m, f), f, bj.center};
     for (const auto& p : st.corners) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
+    if (!steps_.empty()) max_step_m_ = std::max(max_step_m_, (st.centre - steps_.back().centre).norm());
     steps_.push_back(st);
   }
 }
 
+void RelevanceProbe::prepare() {
+  if (!made_) make_steps();
+}
+
 Relevance RelevanceProbe::relevance(const Target& k) {
+  if (trajectory_->empty()) return {};
+  if (k.hi.x() < coarse_lo_.x() || k.lo.x() > coarse_hi_.x() || k.hi.y() < coarse_lo_.y() || k.lo.y() > coarse_hi_.y()) return {};
+  prepare();
+  return std::as_const(*this).relevance(k);
+}
+
+Relevance RelevanceProbe::relevance(const Target& k) const {
+  AC_CHECK(made_);
   Relevance r;
   if (trajectory_->empty()) return r;
-  if (k.hi.x() < coarse_lo_.x() || k.lo.x() > coarse_hi_.x() || k.hi.y() < coarse_lo_.y() || k.lo.y() > coarse_hi_.y()) return r;
-  if (!made_) make_steps();
   if (k.hi.x() < lo_.x() || k.lo.x() > hi_.x() || k.hi.y() < lo_.y() || k.lo.y() > hi_.y()) return r;  // never near
   const RelevanceConfig& c = config_;
+  // Boxes whose circumscribed circles are apart cannot meet, and the gap between the circles closes
+  // by at most `closing` per step (k moves at most speed * step_s, j at most its largest step): a
+  // gap g rules out the next ceil(g / closing) - 1 steps too.
+  const double apart = k.reach + reach_;
+  const double closing = (k.speed * c.step_s + max_step_m_) * (1 + 1e-9) + 1e-9;
   for (std::size_t s = 0; s < steps_.size(); ++s) {
     const double dt = static_cast<int>(s) * c.step_s;
     std::array<Eigen::Vector2d, 4> ck;
+    auto skip_while_apart = [&](const Eigen::Vector2d& centre) {
+      const double d2 = (centre - steps_[s].centre).squaredNorm();
+      if (d2 <= apart * apart) return false;
+      const double steps_clear = std::ceil((std::sqrt(d2) - apart) / closing) - 1;
+      if (steps_clear > 0) s += static_cast<std::size_t>(std::min(steps_clear, static_cast<double>(steps_.size())));
+      return true;
+    };
     if (k.sweeps) {  // swept_box(k, dt, slack), term by term
       const double back = k.speed * std::max(0.0, dt - c.time_slack_s), ahead = k.speed * (dt + c.time_slack_s);
       const double lo_u = k.lo_u + back, hi_u = k.hi_u + ahead;
       const Eigen::Vector2d centre = k.box.center + k.u * (lo_u + hi_u) / 2 + k.n * (k.lo_n + k.hi_n) / 2;
+      if (skip_while_apart(centre)) continue;
       ck = corners_of(centre, hi_u - lo_u, k.hi_n - k.lo_n, k.f);
     } else {
       Eigen::Vector2d centre = k.box.center;
       centre += k.velocity * dt;
+      if (skip_while_apart(centre)) continue;
       ck = corners_of(centre, k.box.length_m, k.box.width_m, k.f);
     }
     if (sat_intersect(steps_[s].corners, steps_[s].f, ck, k.f)) {

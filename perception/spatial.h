@@ -154,6 +154,7 @@ class RelevanceProbe {
     Eigen::Vector2d velocity{0, 0}, u{0, 0}, n{0, 0}, f{1, 0};  // f: the swept box's heading axis
     double speed = 0, lo_u = 0, hi_u = 0, lo_n = 0, hi_n = 0;
     bool sweeps = false;                      // time_slack_s > 0 and moving: swept_box's velocity-aligned box
+    double reach = 0;                         // circumradius bound of its (swept) box at every step
     Eigen::Vector2d lo{0, 0}, hi{0, 0};       // bound of every swept box over the horizon
   };
   // Keeps a pointer to j_trajectory, which must outlive the probe.
@@ -161,15 +162,22 @@ class RelevanceProbe {
   // Not const: j's boxes are made at the first track that passes the coarse bound (most receivers
   // of a vehicle's object map are far from all its tracks and never need them).
   Relevance relevance(const Target& k);
+  // j's boxes made now, so that the const relevance() below may serve many threads at once.
+  void prepare();
+  Relevance relevance(const Target& k) const;  // after prepare()
+  const Trajectory& trajectory() const { return *trajectory_; }
 
  private:
   struct Step {
     std::array<Eigen::Vector2d, 4> corners;
-    Eigen::Vector2d f;  // heading axis (cos, sin)
+    Eigen::Vector2d f;       // heading axis (cos, sin)
+    Eigen::Vector2d centre;  // j's position
   };
   void make_steps();
   const Trajectory* trajectory_;
   double length_m_, width_m_;
+  double reach_ = 0;  // circumradius of j's box with the margin
+  double max_step_m_ = 0;  // j's largest move between steps
   Time now_;
   RelevanceConfig config_;
   Eigen::Vector2d coarse_lo_{0, 0}, coarse_hi_{0, 0};  // the waypoints' bound, widened by the box's reach

@@ -36,6 +36,23 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time no
 
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
                                        const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config) {
+  return object_map(fleet, i, tracks, claim_needed, now, config, SharedProbes{});
+}
+
+SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now, const ControlPlaneConfig& config) {
+  const auto& vs = fleet.vehicles();
+  SharedProbes shared(vs.size());
+  for (std::size_t j = 0; j < vs.size() && j < broadcast.size(); ++j) {
+    if (!vs[j].present || broadcast[j].empty()) continue;
+    shared[j].emplace(broadcast[j], vs[j].state.length_m, vs[j].state.width_m, now, config.relevance);
+    shared[j]->prepare();
+  }
+  return shared;
+}
+
+std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
+                                       const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config,
+                                       const SharedProbes& shared) {
   const auto& vs = fleet.vehicles();
   const FleetVehicle& vi = fleet[i];
   const std::vector<perception::KnownBox> known =
@@ -44,8 +61,10 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
   // and where j's sensor is. y = (1 - v) r, so visibility (the costlier test) runs only where r holds.
   struct Receiver {
     std::size_t j;
-    perception::RelevanceProbe probe;
+    const perception::RelevanceProbe* shared;  // j's boxes for the trajectory i heard, made once for all senders
+    std::optional<perception::RelevanceProbe> own;  // else i's own (i heard an older trajectory of j)
     perception::ViewerSensor viewer;
+    perception::Relevance relevance(const perception::RelevanceProbe::Target& k) { return shared ? shared->relevance(k) : own->relevance(k); }
   };
   std::vector<Receiver> receivers;
   for (std::size_t j = 0; j < vs.size(); ++j) {
@@ -53,8 +72,10 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
     const Trajectory& tj = *vi.heard[j];
     // j's sensor height from its current state: a vehicle that joined has no frame of its own yet.
     const double sensor_z = vs[j].lidar.sensor_pose(vs[j].state).translation().z();
-    receivers.push_back({j, perception::RelevanceProbe(tj, vs[j].state.length_m, vs[j].state.width_m, now, config.relevance),
-                         perception::ViewerSensor{tj.at(now).position(), sensor_z, config.lidar_range_m}});
+    Receiver rx{j, nullptr, std::nullopt, perception::ViewerSensor{tj.at(now).position(), sensor_z, config.lidar_range_m}};
+    if (j < shared.size() && shared[j] && shared[j]->trajectory() == tj) rx.shared = &*shared[j];
+    else rx.own.emplace(tj, vs[j].state.length_m, vs[j].state.width_m, now, config.relevance);
+    receivers.push_back(std::move(rx));
   }
   std::vector<ObjectMapEntry> map;
   map.reserve(tracks.size());
@@ -65,7 +86,7 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
     const perception::RelevanceProbe::Target target(tr, config.relevance);
     for (Receiver& rx : receivers) {
       if (tr.truth_vehicle == vs[rx.j].id) continue;  // j itself: it needs no picture of itself
-      const bool r = lie || rx.probe.relevance(target).can_collide;
+      const bool r = lie || rx.relevance(target).can_collide;
       if (!r) continue;
       const bool v = !lie && perception::visible(known, k, rx.viewer, perception::VisibilityConfig::extended());
       if (!v) e.rewards.emplace_back(SensorSlot{static_cast<int>(rx.j)}, 1.0);
@@ -84,7 +105,11 @@ std::vector<ControlMessage> control_plane(Fleet& fleet, const std::vector<Trajec
     const SensorSlot slot{static_cast<int>(i)};
     if (fleet[slot].present) out.push_back({slot, broadcast[i], {}});
   }
-  const auto map_of = [&](std::size_t m) { out[m].objects = object_map(fleet, out[m].sender, now, config); };
+  const SharedProbes shared = shared_probes(fleet, broadcast, now, config);
+  const auto map_of = [&](std::size_t m) {
+    const SensorSlot i = out[m].sender;
+    out[m].objects = object_map(fleet, i, fleet[i].tracks, {}, now, config, shared);
+  };
   if (pool) pool->for_each(out.size(), map_of);
   else for (std::size_t m = 0; m < out.size(); ++m) map_of(m);
   return out;

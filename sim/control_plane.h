@@ -61,6 +61,13 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time no
 // claim_needed[k], i claims that every receiver needs track k (hidden from it and relevant: y = 1).
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
                                        const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config);
+// Per slot j, a prepared probe of j's boxes along the trajectory j broadcast now (none where absent):
+// every sender that heard that very trajectory uses it instead of making j's boxes again.
+using SharedProbes = std::vector<std::optional<perception::RelevanceProbe>>;
+SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now, const ControlPlaneConfig& config);
+std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
+                                       const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config,
+                                       const SharedProbes& shared);
 
 class WorkerPool;  // sim/parallel.h
 

@@ -106,7 +106,9 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.plan = &plan;
   m.control_rng = RngStream(c.run.seed, "control_plane");
   m.steady = {c.perception.steady_min_hits, c.perception.steady_sigma_ratio, c.perception.steady_covered_ratio};
-  AC_ASSIGN_OR_RETURN(m.scene, perception::Scene::build(net));
+  perception::SceneConfig scene_config;
+  scene_config.build_threads = c.execution.threads;
+  AC_ASSIGN_OR_RETURN(m.scene, perception::Scene::build(net, scene_config));
   AC_ASSIGN_OR_RETURN(perception::DrivableMap dmap,
                       perception::DrivableMap::build(net, c.perception.drivable_cell_m, c.perception.drivable_margin_m));
   m.map = std::make_unique<perception::DrivableMap>(std::move(dmap));

@@ -7,6 +7,7 @@
 #include "perception/synthetic.h"
 #include "perception/test/test_util.h"
 #include "perception/truth.h"
+#include "sim/core/rng.h"
 
 namespace autocast::perception {
 namespace {
@@ -157,6 +158,37 @@ TEST(Relevance, TimeSlackCoversEarlyAndLateArrivals) {
   past.box.center = {20, 10};
   c.time_slack_s = 5.0;
   EXPECT_FALSE(relevance(tj, 4.5, 1.8, past, Time{}, c).can_collide);
+}
+
+// The probe (j's boxes made once, circle and bound culling) answers as relevance() does, to the
+// step, for random curving trajectories and random tracks, moving or parked, with and without slack.
+TEST(Relevance, ProbeAgreesWithTheDirectTest) {
+  RngStream rng(17, "relevance-probe");
+  int relevant = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Trajectory tj;
+    Pose2 p{rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(-kPi, kPi)};
+    const double v = rng.uniform(0, 15), yaw_rate = rng.uniform(-0.3, 0.3);
+    for (int i = 0; i <= 80; ++i) {
+      tj.waypoints.push_back(Waypoint{p, Time::from_ms(100 * i), v});
+      p = Pose2{p.x_m + v * 0.1 * std::cos(p.heading_rad), p.y_m + v * 0.1 * std::sin(p.heading_rad), p.heading_rad + yaw_rate * 0.1};
+    }
+    Track k;
+    k.box = OrientedBox2{{rng.uniform(-25, 25), rng.uniform(-25, 25)}, rng.uniform(3, 12), rng.uniform(1.5, 2.6), rng.uniform(-kPi, kPi)};
+    if (rng.bernoulli(0.7)) k.velocity_mps = {rng.uniform(-12, 12), rng.uniform(-12, 12)};
+    RelevanceConfig c;
+    c.horizon_s = 8.0;
+    c.time_slack_s = rng.bernoulli(0.5) ? rng.uniform(0.5, 3) : 0.0;
+    const Time now = Time::from_ms(100 * static_cast<int>(rng.uniform_int(0, 20)));
+    const Relevance direct = relevance(tj, 4.5, 1.8, k, now, c);
+    RelevanceProbe probe(tj, 4.5, 1.8, now, c);
+    const Relevance probed = probe.relevance(RelevanceProbe::Target(k, c));
+    ASSERT_EQ(probed.can_collide, direct.can_collide) << "trial " << trial;
+    EXPECT_EQ(probed.ttc_s, direct.ttc_s) << "trial " << trial;
+    relevant += direct.can_collide;
+  }
+  EXPECT_GT(relevant, 20) << "the draw must hold relevant pairs";
+  EXPECT_LT(relevant, 280) << "and irrelevant ones";
 }
 
 TEST(Relevance, CrossingPathsCollide) {
