@@ -372,11 +372,8 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     const double strip = A.width_m / 2 + c.cell_m;
     return lat_hi >= -strip && lat_lo <= strip && along > A.length_m / 2;
   };
-  // within(A, B, gap): box_distance(A, B) <= gap, its costly part skipped where the circumscribed
-  // circles are already farther apart than gap (most pairs of a busy frame).
   auto within = [](const OrientedBox2& A, const OrientedBox2& B, double gap) {
-    const double r = 0.5 * (std::hypot(A.length_m, A.width_m) + std::hypot(B.length_m, B.width_m)) + gap;
-    return (A.center - B.center).squaredNorm() <= r * r && box_distance(A, B) <= gap;
+    return box_distance_lower_bound(A, B) <= gap && box_distance(A, B) <= gap;
   };
   auto in_line = [&](int a, int b) {
     return within(raw[a], raw[b], c.along_gap_m) && (beyond_end(raw[a], raw[b]) || beyond_end(raw[b], raw[a]));

@@ -169,7 +169,9 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
     const OrientedBox2& b = known[o].box;
     const double near = nearest_distance(b, p);
     if (near <= config.viewer_body_m || near > far) continue;  // near == 0: b contains p
-    if (config.same_vehicle_gap_m > 0 && box_distance(b, target.box) < config.same_vehicle_gap_m) continue;
+    if (config.same_vehicle_gap_m > 0 && box_distance_lower_bound(b, target.box) < config.same_vehicle_gap_m &&
+        box_distance(b, target.box) < config.same_vehicle_gap_m)
+      continue;
     const auto [lo, hi] = angular_interval(b, p, axis.normalized());
     if (hi < t_lo || lo > t_hi) continue;
     boxes.push_back(&known[o]);
@@ -344,6 +346,9 @@ void RelevanceProbe::make_steps() {
     Step st{corners_of(bj.center, bj.length_m, bj.width_m, f), f, bj.center};
     for (const auto& p : st.corners) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
     if (!steps_.empty()) max_step_m_ = std::max(max_step_m_, (st.centre - steps_.back().centre).norm());
+    if (steps_.size() % kChunkSteps == 0) chunk_bounds_.emplace_back(Eigen::Vector2d::Constant(1e300), Eigen::Vector2d::Constant(-1e300));
+    for (const auto& p : st.corners)
+      chunk_bounds_.back().first = chunk_bounds_.back().first.cwiseMin(p), chunk_bounds_.back().second = chunk_bounds_.back().second.cwiseMax(p);
     steps_.push_back(st);
   }
 }
@@ -370,28 +375,51 @@ Relevance RelevanceProbe::relevance(const Target& k) const {
   // gap g rules out the next ceil(g / closing) - 1 steps too.
   const double apart = k.reach + reach_;
   const double closing = (k.speed * c.step_s + max_step_m_) * (1 + 1e-9) + 1e-9;
-  for (std::size_t s = 0; s < steps_.size(); ++s) {
+  // k's (swept) box at step s: its centre, and its length along k.f (swept_box(k, dt, slack), term by term).
+  auto k_at = [&](std::size_t s, double& length) {
     const double dt = static_cast<int>(s) * c.step_s;
-    std::array<Eigen::Vector2d, 4> ck;
-    auto skip_while_apart = [&](const Eigen::Vector2d& centre) {
-      const double d2 = (centre - steps_[s].centre).squaredNorm();
-      if (d2 <= apart * apart) return false;
-      const double steps_clear = std::ceil((std::sqrt(d2) - apart) / closing) - 1;
-      if (steps_clear > 0) s += static_cast<std::size_t>(std::min(steps_clear, static_cast<double>(steps_.size())));
-      return true;
-    };
-    if (k.sweeps) {  // swept_box(k, dt, slack), term by term
+    if (k.sweeps) {
       const double back = k.speed * std::max(0.0, dt - c.time_slack_s), ahead = k.speed * (dt + c.time_slack_s);
       const double lo_u = k.lo_u + back, hi_u = k.hi_u + ahead;
-      const Eigen::Vector2d centre = k.box.center + k.u * (lo_u + hi_u) / 2 + k.n * (k.lo_n + k.hi_n) / 2;
-      if (skip_while_apart(centre)) continue;
-      ck = corners_of(centre, hi_u - lo_u, k.hi_n - k.lo_n, k.f);
-    } else {
-      Eigen::Vector2d centre = k.box.center;
-      centre += k.velocity * dt;
-      if (skip_while_apart(centre)) continue;
-      ck = corners_of(centre, k.box.length_m, k.box.width_m, k.f);
+      length = hi_u - lo_u;
+      return Eigen::Vector2d(k.box.center + k.u * (lo_u + hi_u) / 2 + k.n * (k.lo_n + k.hi_n) / 2);
     }
+    length = k.box.length_m;
+    Eigen::Vector2d centre = k.box.center;
+    centre += k.velocity * dt;
+    return centre;
+  };
+  const double k_width = k.sweeps ? k.hi_n - k.lo_n : k.box.width_m;
+  std::size_t checked_chunk = steps_.size();
+  for (std::size_t s = 0; s < steps_.size(); ++s) {
+    // A chunk of steps whose bounds k's boxes miss is skipped whole. k's centre moves along a segment
+    // over a chunk (linear motion; a sweep's centre only advances along u), so the bound of its ends,
+    // widened by k's circumradius, holds every box of k in the chunk.
+    if (const std::size_t chunk = s / kChunkSteps; chunk != checked_chunk) {
+      checked_chunk = chunk;
+      const std::size_t last = std::min(steps_.size(), (chunk + 1) * kChunkSteps) - 1;
+      double unused;
+      const Eigen::Vector2d a = k_at(s, unused), b = k_at(last, unused);
+      const Eigen::Vector2d lo = a.cwiseMin(b).array() - k.reach, hi = a.cwiseMax(b).array() + k.reach;
+      const auto& [jlo, jhi] = chunk_bounds_[chunk];
+      if (hi.x() < jlo.x() || lo.x() > jhi.x() || hi.y() < jlo.y() || lo.y() > jhi.y()) {
+        s = last;
+        continue;
+      }
+    }
+    double length;
+    const Eigen::Vector2d centre = k_at(s, length);
+    // Boxes whose circumscribed circles are apart cannot meet, and the gap between the circles closes
+    // by at most `closing` per step (k moves at most speed * step_s, j at most its largest step): a
+    // gap g rules out the next ceil(g / closing) - 1 steps too.
+    const double d2 = (centre - steps_[s].centre).squaredNorm();
+    if (d2 > apart * apart) {
+      const double steps_clear = std::ceil((std::sqrt(d2) - apart) / closing) - 1;
+      if (steps_clear > 0) s += static_cast<std::size_t>(std::min(steps_clear, static_cast<double>(steps_.size())));
+      continue;
+    }
+    const double dt = static_cast<int>(s) * c.step_s;
+    const std::array<Eigen::Vector2d, 4> ck = corners_of(centre, length, k_width, k.f);
     if (sat_intersect(steps_[s].corners, steps_[s].f, ck, k.f)) {
       r.can_collide = true;
       r.ttc_s = dt;

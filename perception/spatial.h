@@ -39,6 +39,7 @@
 
 #include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -178,6 +179,8 @@ class RelevanceProbe {
   double length_m_, width_m_;
   double reach_ = 0;  // circumradius of j's box with the margin
   double max_step_m_ = 0;  // j's largest move between steps
+  static constexpr std::size_t kChunkSteps = 16;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> chunk_bounds_;  // bound of j's boxes per 16 steps
   Time now_;
   RelevanceConfig config_;
   Eigen::Vector2d coarse_lo_{0, 0}, coarse_hi_{0, 0};  // the waypoints' bound, widened by the box's reach

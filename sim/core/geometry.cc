@@ -75,6 +75,10 @@ double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a
   return (a + t * ab - p).norm();
 }
 
+double box_distance_lower_bound(const OrientedBox2& a, const OrientedBox2& b) {
+  return (a.center - b.center).norm() - 0.5 * (std::hypot(a.length_m, a.width_m) + std::hypot(b.length_m, b.width_m));
+}
+
 double box_distance(const OrientedBox2& a, const OrientedBox2& b) {
   if (boxes_intersect(a, b)) return 0.0;
   // Two disjoint convex polygons: the closest pair involves a vertex of one and an edge of the other.

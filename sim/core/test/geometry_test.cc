@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/core/rng.h"
 #include "sim/core/trajectory.h"
 
 namespace autocast {
@@ -32,6 +33,19 @@ TEST(Geometry, BoxIntersectionAndDistance) {
   // Rotated 45 degrees, corner pointing at a: corner at x = 5 - sqrt(2) (half-diagonal of a 2x2 box).
   OrientedBox2 c{{5, 0}, 2, 2, kPi / 4};
   EXPECT_NEAR(box_distance(a, c), 5 - std::sqrt(2.0) - 2, 1e-12);
+}
+
+// The cheap bound never exceeds the distance (callers skip box_distance on it), and it is exact for
+// two discs' worth of boxes lined up corner to corner: a 2 x 2 box's corner at half its diagonal.
+TEST(Geometry, BoxDistanceLowerBoundNeverExceedsTheDistance) {
+  RngStream rng(3, "box-bound");
+  for (int i = 0; i < 2000; ++i) {
+    const OrientedBox2 a{{rng.uniform(-20, 20), rng.uniform(-20, 20)}, rng.uniform(0.5, 12), rng.uniform(0.5, 3), rng.uniform(-kPi, kPi)};
+    const OrientedBox2 b{{rng.uniform(-20, 20), rng.uniform(-20, 20)}, rng.uniform(0.5, 12), rng.uniform(0.5, 3), rng.uniform(-kPi, kPi)};
+    ASSERT_LE(box_distance_lower_bound(a, b), box_distance(a, b) + 1e-12) << i;
+  }
+  const OrientedBox2 a{{0, 0}, 2, 2, kPi / 4}, c{{10, 0}, 2, 2, kPi / 4};
+  EXPECT_NEAR(box_distance_lower_bound(a, c), box_distance(a, c), 1e-12);
 }
 
 TEST(Trajectory, InterpolatesAndClamps) {
