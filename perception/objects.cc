@@ -274,14 +274,12 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   // Snap the window to whole cells of the map frame so the grid does not shimmer as the sensor moves.
   g.origin = ((s.array() - c.half_extent_m) / c.cell_m).floor() * c.cell_m;
   const std::size_t ncell = static_cast<std::size_t>(g.size) * g.size;
-  // The cell states are only for callers that want the grid; extraction needs only the object layer
-  // (occ below), and skipping them spares a random write per ground point.
+  // The cell states and the per-cell drivable layer are only for callers that want the grid
+  // (rendering, fusion, planning): extraction needs only the object layer (occ below) and looks up
+  // drivable space per above-ground point, which spares a random write per ground point.
   const bool want_cells = grid_out != nullptr;
-  if (want_cells) g.cells.assign(ncell, CellState::kUnknown);
-  else g.cells.clear();
-  // The per-cell drivable layer is only for callers that want the grid (rendering, fusion, planning);
-  // extraction itself looks up drivable space per above-ground point, which is far cheaper.
-  if (grid_out) {
+  if (want_cells) {
+    g.cells.assign(ncell, CellState::kUnknown);
     g.drivable.assign(ncell, 1);
     if (map_)
       for (int r = 0; r < g.size; ++r)
@@ -289,6 +287,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
           g.drivable[static_cast<std::size_t>(r) * g.size + col] =
               map_->drivable(g.origin.x() + (col + 0.5) * c.cell_m, g.origin.y() + (r + 0.5) * c.cell_m) ? 1 : 0;
   } else {
+    g.cells.clear();
     g.drivable.clear();
   }
 
@@ -372,11 +371,8 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     const double strip = A.width_m / 2 + c.cell_m;
     return lat_hi >= -strip && lat_lo <= strip && along > A.length_m / 2;
   };
-  auto within = [](const OrientedBox2& A, const OrientedBox2& B, double gap) {
-    return box_distance_lower_bound(A, B) <= gap && box_distance(A, B) <= gap;
-  };
   auto in_line = [&](int a, int b) {
-    return within(raw[a], raw[b], c.along_gap_m) && (beyond_end(raw[a], raw[b]) || beyond_end(raw[b], raw[a]));
+    return boxes_within(raw[a], raw[b], c.along_gap_m) && (beyond_end(raw[a], raw[b]) || beyond_end(raw[b], raw[a]));
   };
   for (bool joined = true; joined;) {  // until no pair joins; a joined component is refitted at once
     joined = false;
@@ -386,8 +382,8 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
         if (members[b].size() == members[a].size() && b < a) continue;  // equal sizes: the lower label keeps
         // A small piece near a, or seen through a gap of a (in a's 2-D shadow) near a's completed body.
         const bool fragment = static_cast<int>(members[b].size()) <= c.fragment_points &&
-                              (within(raw[a], raw[b], c.fragment_gap_m) ||
-                               (segment_hits_box(s, raw[b].center, raw[a]) && within(boxes[a], raw[b], c.fragment_gap_m)));
+                              (boxes_within(raw[a], raw[b], c.fragment_gap_m) ||
+                               (segment_hits_box(s, raw[b].center, raw[a]) && boxes_within(boxes[a], raw[b], c.fragment_gap_m)));
         if (!fragment && !in_line(a, b)) continue;
         // Both hold their points in cloud order; so does the union (the box a refit gives is final).
         const auto mid = members[a].insert(members[a].end(), members[b].begin(), members[b].end());

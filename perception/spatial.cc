@@ -169,9 +169,7 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
     const OrientedBox2& b = known[o].box;
     const double near = nearest_distance(b, p);
     if (near <= config.viewer_body_m || near > far) continue;  // near == 0: b contains p
-    if (config.same_vehicle_gap_m > 0 && box_distance_lower_bound(b, target.box) < config.same_vehicle_gap_m &&
-        box_distance(b, target.box) < config.same_vehicle_gap_m)
-      continue;
+    if (config.same_vehicle_gap_m > 0 && boxes_nearer_than(b, target.box, config.same_vehicle_gap_m)) continue;
     const auto [lo, hi] = angular_interval(b, p, axis.normalized());
     if (hi < t_lo || lo > t_hi) continue;
     boxes.push_back(&known[o]);
@@ -344,11 +342,13 @@ void RelevanceProbe::make_steps() {
     const OrientedBox2 bj{pj.position(), length_m_ + 2 * c.margin_m, width_m_ + 2 * c.margin_m, pj.heading_rad};
     const Eigen::Vector2d f(std::cos(bj.heading_rad), std::sin(bj.heading_rad));  // once: corners() would redo it
     Step st{corners_of(bj.center, bj.length_m, bj.width_m, f), f, bj.center};
-    for (const auto& p : st.corners) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
     if (!steps_.empty()) max_step_m_ = std::max(max_step_m_, (st.centre - steps_.back().centre).norm());
     if (steps_.size() % kChunkSteps == 0) chunk_bounds_.emplace_back(Eigen::Vector2d::Constant(1e300), Eigen::Vector2d::Constant(-1e300));
-    for (const auto& p : st.corners)
-      chunk_bounds_.back().first = chunk_bounds_.back().first.cwiseMin(p), chunk_bounds_.back().second = chunk_bounds_.back().second.cwiseMax(p);
+    auto& [chunk_lo, chunk_hi] = chunk_bounds_.back();
+    for (const auto& p : st.corners) {
+      lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
+      chunk_lo = chunk_lo.cwiseMin(p), chunk_hi = chunk_hi.cwiseMax(p);
+    }
     steps_.push_back(st);
   }
 }
@@ -409,10 +409,7 @@ Relevance RelevanceProbe::relevance(const Target& k) const {
     }
     double length;
     const Eigen::Vector2d centre = k_at(s, length);
-    // Boxes whose circumscribed circles are apart cannot meet, and the gap between the circles closes
-    // by at most `closing` per step (k moves at most speed * step_s, j at most its largest step): a
-    // gap g rules out the next ceil(g / closing) - 1 steps too.
-    const double d2 = (centre - steps_[s].centre).squaredNorm();
+    const double d2 = (centre - steps_[s].centre).squaredNorm();  // the circle test above
     if (d2 > apart * apart) {
       const double steps_clear = std::ceil((std::sqrt(d2) - apart) / closing) - 1;
       if (steps_clear > 0) s += static_cast<std::size_t>(std::min(steps_clear, static_cast<double>(steps_.size())));

@@ -101,8 +101,7 @@ void CpMetrics::observe_pairs(const std::vector<std::pair<int, results::MovingBo
       const double ttc = results::time_to_collision(ma, mb, c_.ttc_conflict_s);
       if (ttc <= c_.ttc_conflict_s) conflicts_.insert(key);
       if (ttc <= 0.0) contacts_.insert(key);
-      if (across(ma.box.heading_rad, mb.box.heading_rad, c_.crossing_deg) && box_distance_lower_bound(ma.box, mb.box) < c_.near_miss_m &&
-          box_distance(ma.box, mb.box) < c_.near_miss_m)
+      if (across(ma.box.heading_rad, mb.box.heading_rad, c_.crossing_deg) && boxes_nearer_than(ma.box, mb.box, c_.near_miss_m))
         conflicts_.insert(key);
     }
 }

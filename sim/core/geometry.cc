@@ -75,8 +75,19 @@ double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a
   return (a + t * ab - p).norm();
 }
 
+namespace {
+// A lower bound of box_distance: every point of a box lies within its circumradius of its centre.
 double box_distance_lower_bound(const OrientedBox2& a, const OrientedBox2& b) {
   return (a.center - b.center).norm() - 0.5 * (std::hypot(a.length_m, a.width_m) + std::hypot(b.length_m, b.width_m));
+}
+}  // namespace
+
+bool boxes_within(const OrientedBox2& a, const OrientedBox2& b, double gap) {
+  return box_distance_lower_bound(a, b) <= gap && box_distance(a, b) <= gap;
+}
+
+bool boxes_nearer_than(const OrientedBox2& a, const OrientedBox2& b, double gap) {
+  return box_distance_lower_bound(a, b) < gap && box_distance(a, b) < gap;
 }
 
 double box_distance(const OrientedBox2& a, const OrientedBox2& b) {

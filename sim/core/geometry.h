@@ -48,9 +48,10 @@ struct OrientedBox2 {
 bool boxes_intersect(const OrientedBox2& a, const OrientedBox2& b);
 // Smallest distance between the two rectangles (0 when they overlap).
 double box_distance(const OrientedBox2& a, const OrientedBox2& b);
-// A cheap lower bound of box_distance: the centres' distance less both circumradii. Where it already
-// exceeds a gap, box_distance does too (most pairs of a busy scene).
-double box_distance_lower_bound(const OrientedBox2& a, const OrientedBox2& b);
+// box_distance(a, b) <= gap and < gap, the costly distance skipped where the centres, less both
+// circumradii, are already farther apart than gap (most pairs of a busy scene).
+bool boxes_within(const OrientedBox2& a, const OrientedBox2& b, double gap);
+bool boxes_nearer_than(const OrientedBox2& a, const OrientedBox2& b, double gap);
 // Distance from point p to segment [a, b].
 double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 

@@ -35,17 +35,29 @@ TEST(Geometry, BoxIntersectionAndDistance) {
   EXPECT_NEAR(box_distance(a, c), 5 - std::sqrt(2.0) - 2, 1e-12);
 }
 
-// The cheap bound never exceeds the distance (callers skip box_distance on it), and it is exact for
-// two discs' worth of boxes lined up corner to corner: a 2 x 2 box's corner at half its diagonal.
-TEST(Geometry, BoxDistanceLowerBoundNeverExceedsTheDistance) {
+// The guarded threshold tests answer as box_distance does, for random boxes and gaps (the guard only
+// skips the distance where it is certainly beyond the gap), and either side of the distance where the
+// bound is tight: two 2 x 2 boxes turned 45 degrees, corner to corner, 10 - 2 sqrt 2 m apart.
+TEST(Geometry, ThresholdTestsAgreeWithBoxDistance) {
   RngStream rng(3, "box-bound");
+  int within = 0;
   for (int i = 0; i < 2000; ++i) {
     const OrientedBox2 a{{rng.uniform(-20, 20), rng.uniform(-20, 20)}, rng.uniform(0.5, 12), rng.uniform(0.5, 3), rng.uniform(-kPi, kPi)};
     const OrientedBox2 b{{rng.uniform(-20, 20), rng.uniform(-20, 20)}, rng.uniform(0.5, 12), rng.uniform(0.5, 3), rng.uniform(-kPi, kPi)};
-    ASSERT_LE(box_distance_lower_bound(a, b), box_distance(a, b) + 1e-12) << i;
+    const double gap = rng.uniform(0, 10), d = box_distance(a, b);
+    ASSERT_EQ(boxes_within(a, b, gap), d <= gap) << i;
+    ASSERT_EQ(boxes_nearer_than(a, b, gap), d < gap) << i;
+    within += d <= gap;
   }
+  EXPECT_GT(within, 200);
+  EXPECT_LT(within, 1800);
   const OrientedBox2 a{{0, 0}, 2, 2, kPi / 4}, c{{10, 0}, 2, 2, kPi / 4};
-  EXPECT_NEAR(box_distance_lower_bound(a, c), box_distance(a, c), 1e-12);
+  const double d = box_distance(a, c);
+  EXPECT_NEAR(d, 10 - 2 * std::sqrt(2.0), 1e-12);
+  EXPECT_TRUE(boxes_within(a, c, d + 1e-9));
+  EXPECT_FALSE(boxes_within(a, c, d - 1e-9));
+  EXPECT_TRUE(boxes_nearer_than(a, c, d + 1e-9));
+  EXPECT_FALSE(boxes_nearer_than(a, c, d - 1e-9));
 }
 
 TEST(Trajectory, InterpolatesAndClamps) {
