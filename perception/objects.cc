@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -135,10 +136,10 @@ namespace {
 // detection using laser scanners", IEEE IV 2017, Alg. 4): with the points projected on the axes at
 // angle theta, each point's distance to the nearer of the two nearest box edges, d, scores
 // 1 / max(d, d0). The best theta puts the points on two edges, as a LiDAR sees a vehicle.
-double closeness(std::span<const Eigen::Vector2d> xy, double theta) {
+// (ux, uy) = (cos theta, sin theta).
+double closeness(std::span<const Eigen::Vector2d> xy, double ux, double uy) {
   constexpr double kD0 = 0.01;  // the paper's d0, metres
   constexpr std::size_t kMax = 64;  // fit_box passes at most this many points
-  const double ux = std::cos(theta), uy = std::sin(theta);
   double c1[kMax], c2[kMax];  // each point's projections, kept for the second pass
   AC_CHECK_LE(xy.size(), kMax);
   const std::size_t n = xy.size();
@@ -149,13 +150,35 @@ double closeness(std::span<const Eigen::Vector2d> xy, double theta) {
     lo1 = std::min(lo1, c1[i]); hi1 = std::max(hi1, c1[i]);
     lo2 = std::min(lo2, c2[i]); hi2 = std::max(hi2, c2[i]);
   }
-  double score = 0;
+  // The terms first (a loop the compiler vectorises: the divisions dominate), then their sum in
+  // point order, as one loop summed them.
+  double term[kMax];
   for (std::size_t i = 0; i < n; ++i) {
     const double d1 = std::min(hi1 - c1[i], c1[i] - lo1), d2 = std::min(hi2 - c2[i], c2[i] - lo2);
-    score += 1.0 / std::max(std::min(d1, d2), kD0);
+    term[i] = 1.0 / std::max(std::min(d1, d2), kD0);
   }
+  double score = 0;
+  for (std::size_t i = 0; i < n; ++i) score += term[i];
   return score;
 }
+
+// fit_box's search angles: 45 coarse ones, k x 2 degrees, and about each the 21 fine ones, coarse
+// + f x 0.2 degrees (f = -10..10), as (cos, sin) made once, from the very expressions fit_box used
+// to evaluate, so every box is what it was when each angle paid its own sincos.
+struct SearchAngles {
+  static constexpr int kCoarse = 45, kFine = 10;
+  static constexpr double kStep = 2 * kPi / 180;
+  std::array<Eigen::Vector2d, kCoarse> coarse;
+  std::array<std::array<Eigen::Vector2d, 2 * kFine + 1>, kCoarse> fine;
+  static Eigen::Vector2d unit(double theta) { return {std::cos(theta), std::sin(theta)}; }
+  static double fine_angle(double coarse_theta, int f) { return coarse_theta + f * kStep / 10; }
+  SearchAngles() {
+    for (int k = 0; k < kCoarse; ++k) {
+      coarse[static_cast<std::size_t>(k)] = unit(k * kStep);
+      for (int f = -kFine; f <= kFine; ++f) fine[static_cast<std::size_t>(k)][static_cast<std::size_t>(f + kFine)] = unit(fine_angle(k * kStep, f));
+    }
+  }
+};
 
 }  // namespace
 
@@ -177,16 +200,25 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
     xy.push_back(points[i].head<2>().cast<double>() - mean);
     cv_xy.emplace_back(static_cast<float>(xy.back().x()), static_cast<float>(xy.back().y()));
   }
-  const double step = 2 * kPi / 180;
+  static const SearchAngles angles;
   double best_theta = cv::minAreaRect(cv_xy).angle * kPi / 180.0;
-  double best = closeness(xy, best_theta);
-  for (int k = 0; k < 45; ++k)
-    if (const double c = closeness(xy, k * step); c > best) { best = c; best_theta = k * step; }
+  Eigen::Vector2d best_u = SearchAngles::unit(best_theta);
+  int best_coarse = -1;  // the coarse angle's index, -1 for minAreaRect's
+  double best = closeness(xy, best_u.x(), best_u.y());
+  for (int k = 0; k < SearchAngles::kCoarse; ++k) {
+    const Eigen::Vector2d& u = angles.coarse[static_cast<std::size_t>(k)];
+    if (const double c = closeness(xy, u.x(), u.y()); c > best) best = c, best_theta = k * SearchAngles::kStep, best_u = u, best_coarse = k;
+  }
   const double coarse = best_theta;
-  for (int k = -10; k <= 10; ++k)
-    if (const double c = closeness(xy, coarse + k * step / 10); c > best) { best = c; best_theta = coarse + k * step / 10; }
+  const int coarse_index = best_coarse;
+  for (int f = -SearchAngles::kFine; f <= SearchAngles::kFine; ++f) {
+    const Eigen::Vector2d u = coarse_index >= 0
+                                  ? angles.fine[static_cast<std::size_t>(coarse_index)][static_cast<std::size_t>(f + SearchAngles::kFine)]
+                                  : SearchAngles::unit(SearchAngles::fine_angle(coarse, f));
+    if (const double c = closeness(xy, u.x(), u.y()); c > best) best = c, best_theta = SearchAngles::fine_angle(coarse, f), best_u = u;
+  }
   // Extents from every point along the chosen axes.
-  const Eigen::Vector2d e1(std::cos(best_theta), std::sin(best_theta)), e2(-e1.y(), e1.x());
+  const Eigen::Vector2d e1 = best_u, e2(-e1.y(), e1.x());
   double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = hi1;
   for (const auto& p : points) {
     const Eigen::Vector2d q = p.head<2>().cast<double>() - mean;

@@ -162,15 +162,27 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
   const double far = farthest_distance(target.box, p);
   Eigen::Vector2d axis = target.box.center - p;
   if (axis.norm() < 1e-9) axis = {1, 0};
-  const auto [t_lo, t_hi] = angular_interval(target.box, p, axis.normalized());
+  const Eigen::Vector2d unit_axis = axis.normalized();
+  const auto [t_lo, t_hi] = angular_interval(target.box, p, unit_axis);
   std::vector<const KnownBox*> boxes;
   for (std::size_t o = 0; o < known.size(); ++o) {
     if (o == k) continue;
     const OrientedBox2& b = known[o].box;
+    // b lies within its circumradius of its centre: a box whose circle is wholly beyond k's far side,
+    // or wholly outside the angles k subtends, is dropped below anyway; these bounds skip the exact
+    // distance and angles (a sincos and four atan2) for it. 1e-9 for the corners' rounding.
+    const Eigen::Vector2d to_b = b.center - p;
+    const double d = to_b.norm(), r = 0.5 * std::hypot(b.length_m, b.width_m) + 1e-9;
+    if (d - r > far) continue;
+    if (d > r) {
+      const double bearing = std::atan2(axis.x() * to_b.y() - axis.y() * to_b.x(), axis.dot(to_b)), half = std::asin(r / d);
+      const bool wraps = bearing - half <= -kPi + 1e-6 || bearing + half >= kPi - 1e-6;  // the exact interval may wrap
+      if (!wraps && (bearing + half < t_lo - 1e-9 || bearing - half > t_hi + 1e-9)) continue;
+    }
     const double near = nearest_distance(b, p);
     if (near <= config.viewer_body_m || near > far) continue;  // near == 0: b contains p
     if (config.same_vehicle_gap_m > 0 && boxes_nearer_than(b, target.box, config.same_vehicle_gap_m)) continue;
-    const auto [lo, hi] = angular_interval(b, p, axis.normalized());
+    const auto [lo, hi] = angular_interval(b, p, unit_axis);
     if (hi < t_lo || lo > t_hi) continue;
     boxes.push_back(&known[o]);
   }

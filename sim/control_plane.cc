@@ -39,11 +39,16 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
   return object_map(fleet, i, tracks, claim_needed, now, config, SharedProbes{});
 }
 
-SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now, const ControlPlaneConfig& config) {
+namespace {
+bool reachable(const std::vector<bool>& in_reach, std::size_t slot) { return in_reach.empty() || in_reach[slot]; }
+}  // namespace
+
+SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now, const ControlPlaneConfig& config,
+                           const std::vector<bool>& in_reach) {
   const auto& vs = fleet.vehicles();
   SharedProbes shared(vs.size());
   for (std::size_t j = 0; j < vs.size() && j < broadcast.size(); ++j) {
-    if (!vs[j].present || broadcast[j].empty()) continue;
+    if (!vs[j].present || broadcast[j].empty() || !reachable(in_reach, j)) continue;
     shared[j].emplace(broadcast[j], vs[j].state.length_m, vs[j].state.width_m, now, config.relevance);
     shared[j]->prepare();
   }
@@ -52,8 +57,9 @@ SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& br
 
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
                                        const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config,
-                                       const SharedProbes& shared) {
+                                       const SharedProbes& shared, const std::vector<bool>& in_reach) {
   const auto& vs = fleet.vehicles();
+  if (!reachable(in_reach, static_cast<std::size_t>(i.value))) return {};
   const FleetVehicle& vi = fleet[i];
   const std::vector<perception::KnownBox> known =
       perception::known_boxes(tracks, vi.state, vi.sensor_pose.translation().head<2>());
@@ -68,7 +74,7 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
   };
   std::vector<Receiver> receivers;
   for (std::size_t j = 0; j < vs.size(); ++j) {
-    if (static_cast<int>(j) == i.value || !vi.heard[j]) continue;
+    if (static_cast<int>(j) == i.value || !vi.heard[j] || !reachable(in_reach, j)) continue;
     const Trajectory& tj = *vi.heard[j];
     // j's sensor height from its current state: a vehicle that joined has no frame of its own yet.
     const double sensor_z = vs[j].lidar.sensor_pose(vs[j].state).translation().z();
@@ -98,17 +104,17 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
 
 std::vector<ControlMessage> control_plane(Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now,
                                           const ControlPlaneConfig& config, const LinkChance& chance, RngStream& rng,
-                                          WorkerPool* pool) {
+                                          WorkerPool* pool, const std::vector<bool>& in_reach) {
   exchange_trajectories(fleet, broadcast, chance, rng);
   std::vector<ControlMessage> out;
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const SensorSlot slot{static_cast<int>(i)};
     if (fleet[slot].present) out.push_back({slot, broadcast[i], {}});
   }
-  const SharedProbes shared = shared_probes(fleet, broadcast, now, config);
+  const SharedProbes shared = shared_probes(fleet, broadcast, now, config, in_reach);
   const auto map_of = [&](std::size_t m) {
     const SensorSlot i = out[m].sender;
-    out[m].objects = object_map(fleet, i, fleet[i].tracks, {}, now, config, shared);
+    out[m].objects = object_map(fleet, i, fleet[i].tracks, {}, now, config, shared, in_reach);
   };
   if (pool) pool->for_each(out.size(), map_of);
   else for (std::size_t m = 0; m < out.size(); ++m) map_of(m);

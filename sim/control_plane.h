@@ -64,17 +64,22 @@ std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::sp
 // Per slot j, a prepared probe of j's boxes along the trajectory j broadcast now (none where absent):
 // every sender that heard that very trajectory uses it instead of making j's boxes again.
 using SharedProbes = std::vector<std::optional<perception::RelevanceProbe>>;
-SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now, const ControlPlaneConfig& config);
+// `in_reach` (by slot; empty: every slot) marks the vehicles some scheduler can use this interval (an
+// RSU's domain, sim/rsu.h): a map is made only for them, with rewards only to them, and probes only
+// of them. Nothing else reads a map.
+SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now, const ControlPlaneConfig& config,
+                           const std::vector<bool>& in_reach = {});
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
                                        const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config,
-                                       const SharedProbes& shared);
+                                       const SharedProbes& shared, const std::vector<bool>& in_reach = {});
 
 class WorkerPool;  // sim/parallel.h
 
 // The whole stage: broadcasts (by slot; empty for absent slots), exchange, object maps (each vehicle's
-// on `pool` when given: they read the fleet only). One message per present vehicle, in slot order.
+// on `pool` when given: they read the fleet only; `in_reach` as above: a vehicle out of every
+// scheduler's reach still broadcasts, with an empty map). One message per present vehicle, in slot order.
 std::vector<ControlMessage> control_plane(Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now,
                                           const ControlPlaneConfig& config, const LinkChance& chance, RngStream& rng,
-                                          WorkerPool* pool = nullptr);
+                                          WorkerPool* pool = nullptr, const std::vector<bool>& in_reach = {});
 
 }  // namespace autocast::sim

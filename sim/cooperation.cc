@@ -161,7 +161,8 @@ Status Cooperation::decide(const WorldSnapshot& world) {
     const auto chance = [&m](SensorSlot from, SensorSlot to) {
       return m.control_chance(m.fleet.node_of(from), m.fleet.node_of(to));
     };
-    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng, m.pool.get());
+    m.in_reach = m.scheduler_reach();
+    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng, m.pool.get(), m.in_reach);
     m.misbehave(now, messages);
     AC_TRY(m.share_objects(now, messages));
   } else if (m.config.mode == scenarios::Mode::kOracle) {
@@ -190,12 +191,23 @@ Status Cooperation::Impl::share_objects(Time now, const std::vector<ControlMessa
   return ok_status();
 }
 
+RsuConfig Cooperation::Impl::rsu_config() const {
+  return RsuConfig{config.radio.domain_radius_m, config.radio.guard_speed_mps * config.run.decision_interval.seconds(), {}};
+}
+
+std::vector<bool> Cooperation::Impl::scheduler_reach() const {
+  if (distributed) return {};  // regions may form anywhere outside the RSUs' domains: every map counts
+  const RsuConfig rc = rsu_config();
+  return within_reach(fleet, rsu_is_ego ? std::vector<Eigen::Vector2d>{fleet[ego_sensor].state.pose.position()} : rsus,
+                      rc.domain_radius_m + rc.guard_m);
+}
+
 // One RSU's domain: its problem, the schedule over the lossy channel, the data plane on the RSU's
 // own channel (no other domain on air), the inboxes.
 Status Cooperation::Impl::schedule_domain(Time now, std::size_t r, std::uint64_t interval) {
   const RadioNode rsu_node = fleet.rsu_node(static_cast<int>(r));
   const Eigen::Vector2d rsu_pos = rsu_is_ego ? fleet[ego_sensor].state.pose.position() : rsus[r];
-  RsuConfig rc{config.radio.domain_radius_m, config.radio.guard_speed_mps * config.run.decision_interval.seconds(), {}};
+  RsuConfig rc = rsu_config();
   for (std::size_t o = 0; o < rsus.size(); ++o)
     if (o != r) rc.other_rsus.push_back(rsus[o]);
   AC_ASSIGN_OR_RETURN(auto frames, scheduler::make_frames(config.radio.rate_bps, config.run.decision_interval, config.radio.frames));
@@ -299,7 +311,8 @@ Status Cooperation::Impl::distributed_interval(Time now, const std::vector<Contr
   std::vector<ClusterVehicle> present;
   for (std::size_t k = 0; k < fleet.size(); ++k)
     if (const FleetVehicle& v = fleet.vehicles()[k]; v.present) present.push_back({static_cast<int>(k), v.id, v.state.pose.position()});
-  const double rsu_reach = config.radio.domain_radius_m + config.radio.guard_speed_mps * config.run.decision_interval.seconds();
+  const RsuConfig rc = rsu_config();
+  const double rsu_reach = rc.domain_radius_m + rc.guard_m;
   const ClusterStep step = update_clusters(clusters, present, rsus, rsu_reach, cluster_config, now);
   for (const Region& r : step.dissolved) {
     region_states.erase(r.id);  // a new leader starts from what it hears itself
@@ -420,7 +433,7 @@ void Cooperation::Impl::misbehave(Time now, std::vector<ControlMessage>& message
                                   ego ? ego->at(now).position() : fleet[ego_sensor].state.pose.position(),
                                   poses == phantoms.end() ? std::span<const Pose2>{} : std::span<const Pose2>(poses->second),
                                   v.state.z_m, now);
-    msg.objects = object_map(fleet, msg.sender, f.tracks, f.forged, now, control);
+    msg.objects = object_map(fleet, msg.sender, f.tracks, f.forged, now, control, SharedProbes{}, in_reach);
     for (std::size_t k = 0; k < f.tracks.size(); ++k)
       if (f.forged[k]) forged.insert({v.id.value, f.tracks[k].id.value});
     advertised[msg.sender.value] = std::move(f.tracks);

@@ -62,6 +62,10 @@ struct Cooperation::Impl {
   std::vector<Eigen::Vector2d> rsus;   // fixed RSUs (none when the ego is cluster head)
   bool rsu_is_ego = false;
   std::vector<RsuState> rsu_states;     // one per RSU (one for the cluster head)
+  // By slot, this interval: within some RSU's domain, so its object map can be scheduled (empty: all).
+  std::vector<bool> in_reach;
+  std::vector<bool> scheduler_reach() const;
+  RsuConfig rsu_config() const;  // the domain radius and guard band (no other RSUs yet)
   RngStream control_rng{1};
   // Distributed AutoCast (sim/clusters.h): --sumocfg runs in mode autocast, for the vehicles outside
   // every RSU domain. Each region's leader is its scheduler; the two channels are shared by all regions.

@@ -18,6 +18,16 @@ void hear_object_maps(RsuState& rsu, const Fleet& fleet, const std::vector<Contr
     if (m.sender == own || rng.bernoulli(to_rsu(m.sender))) rsu.maps[m.sender.value] = m.objects;
 }
 
+std::vector<bool> within_reach(const Fleet& fleet, const std::vector<Eigen::Vector2d>& schedulers, double reach_m) {
+  std::vector<bool> in(fleet.size(), false);
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const FleetVehicle& v = fleet.vehicles()[i];
+    in[i] = v.present && std::any_of(schedulers.begin(), schedulers.end(),
+                                     [&](const Eigen::Vector2d& s) { return (v.state.pose.position() - s).norm() <= reach_m; });
+  }
+  return in;
+}
+
 DomainProblem scheduling_problem(const RsuState& rsu, const Fleet& fleet, const Eigen::Vector2d& rsu_position,
                                  const RsuConfig& config, const LinkChance& chance, std::vector<scheduler::Frame> frames) {
   std::vector<SensorSlot> domain;

@@ -36,6 +36,10 @@ struct RsuState {
 void hear_object_maps(RsuState& rsu, const Fleet& fleet, const std::vector<ControlMessage>& messages,
                       std::optional<SensorSlot> own, const std::function<double(SensorSlot)>& to_rsu, RngStream& rng);
 
+// By slot: the present vehicles within `reach_m` of one of `schedulers` (the union of the RSUs'
+// domains: what any RSU's scheduling_problem below can take in).
+std::vector<bool> within_reach(const Fleet& fleet, const std::vector<Eigen::Vector2d>& schedulers, double reach_m);
+
 struct DomainProblem {
   std::vector<SensorSlot> domain;         // problem vehicle index -> slot
   scheduler::SchedulingProblem problem;   // objects of domain vehicles with >= 1 domain receiver

@@ -216,5 +216,30 @@ TEST(ControlPlane, OneMessagePerPresentVehicleInSlotOrder) {
   EXPECT_TRUE(msgs[1].objects.empty());  // j has no tracks
 }
 
+TEST(ControlPlane, OnlyVehiclesInSchedulerReachGetMapsAndRewards) {
+  ObjectMapLayout l(/*truck_between=*/true);
+  std::vector<Trajectory> broadcast = {held_at(l.fleet[slot(0)].state.pose, l.now, l.now + Time::from_seconds(5)),
+                                       held_at(l.fleet[slot(1)].state.pose, l.now, l.now + Time::from_seconds(5))};
+  const auto run = [&](std::vector<bool> in_reach) {
+    RngStream rng(3);
+    return control_plane(l.fleet, broadcast, l.now, l.cfg, [](SensorSlot, SensorSlot) { return 1.0; }, rng, nullptr, in_reach);
+  };
+  const auto all = run({});
+  EXPECT_EQ(run({true, true}), all);  // everyone in reach: the full maps
+  {  // receiver j out of reach: i still lists its tracks, with no reward to j
+    const auto msgs = run({true, false});
+    ASSERT_EQ(msgs.size(), 2u);
+    ASSERT_EQ(msgs[0].objects.size(), 3u);
+    for (const auto& e : msgs[0].objects) EXPECT_TRUE(e.rewards.empty()) << e.track;
+  }
+  {  // sender i out of reach: it still broadcasts its trajectory, with an empty map
+    const auto msgs = run({false, true});
+    ASSERT_EQ(msgs.size(), 2u);
+    EXPECT_EQ(msgs[0].sender, slot(0));
+    EXPECT_EQ(msgs[0].trajectory, broadcast[0]);
+    EXPECT_TRUE(msgs[0].objects.empty());
+  }
+}
+
 }  // namespace
 }  // namespace autocast::sim

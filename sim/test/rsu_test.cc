@@ -1,5 +1,7 @@
 // The RSU stage: hearing object maps over the lossy channel, the scheduling domain and problem,
 // forgetting a vehicle that left.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "scheduler/problem.h"
@@ -109,6 +111,23 @@ TEST(SchedulingProblem, AVehicleNearerAnotherRsuIsInThatRsusDomain) {
   const RsuConfig cfg{150.0, 1.79, {Eigen::Vector2d(200, 0)}};
   const DomainProblem dp = scheduling_problem(RsuState{}, f, Eigen::Vector2d(0, 0), cfg, [](SensorSlot, SensorSlot) { return 0.9; }, {});
   EXPECT_EQ(dp.domain, (std::vector<SensorSlot>{slot(0), slot(1)}));
+}
+
+TEST(WithinReach, IsTheUnionOfTheDomainsOfPresentVehicles) {
+  Fleet f = four();  // slots at x = 0, 100, 151.5, 152
+  const RsuConfig cfg{150.0, 1.79, {}};
+  const double reach = cfg.domain_radius_m + cfg.guard_m;
+  const std::vector<bool> one = within_reach(f, {Eigen::Vector2d(0, 0)}, reach);
+  EXPECT_EQ(one, (std::vector<bool>{true, true, true, false}));
+  // The same vehicles as the one RSU's domain.
+  const DomainProblem dp = scheduling_problem(RsuState{}, f, Eigen::Vector2d(0, 0), cfg, [](SensorSlot, SensorSlot) { return 0.9; }, {});
+  for (std::size_t s = 0; s < one.size(); ++s)
+    EXPECT_EQ(one[s], std::find(dp.domain.begin(), dp.domain.end(), slot(static_cast<int>(s))) != dp.domain.end()) << s;
+  EXPECT_EQ(within_reach(f, {Eigen::Vector2d(0, 0), Eigen::Vector2d(300, 0)}, reach), (std::vector<bool>(4, true)));
+  EXPECT_EQ(within_reach(f, {}, reach), (std::vector<bool>(4, false)));
+  Fleet g = actor_fleet(3);
+  update(g, world_of(Time{}, {vehicle(0, Role::kEgo, 0, 0), vehicle(2, Role::kOccluder, 10, 0)}));  // actor 1 absent
+  EXPECT_EQ(within_reach(g, {Eigen::Vector2d(0, 0)}, reach), (std::vector<bool>{true, false, true}));
 }
 
 TEST(SchedulingProblem, AbsentVehiclesAreNotInTheDomain) {
