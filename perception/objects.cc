@@ -150,15 +150,11 @@ double closeness(std::span<const Eigen::Vector2d> xy, double ux, double uy) {
     lo1 = std::min(lo1, c1[i]); hi1 = std::max(hi1, c1[i]);
     lo2 = std::min(lo2, c2[i]); hi2 = std::max(hi2, c2[i]);
   }
-  // The terms first (a loop the compiler vectorises: the divisions dominate), then their sum in
-  // point order, as one loop summed them.
-  double term[kMax];
+  double score = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double d1 = std::min(hi1 - c1[i], c1[i] - lo1), d2 = std::min(hi2 - c2[i], c2[i] - lo2);
-    term[i] = 1.0 / std::max(std::min(d1, d2), kD0);
+    score += 1.0 / std::max(std::min(d1, d2), kD0);
   }
-  double score = 0;
-  for (std::size_t i = 0; i < n; ++i) score += term[i];
   return score;
 }
 

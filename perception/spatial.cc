@@ -402,6 +402,7 @@ Relevance RelevanceProbe::relevance(const Target& k) const {
     return centre;
   };
   const double k_width = k.sweeps ? k.hi_n - k.lo_n : k.box.width_m;
+  const double j_half_length = (length_m_ + 2 * c.margin_m) / 2, j_half_width = (width_m_ + 2 * c.margin_m) / 2;
   std::size_t checked_chunk = steps_.size();
   for (std::size_t s = 0; s < steps_.size(); ++s) {
     // A chunk of steps whose bounds k's boxes miss is skipped whole. k's centre moves along a segment
@@ -426,6 +427,20 @@ Relevance RelevanceProbe::relevance(const Target& k) const {
       const double steps_clear = std::ceil((std::sqrt(d2) - apart) / closing) - 1;
       if (steps_clear > 0) s += static_cast<std::size_t>(std::min(steps_clear, static_cast<double>(steps_.size())));
       continue;
+    }
+    // The separating axes from the boxes' half extents (no corners): an axis that separates them by
+    // more than rounding decides at once; the corner test below has the last word otherwise.
+    {
+      const Eigen::Vector2d& fj = steps_[s].f;
+      const Eigen::Vector2d d = centre - steps_[s].centre, lj(-fj.y(), fj.x()), lk(-k.f.y(), k.f.x());
+      const double cs = std::abs(fj.dot(k.f)), sn = std::abs(fj.x() * k.f.y() - fj.y() * k.f.x());
+      const double hk_l = length / 2, hk_w = k_width / 2;
+      constexpr double kRound = 1e-9;
+      if (std::abs(d.dot(fj)) > j_half_length + hk_l * cs + hk_w * sn + kRound ||
+          std::abs(d.dot(lj)) > j_half_width + hk_l * sn + hk_w * cs + kRound ||
+          std::abs(d.dot(k.f)) > hk_l + j_half_length * cs + j_half_width * sn + kRound ||
+          std::abs(d.dot(lk)) > hk_w + j_half_length * sn + j_half_width * cs + kRound)
+        continue;
     }
     const double dt = static_cast<int>(s) * c.step_s;
     const std::array<Eigen::Vector2d, 4> ck = corners_of(centre, length, k_width, k.f);
