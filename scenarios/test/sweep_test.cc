@@ -28,6 +28,26 @@ TEST(Sweep, DefaultNhtsaSweepHas306Runs) {
   EXPECT_EQ(runs->at(16).assignments.back(), "delta_s=2");
 }
 
+// Every sweep file shipped loads, expands, and its first and last runs resolve to a scenario (a
+// renamed parameter or a value out of range in one of them fails here, not in a user's sweep).
+TEST(Sweep, EveryShippedSweepFileLoadsAndItsRunsResolve) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(scenario_dir() / "sweeps")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++files;
+    auto spec = load_sweep(entry.path().string());
+    ASSERT_TRUE(spec.ok()) << entry.path() << ": " << spec.error().message;
+    auto runs = expand_sweep(*spec);
+    ASSERT_TRUE(runs.ok()) << entry.path() << ": " << runs.error().message;
+    ASSERT_FALSE(runs->empty()) << entry.path();
+    for (const SweepRun* r : {&runs->front(), &runs->back()}) {
+      auto sc = load_scenario(r->scenario, r->assignments);
+      EXPECT_TRUE(sc.ok()) << entry.path() << " run " << r->index << ": " << (sc.ok() ? "" : sc.error().message);
+    }
+  }
+  EXPECT_GE(files, 14);  // the nine here and the five fault sweeps
+}
+
 // A sweep over a SUMO configuration of one's own: the path is relative to the sweep file, and every
 // run loads as that configuration with its axis values.
 TEST(Sweep, ASumocfgScenarioIsFoundBesideTheSweepFile) {
