@@ -7,6 +7,10 @@
 namespace autocast::results {
 namespace {
 
+// Headings at least this far from parallel and from opposite cross (SSAM, FHWA-HRT-08-051, classes a
+// conflict under 30 degrees as rear-end; cars passing in their own lanes are the opposite case).
+constexpr double kAcrossDeg = 30.0;
+
 std::uint64_t cell_key(std::int64_t ix, std::int64_t iy) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) << 32) | static_cast<std::uint32_t>(iy);
 }
@@ -131,9 +135,8 @@ SsmSummary SsmTracker::pair_summary(int other) const {
     if (d >= s.closest_in_conflict_m) continue;
     bool ego_in = false, other_in = false;
     for_cells(smp.ego, [&](std::uint64_t k) { ego_in = ego_in || conflict.count(k) > 0; });
-    if (!ego_in) continue;
     for_cells(smp.other, [&](std::uint64_t k) { other_in = other_in || conflict.count(k) > 0; });
-    if (other_in) s.closest_in_conflict_m = d;
+    if ((ego_in && other_in) || ((ego_in || other_in) && headings_across(smp.ego.heading_rad, smp.other.heading_rad, kAcrossDeg))) s.closest_in_conflict_m = d;
   }
   return s;
 }

@@ -8,10 +8,12 @@
 //   PET   post-encroachment time over the conflict area, the cells of the plane both boxes swept
 //         during the run (a 0.25 m raster): per cell, the time between the first vehicle leaving it
 //         and the second entering it; the minimum over the cells. +inf without a conflict area.
-//   the closest distance while both boxes cover the conflict area (the raw closest distance is
-//         Metrics' own).
-//         Not "either": a car passing in its own lane beside an ego that waits in its own lane, where
-//         the ego later pulls out, is in the conflict area while the ego is not; that is no near miss.
+//   the closest distance while both boxes cover the conflict area, or while one does and their
+//         headings cross (30 degrees or more from parallel and from opposite): an ego stopped with its
+//         nose at the edge of a crossing car's path while that car passes is as close as one inside it
+//         (the raw closest distance is Metrics' own). Not "either" at any heading: a car passing in its
+//         own lane beside an ego that waits in its own lane, where the ego later pulls out, is in the
+//         conflict area while the ego is not, at opposite headings; that is no near miss.
 // Pure geometry over what the run loop observed; nothing here touches SUMO.
 #pragma once
 

@@ -61,11 +61,6 @@ void CpMetrics::end_interval(const std::vector<int>& present_nodes, Time interva
 namespace {
 // Headings at least min_deg apart (PET: a car in the cells another left, from another direction).
 bool crossing(double a, double b, double min_deg) { return std::abs(wrap_angle(a - b)) >= min_deg * kPi / 180.0; }
-// ... and not opposite either: cars passing each other in their own lanes come within 2 m and are safe.
-bool across(double a, double b, double min_deg) {
-  const double d = std::abs(wrap_angle(a - b));
-  return d >= min_deg * kPi / 180.0 && d <= kPi - min_deg * kPi / 180.0;
-}
 std::pair<int, int> pair_key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
 }  // namespace
 
@@ -101,7 +96,7 @@ void CpMetrics::observe_pairs(const std::vector<std::pair<int, results::MovingBo
       const double ttc = results::time_to_collision(ma, mb, c_.ttc_conflict_s);
       if (ttc <= c_.ttc_conflict_s) conflicts_.insert(key);
       if (ttc <= 0.0) contacts_.insert(key);
-      if (across(ma.box.heading_rad, mb.box.heading_rad, c_.crossing_deg) && boxes_nearer_than(ma.box, mb.box, c_.near_miss_m))
+      if (headings_across(ma.box.heading_rad, mb.box.heading_rad, c_.crossing_deg) && boxes_nearer_than(ma.box, mb.box, c_.near_miss_m))
         conflicts_.insert(key);
     }
 }

@@ -136,6 +136,25 @@ TEST(OutcomeClass, WaitingInOwnLaneWhileTrafficPassesIsSafe) {
   EXPECT_EQ(r.outcome, Outcome::kSafe);
 }
 
+TEST(OutcomeClass, StoppedAtTheEdgeOfACrossingCarsPathIsANearMiss) {
+  // The ego (north-bound, 4 m long) waits at y = 0, its front 0.5 m short of the path of a car crossing
+  // east-bound at y = 3.5 (2 m wide) at 10 m/s, which passes at t = 2 s; the ego crosses that path from
+  // t = 5 s. The car was in what became the conflict area, the ego was not, but their headings cross:
+  // 0.5 m is a near miss (at opposite headings it would not be: WaitingInOwnLaneWhileTrafficPassesIsSafe).
+  const auto ego = [](double t) { return at(0, Role::kEgo, 0, t < 5 ? 0.0 : 5 * (t - 5), kPi / 2, t < 5 ? 0.0 : 5); };
+  const Metrics m = observe(ego, [](double t) { return at(1, Role::kCollider, -20 + 10 * t, 3.5, 0, 10); }, 8.0);
+  const RunResult r = m.result(true);
+  EXPECT_NEAR(r.closest_distance_m, 0.5, 1e-9);
+  EXPECT_NEAR(r.closest_in_conflict_m, 0.5, 1e-9);
+  EXPECT_GT(r.pet_s, 1.5) << "not a near miss by time";
+  EXPECT_GT(r.min_ttc_s, 1.5) << "nor by TTC";
+  EXPECT_EQ(r.outcome, Outcome::kNearMiss);
+  // 2.5 m short of that path: beyond the chapter's 2 m, safe.
+  const auto farther = [](double t) { return at(0, Role::kEgo, 0, t < 5 ? -2.0 : -2 + 5 * (t - 5), kPi / 2, t < 5 ? 0.0 : 5); };
+  EXPECT_EQ(observe(farther, [](double t) { return at(1, Role::kCollider, -20 + 10 * t, 3.5, 0, 10); }, 8.0).result(true).outcome,
+            Outcome::kSafe);
+}
+
 TEST(OutcomeClass, FaceToFaceStandoffIsADeadlock) {
   // Both brake to a stop 5 m apart in the same lane and stay there; the ego never gets through.
   const auto stop_at = [](double t, double x0, double dir) {

@@ -68,6 +68,11 @@ bool boxes_intersect(const OrientedBox2& a, const OrientedBox2& b) {
   return true;
 }
 
+bool headings_across(double a, double b, double min_deg) {
+  const double d = std::abs(wrap_angle(a - b));
+  return d >= min_deg * kPi / 180.0 && d <= kPi - min_deg * kPi / 180.0;
+}
+
 double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len2 = ab.squaredNorm();

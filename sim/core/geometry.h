@@ -15,6 +15,9 @@ inline constexpr double kPi = std::numbers::pi;
 
 // Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
+// Headings a and b (radians) cross: at least min_deg apart and at least min_deg from opposite (two
+// cars passing each other in their own lanes do not cross).
+bool headings_across(double a, double b, double min_deg);
 
 struct Pose2 {
   double x_m = 0.0;
