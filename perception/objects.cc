@@ -206,10 +206,9 @@ OrientedBox2 fit_box(std::span<const Eigen::Vector3f> points) {
     if (const double c = closeness(xy, u.x(), u.y()); c > best) best = c, best_theta = k * SearchAngles::kStep, best_u = u, best_coarse = k;
   }
   const double coarse = best_theta;
-  const int coarse_index = best_coarse;
   for (int f = -SearchAngles::kFine; f <= SearchAngles::kFine; ++f) {
-    const Eigen::Vector2d u = coarse_index >= 0
-                                  ? angles.fine[static_cast<std::size_t>(coarse_index)][static_cast<std::size_t>(f + SearchAngles::kFine)]
+    const Eigen::Vector2d u = best_coarse >= 0
+                                  ? angles.fine[static_cast<std::size_t>(best_coarse)][static_cast<std::size_t>(f + SearchAngles::kFine)]
                                   : SearchAngles::unit(SearchAngles::fine_angle(coarse, f));
     if (const double c = closeness(xy, u.x(), u.y()); c > best) best = c, best_theta = SearchAngles::fine_angle(coarse, f), best_u = u;
   }

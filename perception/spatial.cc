@@ -175,7 +175,7 @@ bool visible(std::span<const KnownBox> known, std::size_t k, const ViewerSensor&
     const double d = to_b.norm(), r = 0.5 * std::hypot(b.length_m, b.width_m) + 1e-9;
     if (d - r > far) continue;
     if (d > r) {
-      const double bearing = std::atan2(axis.x() * to_b.y() - axis.y() * to_b.x(), axis.dot(to_b)), half = std::asin(r / d);
+      const double bearing = std::atan2(unit_axis.x() * to_b.y() - unit_axis.y() * to_b.x(), unit_axis.dot(to_b)), half = std::asin(r / d);
       const bool wraps = bearing - half <= -kPi + 1e-6 || bearing + half >= kPi - 1e-6;  // the exact interval may wrap
       if (!wraps && (bearing + half < t_lo - 1e-9 || bearing - half > t_hi + 1e-9)) continue;
     }

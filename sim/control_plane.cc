@@ -31,12 +31,7 @@ void exchange_trajectories(Fleet& fleet, const std::vector<Trajectory>& broadcas
 }
 
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time now, const ControlPlaneConfig& config) {
-  return object_map(fleet, i, fleet[i].tracks, {}, now, config);
-}
-
-std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
-                                       const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config) {
-  return object_map(fleet, i, tracks, claim_needed, now, config, SharedProbes{});
+  return object_map(fleet, i, fleet[i].tracks, {}, now, config, SharedProbes{});
 }
 
 namespace {

@@ -57,10 +57,6 @@ void exchange_trajectories(Fleet& fleet, const std::vector<Trajectory>& broadcas
 
 // Vehicle i's object map from its tracks and the trajectories it heard.
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, Time now, const ControlPlaneConfig& config);
-// The same for the tracks i advertises instead (a misbehaving sender, sim/attack.h): where
-// claim_needed[k], i claims that every receiver needs track k (hidden from it and relevant: y = 1).
-std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
-                                       const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config);
 // Per slot j, a prepared probe of j's boxes along the trajectory j broadcast now (none where absent):
 // every sender that heard that very trajectory uses it instead of making j's boxes again.
 using SharedProbes = std::vector<std::optional<perception::RelevanceProbe>>;
@@ -69,6 +65,9 @@ using SharedProbes = std::vector<std::optional<perception::RelevanceProbe>>;
 // of them. Nothing else reads a map.
 SharedProbes shared_probes(const Fleet& fleet, const std::vector<Trajectory>& broadcast, Time now, const ControlPlaneConfig& config,
                            const std::vector<bool>& in_reach = {});
+// The same for the tracks i advertises (its own, or a misbehaving sender's instead, sim/attack.h: where
+// claim_needed[k], i claims that every receiver needs track k, hidden from it and relevant: y = 1),
+// with the prepared probes where given (empty: each receiver's boxes made here) and `in_reach`.
 std::vector<ObjectMapEntry> object_map(const Fleet& fleet, SensorSlot i, std::span<const perception::Track> tracks,
                                        const std::vector<bool>& claim_needed, Time now, const ControlPlaneConfig& config,
                                        const SharedProbes& shared, const std::vector<bool>& in_reach = {});

@@ -161,9 +161,9 @@ Status Cooperation::decide(const WorldSnapshot& world) {
     const auto chance = [&m](SensorSlot from, SensorSlot to) {
       return m.control_chance(m.fleet.node_of(from), m.fleet.node_of(to));
     };
-    m.in_reach = m.scheduler_reach();
-    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng, m.pool.get(), m.in_reach);
-    m.misbehave(now, messages);
+    const std::vector<bool> in_reach = m.scheduler_reach();
+    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng, m.pool.get(), in_reach);
+    m.misbehave(now, messages, in_reach);
     AC_TRY(m.share_objects(now, messages));
   } else if (m.config.mode == scenarios::Mode::kOracle) {
     m.oracle(now);
@@ -418,7 +418,7 @@ void Cooperation::Impl::mark_attacker(SensorSlot s) {
 }
 
 // Each attacker's object map and what it will send, in place of its honest ones (sim/attack.h).
-void Cooperation::Impl::misbehave(Time now, std::vector<ControlMessage>& messages) {
+void Cooperation::Impl::misbehave(Time now, std::vector<ControlMessage>& messages, const std::vector<bool>& in_reach) {
   advertised.clear();
   for (ControlMessage& msg : messages) {
     const auto slot = static_cast<std::size_t>(msg.sender.value);

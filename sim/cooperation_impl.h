@@ -63,7 +63,6 @@ struct Cooperation::Impl {
   bool rsu_is_ego = false;
   std::vector<RsuState> rsu_states;     // one per RSU (one for the cluster head)
   // By slot, this interval: within some RSU's domain, so its object map can be scheduled (empty: all).
-  std::vector<bool> in_reach;
   std::vector<bool> scheduler_reach() const;
   RsuConfig rsu_config() const;  // the domain radius and guard band (no other RSUs yet)
   RngStream control_rng{1};
@@ -139,7 +138,7 @@ struct Cooperation::Impl {
   Eigen::Isometry3d shared_pose(const FleetVehicle& s, std::uint64_t interval) const;
   Trajectory broadcast_of(SensorSlot s, Time now) const;
   void mark_attacker(SensorSlot s);
-  void misbehave(Time now, std::vector<ControlMessage>& messages);
+  void misbehave(Time now, std::vector<ControlMessage>& messages, const std::vector<bool>& in_reach);
   const std::vector<perception::Track>& shared_tracks(SensorSlot s) const;
   void count_defense(const PlannerInput& in);
 };
