@@ -199,6 +199,9 @@ CREATE INDEX cp_series_run ON cp_series (run_id);
 ALTER TABLE deliveries ADD COLUMN x_m REAL;
 ALTER TABLE deliveries ADD COLUMN y_m REAL;
 )sql"},
+    {10, "runs.inputs_json: the files a run read and their content digests", R"sql(
+ALTER TABLE runs ADD COLUMN inputs_json TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(inputs_json));
+)sql"},
 };
 
 // The oldest schema a read-only store may have: reading one without runs.build is supported.
@@ -332,12 +335,28 @@ std::optional<double> finite_or_null(double v) {
 }
 
 // The columns read_run reads, in its order; a store without runs.build reads '' in its place.
-std::string run_columns(bool has_build) {
+std::string run_columns(bool has_build, bool has_inputs) {
   return std::string("r.run_id, r.scenario, r.mode, r.params_json, r.seed, r.program_version, r.status, r.error, "
                      "r.wall_s, r.sim_s, r.created, ") +
-         (has_build ? "r.build" : "''");
+         (has_build ? "r.build" : "''") + (has_inputs ? ", r.inputs_json" : ", '[]'");
 }
-constexpr int kRunColumnCount = 12;
+constexpr int kRunColumnCount = 13;
+
+std::string inputs_to_json(const std::vector<InputFile>& inputs) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& f : inputs) j.push_back({{"role", f.role}, {"path", f.path}, {"digest", f.digest}});
+  return j.dump();
+}
+
+std::vector<InputFile> inputs_from_json(const std::string& text) {
+  std::vector<InputFile> out;
+  const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_array()) return out;
+  for (const auto& f : j)
+    if (f.is_object())
+      out.push_back({f.value("role", std::string()), f.value("path", std::string()), f.value("digest", std::string())});
+  return out;
+}
 
 Expected<RunRecord> read_run(const std::string& path, const Stmt& s, sqlite3* db) {
   RunRecord r;
@@ -360,6 +379,7 @@ Expected<RunRecord> read_run(const std::string& path, const Stmt& s, sqlite3* db
   r.sim_s = s.real(9);
   r.created = s.int64(10);
   r.build = s.text(11);
+  r.inputs = inputs_from_json(s.text(12));
   return r;
 }
 
@@ -375,7 +395,8 @@ Store::Store(Store&& o) noexcept
       db_(std::exchange(o.db_, nullptr)),
       has_build_column_(o.has_build_column_),
       has_fingerprint_column_(o.has_fingerprint_column_),
-      has_ssm_columns_(o.has_ssm_columns_), has_delivery_position_(o.has_delivery_position_) {}
+      has_ssm_columns_(o.has_ssm_columns_), has_delivery_position_(o.has_delivery_position_),
+      has_inputs_column_(o.has_inputs_column_) {}
 Store& Store::operator=(Store&& o) noexcept {
   if (this != &o) {
     close();
@@ -385,6 +406,7 @@ Store& Store::operator=(Store&& o) noexcept {
     has_fingerprint_column_ = o.has_fingerprint_column_;
     has_ssm_columns_ = o.has_ssm_columns_;
     has_delivery_position_ = o.has_delivery_position_;
+    has_inputs_column_ = o.has_inputs_column_;
   }
   return *this;
 }
@@ -450,6 +472,7 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
     store.has_fingerprint_column_ = v >= 5;
     store.has_ssm_columns_ = v >= 6;
     store.has_delivery_position_ = v >= 9;
+    store.has_inputs_column_ = v >= 10;
   }
   return store;
 }
@@ -490,8 +513,8 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
   {
     Stmt s(db_,
            "INSERT OR REPLACE INTO runs (run_id, scenario, mode, params_json, seed, program_version, status, "
-           "error, wall_s, sim_s, build, created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
-           "(SELECT COALESCE(MAX(created), 0) + 1 FROM runs))");
+           "error, wall_s, sim_s, build, inputs_json, created) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
+           "?12, (SELECT COALESCE(MAX(created), 0) + 1 FROM runs))");
     s.bind(1, run.run_id);
     s.bind(2, run.scenario);
     s.bind(3, run.mode);
@@ -503,6 +526,7 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
     s.bind(9, run.wall_s);
     s.bind(10, run.sim_s);
     s.bind(11, run.build);
+    s.bind(12, inputs_to_json(run.inputs));
     s.step();
     if (!s.ok()) return sql_error(path_, db_, "cannot write " + where + " to table runs");
   }
@@ -701,7 +725,7 @@ Expected<bool> Store::has_run(const std::string& run_id) const {
 }
 
 Expected<RunRecord> Store::load_run(const std::string& run_id) const {
-  Stmt s(db_, ("SELECT " + run_columns(has_build_column_) + " FROM runs r WHERE r.run_id = ?1").c_str());
+  Stmt s(db_, ("SELECT " + run_columns(has_build_column_, has_inputs_column_) + " FROM runs r WHERE r.run_id = ?1").c_str());
   s.bind(1, run_id);
   if (!s.step()) {
     if (!s.ok()) return sql_error(path_, db_, "cannot read run '" + run_id + "'");
@@ -711,7 +735,7 @@ Expected<RunRecord> Store::load_run(const std::string& run_id) const {
 }
 
 Expected<std::vector<RunRecord>> Store::list_runs() const {
-  Stmt s(db_, ("SELECT " + run_columns(has_build_column_) + " FROM runs r ORDER BY r.created, r.run_id").c_str());
+  Stmt s(db_, ("SELECT " + run_columns(has_build_column_, has_inputs_column_) + " FROM runs r ORDER BY r.created, r.run_id").c_str());
   std::vector<RunRecord> out;
   while (s.step()) {
     AC_ASSIGN_OR_RETURN(auto r, read_run(path_, s, db_));
@@ -722,7 +746,7 @@ Expected<std::vector<RunRecord>> Store::list_runs() const {
 }
 
 Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
-  Stmt s(db_, ("SELECT " + run_columns(has_build_column_) +
+  Stmt s(db_, ("SELECT " + run_columns(has_build_column_, has_inputs_column_) +
                ", o.outcome, o.closest_distance_m, o.crash_time_s, o.reaction_time_s, o.aware_own_s, "
                "o.aware_shared_s, o.awareness_source, o.reward_ratio, o.object_loss_rate, "
                "o.scheduled_latency_ms, o.staleness_ms, o.delivered_scheduled_ratio, " +
@@ -921,8 +945,8 @@ Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::v
           "DELETE FROM main.run_prr WHERE run_id IN (SELECT run_id FROM src.runs)",
           "DELETE FROM main.cp_series WHERE run_id IN (SELECT run_id FROM src.runs)",
           "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
-          "status, error, wall_s, sim_s, build, created) SELECT run_id, scenario, mode, params_json, seed, "
-          "program_version, status, error, wall_s, sim_s, build, "
+          "status, error, wall_s, sim_s, build, inputs_json, created) SELECT run_id, scenario, mode, params_json, seed, "
+          "program_version, status, error, wall_s, sim_s, build, inputs_json, "
           "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs ORDER BY created",
           "INSERT INTO main.outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
           "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, "

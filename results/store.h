@@ -11,6 +11,7 @@
 
 #include "results/metrics.h"
 #include "results/outcome.h"
+#include "sim/core/digest.h"
 #include "sim/core/status.h"
 
 struct sqlite3;
@@ -35,6 +36,8 @@ struct RunRecord {
   double wall_s = 0.0;           // wall-clock duration of the run
   double sim_s = 0.0;            // simulated duration
   std::int64_t created = 0;      // insertion order, set by the store (ignored by write_run)
+  std::vector<InputFile> inputs; // the files the run read and their digests (column inputs_json);
+                                 // empty for runs stored before the store recorded them
   bool operator==(const RunRecord&) const = default;
 };
 
@@ -155,6 +158,7 @@ class Store {
   bool has_fingerprint_column_ = true;  // false for a read-only store older than version 5
   bool has_ssm_columns_ = true;         // false for a read-only store older than version 6
   bool has_delivery_position_ = true;   // false for a read-only store older than version 9
+  bool has_inputs_column_ = true;       // false for a read-only store older than version 10
 };
 
 }  // namespace autocast::results

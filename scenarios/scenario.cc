@@ -143,6 +143,16 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     p += ext;
     if (!exists_nothrow(p)) return Error{file.string() + ": network = '" + *net + "': missing SUMO file " + p.string()};
   }
+  // What the run reads: this file and the plain XML that build_network gives netconvert.
+  AC_ASSIGN_OR_RETURN(InputFile self, digest_file("scenario", file));
+  sc.inputs.push_back(std::move(self));
+  for (const char* ext : {"nod", "edg", "con", "tll"}) {
+    fs::path p = sc.network_prefix;
+    p += std::string(".") + ext + ".xml";
+    if (!exists_nothrow(p)) continue;
+    AC_ASSIGN_OR_RETURN(InputFile f, digest_file(ext, p));
+    sc.inputs.push_back(std::move(f));
+  }
 
   auto conflict = optional_value<std::string>(file, root, "conflict", "scenario", "crossing");
   if (!conflict) return conflict.error();
@@ -338,15 +348,31 @@ Expected<Scenario> load_scenario(const std::string& name_or_path, const std::vec
   return sc;
 }
 
+std::string sumocfg_scenario_name(const fs::path& sumocfg) {
+  const fs::path abs = fs::absolute(sumocfg).lexically_normal();
+  const std::string folder = abs.parent_path().filename().string();
+  return "sumocfg:" + (folder.empty() ? "" : folder + "/") + abs.filename().string();
+}
+
 Expected<Scenario> sumocfg_scenario(const fs::path& sumocfg, const std::vector<std::string>& assignments) {
   if (!exists_nothrow(sumocfg)) return Error{"--sumocfg: " + sumocfg.string() + ": file not found"};
   Scenario sc;
-  sc.name = "sumocfg:" + sumocfg.filename().string();
+  sc.name = sumocfg_scenario_name(sumocfg);
   sc.description = "user SUMO configuration";
   sc.file = fs::absolute(sumocfg);
   sc.sumocfg = fs::absolute(sumocfg);
   AC_ASSIGN_OR_RETURN(const SumoConfigFiles files, read_sumocfg(sumocfg));
   sc.sumocfg_net = files.net;
+  // What SUMO reads (the configuration, its net, route and additional files): the run id covers them.
+  const auto add_input = [&](const char* role, const fs::path& p) -> Status {
+    AC_ASSIGN_OR_RETURN(InputFile f, digest_file(role, p));
+    sc.inputs.push_back(std::move(f));
+    return ok_status();
+  };
+  AC_TRY(add_input("sumocfg", sumocfg));
+  AC_TRY(add_input("net", files.net));
+  for (const auto& r : files.routes) AC_TRY(add_input("route", r));
+  for (const auto& a : files.additionals) AC_TRY(add_input("additional", a));
   AC_CHECK(sc.params.set("timeout_s", 60.0, "default").ok());
   if (auto st = apply_assignments(sc, assignments); !st) return st.error();
   // What needs scenario actors is bad input here, before anything runs.

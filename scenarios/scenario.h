@@ -9,6 +9,7 @@
 
 #include "scenarios/params.h"
 #include "scenarios/run_config.h"
+#include "sim/core/digest.h"
 #include "sim/core/status.h"
 #include "sim/core/world.h"
 
@@ -80,6 +81,7 @@ struct Scenario {
   Params params;                         // resolved: schema defaults < file [params] < --set
   RunConfig config;                      // the same, typed: what the run reads
   std::vector<RsuSite> rsu_sites;        // rsu = a list, on a sumocfg run: where they stand (resolved on its network)
+  std::vector<InputFile> inputs;         // every file the run reads, with its digest (sim/core/digest.h), in a fixed order
 
   // Re-derives `config` (and the actors' speeds) after `params` changed.
   Status resolve(const std::string& where = "--set");
@@ -88,6 +90,9 @@ struct Scenario {
   const ActorSpec* find_actor(const std::string& id) const;
 };
 
+// The stored name of a run of a user's .sumocfg: "sumocfg:" + its folder's name + "/" + its file name,
+// so osm.sumocfg of two cities are told apart in tables (the run id tells them apart by content).
+std::string sumocfg_scenario_name(const std::filesystem::path& sumocfg);
 // Directory holding the built-in scenarios (AUTOCAST_SCENARIO_DIR overrides the compiled-in default).
 std::filesystem::path scenario_dir();
 // Names of the built-in scenarios (sub-directories with a scenario.toml), sorted.

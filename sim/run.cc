@@ -13,6 +13,7 @@
 #include "sim/actor_plan.h"
 #include "sim/cooperation.h"
 #include "sim/core/build_info.h"
+#include "sim/core/digest.h"
 #include "sim/core/rng.h"
 #include "sim/sumo_traffic.h"
 
@@ -25,12 +26,11 @@ namespace autocast::sim {
 std::string program_version() { return AUTOCAST_VERSION; }
 
 std::string run_id(const scenarios::Scenario& sc) {
-  const std::string key = sc.name + "\n" + sc.params.to_json();
-  // Two independent 64-bit FNV-1a hashes (different salts) -> 128 bits, printed as hex.
-  char hex[33];
-  std::snprintf(hex, sizeof hex, "%016llx%016llx", static_cast<unsigned long long>(fnv1a64(key)),
-                static_cast<unsigned long long>(fnv1a64("autocast-run\n" + key)));
-  return hex;
+  // What was simulated: the scenario (a built-in by name; a user's .sumocfg by content alone, so the
+  // same files in another folder are the same run), the resolved parameters and every input's digest.
+  std::string key = (sc.sumocfg.empty() ? sc.name : std::string("sumocfg")) + "\n" + sc.params.to_json();
+  for (const InputFile& f : sc.inputs) key += "\n" + f.role + " " + f.digest;
+  return digest_hex(key);
 }
 
 results::RunExtras run_extras(const scenarios::Scenario& sc, const RunOutput& out) {
@@ -50,6 +50,7 @@ results::RunRecord run_record(const scenarios::Scenario& sc) {
   rec.seed = sc.config.run.seed;
   rec.program_version = program_version();
   rec.build = build_source();
+  rec.inputs = sc.inputs;
   return rec;
 }
 
@@ -67,12 +68,14 @@ BuildingRules building_rules(const scenarios::BuildingConfig& b) { return {b.typ
 
 // SUMO started and the network read: a failure here is the inputs' (*input_error).
 Expected<std::unique_ptr<SumoTraffic>> load_traffic(const SumoOptions& opt, const scenarios::BuildingConfig& buildings,
-                                                    RoadNetwork& net, bool* input_error) {
+                                                    RoadNetwork& net, bool* input_error, RunProgress* progress) {
+  if (progress) progress->set(RunPhase::kLoadingSumo);
   auto traffic = SumoTraffic::start(opt);
   if (traffic) {
     auto read = (*traffic)->read_network(building_rules(buildings));
     if (read) {
       net = std::move(*read);
+      if (progress) progress->set(RunPhase::kSettingUp);
       return traffic;
     }
     traffic = read.error();
@@ -81,14 +84,15 @@ Expected<std::unique_ptr<SumoTraffic>> load_traffic(const SumoOptions& opt, cons
   return traffic.error();
 }
 
-Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out, bool* input_error) {
+Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out, bool* input_error, RunProgress* progress) {
   SumoOptions opt;
   opt.sumocfg = sc.sumocfg;
   opt.step = sc.config.run.traffic_step;
   opt.seed = sc.config.run.seed;
   RoadNetwork net;
-  auto traffic = load_traffic(opt, sc.config.buildings, net, input_error);
+  auto traffic = load_traffic(opt, sc.config.buildings, net, input_error, progress);
   if (!traffic) return traffic.error();
+  if (progress) progress->set(RunPhase::kRunning);
   const Time end = sc.config.run.timeout;
   results::MetricsParams mp = metrics_params(sc.config.outcome);
   mp.series_all_vehicles = true;
@@ -96,6 +100,7 @@ Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out, bo
   std::set<std::string> seen;
   while ((*traffic)->now() < end) {
     if (auto st = (*traffic)->step(); !st) return st.error();
+    if (progress) progress->sim_ns.store((*traffic)->now().ns, std::memory_order_relaxed);
     const auto& w = (*traffic)->world();
     metrics.observe(w);
     out.max_vehicles = std::max(out.max_vehicles, static_cast<int>(w.vehicles.size()));
@@ -227,13 +232,15 @@ const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
 CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : CooperationFrame{}; }
 
 Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc,
-                                                         std::vector<std::string> extra_sumo_args, bool* input_error) {
+                                                         std::vector<std::string> extra_sumo_args, bool* input_error,
+                                                         RunProgress* progress) {
   if (auto st = check_sumocfg_ego(sc); !st) {
     if (input_error) *input_error = true;
     return st.error();
   }
   std::unique_ptr<ScenarioRun> r(new ScenarioRun());
   r->wall_start_s_ = wall_now_s();
+  r->progress_ = progress;
   r->sc_ = sc;
   const scenarios::RunConfig& c = sc.config;
   RunOutput& out = r->out_;
@@ -248,7 +255,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   opt.step = c.run.traffic_step;
   opt.seed = c.run.seed;
   opt.extra_args = std::move(extra_sumo_args);
-  AC_ASSIGN_OR_RETURN(r->traffic_, load_traffic(opt, c.buildings, r->network_, input_error));
+  AC_ASSIGN_OR_RETURN(r->traffic_, load_traffic(opt, c.buildings, r->network_, input_error, progress));
   SumoTraffic& traffic = *r->traffic_;
   if (sc.sumocfg.empty()) {
     AC_ASSIGN_OR_RETURN(r->plan_, plan_scenario(sc, r->network_));
@@ -288,6 +295,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   }
   ScenarioRun* self = r.get();
   r->queue_.schedule(r->step_, kTraffic, [self] { self->traffic_step(); });
+  if (progress) progress->set(RunPhase::kRunning);
   return r;
 }
 
@@ -375,6 +383,7 @@ void ScenarioRun::traffic_step() {
     traffic.place_actor(a.id, a.path.pose_at(s), a.speed_mps);
   }
   if (auto st = traffic.step(); !st) return fail(st);
+  if (progress_) progress_->sim_ns.store(traffic.now().ns, std::memory_order_relaxed);
   queue_.schedule(now, kOutcome, [this] {
     metrics_->observe(traffic_->world());
     ++out_.traffic_steps;
@@ -538,7 +547,7 @@ Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s) {
   return scene_when(sc, [at](const WorldSnapshot& w, const ScenarioPlan&) { return w.time >= at; });
 }
 
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error) {
+Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error, RunProgress* progress) {
   if (input_error) *input_error = false;
   if (!sc.sumocfg.empty() && sc.config.mode == scenarios::Mode::kNone) {  // traffic only: no sensing
     if (auto st = check_sumocfg_ego(sc); !st) {  // ScenarioRun::start checks it on the other path
@@ -548,11 +557,11 @@ Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_erro
     RunOutput out;
     const double t0 = wall_now_s();
     out.record = run_record(sc);
-    auto r = run_sumocfg(sc, std::move(out), input_error);
+    auto r = run_sumocfg(sc, std::move(out), input_error, progress);
     if (r) r->record.wall_s = wall_now_s() - t0;
     return r;
   }
-  auto run = ScenarioRun::start(sc, {}, input_error);
+  auto run = ScenarioRun::start(sc, {}, input_error, progress);
   if (!run) return run.error();
   while (!(*run)->finished())
     if (auto st = (*run)->step(); !st) return st.error();

@@ -3,6 +3,8 @@
 // that knows the order of stages.
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -38,7 +40,8 @@ struct RunOutput {
   std::vector<RegionRecord> regions;              // distributed AutoCast's regions (sumocfg runs, mode autocast)
 };
 
-// The run id: a hash of the scenario and its resolved parameters (the resume key of a sweep).
+// The run id: a digest of the scenario, its resolved parameters and the content of every file it reads
+// (the resume key of a sweep).
 std::string run_id(const scenarios::Scenario& sc);
 std::string program_version();
 // What the store keeps of a run beyond its rows: equipped vehicles, RSUs and, for --sumocfg runs, the
@@ -46,6 +49,18 @@ std::string program_version();
 results::RunExtras run_extras(const scenarios::Scenario& sc, const RunOutput& out);
 // The `runs` row of a scenario before it has run: id, scenario, mode, parameters, seed, version, build.
 results::RunRecord run_record(const scenarios::Scenario& sc);
+
+// How far a run has got, for a supervising process that must say where a crash happened: the CLI runs
+// each simulation in a child process (tools/supervise.h) with one of these in memory shared with it.
+// Lock-free atomics only, so a process that dies mid-write leaves a readable value.
+enum class RunPhase : int { kNotStarted = 0, kLoadingSumo, kSettingUp, kRunning };
+struct RunProgress {
+  std::atomic<int> phase{0};             // a RunPhase
+  std::atomic<std::int64_t> sim_ns{0};   // the traffic time reached
+  void set(RunPhase p) { phase.store(static_cast<int>(p), std::memory_order_relaxed); }
+  RunPhase get() const { return static_cast<RunPhase>(phase.load(std::memory_order_relaxed)); }
+};
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<std::int64_t>::is_always_lock_free);
 
 class SumoTraffic;
 class Cooperation;
@@ -61,9 +76,10 @@ class ScenarioRun {
  public:
   // extra_sumo_args go to SUMO's command line (e.g. its SSM device, for cross-checks). *input_error
   // (when given) is set when the error is the inputs' (see run_scenario).
+  // *progress (when given) follows the run's phase and traffic time.
   static Expected<std::unique_ptr<ScenarioRun>> start(const scenarios::Scenario& sc,
                                                       std::vector<std::string> extra_sumo_args = {},
-                                                      bool* input_error = nullptr);
+                                                      bool* input_error = nullptr, RunProgress* progress = nullptr);
   ~ScenarioRun();
 
   // Runs the events up to and including the next traffic step's end-of-step check.
@@ -132,6 +148,7 @@ class ScenarioRun {
   int background_count_ = 0;
   std::map<std::string, bool> background_alive_;  // background_count: name -> seen in the world yet
   double wall_start_s_ = 0.0;
+  RunProgress* progress_ = nullptr;    // not owned; may be null
   std::set<std::string> departed_;     // sumocfg runs: every vehicle seen
   // --sumocfg with --set ego: actor 0 is that SUMO vehicle; SUMO drives it until the first decision
   // interval after it departs, the planner from then on.
@@ -163,7 +180,8 @@ Status check_sumocfg_ego(const scenarios::Scenario& sc);
 // placement) come back as Error; the caller records a failed run. *input_error (when given) tells
 // whether the run failed on its inputs: SUMO could not load the configuration or one of its files (a
 // .poly.xml that does not parse), a building polygon's height is not a number, or the --set ego vehicle
-// never departed. The CLI treats those as bad input (exit 2), the rest as a failed run.
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error = nullptr);
+// never departed. The CLI treats those as bad input (exit 2), the rest as a failed run. *progress (when
+// given) follows the run's phase and traffic time.
+Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error = nullptr, RunProgress* progress = nullptr);
 
 }  // namespace autocast::sim

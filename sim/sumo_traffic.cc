@@ -28,14 +28,30 @@ double sumo_angle(double heading_rad) {
   return a < 0 ? a + 360.0 : a;
 }
 
+// libsumo's exception texts may span lines ("The edge 'x' ... is not known.\n The route can not be
+// build."): one line, each line break and the indent after it one space.
+std::string one_line(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\n' && text[i] != '\r') {
+      out += text[i];
+      continue;
+    }
+    while (i + 1 < text.size() && (text[i + 1] == ' ' || text[i + 1] == '\n' || text[i + 1] == '\r' || text[i + 1] == '\t')) ++i;
+    if (i + 1 < text.size() && !out.empty()) out += ' ';
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
 template <class F>
 Status guarded(const std::string& what, F&& f) {
   try {
     f();
   } catch (const libsumo::TraCIException& e) {
-    return Error{"SUMO: " + what + ": " + e.what()};
+    return Error{"SUMO: " + what + ": " + one_line(e.what())};
   } catch (const std::exception& e) {
-    return Error{"SUMO: " + what + ": " + e.what()};
+    return Error{"SUMO: " + what + ": " + one_line(e.what())};
   }
   return ok_status();
 }
@@ -88,27 +104,6 @@ class StderrCapture {
 };
 
 // SUMO's "Error: ..." messages (each with its indented continuation lines) as one line.
-std::string sumo_errors(const std::string& text) {
-  std::string out;
-  bool in_error = false;
-  std::size_t from = 0;
-  while (from < text.size()) {
-    std::size_t to = text.find('\n', from);
-    if (to == std::string::npos) to = text.size();
-    std::string line = text.substr(from, to - from);
-    from = to + 1;
-    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-    if (line.rfind("Error: ", 0) == 0) {
-      out += (out.empty() ? "" : "; ") + line.substr(7);
-      in_error = true;
-    } else if (in_error && !line.empty() && line[0] == ' ') {
-      out += line;  // " In file '...'", " At line/column ..."
-    } else {
-      in_error = false;
-    }
-  }
-  return out;
-}
 
 // A polygon's `height` (metres: "12", "12.5", "12 m" as OSM writes it) or `building:levels` value.
 std::optional<double> metres(std::string v, bool allow_unit) {
@@ -178,6 +173,57 @@ Expected<std::optional<Building>> building_of(const std::string& id, const Build
 
 }  // namespace
 
+std::string fold_sumo_errors(const std::string& text) {
+  // SUMO: "Error: <what>" then, for XML, " In file '<f>'" and " At line/column <l>/<c>." on lines of
+  // their own. Folded: "<what> (<f>, line <l>, column <c>)".
+  std::vector<std::string> errors;
+  std::string file, line_col;
+  const auto close_error = [&] {
+    if (errors.empty() || (file.empty() && line_col.empty())) return;
+    std::string where = file;
+    if (!line_col.empty()) {
+      const auto slash = line_col.find('/');
+      const std::string pos = slash == std::string::npos ? "at " + line_col
+                                                         : "line " + line_col.substr(0, slash) + ", column " + line_col.substr(slash + 1);
+      where += (where.empty() ? "" : ", ") + pos;
+    }
+    errors.back() += " (" + where + ")";
+    file.clear();
+    line_col.clear();
+  };
+  bool in_error = false;
+  std::size_t from = 0;
+  while (from < text.size()) {
+    std::size_t to = text.find('\n', from);
+    if (to == std::string::npos) to = text.size();
+    std::string line = text.substr(from, to - from);
+    from = to + 1;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    std::size_t lead = 0;
+    while (lead < line.size() && line[lead] == ' ') ++lead;
+    const std::string body = line.substr(lead);
+    if (line.rfind("Error: ", 0) == 0) {
+      close_error();
+      errors.push_back(line.substr(7));
+      in_error = true;
+    } else if (in_error && lead > 0 && body.rfind("In file '", 0) == 0 && body.size() > 10) {
+      file = body.substr(9, body.size() - 10);
+    } else if (in_error && lead > 0 && body.rfind("At line/column ", 0) == 0) {
+      line_col = body.substr(15);
+      if (!line_col.empty() && line_col.back() == '.') line_col.pop_back();
+    } else if (in_error && lead > 0 && !body.empty()) {
+      errors.back() += " " + body;
+    } else {
+      close_error();
+      in_error = false;
+    }
+  }
+  close_error();
+  std::string out;
+  for (const auto& e : errors) out += (out.empty() ? "" : "; ") + e;
+  return out;
+}
+
 Expected<std::unique_ptr<SumoTraffic>> SumoTraffic::start(const SumoOptions& o) {
   if (g_running) return Error{"SUMO: a simulation is already running in this process (libsumo allows one)"};
   if (o.step.ns <= 0) return Error{"SUMO: step must be > 0"};
@@ -201,7 +247,7 @@ Expected<std::unique_ptr<SumoTraffic>> SumoTraffic::start(const SumoOptions& o) 
   Status st = guarded("start", [&] { libsumo::Simulation::start(args); });
   const std::string printed = capture.finish();
   if (!st) {
-    const std::string why = sumo_errors(printed);
+    const std::string why = fold_sumo_errors(printed);
     return Error{"SUMO cannot load " + t->source_ + ": " + (why.empty() ? st.error().message : why)};
   }
   std::cerr << printed << std::flush;

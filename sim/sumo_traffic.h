@@ -19,6 +19,10 @@
 
 namespace autocast::sim {
 
+// SUMO's error messages in what it printed, one line: each "Error: ..." with its indented " In file
+// '...'" / " At line/column L/C." lines joined to it, several errors joined by "; "; "" when none.
+std::string fold_sumo_errors(const std::string& printed);
+
 struct SumoOptions {
   std::filesystem::path net_file;   // a .net.xml (scenario runs), or
   std::filesystem::path sumocfg;    // a user's .sumocfg (background traffic only)

@@ -12,6 +12,7 @@ add_executable(autocast
   cmd_sweep.cc
   cmd_slurm.cc
   sweep_plan.cc
+  supervise.cc
   cmd_render.cc
   cmd_export.cc)
 target_link_libraries(autocast PRIVATE
@@ -38,6 +39,12 @@ autocast_test(autocast_cli_tests SOURCES tests/cli_test.cc LIBS autocast_core LA
 target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_cli_tests autocast)
+
+# Run identity from the inputs' content, crashes inside SUMO, failed runs in sweeps (issue 35).
+autocast_test(autocast_run_identity_tests SOURCES tests/run_identity_test.cc LIBS autocast_core LABELS sumo)
+target_compile_definitions(autocast_run_identity_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
+  AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(autocast_run_identity_tests autocast)
 
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)

@@ -27,9 +27,12 @@ namespace {
 
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
-void cmd_runs(const std::string& db, bool json) {
+void cmd_runs(const std::string& db, bool json, bool failed_only) {
   auto store = take(results::Store::open(db, results::Store::Mode::kExisting));
-  const auto contents = take(results::load_contents(store));
+  auto contents = take(results::load_contents(store));
+  // --failed: just the runs that failed (their error says why: a SUMO crash, a message).
+  if (failed_only)
+    std::erase_if(contents.runs, [](const results::RunRecord& r) { return r.status != results::RunStatus::kFailed; });
   std::map<std::string, const results::RunResult*> by_id;
   for (const auto& o : contents.outcomes) by_id[o.run.run_id] = &o.result;
   if (json) {
@@ -39,6 +42,8 @@ void cmd_runs(const std::string& db, bool json) {
                           {"program_version", r.program_version}, {"build", results::build_label(r.build)},
                           {"status", results::run_status_name(r.status)},
                           {"error", r.error}, {"wall_s", r.wall_s}, {"sim_s", r.sim_s}};
+      j["inputs"] = nlohmann::json::array();
+      for (const auto& f : r.inputs) j["inputs"].push_back({{"role", f.role}, {"path", f.path}, {"digest", f.digest}});
       const auto params = nlohmann::json::parse(r.params_json, nullptr, false);
       j["params"] = params.is_discarded() ? nlohmann::json(r.params_json) : params;
       const auto it = by_id.find(r.run_id);
@@ -150,6 +155,7 @@ void add_results_commands(CLI::App& app) {
     std::vector<std::string> merge_in, merge_sets;
     std::string merge_sweep;
     bool json = false;
+    bool failed_only = false;
     bool strict_fingerprints = false;
     bool all_rows = false;
     results::RegressOptions regress;
@@ -159,7 +165,8 @@ void add_results_commands(CLI::App& app) {
   auto* runs = app.add_subcommand("runs", "List the runs stored in a results database");
   runs->add_option("--db", o->db, "results database (SQLite)")->required();
   runs->add_flag("--json", o->json, "print a JSON array instead of a table");
-  runs->callback([o] { cmd_runs(o->db, o->json); });
+  runs->add_flag("--failed", o->failed_only, "only the runs that failed, with their errors");
+  runs->callback([o] { cmd_runs(o->db, o->json, o->failed_only); });
 
   auto* report = app.add_subcommand("report", "Outcome table (Fig. 4.9), reaction time and closest distance by "
                                               "collider speed (Fig. 4.10), channel studies; CSV and PNG with --out");

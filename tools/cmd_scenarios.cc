@@ -1,6 +1,11 @@
 // `autocast scenarios` and `autocast run`: list the built-in scenarios, run one scenario (or a
 // user's .sumocfg) and store it.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <cstdio>
 #include <optional>
 #include <iostream>
@@ -14,6 +19,7 @@
 #include "sim/run.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
+#include "tools/supervise.h"
 
 namespace autocast::tools {
 namespace {
@@ -60,24 +66,71 @@ struct RunArgs {
   bool json = false;
 };
 
+// A new results file must be creatable before a run costs anything; it is only created once the run
+// has an outcome to store (bad input then leaves no empty database behind).
+Status check_db_path(const std::string& db) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(db, ec)) {
+    auto store = results::Store::open(db, results::Store::Mode::kExisting);
+    return store ? ok_status() : Status(store.error());
+  }
+  const fs::path dir = fs::absolute(db, ec).parent_path();
+  if (!fs::is_directory(dir, ec)) return Error{"--db " + db + ": folder " + dir.string() + " does not exist"};
+  if (::access(dir.c_str(), W_OK) != 0)
+    return Error{"--db " + db + ": cannot create it in " + dir.string() + ": " + std::strerror(errno)};
+  return ok_status();
+}
+
+// Stores a run's outcome, or its failure; the message of a store that refuses (disk full, ...).
+Status store_run(const std::string& db, const scenarios::Scenario& sc, const Expected<sim::RunOutput>& out) {
+  if (db.empty()) return ok_status();
+  AC_ASSIGN_OR_RETURN(results::Store store, results::Store::open(db));
+  if (out) return store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries, sim::run_extras(sc, *out));
+  return store.write_run(failed_record(sc, out.error().message), std::nullopt);
+}
+
+void print_run(const RunArgs& a, const scenarios::Scenario& scenario, const sim::RunOutput& result);
+
+// The run itself, in a child process (tools/supervise.h): SUMO may crash on a malformed network.
+int run_child(const RunArgs& a, const scenarios::Scenario& sc, sim::RunProgress& progress) {
+  bool input_error = false;
+  auto out = sim::run_scenario(sc, &input_error, &progress);
+  if (!out && input_error) fail(out.error(), 2);  // unloadable files, a missing ego: bad input, nothing stored
+  if (auto st = store_run(a.db, sc, out); !st) fail(st.error(), 1);
+  if (!out) fail(out.error(), 1);  // a failed simulation is stored as failed
+  print_run(a, sc, *out);
+  return 0;
+}
+
 void run_command(const RunArgs& a) {
   if (a.scenario.empty() == a.sumocfg.empty()) fail(Error{"run: give exactly one of --scenario NAME or --sumocfg FILE"});
   auto sc = a.sumocfg.empty() ? scenarios::load_scenario(a.scenario, a.sets) : scenarios::sumocfg_scenario(a.sumocfg, a.sets);
   if (!sc) fail(sc.error());
   if (auto st = sim::check_sumocfg_ego(*sc); !st) fail(st.error());  // --set ego: before anything is opened
-  // Open the store first: a bad --db path must not cost a whole run.
-  std::optional<results::Store> store;
-  if (!a.db.empty()) {
-    auto s = results::Store::open(a.db);
-    if (!s) fail(s.error());
-    store.emplace(std::move(*s));
+  if (!a.db.empty())
+    if (auto st = check_db_path(a.db); !st) fail(st.error());  // a bad --db path must not cost a whole run
+  const SharedProgress progress;
+  const ChildEnd end = take(run_in_child(progress, [&](sim::RunProgress& p) {
+    try {
+      return run_child(a, *sc, p);
+    } catch (const CLI::RuntimeError& e) {  // fail() in the child: its line is printed, pass the code on
+      return e.get_exit_code();
+    }
+  }), 1);
+  if (end.signal == 0) {
+    if (end.exit_code != 0) throw CLI::RuntimeError(end.exit_code);
+    return;
   }
-  bool input_error = false;
-  auto out = sim::run_scenario(*sc, &input_error);
-  if (!out) fail(out.error(), input_error ? 2 : 1);  // a failed simulation is not bad input; unloadable files and a missing ego are
-  if (store)
-    if (auto st = store->write_run(out->record, out->result, out->series, out->schedules, out->deliveries, sim::run_extras(*sc, *out)); !st)
-      fail(st.error(), 1);
+  // The child died: say why in one line, and keep the failure in the store like any failed run.
+  const std::string why = crash_reason(end.signal, progress.get(), *sc);
+  if (auto st = store_run(a.db, *sc, Error{why}); !st) fail("run", why + " (and it could not be stored: " + st.error().message + ")", 1);
+  fail("run", why, 1);
+}
+
+void print_run(const RunArgs& a, const scenarios::Scenario& scenario, const sim::RunOutput& result) {
+  const scenarios::Scenario* sc = &scenario;
+  const sim::RunOutput* out = &result;
   const auto& r = out->result;
   if (a.json) {
     nlohmann::json j = {{"run_id", out->record.run_id}, {"scenario", out->record.scenario}, {"mode", out->record.mode},

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +29,7 @@
 #include "tools/cli_util.h"
 #include "tools/commands.h"
 #include "tools/slurm.h"
+#include "tools/supervise.h"
 #include "tools/sweep_plan.h"
 
 namespace autocast::tools {
@@ -44,6 +46,7 @@ struct SweepArgs {
   std::string shard;
   bool quiet = false;
   bool allow_mixed_builds = false;
+  bool keep_failed = false;  // resume: leave runs stored as failed as they are
   bool dry_run = false;
   std::string estimate_from;  // --dry-run: price the runs by this database's wall times
   bool slurm = false;
@@ -53,20 +56,24 @@ struct SweepArgs {
 // Runs one configuration and stores it; a run that fails is stored as failed with its error.
 // Returns 0 for ok, 1 for a failed run, 2 if even the store write failed.
 // threads: the worker's share of the cores (max(1, cores / jobs)), unless the run sets its own.
-int run_one(const scenarios::SweepRun& r, results::Store& store, int threads) {
+Expected<scenarios::Scenario> load_run(const scenarios::SweepRun& r, int threads) {
   std::vector<std::string> assignments = r.assignments;
   assignments.insert(assignments.begin(), "threads=" + std::to_string(threads));  // a later threads= wins
-  auto sc = scenarios::load_scenario(r.scenario, assignments);
-  if (!sc) return 2;  // validated before dispatch; cannot happen unless files changed underneath
-  auto out = sim::run_scenario(*sc);
+  return scenarios::load_scenario(r.scenario, assignments);
+}
+
+int run_one(const scenarios::SweepRun& r, results::Store& store, int threads, sim::RunProgress& progress) {
+  auto sc = load_run(r, threads);
+  if (!sc) {  // validated before dispatch: its files changed or vanished underneath
+    std::fprintf(stderr, "autocast sweep: %s\n", sc.error().message.c_str());
+    return 2;
+  }
+  auto out = sim::run_scenario(*sc, nullptr, &progress);
   Status written = ok_status();
   if (out) {
     written = store.write_run(out->record, out->result, out->series, out->schedules, out->deliveries, sim::run_extras(*sc, *out));
   } else {
-    results::RunRecord rec = sim::run_record(*sc);
-    rec.status = results::RunStatus::kFailed;
-    rec.error = out.error().message;
-    written = store.write_run(rec, std::nullopt);
+    written = store.write_run(failed_record(*sc, out.error().message), std::nullopt);
   }
   if (!written) {
     // The transaction rolled back: the database keeps what it had. Say why (disk full, read-only, ...).
@@ -77,6 +84,7 @@ int run_one(const scenarios::SweepRun& r, results::Store& store, int threads) {
 }
 
 struct Worker {
+  SharedProgress progress;  // how far the run in hand got (read when the worker dies)
   pid_t pid = -1;
   int to_worker = -1;    // parent writes run positions
   int from_worker = -1;  // worker writes (position, code)
@@ -85,13 +93,14 @@ struct Worker {
 
 // Worker body: read a position, run it, report; exit on EOF.
 [[noreturn]] void worker_main(int in_fd, int out_fd, const std::vector<scenarios::SweepRun>& runs, const std::string& db,
-                              int threads) {
+                              int threads, const SharedProgress& progress) {
   signal(SIGINT, SIG_IGN);  // the parent decides when to stop; the run in hand finishes
   {
     auto store = results::Store::open(db);
     std::uint32_t pos = 0;
     while (read(in_fd, &pos, sizeof pos) == static_cast<ssize_t>(sizeof pos)) {
-      std::int32_t msg[2] = {static_cast<std::int32_t>(pos), store ? run_one(runs[pos], *store, threads) : 2};
+      progress.reset();
+      std::int32_t msg[2] = {static_cast<std::int32_t>(pos), store ? run_one(runs[pos], *store, threads, progress.get()) : 2};
       if (write(out_fd, msg, sizeof msg) != static_cast<ssize_t>(sizeof msg)) break;
     }
   }  // closed before _exit (which skips destructors), so the connection ends cleanly
@@ -99,6 +108,7 @@ struct Worker {
 }
 
 Worker spawn(const std::vector<scenarios::SweepRun>& runs, const std::string& db, int threads) {
+  SharedProgress progress;
   int down[2], up[2];
   if (pipe(down) != 0 || pipe(up) != 0) fail(Error{std::string("sweep: pipe: ") + std::strerror(errno)}, 1);
   std::fflush(nullptr);
@@ -107,11 +117,32 @@ Worker spawn(const std::vector<scenarios::SweepRun>& runs, const std::string& db
   if (pid == 0) {
     close(down[1]);
     close(up[0]);
-    worker_main(down[0], up[1], runs, db, threads);
+    worker_main(down[0], up[1], runs, db, threads, progress);
   }
   close(down[0]);
   close(up[1]);
-  return Worker{pid, down[1], up[0], std::nullopt};
+  return Worker{std::move(progress), pid, down[1], up[0], std::nullopt};
+}
+
+// A run's configuration apart from its inputs' contents: two rows with the same key and different run
+// ids ran the same parameters on other files. A --sumocfg run's name is compared by file name (older
+// stores named it without its folder).
+std::string configuration_key(const std::string& scenario, const std::string& mode, const std::string& params_json) {
+  std::string name = scenario;
+  if (name.starts_with("sumocfg:")) name = "sumocfg:" + std::filesystem::path(name.substr(8)).filename().string();
+  return name + "\n" + mode + "\n" + params_json;
+}
+
+// A worker died with the run in hand: store the run as failed with the reason (the signal and how far
+// it got), so the runs table says what happened and a resume retries it.
+Status store_crash(const scenarios::SweepRun& r, int status, const SharedProgress& progress, const std::string& db, int threads) {
+  AC_ASSIGN_OR_RETURN(const scenarios::Scenario sc, load_run(r, threads));
+  const std::string why = WIFSIGNALED(status) ? crash_reason(WTERMSIG(status), progress.get(), sc)
+                                              : "the worker process exited with status " + std::to_string(WEXITSTATUS(status)) +
+                                                    " during the run";
+  std::fprintf(stderr, "\nsweep: %s; stored as failed, continuing\n", why.c_str());
+  AC_ASSIGN_OR_RETURN(results::Store store, results::Store::open(db, results::Store::Mode::kExisting));
+  return store.write_run(failed_record(sc, why), std::nullopt);
 }
 
 std::string format_eta(double s) {
@@ -134,8 +165,34 @@ void sweep_command(const SweepArgs& a) {
   }
   if (a.jobs < 1 || a.jobs > 256) fail(Error{"--jobs = " + std::to_string(a.jobs) + ": expected 1..256"});
 
-  // Resume: skip runs already stored as ok. A dry run only reads a database that exists.
+  // Each run's id (parameters + the content of every input file). Two entries that are one run (the
+  // same files in two folders, say) run once, so the count announced is the count stored.
+  std::vector<std::string> ids;
+  std::vector<std::string> config_keys;  // scenario, mode and parameters: the same configuration
+  {
+    std::map<std::string, std::size_t> first;
+    std::vector<scenarios::SweepRun> unique;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      auto sc = scenarios::load_scenario(runs[k].scenario, runs[k].assignments);
+      if (!sc) fail(sc.error());
+      const std::string id = sim::run_id(*sc);
+      if (const auto it = first.find(id); it != first.end()) {
+        std::fprintf(stderr, "sweep: run %zu (%s) is run %zu again (same parameters and input contents): it runs once\n", k,
+                     runs[k].scenario.c_str(), it->second);
+        continue;
+      }
+      first.emplace(id, k);
+      ids.push_back(id);
+      config_keys.push_back(configuration_key(sc->name, scenarios::mode_name(sc->config.mode), sc->params.to_json()));
+      unique.push_back(runs[k]);
+    }
+    runs = std::move(unique);
+  }
+
+  // Resume: skip runs already stored as ok (and, with --keep-failed, as failed). A dry run only
+  // reads a database that exists.
   std::vector<std::size_t> todo;
+  std::size_t inputs_changed = 0, retried = 0;
   std::error_code ec;
   if (a.dry_run && !std::filesystem::exists(a.db, ec)) {
     for (std::size_t k = 0; k < runs.size(); ++k) todo.push_back(k);
@@ -145,18 +202,31 @@ void sweep_command(const SweepArgs& a) {
     if (!store) fail(store.error());
     if (!a.allow_mixed_builds)
       if (auto st = check_builds(*store, a.db); !st) fail("sweep", st.error());
+    auto stored = store->list_runs();
+    if (!stored) fail(stored.error(), 1);
+    std::map<std::string, results::RunStatus> status_of;
+    std::set<std::string> stored_configs;
+    for (const auto& r : *stored) {
+      status_of.emplace(r.run_id, r.status);
+      stored_configs.insert(configuration_key(r.scenario, r.mode, r.params_json));
+    }
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      auto sc = scenarios::load_scenario(runs[k].scenario, runs[k].assignments);
-      auto rec = store->has_run(sim::run_id(*sc));
-      if (!rec) fail(rec.error(), 1);
-      bool done = false;
-      if (*rec) {
-        auto r = store->load_run(sim::run_id(*sc));
-        done = r && r->status == results::RunStatus::kOk;
+      const auto it = status_of.find(ids[k]);
+      if (it == status_of.end()) {
+        if (stored_configs.contains(config_keys[k])) ++inputs_changed;
+        todo.push_back(k);
+      } else if (it->second == results::RunStatus::kFailed && !a.keep_failed) {
+        ++retried;
+        todo.push_back(k);
       }
-      if (!done) todo.push_back(k);
     }
   }  // closed before forking: each worker opens its own connection
+  if (inputs_changed)
+    std::fprintf(stderr,
+                 "sweep: %zu configurations are stored with other input files (their contents changed since, or the rows "
+                 "predate input digests): they run again under new run ids; the old rows stay\n",
+                 inputs_changed);
+  if (retried) std::fprintf(stderr, "sweep: %zu runs stored as failed run again (--keep-failed leaves them)\n", retried);
   const std::size_t skipped = runs.size() - todo.size();
   std::fprintf(stderr, "sweep %s: %zu runs, %zu already stored, %zu to run with %d worker%s -> %s\n", spec->name.c_str(),
                runs.size(), skipped, todo.size(), a.jobs, a.jobs == 1 ? "" : "s", a.db.c_str());
@@ -258,8 +328,10 @@ void sweep_command(const SweepArgs& a) {
       if (w.busy) {
         ++done;
         ++failed;
-        std::fprintf(stderr, "\nsweep: worker for run %zu (%s) died (status %d); continuing\n", *w.busy,
-                     runs[*w.busy].scenario.c_str(), status);
+        if (auto st = store_crash(runs[*w.busy], status, w.progress, a.db, threads); !st) {
+          std::fprintf(stderr, "\nautocast sweep: run %s not stored: %s\n", ids[*w.busy].c_str(), st.error().message.c_str());
+          if (!unstored++) queue.clear();
+        }
         w.busy.reset();
         if (!g_interrupted && !queue.empty()) {
           if (w.to_worker >= 0) close(w.to_worker);
@@ -281,10 +353,13 @@ void sweep_command(const SweepArgs& a) {
     std::fprintf(stderr, "sweep: interrupted; %zu runs stored, re-run the same command to resume\n", done);
     throw CLI::RuntimeError(130);
   }
-  if (failed) std::fprintf(stderr, "sweep: %zu runs failed (their errors are in the runs table)\n", failed);
   if (unstored)
     fail("sweep", a.db + ": " + std::to_string(unstored) + (unstored == 1 ? " run" : " runs") +
                       " could not be stored (see above); every run stored before is intact; re-run to resume", 1);
+  // As make and GNU parallel do: a sweep with a failed run fails.
+  if (failed)
+    fail("sweep", std::to_string(failed) + (failed == 1 ? " run" : " runs") + " failed; `autocast runs --db " + a.db +
+                      " --failed` lists them with their errors; re-running the sweep retries them", 1);
 }
 
 }  // namespace
@@ -297,6 +372,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--db", args.db, "SQLite results file");
   cmd->add_option("--set", args.sets, "override a parameter in every run: key=value (repeatable)");
   cmd->add_option("--shard", args.shard, "run only share I of N (0-based I/N), e.g. a Slurm array task");
+  cmd->add_flag("--keep-failed", args.keep_failed, "resume: leave runs stored as failed as they are (default: run them again)");
   cmd->add_flag("--allow-mixed-builds", args.allow_mixed_builds,
                 "resume into a database holding runs of another build (git commit) of autocast");
   cmd->add_flag("--dry-run", args.dry_run, "print the run count (with --slurm also the job scripts); run nothing");

@@ -60,7 +60,7 @@ TEST(Sweep, ASumocfgScenarioIsFoundBesideTheSweepFile) {
   ASSERT_EQ(runs->size(), 8u);
   auto sc = load_scenario(runs->back().scenario, runs->back().assignments);
   ASSERT_TRUE(sc.ok()) << sc.error().message;
-  EXPECT_EQ(sc->name, "sumocfg:junction.sumocfg");
+  EXPECT_EQ(sc->name, "sumocfg:junction/junction.sumocfg");
   EXPECT_DOUBLE_EQ(sc->config.equip.penetration, 1.0);
   EXPECT_EQ(sc->config.run.seed, 2u);
   const std::string missing = write("sweep_missing_cfg.toml", "scenarios = [\"nowhere/x.sumocfg\"]\n");

@@ -1,4 +1,5 @@
 add_library(autocast_core
+  digest.cc
   event_queue.cc
   geometry.cc
   rng.cc
@@ -8,7 +9,7 @@ target_include_directories(autocast_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(autocast_core PUBLIC Eigen3::Eigen)
 
 autocast_test(autocast_core_tests
-  SOURCES test/event_queue_test.cc test/rng_test.cc test/geometry_test.cc test/status_test.cc
+  SOURCES test/event_queue_test.cc test/rng_test.cc test/geometry_test.cc test/status_test.cc test/digest_test.cc
   LIBS autocast_core
   LABELS unit)
 

@@ -32,11 +32,8 @@ TEST_P(CliRejects, WithOneLineExitTwoAndNoRow) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find(GetParam().message_part), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
-  // Nothing stored: either no file at all or a store without runs.
-  if (fs::exists(db)) {
-    const Result runs = run("runs --db " + db.string());
-    EXPECT_NE(runs.out.find("0 runs"), std::string::npos) << runs.out;
-  }
+  // Nothing stored, not even an empty database: the store is created only once a run has an outcome.
+  EXPECT_FALSE(fs::exists(db)) << r.out;
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
@@ -59,9 +56,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, CliRejects, ::testing::Values(
              "rsu = cluster_head: a --sumocfg run has no ego"},
     // A polygon file SUMO cannot parse, in both run paths (traffic only, and sensing).
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg",
-             "expected end of tag 'poly' In file '" AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad.poly.xml'"},
+             "expected end of tag 'poly' (" AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad.poly.xml, line 6, column 3)"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg --set mode=autocast",
-             "SUMO cannot load " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg: expected end of tag 'poly' In file '"},
+             "SUMO cannot load " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_poly.sumocfg: expected end of tag 'poly' ("},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/bad_height.sumocfg --set mode=single",
              "bad_height.sumocfg: polygon 'corner': height = 'tall': expected metres >= 0"},
     BadInput{"run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/buildings.sumocfg --set buildings.default_height_m=0",
