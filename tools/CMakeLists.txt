@@ -46,6 +46,13 @@ target_compile_definitions(autocast_run_identity_tests PRIVATE AUTOCAST_BIN="$<T
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_run_identity_tests autocast)
 
+# The SUMO-input fuzzer's findings, replayed (tools/fuzz/sumo_inputs.py; tools/fuzz/run fuzzes).
+add_test(NAME autocast_sumo_inputs_replay
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sumo_inputs.py replay $<TARGET_FILE:autocast>
+          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/sumo_inputs/connection_replaced_segfaults_libsumo.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/sumo_inputs/unknown_route_edge_two_line_message.json)
+set_tests_properties(autocast_sumo_inputs_replay PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)
 target_compile_definitions(autocast_render_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")
