@@ -244,7 +244,7 @@ TEST(Store, VersionTwoStoreGainsTheDeliveredScheduledColumn) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE outcomes DROP COLUMN delivered_scheduled_ratio; "
-                               "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; DROP TABLE cp_series; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
+                               "ALTER TABLE runs DROP COLUMN inputs_json; ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; DROP TABLE cp_series; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
                                "DELETE FROM schema_version WHERE version >= 3;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -274,7 +274,7 @@ TEST(Store, VersionThreeStoreReadsWithAnEmptyBuild) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; DROP TABLE cp_series; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE runs DROP COLUMN inputs_json; ALTER TABLE runs DROP COLUMN build; ALTER TABLE outcomes DROP COLUMN fingerprint; DROP TABLE defense; DROP TABLE awareness; DROP TABLE equipped; DROP TABLE rsus; DROP TABLE geo; DROP TABLE collective_perception; DROP TABLE run_prr; DROP TABLE cp_series; ALTER TABLE deliveries DROP COLUMN x_m; ALTER TABLE deliveries DROP COLUMN y_m; "
                                "DELETE FROM schema_version WHERE version >= 4; "
                                "PRAGMA journal_mode = DELETE;", nullptr, nullptr, nullptr), SQLITE_OK)
         << sqlite3_errmsg(db);
