@@ -1,10 +1,12 @@
 #include "tools/supervise.h"
 
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -40,9 +42,12 @@ void SharedProgress::reset() const {
 Expected<ChildEnd> run_in_child(const SharedProgress& progress, const std::function<int(sim::RunProgress&)>& body) {
   progress.reset();
   std::fflush(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) return Error{std::string("cannot start the run's process: fork: ") + std::strerror(errno)};
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // the run ends with the command that started it
+    if (getppid() != parent) _exit(1); // ... even if that ended before the line above
     int code = 1;
     try {
       code = body(progress.get());
