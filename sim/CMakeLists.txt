@@ -6,17 +6,25 @@ add_library(autocast_sim
   control_plane.cc
   cooperation.cc
   cooperation_setup.cc
-  data_plane.cc
+  cooperation_sharing.cc
+  cp_figures.cc
   cp_metrics.cc
-  cp_metrics_stage.cc
-  env_awareness_stage.cc
+  data_plane.cc
+  distributed.cc
+  faults.cc
   fleet.cc
+  misbehaviour.cc
+  oracle.cc
   parallel.cc
   path.cc
   planning.cc
   rsu.cc
   run.cc
+  run_record.cc
+  run_setup.cc
+  sumocfg_ego.cc
   sensing.cc
+  sumo_network.cc
   sumo_traffic.cc)
 target_link_libraries(autocast_sim
   PUBLIC autocast_core autocast_build_info autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler
@@ -29,6 +37,7 @@ autocast_test(autocast_sim_visibility_tests SOURCES test/visibility_agreement_te
 autocast_test(autocast_sim_ssm_tests SOURCES test/ssm_crosscheck_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_stage_tests
   SOURCES test/clusters_test.cc test/cp_metrics_test.cc test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc test/attack_stage_test.cc
+          test/fault_injection_test.cc test/misbehaviour_test.cc test/distributed_stage_test.cc test/oracle_test.cc test/cp_figures_test.cc
   LIBS autocast_sim LABELS unit)
 autocast_test(autocast_sim_penetration_tests SOURCES test/penetration_test.cc test/distributed_test.cc LIBS autocast_sim LABELS sumo)
 target_compile_definitions(autocast_sim_penetration_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,10 @@
-// The state of the cooperation stages (private to sim/cooperation*.cc): sim/cooperation.cc runs the
-// decision interval, sim/cooperation_setup.cc builds it from the run's configuration and draws the
-// render view.
+// The state of the cooperation hub (private to sim/cooperation*.cc): sim/cooperation.cc runs the
+// decision interval, sim/cooperation_sharing.cc the RSUs' domains, sim/cooperation_setup.cc builds it
+// from the run's configuration and draws the render view. The hub holds what the decision interval
+// hands from stage to stage (fleet, radio, RSUs, planners, the run's rows); every stage with a
+// concern of its own owns its state in its own file: fault injection (sim/faults.h), misbehaving
+// senders and the defence (sim/misbehaviour.h), distributed regions (sim/distributed.h), the oracle
+// (sim/oracle.h), the collective-perception figures (sim/cp_figures.h).
 #pragma once
 
 #include <map>
@@ -17,14 +21,17 @@
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
 #include "results/awareness.h"
-#include "results/env_awareness.h"
 #include "results/v2x_stats.h"
-#include "sim/clusters.h"
 #include "sim/control_plane.h"
 #include "sim/cooperation.h"
 #include "sim/core/rng.h"
-#include "sim/cp_metrics.h"
+#include "sim/cp_figures.h"
 #include "sim/data_plane.h"
+#include "sim/distributed.h"
+#include "sim/domains.h"
+#include "sim/faults.h"
+#include "sim/misbehaviour.h"
+#include "sim/oracle.h"
 #include "sim/parallel.h"
 #include "sim/planning.h"
 #include "sim/rsu.h"
@@ -38,15 +45,38 @@ struct AgentSlot {
   planner::Agent agent;
 };
 
-struct Cooperation::Impl {
-  scenarios::RunConfig config;
-  const ScenarioPlan* plan = nullptr;
+// Sensing's shared parts: the scene every LiDAR traces (committed once per traffic time), the
+// drivable map, object extraction and tracking.
+struct SensingStage {
   std::unique_ptr<perception::Scene> scene;
   Time scene_time{-1};
   std::unique_ptr<perception::DrivableMap> map;
   std::unique_ptr<perception::ObjectExtractor> extractor;
   perception::Tracker tracker;
   SteadyVelocity steady;
+  Status update_scene(const WorldSnapshot& world);
+  SensingContext context() const { return SensingContext{*scene, *extractor, tracker, steady}; }
+};
+
+// Where the schedulers stand: fixed RSUs (their states, one per RSU), or the ego as cluster head.
+struct RsuStage {
+  std::vector<Eigen::Vector2d> rsus;   // fixed RSUs (none when the ego is cluster head)
+  bool rsu_is_ego = false;
+  std::vector<RsuState> states;        // one per RSU (one for the cluster head)
+  std::uint64_t intervals = 0;         // decision intervals the RSUs served
+};
+
+// What the run keeps of the V2X planes: the reward and delivery figures and the rows.
+struct V2xLog {
+  results::V2xStats stats;
+  std::vector<results::ScheduleRow> schedule_rows;
+  std::vector<results::DeliveryRow> delivery_rows;
+};
+
+struct Cooperation::Impl final : DomainScheduler {
+  scenarios::RunConfig config;
+  const ScenarioPlan* plan = nullptr;
+  SensingStage sensing;
   Fleet fleet;
   std::vector<std::uint64_t> tenure;  // by slot: which holder (counts joins)
   std::set<std::string> equipped;     // every vehicle that joined (SUMO ids)
@@ -59,48 +89,27 @@ struct Cooperation::Impl {
   std::unique_ptr<radio::Medium> medium;
   std::unique_ptr<DataPlane> data_plane;
   radio::PerModel per;
-  std::vector<Eigen::Vector2d> rsus;   // fixed RSUs (none when the ego is cluster head)
-  bool rsu_is_ego = false;
-  std::vector<RsuState> rsu_states;     // one per RSU (one for the cluster head)
-  // By slot, this interval: within some RSU's domain, so its object map can be scheduled (empty: all).
-  std::vector<bool> scheduler_reach() const;
-  RsuConfig rsu_config() const;  // the domain radius and guard band (no other RSUs yet)
+  RsuStage rsu;
   RngStream control_rng{1};
-  // Distributed AutoCast (sim/clusters.h): --sumocfg runs in mode autocast, for the vehicles outside
-  // every RSU domain. Each region's leader is its scheduler; the two channels are shared by all regions.
-  bool distributed = false;
-  ClusterConfig cluster_config;
-  ClusterState clusters;
-  std::map<int, RsuState> region_states;  // by region id: what its leader heard
-  std::vector<RegionRecord> region_log;    // every region of the run, by id
-  RngStream cluster_rng{2};                // the leaders' hearing and schedule broadcasts
-  std::uint64_t region_intervals = 0;
   std::unique_ptr<WorkerPool> pool;  // the per-vehicle stages (config.execution.threads)
-  std::uint64_t intervals = 0;
+  // The stages that own their state.
+  FaultInjection faults;
+  Misbehaviour misbehaviour;
+  std::optional<DistributedRegions> distributed;  // --sumocfg runs in mode autocast
+  Oracle oracle;
+  CpFigures figures;
   // Outcome bookkeeping.
   results::Awareness awareness;
-  results::EnvironmentAwareness env_awareness;
-  CpMetrics cp;  // collective-perception figures (sim/cp_metrics_stage.cc)
-  results::V2xStats stats;
-  std::vector<results::ScheduleRow> schedule_rows;
-  std::vector<results::DeliveryRow> delivery_rows;
+  V2xLog log;
   Time last_decision{-1};
-  // Misbehaving senders (sim/attack.h) and the plausibility defence.
-  std::vector<SensorSlot> attacker_actors;                  // from attack.sender
-  std::vector<bool> attacker;                               // by slot
-  std::map<int, std::vector<Pose2>> phantoms;               // by attacker vehicle id: fixed once chosen
-  std::map<int, std::vector<perception::Track>> advertised; // by slot: what an attacker sends this interval
-  std::set<std::pair<int, int>> forged;                     // (sender vehicle id, track id) ever forged
-  std::set<std::pair<int, int>> rejected;                   // ... that the ego's defence rejected last
 
   Impl(const scenarios::RunConfig& c, perception::LidarConfig lidar, Time period, radio::PerModel p)
       : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p),
-        pool(std::make_unique<WorkerPool>(c.execution.threads)),
-        env_awareness(c.equip.awareness_radius_m), cp(cp_metrics_config(c)) {}
-  static CpMetricsConfig cp_metrics_config(const scenarios::RunConfig& c);
+        pool(std::make_unique<WorkerPool>(c.execution.threads)), faults(c.fault, c.run.seed), misbehaviour(c), figures(c) {}
 
   bool sharing() const { return config.mode == scenarios::Mode::kAutocast; }
   bool fuses() const { return config.mode == scenarios::Mode::kAutocast || config.mode == scenarios::Mode::kOracle; }
+  bool has_collider() const;  // a --sumocfg ego has none: slot 0 is the ego itself
   // The link's chance without interference: what the RSU plans with and what decides control messages
   // (the chapter's schedule is interference-free; under CSMA/SPS the data plane's real SINR differs).
   double delivery_probability(RadioNode tx, RadioNode rx) const {
@@ -108,39 +117,26 @@ struct Cooperation::Impl {
     return 1.0 - per.per(radio::sinr_db(signal, 0.0, medium->noise_dbm(config.radio.bandwidth_hz)));
   }
   // A control message (trajectory, object map) gets through: the link's chance, less fault.control_loss.
-  double control_chance(RadioNode tx, RadioNode rx) const {
-    return delivery_probability(tx, rx) * (1.0 - config.fault.control_loss);
+  double control_chance(RadioNode tx, RadioNode rx) const { return faults.control_chance(delivery_probability(tx, rx)); }
+
+  // DomainScheduler (sim/domains.h), for the RSUs' domains and distributed AutoCast's regions.
+  double control_chance(SensorSlot from, RadioNode to) const override { return control_chance(fleet.node_of(from), to); }
+  double chance(SensorSlot from, SensorSlot to) const override {
+    return delivery_probability(fleet.node_of(from), fleet.node_of(to));
   }
-  double chance(SensorSlot from, SensorSlot to) const { return delivery_probability(fleet.node_of(from), fleet.node_of(to)); }
+  Expected<std::optional<PlannedDomain>> plan_domain(Time now, DomainProblem dp, RadioNode scheduler_node, std::optional<SensorSlot> own,
+                                              std::uint64_t scheduler_seed, RngStream& rng) override;
+  Expected<std::vector<std::vector<Reception>>> transmit_together(const std::vector<const PlannedDomain*>& domains) override;
+  long long deliver(Time now, const PlannedDomain& p, const std::vector<Reception>& receptions, std::uint64_t interval) override;
+
   void update_antennas();
-  void autocast_interval(Time now);
   Status share_objects(Time now, const std::vector<ControlMessage>& messages);
   Status schedule_domain(Time now, std::size_t r, std::uint64_t interval);
-  // One domain's interval, split so co-channel regions can go on air together: the problem's
-  // schedule, which members got it (drawn from rng; `own` always has it) and the packets; then the
-  // receptions into the inboxes. Returns the deliveries to receivers the object was scheduled for.
-  struct PlannedDomain {
-    DomainProblem dp;
-    std::vector<Packet> packets;
-  };
-  Expected<std::optional<PlannedDomain>> plan_domain(Time now, DomainProblem dp, RadioNode scheduler_node, std::optional<SensorSlot> own,
-                                                     std::uint64_t scheduler_seed, RngStream& rng);
-  long long deliver(Time now, const PlannedDomain& p, const std::vector<Reception>& receptions, std::uint64_t interval);
-  Status distributed_interval(Time now, const std::vector<ControlMessage>& messages);
-  void oracle(Time now);
-  void oracle_to(SensorSlot receiver, Time now);
+  // By slot, this interval: within some RSU's domain, so its object map can be scheduled (empty: all).
+  std::vector<bool> scheduler_reach() const;
+  RsuConfig rsu_config() const;  // the domain radius and guard band (no other RSUs yet)
   void plan_agents(Time now);
-  void observe_environment(const WorldSnapshot& world, Time now);  // sim/env_awareness_stage.cc
-  // sim/cp_metrics_stage.cc: one domain's data-plane interval, then the decision interval's samples.
-  void observe_channel(const DomainProblem& dp, const std::vector<Packet>& packets, const std::vector<Reception>& receptions);
-  void observe_interval(const WorldSnapshot& world);
-  void fail_lidar(SensorSlot s);
-  Eigen::Isometry3d shared_pose(const FleetVehicle& s, std::uint64_t interval) const;
   Trajectory broadcast_of(SensorSlot s, Time now) const;
-  void mark_attacker(SensorSlot s);
-  void misbehave(Time now, std::vector<ControlMessage>& messages, const std::vector<bool>& in_reach);
-  const std::vector<perception::Track>& shared_tracks(SensorSlot s) const;
-  void count_defense(const PlannerInput& in);
 };
 
 }  // namespace autocast::sim

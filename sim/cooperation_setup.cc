@@ -57,16 +57,16 @@ Status place_sumocfg_rsus(Cooperation::Impl& m, const RoadNetwork& net, const sc
       Eigen::Vector2d at(site.x_m, site.y_m);
       for (const auto& j : net.junctions)  // SUMO's own position of the junction, as rsu=auto uses
         if (!site.junction.empty() && j.id == site.junction) at = j.center;
-      m.rsus.push_back(at);
+      m.rsu.rsus.push_back(at);
     }
     return ok_status();
   }
   for (const auto& j : net.junctions)
-    if (j.traffic_light && !j.id.empty() && j.id[0] != ':') m.rsus.push_back(j.center);
-  if (m.rsus.empty()) {
+    if (j.traffic_light && !j.id.empty() && j.id[0] != ':') m.rsu.rsus.push_back(j.center);
+  if (m.rsu.rsus.empty()) {
     if (placement == scenarios::RsuPlacement::kJunction)
       return Error{"--set rsu = junction: the network has no traffic-light junction"};
-    m.rsus.push_back((net.min_xy + net.max_xy) / 2);
+    m.rsu.rsus.push_back((net.min_xy + net.max_xy) / 2);
   }
   return ok_status();
 }
@@ -88,8 +88,8 @@ Status place_rsu(Cooperation::Impl& m, const RoadNetwork& net, const ScenarioPla
   if (placement == scenarios::RsuPlacement::kJunction && !junction_ok)
     return Error{"--set rsu = junction: no junction within rsu.max_offset_m = " +
                  std::to_string(m.config.cooperation.rsu_max_offset_m) + " m of the conflict point"};
-  m.rsu_is_ego = placement == scenarios::RsuPlacement::kClusterHead || (placement == scenarios::RsuPlacement::kAuto && !junction_ok);
-  if (!m.rsu_is_ego) m.rsus.push_back(nearest->center);
+  m.rsu.rsu_is_ego = placement == scenarios::RsuPlacement::kClusterHead || (placement == scenarios::RsuPlacement::kAuto && !junction_ok);
+  if (!m.rsu.rsu_is_ego) m.rsu.rsus.push_back(nearest->center);
   return ok_status();
 }
 
@@ -105,13 +105,13 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   Impl& m = *impl;
   m.plan = &plan;
   m.control_rng = RngStream(c.run.seed, "control_plane");
-  m.steady = {c.perception.steady_min_hits, c.perception.steady_sigma_ratio, c.perception.steady_covered_ratio};
+  m.sensing.steady = {c.perception.steady_min_hits, c.perception.steady_sigma_ratio, c.perception.steady_covered_ratio};
   perception::SceneConfig scene_config;
   scene_config.build_threads = c.execution.threads;
-  AC_ASSIGN_OR_RETURN(m.scene, perception::Scene::build(net, scene_config));
+  AC_ASSIGN_OR_RETURN(m.sensing.scene, perception::Scene::build(net, scene_config));
   AC_ASSIGN_OR_RETURN(perception::DrivableMap dmap,
                       perception::DrivableMap::build(net, c.perception.drivable_cell_m, c.perception.drivable_margin_m));
-  m.map = std::make_unique<perception::DrivableMap>(std::move(dmap));
+  m.sensing.map = std::make_unique<perception::DrivableMap>(std::move(dmap));
   perception::ExtractionConfig ex;
   ex.cell_m = c.perception.cell_m;
   // Objects are extracted as far as the LiDAR reaches (a +-70 m map dropped an oncoming car the truck
@@ -120,11 +120,12 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   ex.half_extent_m = c.perception.extent_m > 0 ? c.perception.extent_m : c.perception.range_m > 0 ? c.perception.range_m : beams.max_range_m;
   AC_ASSIGN_OR_RETURN(const double azimuth_step, perception::azimuth_step_deg(lidar_config(c.perception)));
   ex.min_azimuth_span_deg = azimuth_step / 2;  // one column spans none, two span a step
-  m.extractor = std::make_unique<perception::ObjectExtractor>(m.map.get(), ex);
+  m.sensing.extractor = std::make_unique<perception::ObjectExtractor>(m.sensing.map.get(), ex);
   m.control.lidar_range_m = c.perception.range_m;
   m.control.relevance.horizon_s = c.cooperation.relevance_horizon_s;
   m.control.relevance.time_slack_s = c.cooperation.relevance_slack_s;
   m.control.parked_trajectory_s = c.cooperation.parked_trajectory_s;
+  m.oracle = Oracle(OracleConfig{m.control.relevance, plan.actors.empty() || !c.equip.ego.empty()});
 
   bool collider_found = false;  // the first collider of a stream is "the" collider
   for (std::size_t k = 0; k < plan.actors.size(); ++k) {
@@ -176,15 +177,17 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
       return Error{"--sumocfg: attack.* needs scenario actors (the ego, occluders); not supported on a SUMO configuration"};
     // Where no RSU serves, vehicles run distributed AutoCast (sim/clusters.h). The built-in
     // scenarios keep their one scheduler (RSU or the ego as cluster head).
-    m.distributed = c.mode == scenarios::Mode::kAutocast;
-    m.cluster_config = ClusterConfig{c.cooperation.cluster_cell_m, c.radio.guard_speed_mps * c.run.decision_interval.seconds()};
-    m.cluster_rng = RngStream(c.run.seed, "cluster_plane");
-    m.rsu_states.resize(m.rsus.size());  // none with rsu = none
+    if (c.mode == scenarios::Mode::kAutocast) {
+      const RsuConfig rc = m.rsu_config();
+      m.distributed.emplace(DistributedConfig{ClusterConfig{c.cooperation.cluster_cell_m, rc.guard_m}, rc.domain_radius_m + rc.guard_m,
+                                              c.run.seed, c.radio.rate_bps, c.run.decision_interval, c.radio.frames});
+    }
+    m.rsu.states.resize(m.rsu.rsus.size());  // none with rsu = none
   } else {
     AC_TRY(place_rsu(m, net, plan));
-    m.rsu_states.resize(std::max<std::size_t>(m.rsus.size(), 1));  // the cluster head's state when the ego is it
+    m.rsu.states.resize(std::max<std::size_t>(m.rsu.rsus.size(), 1));  // the cluster head's state when the ego is it
   }
-  m.fleet.set_rsu_count(static_cast<int>(m.rsu_states.size()));
+  m.fleet.set_rsu_count(static_cast<int>(m.rsu.states.size()));
   m.fleet.set_equip_policy(EquipPolicy{c.equip.penetration, c.equip.types});
 
   // Radio: one node per equipped vehicle, plus the RSUs.
@@ -198,21 +201,7 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.medium = std::make_unique<radio::Medium>(m.fleet.node_count(), mc);
   DataPlaneConfig dc{c.radio.mac, c.radio.rate_bps, c.radio.tx_power_dbm, c.radio.bandwidth_hz, c.run.decision_interval};
   m.data_plane = std::make_unique<DataPlane>(dc, *per, m.medium->n_nodes(), c.run.seed);
-  for (const std::string& id : c.attack.senders) {  // attack.sender: actor ids, or role:NAME for every actor of a role
-    std::string ids;
-    bool found = false;
-    for (std::size_t k = 0; k < plan.actors.size(); ++k) {
-      const ActorPlan& a = plan.actors[k];
-      if (a.role == Role::kEgo) continue;
-      ids += (ids.empty() ? "" : ", ") + a.id;
-      if (a.id != id && id != std::string("role:") + role_name(a.role)) continue;
-      m.attacker_actors.push_back(SensorSlot{static_cast<int>(k)});
-      found = true;
-    }
-    if (!found)
-      return Error{sc.file.string() + ": attack.sender = '" + id + "': no such actor (the ego cannot be one); actors: " + ids +
-                   "; or role:occluder, role:collider"};
-  }
+  AC_TRY(m.misbehaviour.set_senders(plan, sc.file.string()));
   return std::unique_ptr<Cooperation>(new Cooperation(std::move(impl)));
 }
 
@@ -256,16 +245,18 @@ CooperationFrame Cooperation::frame() const {
         const auto world = perception::transform_points(obj.points_sender, obj.sender_pose, Eigen::Isometry3d::Identity());
         if (world.empty()) continue;
         v.received.push_back({perception::fit_box(world), m.fleet[SensorSlot{key.first}].name, (f.time - obj.capture_time).seconds(),
-                              m.rejected.contains({obj.sender.value, obj.source_id.value})});
+                              m.misbehaviour.rejected(obj.sender, obj.source_id)});
       }
     f.agents.push_back(std::move(v));
   }
   return f;
 }
 
-std::vector<Eigen::Vector2d> Cooperation::rsu_positions() const { return impl_->rsus; }
+std::vector<Eigen::Vector2d> Cooperation::rsu_positions() const { return impl_->rsu.rsus; }
 
-std::vector<RegionRecord> Cooperation::regions() const { return impl_->region_log; }
+std::vector<RegionRecord> Cooperation::regions() const {
+  return impl_->distributed ? impl_->distributed->log() : std::vector<RegionRecord>{};
+}
 
 std::vector<std::string> Cooperation::equipped_vehicles() const {
   return std::vector<std::string>(impl_->equipped.begin(), impl_->equipped.end());
