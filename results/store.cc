@@ -2,10 +2,14 @@
 
 #include <sqlite3.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
+#include <cstdio>
 #include <map>
+#include <set>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -205,7 +209,50 @@ ALTER TABLE deliveries ADD COLUMN y_m REAL;
 constexpr int kOldestReadOnlyVersion = 3;
 
 Error sql_error(const std::string& path, sqlite3* db, const std::string& what) {
-  return Error{"results database '" + path + "': " + what + ": " + (db ? sqlite3_errmsg(db) : "out of memory")};
+  if (!db) return Error{"results database '" + path + "': " + what + ": out of memory"};
+  const int rc = sqlite3_extended_errcode(db);
+  if ((rc & 0xff) == SQLITE_NOTADB) return Error{"results database '" + path + "' is not an SQLite database (" + what + ")"};
+  std::string why = sqlite3_errmsg(db);
+  // "unable to open database file" alone does not say whether the file, its folder or a -shm is at fault.
+  if (const int e = sqlite3_system_errno(db); e != 0 && ((rc & 0xff) == SQLITE_CANTOPEN || (rc & 0xff) == SQLITE_IOERR))
+    why += std::string(" (") + std::strerror(e) + ")";
+  return Error{"results database '" + path + "': " + what + ": " + why};
+}
+
+// A path as an SQLite URI (https://sqlite.org/uri.html): absolute, every byte that is not plainly safe
+// percent-encoded, so '?', '#' and '%' in a file name stay part of it.
+std::string file_uri(const std::string& path, const std::string& query) {
+  std::error_code ec;
+  std::string abs = std::filesystem::absolute(path, ec).lexically_normal().string();
+  if (ec) abs = path;
+  std::string uri = "file://";
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  for (const unsigned char c : abs) {
+    if (std::isalnum(c) || c == '/' || c == '.' || c == '_' || c == '-' || c == '~') {
+      uri += static_cast<char>(c);
+    } else {
+      uri += '%';
+      uri += kHex[c >> 4];
+      uri += kHex[c & 15];
+    }
+  }
+  return query.empty() ? uri : uri + "?" + query;
+}
+
+// How a reader opens `path` without writing anything beside it. A WAL database whose log is absent or
+// empty is complete in its file: opened immutable (SQLite then takes no locks and never creates -wal
+// or -shm, so a read-only folder or a chmod 444 file reads as it is). A non-empty -wal holds runs
+// not yet in the file (a sweep still writing, or one killed): it is read with mode=ro, which needs
+// a -shm there or a writable folder to create it.
+struct ReadOnlyUri {
+  std::string uri;
+  bool has_log = false;
+};
+ReadOnlyUri read_only_uri(const std::string& path) {
+  std::error_code ec;
+  const auto wal_size = std::filesystem::file_size(path + "-wal", ec);
+  const bool has_log = !ec && wal_size > 0;
+  return {file_uri(path, has_log ? "mode=ro" : "immutable=1"), has_log};
 }
 
 // A prepared statement; finalized on scope exit.
@@ -404,17 +451,19 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
   if (exists && !fs::is_regular_file(path, ec))
     return Error{"results database '" + path + "' is not a regular file"};
 
-  int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
+  // Always a URI, so ATTACH (merge) may pass its inputs' read-only URIs too.
+  int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;
   if (mode == Mode::kCreate) flags |= SQLITE_OPEN_CREATE;
   sqlite3* raw = nullptr;
   bool read_only = mode == Mode::kReadOnly;
-  int rc = read_only ? sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr)
-                     : sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  const ReadOnlyUri ro = read_only_uri(path);
+  int rc = read_only ? sqlite3_open_v2(ro.uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI, nullptr)
+                     : sqlite3_open_v2(file_uri(path, "").c_str(), &raw, flags, nullptr);
   if (rc != SQLITE_OK && mode == Mode::kExisting) {
     // A store we may only read (e.g. a committed baseline on a read-only mount).
     sqlite3_close(raw);
     raw = nullptr;
-    rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr);
+    rc = sqlite3_open_v2(ro.uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI, nullptr);
     read_only = true;
   }
   Store store(path, raw);  // closes raw on every return below
@@ -423,7 +472,13 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
   sqlite3_busy_timeout(raw, 30000);
 
   if (must_exist) {
-    AC_ASSIGN_OR_RETURN(const bool has, table_exists(path, raw, "schema_version"));
+    auto has_table = table_exists(path, raw, "schema_version");
+    if (!has_table && read_only && ro.has_log)
+      return Error{"results database '" + path + "': its write-ahead log '" + path +
+                   "-wal' holds runs not yet in the file, and reading it needs '" + path +
+                   "-shm', which is missing and cannot be created here (" + has_table.error().message +
+                   "); read it where its folder is writable, or from a copy of both files"};
+    AC_ASSIGN_OR_RETURN(const bool has, std::move(has_table));
     if (!has) return Error{"results database '" + path + "' is not an autocast results store (no schema_version table)"};
   }
   if (!read_only) {
@@ -442,10 +497,13 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
     if (ck != SQLITE_OK && ck != SQLITE_BUSY) return sql_error(path, raw, "cannot checkpoint the write-ahead log");
   } else {
     AC_ASSIGN_OR_RETURN(const int v, read_version(path, raw));
-    if (v < kOldestReadOnlyVersion || v > latest_schema_version())
-      return Error{"results database '" + path + "' is read-only with schema version " + std::to_string(v) +
-                   ", expected " + std::to_string(kOldestReadOnlyVersion) + ".." +
-                   std::to_string(latest_schema_version())};
+    if (v > latest_schema_version())
+      return Error{"results database '" + path + "' has schema version " + std::to_string(v) +
+                   ", newer than this program's " + std::to_string(latest_schema_version()) + ": use a newer autocast"};
+    if (v < kOldestReadOnlyVersion)
+      return Error{"results database '" + path + "' has schema version " + std::to_string(v) + "; reading needs " +
+                   std::to_string(kOldestReadOnlyVersion) + ".." + std::to_string(latest_schema_version()) +
+                   " (a sweep or run writing into it migrates it)"};
     store.has_build_column_ = v >= 4;
     store.has_fingerprint_column_ = v >= 5;
     store.has_ssm_columns_ = v >= 6;
@@ -875,90 +933,161 @@ Expected<std::vector<DeliveryRow>> Store::load_deliveries(const std::string& run
   return out;
 }
 
-Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::vector<std::string>& inputs) {
+namespace {
+
+std::string outcome_summary(const RunResult& r) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s, closest %.3f m, fingerprint '%s'", outcome_name(r.outcome), r.closest_distance_m,
+                r.fingerprint.c_str());
+  return buf;
+}
+
+}  // namespace
+
+Expected<MergeStats> Store::merge_into(const std::string& out_path, const std::vector<std::string>& inputs,
+                                       const MergeOptions& options) {
   namespace fs = std::filesystem;
   if (inputs.empty()) return Error{"merge needs at least one input database"};
-  // Validate every input before touching the output, so a typo writes nothing.
-  for (const auto& in : inputs) {
-    std::error_code ec;
-    if (fs::exists(out_path, ec) && fs::exists(in, ec) && fs::equivalent(out_path, in, ec))
-      return Error{"merge input '" + in + "' is the output database itself"};
-    AC_ASSIGN_OR_RETURN(const Store probe, open(in, Mode::kExisting));
-    AC_ASSIGN_OR_RETURN(const int v, probe.schema_version());
-    if (v != latest_schema_version())  // a read-only input of an older schema: it cannot be migrated
+  std::error_code ec;
+  if (fs::exists(out_path, ec))
+    return Error{"merge output '" + out_path + "' already exists; merge into a new file (list it as an input to keep its runs)"};
+  // Read every input and decide which copy of each run id is kept, before touching the output, so
+  // a conflict or a typo writes nothing.
+  struct Pick {
+    std::size_t input = 0;
+    RunRecord run;
+    std::optional<RunResult> result;
+  };
+  std::map<std::string, Pick> picks;
+  MergeStats stats;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const std::string& in = inputs[k];
+    AC_ASSIGN_OR_RETURN(const Store src, open(in, Mode::kReadOnly));
+    AC_ASSIGN_OR_RETURN(const int v, src.schema_version());
+    if (v != latest_schema_version())  // its columns differ from the output's
       return Error{"merge input '" + in + "' has schema version " + std::to_string(v) + ", expected " +
-                   std::to_string(latest_schema_version()) + " (open it writable once to migrate it)"};
+                   std::to_string(latest_schema_version()) + " (a sweep or run writing into it migrates it)"};
+    AC_ASSIGN_OR_RETURN(auto runs, src.list_runs());
+    AC_ASSIGN_OR_RETURN(auto outcomes, src.load_outcomes());
+    std::map<std::string, RunResult> result_of;
+    for (auto& o : outcomes) result_of.emplace(o.run.run_id, std::move(o.result));
+    stats.runs_read += static_cast<int>(runs.size());
+    for (auto& r : runs) {
+      Pick cand{k, std::move(r), std::nullopt};
+      if (auto it = result_of.find(cand.run.run_id); it != result_of.end()) cand.result = it->second;
+      const bool cand_ok = cand.run.status == RunStatus::kOk && cand.result;
+      auto [it, fresh] = picks.try_emplace(cand.run.run_id, cand);
+      if (fresh) continue;
+      Pick& kept = it->second;
+      const bool kept_ok = kept.run.status == RunStatus::kOk && kept.result;
+      if (kept_ok && cand_ok) {
+        if (*kept.result == *cand.result) {
+          ++stats.duplicates;
+          continue;
+        }
+        return Error{"run " + cand.run.run_id + " is ok in both '" + inputs[kept.input] + "' (" +
+                     outcome_summary(*kept.result) + ") and '" + in + "' (" + outcome_summary(*cand.result) +
+                     ") with different outcomes; merge only one of them, or re-run the run"};
+      }
+      if (cand_ok) {  // ok beats failed, whichever input came first
+        kept = std::move(cand);
+        ++stats.failed_replaced;
+      } else if (kept_ok) {
+        ++stats.failed_replaced;
+      } else {
+        ++stats.duplicates;  // both failed: the first input's copy stays
+      }
+    }
   }
+  if (!options.allow_mixed_builds) {
+    std::map<std::string, std::pair<std::size_t, std::set<std::size_t>>> builds;  // label -> runs, inputs
+    for (const auto& [id, p] : picks) {
+      auto& b = builds[p.run.build.empty() ? std::string("unknown") : p.run.build];
+      ++b.first;
+      b.second.insert(p.input);
+    }
+    if (builds.size() > 1) {
+      std::string found;
+      for (const auto& [build, b] : builds) {
+        found += found.empty() ? "" : "; ";
+        found += std::to_string(b.first) + (b.first == 1 ? " run" : " runs") + " from build " + build + " (";
+        std::size_t shown = 0;
+        for (std::size_t i : b.second) found += (shown++ ? ", " : "") + inputs[i];
+        found += ")";
+      }
+      return Error{"merge: the inputs hold runs of " + std::to_string(builds.size()) + " builds: " + found +
+                   ": results of different code would mix; pass --allow-mixed-builds to merge them anyway"};
+    }
+  }
+
   AC_ASSIGN_OR_RETURN(const Store out, open(out_path, Mode::kCreate));
   sqlite3* db = out.db_;
-  MergeStats stats;
-  for (const auto& in : inputs) {
+  AC_TRY(exec(out_path, db, "CREATE TEMP TABLE pick (run_id TEXT PRIMARY KEY NOT NULL)", "cannot prepare the merge"));
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const std::string& in = inputs[k];
+    std::vector<std::string> ids;
+    for (const auto& [id, p] : picks)
+      if (p.input == k) ids.push_back(id);
+    ++stats.inputs;
+    if (ids.empty()) continue;
     {
       Stmt attach(db, "ATTACH DATABASE ?1 AS src");
-      attach.bind(1, in);
+      attach.bind(1, read_only_uri(in).uri);  // read-only: no -wal/-shm beside the input
       attach.step();
       if (!attach.ok()) return sql_error(out_path, db, "cannot attach '" + in + "'");
     }
     Status st = [&]() -> Status {
       Transaction tx(out_path, db);
       AC_TRY(tx.begin());
+      AC_TRY(exec(out_path, db, "DELETE FROM temp.pick", "cannot prepare the merge"));
       {
-        Stmt n(db, "SELECT COUNT(*) FROM src.runs");
-        if (!n.step()) return sql_error(out_path, db, "cannot count the runs of '" + in + "'");
-        stats.runs_read += static_cast<int>(n.int64(0));
+        Stmt ins(db, "INSERT INTO temp.pick (run_id) VALUES (?1)");
+        for (const auto& id : ids) {
+          ins.reset();
+          ins.bind(1, id);
+          ins.step();
+          if (!ins.ok()) return sql_error(out_path, db, "cannot prepare the merge of '" + in + "'");
+        }
       }
+      // Only the picked runs of this input; the output is new, so nothing is there to replace.
+#define AC_PICKED " WHERE run_id IN (SELECT run_id FROM temp.pick)"
       static constexpr const char* kSteps[] = {
-          "DELETE FROM main.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.series WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.schedules WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.deliveries WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.defense WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.awareness WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.equipped WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.rsus WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.geo WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.collective_perception WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.run_prr WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "DELETE FROM main.cp_series WHERE run_id IN (SELECT run_id FROM src.runs)",
-          "INSERT OR REPLACE INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
+          "INSERT INTO main.runs (run_id, scenario, mode, params_json, seed, program_version, "
           "status, error, wall_s, sim_s, build, created) SELECT run_id, scenario, mode, params_json, seed, "
           "program_version, status, error, wall_s, sim_s, build, "
-          "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs ORDER BY created",
+          "(SELECT COALESCE(MAX(created), 0) FROM main.runs) + created FROM src.runs" AC_PICKED " ORDER BY created",
           "INSERT INTO main.outcomes (run_id, outcome, closest_distance_m, crash_time_s, reaction_time_s, "
           "aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, scheduled_latency_ms, "
           "staleness_ms, delivered_scheduled_ratio, fingerprint, min_ttc_s, pet_s, max_drac_mps2, closest_in_conflict_m) "
           "SELECT run_id, outcome, closest_distance_m, crash_time_s, "
           "reaction_time_s, aware_own_s, aware_shared_s, awareness_source, reward_ratio, object_loss_rate, "
           "scheduled_latency_ms, staleness_ms, delivered_scheduled_ratio, fingerprint, min_ttc_s, pet_s, max_drac_mps2, "
-          "closest_in_conflict_m FROM src.outcomes WHERE run_id IN (SELECT run_id FROM src.runs)",
+          "closest_in_conflict_m FROM src.outcomes" AC_PICKED,
           "INSERT INTO main.series (run_id, t_s, actor, x_m, y_m, heading_rad, speed_mps) SELECT run_id, t_s, "
-          "actor, x_m, y_m, heading_rad, speed_mps FROM src.series WHERE run_id IN (SELECT run_id FROM src.runs) "
-          "ORDER BY rowid",
+          "actor, x_m, y_m, heading_rad, speed_mps FROM src.series" AC_PICKED " ORDER BY rowid",
           "INSERT INTO main.schedules (run_id, t_s, frame, sender, object, receivers, reward) SELECT run_id, t_s, "
-          "frame, sender, object, receivers, reward FROM src.schedules WHERE run_id IN (SELECT run_id FROM "
-          "src.runs) ORDER BY rowid",
+          "frame, sender, object, receivers, reward FROM src.schedules" AC_PICKED " ORDER BY rowid",
           "INSERT INTO main.deliveries (run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms, x_m, y_m) "
-          "SELECT run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms, x_m, y_m FROM src.deliveries "
-          "WHERE run_id IN (SELECT run_id FROM src.runs) ORDER BY rowid",
+          "SELECT run_id, t_s, sender, receiver, object, bytes, delivered, latency_ms, x_m, y_m FROM src.deliveries"
+          AC_PICKED " ORDER BY rowid",
           "INSERT INTO main.defense (run_id, malicious, malicious_rejected, honest, honest_rejected) SELECT run_id, "
-          "malicious, malicious_rejected, honest, honest_rejected FROM src.defense WHERE run_id IN (SELECT run_id "
-          "FROM src.runs)",
-          "INSERT INTO main.awareness SELECT run_id, radius_m, own, combined, samples FROM src.awareness",
-          "INSERT INTO main.equipped (run_id, vehicle) SELECT run_id, vehicle FROM src.equipped ORDER BY rowid",
-          "INSERT INTO main.rsus (run_id, rsu, x_m, y_m) SELECT run_id, rsu, x_m, y_m FROM src.rsus ORDER BY rowid",
-          "INSERT INTO main.geo SELECT run_id, proj, offset_x_m, offset_y_m FROM src.geo",
-          "INSERT INTO main.collective_perception SELECT * FROM src.collective_perception",
+          "malicious, malicious_rejected, honest, honest_rejected FROM src.defense" AC_PICKED,
+          "INSERT INTO main.awareness SELECT run_id, radius_m, own, combined, samples FROM src.awareness" AC_PICKED,
+          "INSERT INTO main.equipped (run_id, vehicle) SELECT run_id, vehicle FROM src.equipped" AC_PICKED " ORDER BY rowid",
+          "INSERT INTO main.rsus (run_id, rsu, x_m, y_m) SELECT run_id, rsu, x_m, y_m FROM src.rsus" AC_PICKED " ORDER BY rowid",
+          "INSERT INTO main.geo SELECT run_id, proj, offset_x_m, offset_y_m FROM src.geo" AC_PICKED,
+          "INSERT INTO main.collective_perception SELECT * FROM src.collective_perception" AC_PICKED,
           "INSERT INTO main.run_prr (run_id, distance_lo_m, distance_hi_m, intended, received) SELECT run_id, "
-          "distance_lo_m, distance_hi_m, intended, received FROM src.run_prr ORDER BY rowid",
-          "INSERT INTO main.cp_series SELECT * FROM src.cp_series ORDER BY rowid",
+          "distance_lo_m, distance_hi_m, intended, received FROM src.run_prr" AC_PICKED " ORDER BY rowid",
+          "INSERT INTO main.cp_series SELECT * FROM src.cp_series" AC_PICKED " ORDER BY rowid",
       };
+#undef AC_PICKED
       for (const char* sql : kSteps)
         AC_TRY(exec(out_path, db, sql, "cannot merge '" + in + "'"));
       return tx.commit();
     }();
     (void)exec(out_path, db, "DETACH DATABASE src", "cannot detach");
     if (!st.ok()) return st.error();
-    ++stats.inputs;
   }
   Stmt n(db, "SELECT COUNT(*) FROM runs");
   if (!n.step()) return sql_error(out_path, db, "cannot count runs");

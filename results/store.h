@@ -97,7 +97,13 @@ struct MergeStats {
   int inputs = 0;
   int runs_read = 0;        // rows of `runs` in all inputs
   int runs_written = 0;     // distinct run ids in the output after the merge
+  int duplicates = 0;       // copies dropped: same outcome as the kept ok copy, or failed like the kept one
+  int failed_replaced = 0;  // failed copies dropped for an ok copy of the same run id
   bool operator==(const MergeStats&) const = default;
+};
+
+struct MergeOptions {
+  bool allow_mixed_builds = false;  // else the merged runs must all come from one build
 };
 
 class Store {
@@ -105,8 +111,10 @@ class Store {
   enum class Mode {
     kCreate,         // create the file if missing (run, sweep, merge output)
     kExisting,       // the file must exist and be an autocast store; never created (runs, report)
-    kReadOnly,       // as kExisting, opened read-only: the file is never touched (regress's committed baseline);
-                     // schema version 3 (before runs.build) is read too, its runs with build ""
+    kReadOnly,       // as kExisting, for every reader (runs, report, regress, render, export, merge inputs):
+                     // nothing is written, in the file or beside it (no -wal/-shm unless a non-empty -wal
+                     // is already there), and a read-only folder reads; no migration, so schema versions
+                     // 3 (before runs.build) .. latest are read, runs stored before a column with it empty
   };
 
   // Opens (and in kCreate mode creates) the store, switches to WAL and applies pending migrations.
@@ -140,10 +148,15 @@ class Store {
   Expected<std::vector<DeliveryRow>> load_deliveries(const std::string& run_id) const;
   Expected<RunExtras> load_extras(const std::string& run_id) const;
 
-  // Copies every run of the inputs into the store at out_path (created if missing); a run id seen
-  // twice keeps the last input's copy, so shards and re-merges never duplicate. Each input is one
-  // transaction. Inputs must exist and have this program's schema version.
-  static Expected<MergeStats> merge_into(const std::string& out_path, const std::vector<std::string>& inputs);
+  // Copies the runs of the inputs (opened read-only, this program's schema version) into a new store
+  // at out_path, which must not exist yet (the CLI merges into a temporary and renames it). A run id
+  // held by several inputs is resolved by rule, never by input order: copies with the same status and
+  // outcome (every outcome column, fingerprint included) are one run; an ok copy beats a failed one;
+  // two ok copies with different outcomes are an Error naming both inputs; of failed copies the
+  // first input's is kept. Runs of more than one build (runs.build, "" = unknown) are an Error
+  // unless options.allow_mixed_builds. Everything is checked before out_path is created.
+  static Expected<MergeStats> merge_into(const std::string& out_path, const std::vector<std::string>& inputs,
+                                         const MergeOptions& options = {});
 
  private:
   Store(std::string path, sqlite3* db);

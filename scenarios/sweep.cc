@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include <toml++/toml.h>
 
@@ -21,6 +22,62 @@ Expected<std::string> scalar_text(const std::string& file, const toml::node& n, 
   if (auto d = n.value_exact<double>()) return param_to_string(*d);
   if (auto s = n.value_exact<std::string>()) return *s;
   return Error{at(file, n) + ": " + key + ": expected a boolean, number or string"};
+}
+
+// A sweep file that says two things is refused: a value listed twice on one axis would announce and
+// run a configuration twice but store it once.
+Status check_distinct_values(const std::string& where, const SweepAxis& axis) {
+  for (std::size_t i = 0; i < axis.values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (axis.values[i] == axis.values[j])
+        return Error{where + ": axes." + axis.key + ": '" + axis.values[i] + "' is listed twice (values " +
+                     std::to_string(j + 1) + " and " + std::to_string(i + 1) + "); list each value once"};
+  return ok_status();
+}
+
+// A key in both [axes] and [fixed]: one of the two would be silently ignored.
+Status check_fixed_not_axes(const std::string& path, const toml::table& root, const SweepSpec& spec) {
+  const toml::table* fixed = root["fixed"].as_table();
+  if (!fixed) return ok_status();
+  for (const auto& [k, v] : *fixed)
+    for (const auto& axis : spec.axes)
+      if (axis.key == k.str())
+        return Error{at(path, v) + ": fixed." + axis.key + ": '" + axis.key +
+                     "' is also an axis ([axes]); give it in one place"};
+  return ok_status();
+}
+
+// `--set` over an axis would replace every value of the axis with one: refused, like the above.
+Status check_sets_not_axes(const SweepSpec& spec, const std::vector<std::string>& extra_sets) {
+  for (const auto& set : extra_sets) {
+    const std::string key = set.substr(0, set.find('='));
+    for (const auto& axis : spec.axes)
+      if (axis.key == key)
+        return Error{"--set " + set + ": '" + key + "' is an axis of " + spec.file +
+                     "; change the axis (or drop it) instead of overriding it"};
+  }
+  return ok_status();
+}
+
+// Runs that resolve to one configuration (e.g. axis values 20 and 20.0) would be announced twice and
+// stored once. `resolved[k]` is run k's scenario and resolved parameters.
+Status check_distinct_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                           const std::vector<std::string>& resolved) {
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto [it, fresh] = seen.emplace(resolved[k], k);
+    if (fresh) continue;
+    const SweepRun& a = runs[it->second];
+    const SweepRun& b = runs[k];
+    std::string differ;
+    for (std::size_t t = 0; t < a.assignments.size() && t < b.assignments.size(); ++t)
+      if (a.assignments[t] != b.assignments[t])
+        differ += (differ.empty() ? "" : ", ") + a.assignments[t] + " and " + b.assignments[t];
+    return Error{spec.file + ": runs " + std::to_string(a.index + 1) + " and " + std::to_string(b.index + 1) +
+                 " are the same configuration (" + (differ.empty() ? "the same values" : differ) +
+                 " mean the same); list each value once"};
+  }
+  return ok_status();
 }
 
 }  // namespace
@@ -81,6 +138,7 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
         return Error{at(path, v) + ": axes." + axis.key + ": expected a list of values or { from, to, step }"};
       }
       if (axis.values.empty()) return Error{at(path, v) + ": axes." + axis.key + ": empty list of values"};
+      if (auto st = check_distinct_values(at(path, v), axis); !st) return st.error();
       lines.push_back(v.source().begin.line);
       spec.axes.push_back(std::move(axis));
     }
@@ -92,6 +150,7 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
     for (std::size_t i : order) sorted.push_back(std::move(spec.axes[i]));
     spec.axes = std::move(sorted);
   }
+  if (auto st = check_fixed_not_axes(path, root, spec); !st) return st.error();
   if (const toml::table* fixed = root["fixed"].as_table()) {
     for (const auto& [k, v] : *fixed) {
       auto t = scalar_text(path, v, "fixed." + std::string(k.str()));
@@ -103,6 +162,7 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
 }
 
 Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::vector<std::string>& extra_sets) {
+  if (auto st = check_sets_not_axes(spec, extra_sets); !st) return st.error();
   std::size_t total = 0;
   for (std::size_t s = 0; s < spec.scenarios.size() && total <= kMaxSweepRuns; ++s) {
     std::size_t per_scenario = 1;
@@ -133,10 +193,13 @@ Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::v
     }
   }
   // Validate every run up front so a bad value fails before anything runs or is written.
+  std::vector<std::string> resolved;
   for (const auto& r : runs) {
     auto sc = load_scenario(r.scenario, r.assignments);
     if (!sc) return Error{spec.file + ": " + sc.error().message};
+    resolved.push_back(sc->name + "\n" + sc->params.to_json());
   }
+  if (auto st = check_distinct_runs(spec, runs, resolved); !st) return st.error();
   return runs;
 }
 

@@ -39,6 +39,13 @@ target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FIL
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_cli_tests autocast)
 
+# Issue 36: the results commands never write over their inputs or a database, readers write nothing,
+# merge resolves conflicts by rule, sweep files that say two things are refused. No SUMO run.
+autocast_test(autocast_results_safety_tests SOURCES tests/results_safety_test.cc LIBS autocast_results autocast_core)
+target_compile_definitions(autocast_results_safety_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
+  AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(autocast_results_safety_tests autocast)
+
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)
 target_compile_definitions(autocast_render_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")

@@ -1,8 +1,12 @@
-// `autocast export --db F --run ID --geojson out.geojson`: a stored run as geo-referenced GeoJSON
-// (results/geojson.h). A run without a geo-referenced network is bad input: one line, exit 2.
+// `autocast export --db F --run ID --geojson out.geojson [--force]`: a stored run as geo-referenced
+// GeoJSON (results/geojson.h). A run without a geo-referenced network is bad input: one line, exit 2.
+// The output is checked before anything is read (never the database itself, never an SQLite file, an
+// existing file only with --force) and written under a temporary name renamed into place.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <string>
@@ -19,10 +23,15 @@ struct ExportArgs {
   std::string db;
   std::string run;
   std::string geojson;
+  bool force = false;
 };
 
 void cmd_export(const ExportArgs& a) {
   if (a.geojson.empty()) fail("export", "give --geojson OUT.geojson (the only export format so far)");
+  if (auto st = check_output_path("--geojson", a.geojson, {a.db}, a.force ? Overwrite::kPlainFiles : Overwrite::kNever,
+                                  "pass --force to replace it");
+      !st)
+    fail("export", st.error());
   auto store = take(results::Store::open(a.db, results::Store::Mode::kReadOnly));
   results::GeoRun run;
   run.run = take(store.load_run(a.run));
@@ -33,10 +42,14 @@ void cmd_export(const ExportArgs& a) {
   run.deliveries = take(store.load_deliveries(a.run));
   auto text = results::geojson(run);
   if (!text) fail("export", "run " + a.run + ": " + text.error().message);
-  std::ofstream out(a.geojson, std::ios::binary);
-  out << *text;
-  out.close();
-  if (!out) fail("export", "cannot write '" + a.geojson + "'", 1);
+  PendingFile tmp(a.geojson);
+  {
+    std::ofstream out(tmp.path(), std::ios::binary);
+    out << *text;
+    out.close();
+    if (!out) fail("export", "cannot write '" + tmp.path() + "' (for '" + a.geojson + "'): " + std::strerror(errno), 1);
+  }
+  if (auto st = tmp.commit(); !st) fail("export", st.error(), 1);
   std::set<std::string> vehicles;
   for (const auto& s : run.series) vehicles.insert(s.actor);
   std::size_t shared = 0;
@@ -52,7 +65,8 @@ void add_export_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("export", "Export a stored run (--geojson: WGS84 trajectories and RSUs for QGIS / geojson.io)");
   cmd->add_option("--db", args.db, "SQLite results file")->required();
   cmd->add_option("--run", args.run, "run id")->required();
-  cmd->add_option("--geojson", args.geojson, "write GeoJSON here");
+  cmd->add_option("--geojson", args.geojson, "write GeoJSON here (a new file; an existing one only with --force)");
+  cmd->add_flag("--force", args.force, "replace an existing --geojson file (never the database or another SQLite file)");
   cmd->callback([] { cmd_export(args); });
 }
 

@@ -498,41 +498,18 @@ std::optional<std::array<double, 4>> parse_view(const std::string& text) {
   return v;
 }
 
-// The output is written under a temporary name in the same directory (same extension, so OpenCV
-// picks the format) and renamed at the end; an error on the way removes it.
-class TempOutput {
- public:
-  explicit TempOutput(const fs::path& out)
-      : out_(out), tmp_(out.parent_path() / ("." + out.stem().string() + ".partial" + out.extension().string())) {}
-  ~TempOutput() {
-    std::error_code ec;
-    if (!committed_) fs::remove(tmp_, ec);
-  }
-  std::string path() const { return tmp_.string(); }
-  void commit() {
-    std::error_code ec;
-    fs::rename(tmp_, out_, ec);
-    if (ec) fail(Error{"--out '" + out_.string() + "': cannot rename the finished file into place: " + ec.message()}, 1);
-    committed_ = true;
-  }
-
- private:
-  fs::path out_, tmp_;
-  bool committed_ = false;
-};
-
 void render_command(const RenderArgs& a) {
   const fs::path out(a.out);
+  // Before the replay, which takes seconds: a folder, the database or another SQLite file is refused.
+  if (auto st = check_output_path("--out", a.out, {a.db}, Overwrite::kPlainFiles); !st) fail("render", st.error());
   const std::string ext = out.extension().string();
   if (ext != ".png" && ext != ".mp4")
     fail(Error{"--out '" + a.out + "': unsupported extension '" + ext + "'; expected .png or .mp4"});
-  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  if (!fs::is_directory(dir)) fail(Error{"--out '" + a.out + "': directory '" + dir.string() + "' does not exist"});
   if (a.at_given && ext == ".mp4") fail(Error{"--at " + seconds_text(a.at_s) + ": only for a .png (an .mp4 shows the whole run)"});
   if (a.at_given && !(a.at_s >= 0)) fail(Error{"--at " + seconds_text(a.at_s) + ": expected seconds >= 0"});
 
   const auto given_view = parse_view(a.view);
-  auto store = take(results::Store::open(a.db, results::Store::Mode::kExisting));
+  auto store = take(results::Store::open(a.db, results::Store::Mode::kReadOnly));
   const results::RunRecord rec = take(store.load_run(a.run));
   if (rec.status != results::RunStatus::kOk) fail(Error{"run " + rec.run_id + " failed (" + rec.error + "): nothing to render"});
   const auto outcomes = take(store.load_outcomes());
@@ -548,10 +525,10 @@ void render_command(const RenderArgs& a) {
   // Single on the left.
   std::stable_sort(runs.begin(), runs.end(), [](const auto& x, const auto& y) { return (x.run.mode == "single") > (y.run.mode == "single"); });
 
-  TempOutput tmp(out);
   // libsumo runs one simulation per process: one replay after the other.
   std::vector<Replay> replays;
   for (const auto& r : runs) replays.push_back(replay(r.run, r.result, a.sumocfg));
+  PendingFile tmp(out);  // after the replays, so its SIGINT/SIGTERM cleanup is the last handler installed
   const Replay& primary = *std::find_if(replays.begin(), replays.end(), [&](const Replay& r) { return r.record.run_id == rec.run_id; });
   std::vector<const Replay*> all;
   for (const auto& r : replays) all.push_back(&r);
@@ -569,7 +546,7 @@ void render_command(const RenderArgs& a) {
     }
     const Image img = compose(panels, view);
     if (auto st = perception::write_png(tmp.path(), img); !st) fail(st.error(), 1);
-    tmp.commit();
+    if (auto st = tmp.commit(); !st) fail("render", st.error(), 1);
     std::printf("wrote %s: %d x %d, %zu panel(s), t = %.2f s (%s)\n", a.out.c_str(), img.width, img.height, panels.size(), t,
                 a.at_given ? "--at" : "closest approach");
     return;
@@ -589,7 +566,7 @@ void render_command(const RenderArgs& a) {
     if (auto st = video->add(img); !st) fail(st.error(), 1);
   }
   if (auto st = video->close(); !st) fail(st.error(), 1);
-  tmp.commit();
+  if (auto st = tmp.commit(); !st) fail("render", st.error(), 1);
   std::printf("wrote %s: %zu frames at 10 fps (one per 100 ms decision interval, codec %s), %zu panel(s)\n", a.out.c_str(),
               frames, video->codec().c_str(), replays.size());
 }

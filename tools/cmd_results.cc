@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -14,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "results/params.h"
 #include "results/regress.h"
 #include "results/report.h"
 #include "results/store.h"
@@ -27,8 +29,44 @@ namespace {
 
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
+// The parameters whose values differ between `runs` (a key some runs lack counts as differing), in
+// key order: what tells the runs of one listing apart. Unreadable params_json counts as no keys.
+std::vector<std::string> differing_keys(const std::vector<std::map<std::string, results::ParamValue>>& params) {
+  std::set<std::string> keys;
+  for (const auto& p : params)
+    for (const auto& [k, v] : p) keys.insert(k);
+  std::vector<std::string> out;
+  for (const auto& k : keys) {
+    const results::ParamValue* first = nullptr;
+    bool differs = false, first_seen = false;
+    for (const auto& p : params) {
+      const auto it = p.find(k);
+      const results::ParamValue* v = it == p.end() ? nullptr : &it->second;
+      if (!first_seen) {
+        first = v;
+        first_seen = true;
+      } else if ((v == nullptr) != (first == nullptr) || (v && !(*v == *first))) {
+        differs = true;
+        break;
+      }
+    }
+    if (differs) out.push_back(k);
+  }
+  return out;
+}
+
+// "collider_speed_kmh=20 delta_s=0.5" (a key the run lacks: "key=-"), "-" when no key differs.
+std::string label_of(const std::map<std::string, results::ParamValue>& params, const std::vector<std::string>& keys) {
+  std::string out;
+  for (const auto& k : keys) {
+    const auto it = params.find(k);
+    out += (out.empty() ? "" : " ") + k + "=" + (it == params.end() ? std::string("-") : it->second.text);
+  }
+  return out.empty() ? "-" : out;
+}
+
 void cmd_runs(const std::string& db, bool json) {
-  auto store = take(results::Store::open(db, results::Store::Mode::kExisting));
+  auto store = take(results::Store::open(db, results::Store::Mode::kReadOnly));
   const auto contents = take(results::load_contents(store));
   std::map<std::string, const results::RunResult*> by_id;
   for (const auto& o : contents.outcomes) by_id[o.run.run_id] = &o.result;
@@ -63,9 +101,19 @@ void cmd_runs(const std::string& db, bool json) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %-18s  %s\n", "run_id", "scenario", "mode", "status",
-              "outcome", "closest_m", "react_s", "wall_s", "build", "params");
+  // One short line per run, labelled by the parameters that differ between the runs listed (the
+  // full parameters are in --json): a dozen runs used to print 30 KB of JSON.
+  std::vector<std::map<std::string, results::ParamValue>> params;
   for (const auto& r : contents.runs) {
+    auto p = results::flatten_params(r.params_json);
+    params.push_back(p ? std::move(*p) : std::map<std::string, results::ParamValue>{});
+  }
+  const auto keys = differing_keys(params);
+  std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %-18s  %s\n", "run_id", "scenario", "mode", "status",
+              "outcome", "closest_m", "react_s", "wall_s", "build", "differs in");
+  constexpr std::size_t kErrorChars = 100;
+  for (std::size_t k = 0; k < contents.runs.size(); ++k) {
+    const auto& r = contents.runs[k];
     const auto it = by_id.find(r.run_id);
     std::string outcome = "-";
     char closest[32] = "-", react[32] = "-";
@@ -75,16 +123,38 @@ void cmd_runs(const std::string& db, bool json) {
         std::snprintf(closest, sizeof closest, "%.2f", it->second->closest_distance_m);
       if (it->second->reaction_time_s) std::snprintf(react, sizeof react, "%.2f", *it->second->reaction_time_s);
     }
+    std::string error = r.error.substr(0, r.error.find('\n'));
+    if (error.size() > kErrorChars) error = error.substr(0, kErrorChars) + "... (runs --json has it all)";
     std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8.2f  %-18s  %s%s\n", r.run_id.c_str(), r.scenario.c_str(),
                 r.mode.c_str(), results::run_status_name(r.status), outcome.c_str(), closest, react, r.wall_s,
-                results::build_label(r.build).c_str(), r.params_json.c_str(),
-                r.error.empty() ? "" : ("  error: " + r.error).c_str());
+                results::build_label(r.build).c_str(), label_of(params[k], keys).c_str(),
+                error.empty() ? "" : ("  error: " + error).c_str());
   }
   std::printf("%zu runs\n", contents.runs.size());
 }
 
+// report --out is a folder of CSVs and PNGs: refused when it is a file (the database, say) or when a
+// file the report would replace there (*.csv, *.png) is the database or another SQLite file.
+void check_report_folder(const std::string& db, const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(out_dir, ec)) return;  // created by the report
+  if (!fs::is_directory(out_dir, ec))
+    fail("report", "--out '" + out_dir + "' is " + (fs::equivalent(out_dir, db, ec) ? "the input database" : "a file") +
+                       "; expected a folder for the CSVs and PNGs");
+  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    if (ext != ".csv" && ext != ".png") continue;
+    std::error_code e2;
+    if (fs::equivalent(e.path(), db, e2) || is_sqlite_file(e.path()))
+      fail("report", "--out '" + out_dir + "': '" + e.path().filename().string() +
+                         "' there is an SQLite database (the report would write over it); choose another folder");
+  }
+}
+
 void cmd_report(const std::string& db, const std::string& out_dir) {
-  auto store = take(results::Store::open(db, results::Store::Mode::kExisting));
+  if (!out_dir.empty()) check_report_folder(db, out_dir);
+  auto store = take(results::Store::open(db, results::Store::Mode::kReadOnly));
   const auto contents = take(results::load_contents(store));
   const auto report = take(results::build_report(contents));
   std::cout << results::format_report_text(report);
@@ -123,32 +193,65 @@ void cmd_regress(const std::string& baseline, const std::string& candidate, resu
   if (rep.any_worse() || (strict_fingerprints && !rep.fingerprint_changed.empty())) throw CLI::RuntimeError(1);
 }
 
-// With a sweep file, every input must hold only runs of that sweep's expansion: a shard database of
-// another sweep is refused before the output is touched.
-void cmd_merge(const std::string& out, const std::vector<std::string>& inputs, const std::string& sweep,
-               const std::vector<std::string>& sets) {
-  if (!sweep.empty()) {
-    const auto plan = take(plan_sweep(sweep, sets));
+// Merges into a new OUT (written under a temporary name, renamed at the end) or, with --update, into
+// an existing OUT, whose runs then count as the first input. With a sweep file, every input must hold
+// only runs of that sweep's expansion: a shard database of another sweep is refused before the output
+// is touched. Conflicts between inputs follow Store::merge_into's rules.
+struct MergeArgs {
+  std::string out;
+  std::vector<std::string> inputs;
+  std::string sweep;
+  std::vector<std::string> sets;
+  bool allow_mixed_builds = false;
+  bool update = false;
+};
+
+void cmd_merge(const MergeArgs& a) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<std::string> inputs = a.inputs;
+  if (a.update) {
+    if (auto st = check_output_path("--update output", a.out, a.inputs, Overwrite::kUpdate); !st) fail("merge", st.error());
+    const auto wal = fs::file_size(a.out + "-wal", ec);
+    if (!ec && wal > 0)
+      fail("merge", "--update: '" + a.out + "-wal' is not empty: a sweep may still be writing to '" + a.out +
+                        "'; merge once it has finished");
+    inputs.insert(inputs.begin(), a.out);
+  } else {
+    if (fs::exists(a.out, ec))
+      fail("merge", "output '" + a.out + "' already exists" +
+                        std::string(is_sqlite_file(a.out) ? " (an SQLite database)" : "") +
+                        "; merge into a new file, or pass --update to merge the inputs into it");
+    if (auto st = check_output_path("output", a.out, a.inputs, Overwrite::kNever); !st) fail("merge", st.error());
+  }
+  if (!a.sweep.empty()) {
+    const auto plan = take(plan_sweep(a.sweep, a.sets));
     const std::set<std::string> ids(plan.ids.begin(), plan.ids.end());
     for (const auto& in : inputs) {
       auto store = results::Store::open(in, results::Store::Mode::kReadOnly);
       if (!store) fail("merge", store.error());
-      if (auto st = check_runs_belong(*store, in, ids, sweep + (sets.empty() ? "" : " (with its --set values)")); !st)
+      if (auto st = check_runs_belong(*store, in, ids, a.sweep + (a.sets.empty() ? "" : " (with its --set values)")); !st)
         fail("merge", st.error());
     }
   }
-  const auto stats = take(results::Store::merge_into(out, inputs));
-  std::cout << "merged " << stats.inputs << " databases (" << stats.runs_read << " runs read) into " << out << ": "
-            << stats.runs_written << " runs\n";
+  PendingFile tmp(a.out, {"-wal", "-shm", "-journal"});
+  auto stats = results::Store::merge_into(tmp.path(), inputs, {a.allow_mixed_builds});
+  // merge_into creates its output only after every check passed: a failure with the file there is
+  // a runtime failure (exit 1), one without it bad input (exit 2).
+  if (!stats) fail("merge", stats.error(), fs::exists(tmp.path(), ec) ? 1 : 2);
+  if (auto st = tmp.commit(); !st) fail("merge", st.error(), 1);
+  std::cout << "merged " << stats->inputs << " databases (" << stats->runs_read << " runs read";
+  if (stats->duplicates) std::cout << ", " << stats->duplicates << " duplicate copies dropped";
+  if (stats->failed_replaced) std::cout << ", " << stats->failed_replaced << " failed copies superseded by ok ones";
+  std::cout << ") into " << a.out << ": " << stats->runs_written << " runs\n";
 }
 
 }  // namespace
 
 void add_results_commands(CLI::App& app) {
   struct Options {
-    std::string db, out_dir, baseline, candidate, merge_out;
-    std::vector<std::string> merge_in, merge_sets;
-    std::string merge_sweep;
+    std::string db, out_dir, baseline, candidate;
+    MergeArgs merge;
     bool json = false;
     bool strict_fingerprints = false;
     bool all_rows = false;
@@ -190,13 +293,18 @@ void add_results_commands(CLI::App& app) {
   regress->add_flag("--all", o->all_rows, "list every matched pair, not only those whose class changed or got worse");
   regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress, o->strict_fingerprints, o->json, o->all_rows); });
 
-  auto* merge = app.add_subcommand("merge", "Combine shard databases into one, without duplicate runs");
-  merge->add_option("out", o->merge_out, "output database (created if missing)")->required();
-  merge->add_option("inputs", o->merge_in, "input databases")->required();
-  merge->add_option("--sweep", o->merge_sweep,
+  auto* merge = app.add_subcommand("merge", "Combine shard databases into a new one, without duplicate runs "
+                                            "(ok beats failed; two different ok copies of a run are refused)");
+  merge->add_option("out", o->merge.out, "output database (must not exist, unless --update)")->required();
+  merge->add_option("inputs", o->merge.inputs, "input databases (read only)")->required();
+  merge->add_option("--sweep", o->merge.sweep,
                     "refuse an input holding a run this sweep file does not expand to (a shard of another sweep)");
-  merge->add_option("--set", o->merge_sets, "--sweep: the --set lines the sweep ran with")->needs("--sweep");
-  merge->callback([o] { cmd_merge(o->merge_out, o->merge_in, o->merge_sweep, o->merge_sets); });
+  merge->add_option("--set", o->merge.sets, "--sweep: the --set lines the sweep ran with")->needs("--sweep");
+  merge->add_flag("--allow-mixed-builds", o->merge.allow_mixed_builds,
+                  "merge runs of different builds (git commits) of autocast");
+  merge->add_flag("--update", o->merge.update,
+                  "OUT exists: its runs join the inputs (first) under the same rules, and the result replaces it atomically");
+  merge->callback([o] { cmd_merge(o->merge); });
 }
 
 }  // namespace autocast::tools

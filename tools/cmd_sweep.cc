@@ -158,8 +158,10 @@ void sweep_command(const SweepArgs& a) {
     }
   }  // closed before forking: each worker opens its own connection
   const std::size_t skipped = runs.size() - todo.size();
+  // The workers that will run: no more than the runs to run (the loop below starts as many).
+  const int banner_workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(a.jobs), todo.size()));
   std::fprintf(stderr, "sweep %s: %zu runs, %zu already stored, %zu to run with %d worker%s -> %s\n", spec->name.c_str(),
-               runs.size(), skipped, todo.size(), a.jobs, a.jobs == 1 ? "" : "s", a.db.c_str());
+               runs.size(), skipped, todo.size(), banner_workers, banner_workers == 1 ? "" : "s", a.db.c_str());
   if (a.dry_run) {
     if (a.estimate_from.empty()) return;
     auto sample = results::Store::open(a.estimate_from, results::Store::Mode::kReadOnly);
@@ -173,7 +175,7 @@ void sweep_command(const SweepArgs& a) {
     auto est = estimate_cost(scenario_of_run, *sample, a.estimate_from);
     if (!est) fail(est.error());
     std::fprintf(stderr, "estimate: %.1f worker-hours for the %zu runs to run (%.1f h with %d workers), from %zu runs in %s%s\n",
-                 est->worker_hours, todo.size(), est->worker_hours / a.jobs, a.jobs, est->sample_runs,
+                 est->worker_hours, todo.size(), est->worker_hours / std::max(1, banner_workers), std::max(1, banner_workers), est->sample_runs,
                  a.estimate_from.c_str(),
                  est->unsampled_runs ? (", " + std::to_string(est->unsampled_runs) + " runs of scenarios it lacks at its mean").c_str() : "");
     return;

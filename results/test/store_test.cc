@@ -5,7 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -406,39 +409,215 @@ TEST(Store, MergeHasNoDuplicates) {
     auto sa = Store::open(a);
     ASSERT_TRUE(sa.ok());
     ASSERT_TRUE(sa->write_run(sample_run("A"), sample_result(), sample_series(0.0)).ok());
-    ASSERT_TRUE(sa->write_run(sample_run("B"), sample_result(Outcome::kCrash, 0.0), sample_series(1.0)).ok());
+    ASSERT_TRUE(sa->write_run(sample_run("B"), sample_result(Outcome::kNearMiss, 1.0), sample_series(2.0)).ok());
     auto sb = Store::open(b);
     ASSERT_TRUE(sb.ok());
-    ASSERT_TRUE(sb->write_run(sample_run("B"), sample_result(Outcome::kNearMiss, 1.0), sample_series(2.0),
+    // B again, the same outcome (another worker's copy): one run, the first input's.
+    RunRecord again = sample_run("B");
+    again.wall_s = 9.0;
+    ASSERT_TRUE(sb->write_run(again, sample_result(Outcome::kNearMiss, 1.0), sample_series(2.0),
                               {{0.1, 0, "truck", 1, {"ego"}, 1.0}}, {{0.1, "truck", "ego", 1, 240, true, 5.0, {}, {}}}).ok());
-    RunRecord c = sample_run("C");
-    c.build = "0123456789ab-dirty";
-    ASSERT_TRUE(sb->write_run(c, sample_result(), sample_series(3.0)).ok());
+    ASSERT_TRUE(sb->write_run(sample_run("C"), sample_result(), sample_series(3.0)).ok());
   }
-  for (int round = 0; round < 2; ++round) {  // merging the same shards twice changes nothing
-    auto stats = Store::merge_into(out, {a, b});
-    ASSERT_TRUE(stats.ok()) << stats.error().message;
-    EXPECT_EQ(stats->inputs, 2);
-    EXPECT_EQ(stats->runs_read, 4);
-    EXPECT_EQ(stats->runs_written, 3);
-    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM runs"), 3);
-    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM outcomes"), 3);
-    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM series"), 9);
-    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM schedules"), 1);
-    EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM deliveries"), 1);
-  }
-  auto merged = Store::open(out, Store::Mode::kExisting);
+  auto stats = Store::merge_into(out, {a, b, a});  // an input listed twice changes nothing
+  ASSERT_TRUE(stats.ok()) << stats.error().message;
+  EXPECT_EQ(stats->inputs, 3);
+  EXPECT_EQ(stats->runs_read, 6);
+  EXPECT_EQ(stats->runs_written, 3);
+  EXPECT_EQ(stats->duplicates, 3);
+  EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM runs"), 3);
+  EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM outcomes"), 3);
+  EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM series"), 9);
+  EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM schedules"), 0);  // B's kept copy is a's
+  auto merged = Store::open(out, Store::Mode::kReadOnly);
   ASSERT_TRUE(merged.ok());
-  EXPECT_EQ(*merged->load_series("B"), sample_series(2.0));  // the later shard's copy
+  EXPECT_EQ(*merged->load_series("B"), sample_series(2.0));
+  EXPECT_EQ(merged->load_run("B")->wall_s, 1.25);
   auto outcomes = merged->load_outcomes();
   ASSERT_TRUE(outcomes.ok());
   ASSERT_EQ(outcomes->size(), 3u);
   std::vector<std::string> ids;
   for (const auto& o : *outcomes) ids.push_back(o.run.run_id);
   EXPECT_EQ(ids, (std::vector<std::string>{"A", "B", "C"}));  // insertion order kept
-  EXPECT_EQ(outcomes->at(1).result.outcome, Outcome::kNearMiss);
   EXPECT_EQ(outcomes->at(0).run.build, "3f73eb4a1b2c");  // the build travels with its run
-  EXPECT_EQ(outcomes->at(2).run.build, "0123456789ab-dirty");
+  // The output must be new: merging again into it is refused and leaves it as it was.
+  auto again = Store::merge_into(out, {a, b});
+  ASSERT_FALSE(again.ok());
+  EXPECT_NE(again.error().message.find("already exists"), std::string::npos) << again.error().message;
+  EXPECT_EQ(count_rows(out, "SELECT COUNT(*) FROM runs"), 3);
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// Two shards hold the same run: one failed (a worker died), one ok. The ok copy is kept whichever
+// shard comes first; before, the later input's copy won and an outcome could vanish.
+TEST(Store, MergeKeepsTheOkCopyWhateverTheOrder) {
+  const std::string ok = temp_path("ok.sqlite"), failed = temp_path("failed.sqlite");
+  {
+    auto s = Store::open(ok);
+    ASSERT_TRUE(s.ok());
+    ASSERT_TRUE(s->write_run(sample_run("X"), sample_result(Outcome::kCrash, 0.0), sample_series(1.0)).ok());
+    auto f = Store::open(failed);
+    ASSERT_TRUE(f.ok());
+    RunRecord bad = sample_run("X");
+    bad.status = RunStatus::kFailed;
+    bad.error = "worker died";
+    ASSERT_TRUE(f->write_run(bad, std::nullopt).ok());
+    RunRecord only_failed = sample_run("Y");
+    only_failed.status = RunStatus::kFailed;
+    only_failed.error = "timeout";
+    ASSERT_TRUE(f->write_run(only_failed, std::nullopt).ok());
+  }
+  for (const auto& inputs : {std::vector<std::string>{ok, failed}, std::vector<std::string>{failed, ok}}) {
+    const std::string out = temp_path(inputs[0] == ok ? "ok_first.sqlite" : "failed_first.sqlite");
+    auto stats = Store::merge_into(out, inputs);
+    ASSERT_TRUE(stats.ok()) << stats.error().message;
+    EXPECT_EQ(stats->runs_written, 2);
+    EXPECT_EQ(stats->failed_replaced, 1);
+    auto m = Store::open(out, Store::Mode::kReadOnly);
+    ASSERT_TRUE(m.ok());
+    EXPECT_EQ(m->load_run("X")->status, RunStatus::kOk) << out;
+    EXPECT_EQ(m->load_run("Y")->status, RunStatus::kFailed) << out;  // a run only failed stays failed
+    const auto rows = m->load_outcomes();
+    ASSERT_TRUE(rows.ok());
+    ASSERT_EQ(rows->size(), 1u) << out;
+    EXPECT_EQ(rows->at(0).result.outcome, Outcome::kCrash);
+    EXPECT_EQ(*m->load_series("X"), sample_series(1.0));
+  }
+}
+
+// Two ok copies of one run id with different outcomes cannot both be right: an error naming both
+// inputs, and no output. Runs of two builds are refused unless allowed.
+TEST(Store, MergeRefusesConflictingOkCopiesAndMixedBuilds) {
+  const std::string a = temp_path("a.sqlite"), b = temp_path("b.sqlite"), c = temp_path("c.sqlite");
+  {
+    auto sa = Store::open(a);
+    ASSERT_TRUE(sa.ok());
+    ASSERT_TRUE(sa->write_run(sample_run("R"), sample_result(Outcome::kSafe, 4.0)).ok());
+    auto sb = Store::open(b);
+    ASSERT_TRUE(sb.ok());
+    ASSERT_TRUE(sb->write_run(sample_run("R"), sample_result(Outcome::kCrash, 0.0)).ok());
+    auto sc = Store::open(c);
+    ASSERT_TRUE(sc.ok());
+    RunRecord other = sample_run("S");
+    other.build = "0123456789ab-dirty";
+    ASSERT_TRUE(sc->write_run(other, sample_result()).ok());
+  }
+  const std::string out = temp_path("out.sqlite");
+  auto conflict = Store::merge_into(out, {a, b});
+  ASSERT_FALSE(conflict.ok());
+  const std::string& m = conflict.error().message;
+  EXPECT_NE(m.find("run R"), std::string::npos) << m;
+  EXPECT_NE(m.find("'" + a + "'"), std::string::npos) << m;
+  EXPECT_NE(m.find("'" + b + "'"), std::string::npos) << m;
+  EXPECT_NE(m.find("safe"), std::string::npos) << m;
+  EXPECT_NE(m.find("crash"), std::string::npos) << m;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  auto mixed = Store::merge_into(out, {a, c});
+  ASSERT_FALSE(mixed.ok());
+  EXPECT_NE(mixed.error().message.find("2 builds"), std::string::npos) << mixed.error().message;
+  EXPECT_NE(mixed.error().message.find("0123456789ab-dirty (" + c + ")"), std::string::npos) << mixed.error().message;
+  EXPECT_NE(mixed.error().message.find("--allow-mixed-builds"), std::string::npos) << mixed.error().message;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  auto allowed = Store::merge_into(out, {a, c}, MergeOptions{true});
+  ASSERT_TRUE(allowed.ok()) << allowed.error().message;
+  EXPECT_EQ(allowed->runs_written, 2);
+}
+
+// Readers never write: a merge's inputs and a read-only open keep their bytes and get no -wal/-shm
+// beside them, even when the file is chmod 444 (SQLite's WAL reader used to create both).
+TEST(Store, ReadersLeaveNoSideFiles) {
+  const std::string in = temp_path("in.sqlite");
+  {
+    auto s = Store::open(in);
+    ASSERT_TRUE(s.ok());
+    ASSERT_TRUE(s->write_run(sample_run("R"), sample_result(), sample_series(0.0)).ok());
+  }
+  ASSERT_FALSE(std::filesystem::exists(in + "-wal"));  // the last connection folded its log in
+  std::filesystem::permissions(in, std::filesystem::perms::owner_read | std::filesystem::perms::group_read |
+                                       std::filesystem::perms::others_read);
+  const std::string before = file_bytes(in);
+  {
+    auto ro = Store::open(in, Store::Mode::kReadOnly);
+    ASSERT_TRUE(ro.ok()) << ro.error().message;
+    EXPECT_EQ(ro->list_runs()->size(), 1u);
+    EXPECT_EQ(*ro->load_series("R"), sample_series(0.0));
+    EXPECT_FALSE(std::filesystem::exists(in + "-wal"));
+    EXPECT_FALSE(std::filesystem::exists(in + "-shm"));
+  }
+  ASSERT_TRUE(Store::merge_into(temp_path("merged.sqlite"), {in}).ok());
+  EXPECT_EQ(file_bytes(in), before);
+  EXPECT_FALSE(std::filesystem::exists(in + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(in + "-shm"));
+}
+
+// A sweep still writing keeps its newest runs in the -wal: a reader sees them too.
+TEST(Store, ReadOnlyOpenReadsRunsStillInTheLog) {
+  const std::string path = temp_path("live.sqlite");
+  auto writer = Store::open(path);
+  ASSERT_TRUE(writer.ok());
+  for (const char* id : {"w1", "w2"}) ASSERT_TRUE(writer->write_run(sample_run(id), sample_result()).ok());
+  ASSERT_GT(std::filesystem::file_size(path + "-wal"), 0u);
+  auto ro = Store::open(path, Store::Mode::kReadOnly);
+  ASSERT_TRUE(ro.ok()) << ro.error().message;
+  EXPECT_EQ(ro->list_runs()->size(), 2u);
+}
+
+// A results folder shared read-only (an archive, another user's sweep on a cluster) reads: a child
+// process without write permission there (as root: user nobody) opens and lists the store.
+TEST(Store, ReadOnlyOpenReadsInAReadOnlyFolder) {
+  namespace fs = std::filesystem;
+  const std::string path = temp_path("shared/ro.sqlite");
+  fs::create_directories(fs::path(path).parent_path());
+  {
+    auto s = Store::open(path);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_TRUE(s->write_run(sample_run("R"), sample_result()).ok());
+  }
+  ASSERT_FALSE(fs::exists(path + "-wal"));
+  const fs::path dir = fs::path(path).parent_path();
+  fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                           fs::perms::others_read | fs::perms::others_exec);
+  fs::permissions(path, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    close(fds[0]);
+    if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) _exit(3);
+    auto store = Store::open(path, Store::Mode::kReadOnly);
+    std::string msg = store.ok() ? std::to_string(store->list_runs().ok() ? store->list_runs()->size() : 99)
+                                 : store.error().message;
+    if (write(fds[1], msg.data(), msg.size()) < 0) _exit(4);
+    _exit(store.ok() ? 0 : 1);
+  }
+  close(fds[1]);
+  std::string msg;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) msg.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << msg;
+  EXPECT_EQ(msg, "1");
+  EXPECT_FALSE(fs::exists(path + "-wal"));
+  EXPECT_FALSE(fs::exists(path + "-shm"));
+}
+
+// A file that is not SQLite says so, instead of "cannot read the schema: file is not a database".
+TEST(Store, ANonDatabaseFileIsNamedAsSuch) {
+  const std::string text = temp_path("notes.geojson");
+  std::ofstream(text) << "{\"type\": \"FeatureCollection\", \"features\": []} and some more text to pass 100 bytes ......\n";
+  auto r = Store::open(text, Store::Mode::kReadOnly);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("'" + text + "' is not an SQLite database"), std::string::npos) << r.error().message;
 }
 
 TEST(Store, DefenseCountsRoundTripReplaceAndMerge) {

@@ -145,7 +145,7 @@ TEST(Cli, SumocfgAutocastRunExportsGeoJsonOnlyWithAGeoReference) {
   const Result plain = run("run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg" + quick + db.string());
   ASSERT_EQ(plain.code, 0) << plain.out;
   EXPECT_NE(plain.out.find("\"awareness\""), std::string::npos) << plain.out;
-  const Result refused = run("export --db " + db.string() + " --run " + id_of(plain.out) + " --geojson " + out.string());
+  const Result refused = run("export --db " + db.string() + " --run " + id_of(plain.out) + " --force --geojson " + out.string());
   EXPECT_EQ(refused.code, 2) << refused.out;
   EXPECT_NE(refused.out.find("no geo reference"), std::string::npos) << refused.out;
   EXPECT_EQ(std::count(refused.out.begin(), refused.out.end(), '\n'), 1) << refused.out;

@@ -2,8 +2,13 @@
 // (PNG) and over the whole run (MP4), and bad input rejected with one line, exit 2 and no file.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -141,6 +146,37 @@ TEST_F(Render, RefusesRunsThatDoNotMatchThisProgram) {
   expect_nothing_written(file);
 }
 
+// An interrupted MP4 render leaves nothing behind: SIGTERM or SIGINT while the video is being written
+// removes its .partial file (it used to stay), and the process still ends by that signal.
+TEST_F(Render, InterruptedMp4LeavesNoPartialFile) {
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const fs::path file = out("interrupted.mp4");
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      signal(SIGINT, SIG_DFL);  // a background shell may have left it ignored
+      if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) _exit(126);
+      execl(AUTOCAST_BIN, AUTOCAST_BIN, "render", "--db", runs_.db.c_str(), "--run", runs_.single_id.c_str(), "--out",
+            file.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Wait for the temporary to appear (the replay comes first), then interrupt.
+    bool seen = false;
+    int status = 0;
+    while (!seen) {
+      for (const auto& e : fs::directory_iterator(runs_.dir))
+        if (e.path().filename().string().find("interrupted.partial") != std::string::npos) seen = true;
+      if (!seen && waitpid(pid, &status, WNOHANG) == pid) break;  // finished before we looked
+      if (!seen) usleep(5000);
+    }
+    ASSERT_TRUE(seen) << "the render finished before its .partial file was seen";
+    ASSERT_EQ(kill(pid, sig), 0);
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ", status " << status;
+    expect_nothing_written(file);
+  }
+}
+
 struct BadRender {
   std::string what;
   std::string db;        // "" = the test's database
@@ -172,7 +208,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, RenderRejects, ::testing::Values(
 TEST_F(Render, RejectsAMissingOutputDirectoryAndAMomentAfterTheEnd) {
   CliResult r = run_cli("render --db " + runs_.db.string() + " --run " + runs_.single_id + " --out /nonexistent/dir/x.png");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("directory '/nonexistent/dir' does not exist"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("folder '/nonexistent/dir' does not exist"), std::string::npos) << r.out;
   const fs::path file = out("late.png");
   r = run_cli(render(runs_.single_id, file, "--at 99"));
   EXPECT_EQ(r.code, 2) << r.out;
