@@ -110,8 +110,15 @@ std::string fold_sumo_errors(const std::string& text) {
     while (lead < line.size() && line[lead] == ' ') ++lead;
     const std::string body = line.substr(lead);
     if (line.rfind("Error: ", 0) == 0) {
+      std::string what = line.substr(7);
+      while (!what.empty() && what.front() == ' ') what.erase(0, 1);
+      // The configuration parser puts the place on an error line of its own: "Error:  (At line/column 6/15)."
+      if (!errors.empty() && what.rfind("(At line/column ", 0) == 0) {
+        line_col = what.substr(16, what.find(')') == std::string::npos ? std::string::npos : what.find(')') - 16);
+        continue;
+      }
       close_error();
-      errors.push_back(line.substr(7));
+      errors.push_back(what);
       in_error = true;
     } else if (in_error && lead > 0 && body.rfind("In file '", 0) == 0 && body.size() > 10) {
       file = body.substr(9, body.size() - 10);

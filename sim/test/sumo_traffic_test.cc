@@ -73,3 +73,23 @@ TEST(SumoTraffic, MissingNetworkIsAClearError) {
 
 }  // namespace
 }  // namespace autocast::sim
+
+namespace autocast::sim {
+namespace {
+
+// SUMO's messages, as it prints them, folded to one line with the file, line and column (issue 35).
+TEST(FoldSumoErrors, OneLineWithFileLineAndColumn) {
+  EXPECT_EQ(fold_sumo_errors("Error: expected end of tag 'poly'\n In file 'a/b.poly.xml'\n At line/column 6/3.\n"
+                             "Quitting (on error).\n"),
+            "expected end of tag 'poly' (a/b.poly.xml, line 6, column 3)");
+  // The configuration parser's place comes as an error line of its own.
+  EXPECT_EQ(fold_sumo_errors("Error: unexpected end of input\nError:  (At line/column 6/15).\n"
+                             "Error: Could not load configuration 'junction.sumocfg'.\nQuitting (on error).\n"),
+            "unexpected end of input (line 6, column 15); Could not load configuration 'junction.sumocfg'.");
+  EXPECT_EQ(fold_sumo_errors("Warning: something\nError: File 'x.net.xml' is not accessible.\n"),
+            "File 'x.net.xml' is not accessible.");
+  EXPECT_EQ(fold_sumo_errors("Loading done.\n"), "");
+}
+
+}  // namespace
+}  // namespace autocast::sim

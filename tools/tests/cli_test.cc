@@ -142,14 +142,14 @@ TEST(Cli, SumocfgAutocastRunExportsGeoJsonOnlyWithAGeoReference) {
   const Result plain = run("run --sumocfg " AUTOCAST_SOURCE_DIR "/sim/test/data/junction/junction.sumocfg" + quick + db.string());
   ASSERT_EQ(plain.code, 0) << plain.out;
   EXPECT_NE(plain.out.find("\"awareness\""), std::string::npos) << plain.out;
-  const Result refused = run("export --db " + db.string() + " --run " + id_of(plain.out) + " --geojson " + out.string());
+  const Result refused = run("export --db " + db.string() + " --run " + id_of(plain.out) + " --force --geojson " + out.string());
   EXPECT_EQ(refused.code, 2) << refused.out;
   EXPECT_NE(refused.out.find("no geo reference"), std::string::npos) << refused.out;
   EXPECT_EQ(std::count(refused.out.begin(), refused.out.end(), '\n'), 1) << refused.out;
 }
 
-// A --sumocfg run with buildings renders when its configuration is given again (the store keeps only
-// the file name); without it, one line saying so and exit 2.
+// A --sumocfg run with buildings renders when its configuration is given again (the store keeps its
+// files' digests, not the files); without it, one line saying so and exit 2.
 TEST(Cli, SumocfgRunWithBuildingsRendersGivenItsConfiguration) {
   const fs::path db = temp_db("buildings.sqlite");
   const std::string cfg = AUTOCAST_SOURCE_DIR "/sim/test/data/buildings/buildings.sumocfg";
@@ -160,7 +160,7 @@ TEST(Cli, SumocfgRunWithBuildingsRendersGivenItsConfiguration) {
   const fs::path png = temp_db("buildings.png");
   const Result missing = run("render --db " + db.string() + " --run " + id + " --out " + png.string() + " --at 0.5");
   EXPECT_EQ(missing.code, 2) << missing.out;
-  EXPECT_NE(missing.out.find("ran the SUMO configuration 'buildings.sumocfg': give its path with --sumocfg FILE"), std::string::npos)
+  EXPECT_NE(missing.out.find("ran the SUMO configuration 'buildings/buildings.sumocfg': give its path with --sumocfg FILE"), std::string::npos)
       << missing.out;
   EXPECT_EQ(std::count(missing.out.begin(), missing.out.end(), '\n'), 1) << missing.out;
   EXPECT_FALSE(fs::exists(png));

@@ -112,6 +112,22 @@ TEST(RunIdentity, SameFileNameOtherContentIsAnotherRunAndTheSameFilesElsewhereTh
             "6\n");
 }
 
+// render re-simulates a stored run from its files: files whose content differs are named, not run.
+TEST(RunIdentity, RenderRefusesFilesThatAreNotTheRunsNamingThem) {
+  const fs::path root = fresh_dir("render");
+  const fs::path cfg = junction_copy(root / "a");
+  const fs::path db = root / "r.sqlite";
+  const Result r = run("run --sumocfg " + cfg.string() + kQuick + " --db " + db.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  write(root / "a" / "junction.rou.xml", read(root / "a" / "junction.rou.xml") + "<!-- edited -->\n");
+  const Result bad = run("render --db " + db.string() + " --run " + json_field(r.out, "run_id") + " --sumocfg " + cfg.string() +
+                         " --out " + (root / "x.png").string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_EQ(line_count(bad.out), 1) << bad.out;
+  EXPECT_NE(bad.out.find((root / "a" / "junction.rou.xml").string() + " differ from its stored inputs"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(root / "x.png"));
+}
+
 TEST(RunIdentity, ASweepOverTwoSameNamedConfigurationsStoresBothAndSaysWhenInputsChanged) {
   const fs::path root = fresh_dir("sweep_two");
   junction_copy(root / "a");
