@@ -11,6 +11,8 @@
 #include <sstream>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
 #include "results/params.h"
 
 namespace autocast::results {
@@ -57,7 +59,9 @@ struct Acc {
   int n = 0;
   double sum = 0.0;
   std::optional<double> min, max;
+  std::vector<double> values;
   void add(double v) {
+    values.push_back(v);
     ++n;
     sum += v;
     min = min ? std::min(*min, v) : v;
@@ -267,7 +271,141 @@ double OutcomeCounts::fraction(Outcome o) const {
   return static_cast<double>(k) / runs;
 }
 
-Expected<Report> build_report(const StoreContents& contents) {
+namespace {
+
+constexpr Outcome kClassOrder[] = {Outcome::kCrash, Outcome::kNearMiss, Outcome::kDeadlock, Outcome::kIncomplete, Outcome::kSafe};
+
+std::string shortest_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
+// The value of a grouping key for one run: scenario, mode, seed, or a parameter (its default when
+// the run's parameters lack it, "-" when there is none).
+std::string key_value(const RunRecord& run, const std::map<std::string, ParamValue>& params, const std::string& key,
+                      const std::map<std::string, std::string>& defaults) {
+  if (key == "scenario") return run.scenario;
+  if (key == "mode") return run.mode;
+  if (key == "seed") return std::to_string(run.seed);
+  if (const auto it = params.find(key); it != params.end())
+    return it->second.number && it->second.text != "true" && it->second.text != "false" ? shortest_number(*it->second.number) : it->second.text;
+  if (const auto d = defaults.find(key); d != defaults.end()) {
+    const auto j = nlohmann::json::parse(d->second, nullptr, false);
+    if (j.is_string()) return j.get<std::string>();
+    if (j.is_number()) return shortest_number(j.get<double>());
+    return d->second;
+  }
+  return "-";
+}
+
+// Sorts values as the tables show them: modes in the chapter's order, numbers numerically.
+std::tuple<int, double, std::string> sort_key(const std::string& key, const std::string& value) {
+  if (key == "mode") return {mode_rank(value), 0.0, value};
+  char* end = nullptr;
+  const double d = std::strtod(value.c_str(), &end);
+  if (!value.empty() && end && *end == '\0') return {0, d, value};
+  return {1, 0.0, value};
+}
+
+void build_shares(const StoreContents& contents, const std::vector<std::map<std::string, ParamValue>>& params,
+                  const ReportGrouping& grouping, Report& rep) {
+  rep.by = grouping.by.empty() ? std::vector<std::string>{"scenario", "mode"} : grouping.by;
+  // Configurations: scenario, mode and every parameter but the seed (a repetition) and the version.
+  std::vector<std::string> config_of(contents.outcomes.size());
+  std::map<std::string, std::map<std::string, std::set<std::string>>> values;  // scenario -> key -> values
+  for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+    const auto& run = contents.outcomes[i].run;
+    auto canon = canonical_params(run.params_json, {"program_version", "seed"});
+    config_of[i] = run.scenario + " " + run.mode + " " + (canon ? *canon : run.params_json);
+    for (const auto& [k, v] : params[i]) values[run.scenario][k].insert(v.text);
+  }
+  std::set<std::string> label_keys;
+  for (const auto& [scenario, keys] : values)
+    for (const auto& [k, vs] : keys)
+      if (vs.size() > 1 && k != "program_version" && k != "seed" && k != "mode") label_keys.insert(k);
+
+  using GKey = std::vector<std::tuple<int, double, std::string>>;
+  struct Acc {
+    GroupShares g;
+    std::set<std::string> configs;
+    std::map<Outcome, int> counts;
+  };
+  std::map<GKey, Acc> groups;
+  using CKey = std::tuple<std::string, int, std::string, std::string>;  // scenario, mode rank, label, config key
+  std::map<CKey, ConfigDistribution> configs;
+  for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
+    const auto& row = contents.outcomes[i];
+    GKey key;
+    std::vector<std::pair<std::string, std::string>> kv;
+    for (const auto& k : rep.by) {
+      const std::string v = key_value(row.run, params[i], k, grouping.param_defaults);
+      key.push_back(sort_key(k, v));
+      kv.emplace_back(k, v);
+    }
+    Acc& a = groups[key];
+    a.g.keys = kv;
+    ++a.g.runs;
+    a.configs.insert(config_of[i]);
+    ++a.counts[row.result.outcome];
+
+    std::string label = row.run.scenario + " " + row.run.mode;
+    for (const auto& k : label_keys)
+      if (const auto it = params[i].find(k); it != params[i].end()) label += " " + k + "=" + key_value(row.run, params[i], k, {});
+    ConfigDistribution& d = configs[{row.run.scenario, mode_rank(row.run.mode), label, config_of[i]}];
+    d.label = label;
+    ++d.runs;
+    ++d.classes[outcome_name(row.result.outcome)];
+  }
+  std::map<int, int> reps_count;  // runs per configuration -> configurations
+  for (auto& [k, d] : configs) {
+    rep.max_repetitions = std::max(rep.max_repetitions, d.runs);
+    ++reps_count[d.runs];
+    rep.configs.push_back(std::move(d));
+  }
+  int typical = 0, most = 0;
+  for (const auto& [r, n] : reps_count)
+    if (n > most) most = n, typical = r;
+  for (auto& [k, a] : groups) {
+    a.g.configurations = static_cast<int>(a.configs.size());
+    for (Outcome o : kClassOrder) {
+      ClassShare c;
+      c.outcome = outcome_name(o);
+      c.k = a.counts[o];
+      c.n = a.g.runs;
+      c.share = c.n ? static_cast<double>(c.k) / c.n : 0.0;
+      c.ci95 = wilson_interval(c.k, c.n);
+      a.g.classes.push_back(c);
+    }
+    rep.groups.push_back(std::move(a.g));
+  }
+  // The widest interval now, and the repetitions that bring every interval under +-5 points at the
+  // observed shares (a group of c configurations gains c runs per repetition).
+  if (rep.groups.empty()) return;
+  RepetitionNeed need;
+  need.repetitions = typical;
+  need.needed = 0;
+  need.half_width = -1.0;
+  for (const auto& g : rep.groups)
+    for (const auto& c : g.classes) {
+      const double half = (c.ci95.high - c.ci95.low) / 2;
+      if (half > need.half_width) {
+        need.half_width = half;
+        need.outcome = c.outcome;
+        need.group.clear();
+        for (const auto& [k, v] : g.keys) need.group += (need.group.empty() ? "" : " ") + v;
+      }
+      const auto runs = runs_for_half_width(c.share, need.target);
+      if (!runs) need.needed.reset();
+      else if (need.needed)
+        need.needed = std::max(*need.needed, (*runs + g.configurations - 1) / std::max(1, g.configurations));
+    }
+  rep.repetition_need = need;
+}
+
+}  // namespace
+
+Expected<Report> build_report(const StoreContents& contents, const ReportGrouping& grouping) {
   Report rep;
   rep.runs_total = static_cast<int>(contents.runs.size());
   for (const auto& r : contents.runs)
@@ -328,6 +466,8 @@ Expected<Report> build_report(const StoreContents& contents) {
     s.ttc_min_s = acc.ttc.min;
     s.with_pet = acc.pet.n;
     s.pet_mean_s = acc.pet.mean();
+    s.reaction_ci95 = mean_interval(acc.reaction.values).ci95;
+    s.closest_ci95 = mean_interval(acc.closest.values).ci95;
     rep.by_speed.push_back(s);
   }
 
@@ -377,6 +517,7 @@ Expected<Report> build_report(const StoreContents& contents) {
   build_attack_rows(contents, params, rep);
   build_rate_mac(contents, params, radio_values, rep);
   build_awareness_rows(contents, params, rep);
+  build_shares(contents, params, grouping, rep);
   return rep;
 }
 
@@ -398,25 +539,69 @@ std::string outcome_cells(const OutcomeCounts& c) {
 std::string format_report_text(const Report& rep) {
   std::ostringstream os;
   os << "runs: " << rep.runs_total << " (" << rep.runs_failed << " failed) from " << format_builds(rep.builds) << "\n\n";
-  os << "Outcomes per scenario x mode (fraction of runs, as chapter 4 Fig. 4.9)\n";
-  os << pad("scenario", 22) << pad("mode", 10) << pad("runs", 6, false) << outcome_header() << "\n";
-  for (const auto& c : rep.outcomes) {
-    os << pad(c.scenario, 22) << pad(c.mode, 10) << pad(std::to_string(c.runs), 6, false) << outcome_cells(c) << "\n";
+  {
+    std::string by;
+    for (const auto& k : rep.by) by += (by.empty() ? "" : " x ") + k;
+    os << "Outcomes per " << by << " (share of runs with its 95% Wilson interval, as chapter 4 Fig. 4.9)\n";
+    std::vector<std::size_t> widths;
+    for (std::size_t i = 0; i < rep.by.size(); ++i) {
+      std::size_t w = rep.by[i].size();
+      for (const auto& g : rep.groups) w = std::max(w, g.keys[i].second.size());
+      widths.push_back(w + 2);
+      os << pad(rep.by[i], w + 2);
+    }
+    os << pad("runs", 6, false) << pad("cfgs", 6, false);
+    for (Outcome o : kClassOrder) os << pad(outcome_name(o), 21, false);
+    os << "\n";
+    for (const auto& g : rep.groups) {
+      for (std::size_t i = 0; i < g.keys.size(); ++i) os << pad(g.keys[i].second, widths[i]);
+      os << pad(std::to_string(g.runs), 6, false) << pad(std::to_string(g.configurations), 6, false);
+      for (const auto& c : g.classes)
+        os << pad(fmt(100.0 * c.share, 1) + " [" + fmt(100.0 * c.ci95.low, 1) + "," + fmt(100.0 * c.ci95.high, 1) + "]", 21, false);
+      os << "\n";
+    }
+    if (const auto& need = rep.repetition_need) {
+      os << "Widest interval +-" << fmt(100.0 * need->half_width, 1) << " points (" << need->group << ", " << need->outcome
+         << ", " << need->repetitions << (need->repetitions == 1 ? " repetition" : " repetitions") << " per configuration); ";
+      if (need->needed)
+        os << "every interval under +-5 points needs about " << *need->needed << " repetitions per configuration at the observed shares\n";
+      else
+        os << "no repetition count found that brings every interval under +-5 points\n";
+    }
+  }
+  if (rep.max_repetitions > 1) {
+    os << "\nClass distribution per configuration over its repetitions (runs of each class)\n";
+    std::size_t w = 13;
+    for (const auto& d : rep.configs) w = std::max(w, d.label.size());
+    os << pad("configuration", w + 2) << pad("runs", 6, false);
+    for (Outcome o : kClassOrder) os << pad(outcome_name(o), 12, false);
+    os << "\n";
+    for (const auto& d : rep.configs) {
+      os << pad(d.label, w + 2) << pad(std::to_string(d.runs), 6, false);
+      for (Outcome o : kClassOrder) {
+        const auto it = d.classes.find(outcome_name(o));
+        os << pad(std::to_string(it == d.classes.end() ? 0 : it->second), 12, false);
+      }
+      os << "\n";
+    }
   }
   if (!rep.by_speed.empty()) {
-    os << "\nReaction time and closest distance by collider speed (as Fig. 4.10)\n";
+    os << "\nReaction time and closest distance by collider speed (as Fig. 4.10; ci95 = 95% t interval of the mean)\n";
     os << pad("scenario", 22) << pad("mode", 10) << pad("km/h", 6, false) << pad("runs", 6, false)
        << pad("react_n", 9, false) << pad("react_mean_s", 14, false) << pad("react_min_s", 13, false)
        << pad("react_max_s", 13, false) << pad("closest_mean_m", 16, false) << pad("closest_min_m", 15, false)
-       << pad("ttc_min_s", 11, false) << pad("pet_mean_s", 12, false) << "\n";
+       << pad("ttc_min_s", 11, false) << pad("pet_mean_s", 12, false) << pad("react_ci95_s", 16, false)
+       << pad("closest_ci95_m", 16, false) << "\n";
     for (const auto& s : rep.by_speed) {
       auto opt = [](const std::optional<double>& v, int d) { return v ? fmt(*v, d) : std::string("-"); };
+      auto ci = [](const std::optional<Interval>& v) { return v ? fmt(v->low, 2) + "," + fmt(v->high, 2) : std::string("-"); };
       os << pad(s.scenario, 22) << pad(s.mode, 10) << pad(fmt(s.collider_speed_kmh, 0), 6, false)
          << pad(std::to_string(s.runs), 6, false) << pad(std::to_string(s.with_reaction), 9, false)
          << pad(opt(s.reaction_mean_s, 2), 14, false) << pad(opt(s.reaction_min_s, 2), 13, false)
          << pad(opt(s.reaction_max_s, 2), 13, false) << pad(opt(s.closest_mean_m, 2), 16, false)
          << pad(opt(s.closest_min_m, 2), 15, false) << pad(opt(s.ttc_min_s, 2), 11, false)
-         << pad(opt(s.pet_mean_s, 2), 12, false) << "\n";
+         << pad(opt(s.pet_mean_s, 2), 12, false) << pad(ci(s.reaction_ci95), 16, false) << pad(ci(s.closest_ci95), 16, false)
+         << "\n";
     }
   }
   for (const auto& param : rep.radio_params) {
@@ -487,6 +672,39 @@ std::string format_report_text(const Report& rep) {
   return os.str();
 }
 
+std::string format_report_json(const Report& rep) {
+  nlohmann::json j;
+  j["runs_total"] = rep.runs_total;
+  j["runs_failed"] = rep.runs_failed;
+  j["builds"] = rep.builds;
+  j["by"] = rep.by;
+  j["groups"] = nlohmann::json::array();
+  for (const auto& g : rep.groups) {
+    nlohmann::json o;
+    for (const auto& [k, v] : g.keys) o[k] = v;
+    o["runs"] = g.runs;
+    o["configurations"] = g.configurations;
+    for (const auto& c : g.classes)
+      o["classes"][c.outcome] = {{"share", c.share}, {"ci95_low", c.ci95.low}, {"ci95_high", c.ci95.high}, {"n", c.n}, {"k", c.k}};
+    j["groups"].push_back(std::move(o));
+  }
+  j["configurations"] = nlohmann::json::array();
+  for (const auto& d : rep.configs) j["configurations"].push_back({{"label", d.label}, {"runs", d.runs}, {"classes", d.classes}});
+  const auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  const auto ci = [](const std::optional<Interval>& v) { return v ? nlohmann::json({v->low, v->high}) : nlohmann::json(nullptr); };
+  j["by_speed"] = nlohmann::json::array();
+  for (const auto& s : rep.by_speed)
+    j["by_speed"].push_back({{"scenario", s.scenario}, {"mode", s.mode}, {"collider_speed_kmh", s.collider_speed_kmh},
+                             {"runs", s.runs}, {"reaction_n", s.with_reaction}, {"reaction_mean_s", opt(s.reaction_mean_s)},
+                             {"reaction_ci95_s", ci(s.reaction_ci95)}, {"closest_n", s.with_closest},
+                             {"closest_mean_m", opt(s.closest_mean_m)}, {"closest_ci95_m", ci(s.closest_ci95)}});
+  if (const auto& n = rep.repetition_need)
+    j["repetition_need"] = {{"group", n->group}, {"outcome", n->outcome}, {"half_width", n->half_width},
+                            {"repetitions", n->repetitions}, {"target_half_width", n->target},
+                            {"repetitions_needed", n->needed ? nlohmann::json(*n->needed) : nlohmann::json(nullptr)}};
+  return j.dump(2) + "\n";
+}
+
 Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents& contents, const std::string& out_dir,
                                          const ReportOptions& options) {
   namespace fs = std::filesystem;
@@ -506,7 +724,8 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
 
   std::ostringstream oc;
   oc << "scenario,mode,runs,crash,near_miss,deadlock,safe,crash_frac,near_miss_frac,deadlock_frac,safe_frac,builds,"
-        "incomplete,incomplete_frac\n";
+        "incomplete,incomplete_frac,crash_ci95_low,crash_ci95_high,near_miss_ci95_low,near_miss_ci95_high,"
+        "deadlock_ci95_low,deadlock_ci95_high,incomplete_ci95_low,incomplete_ci95_high,safe_ci95_low,safe_ci95_high\n";
   for (const auto& c : rep.outcomes) {
     std::string builds;  // space separated build labels
     for (const auto& b : c.builds) builds += (builds.empty() ? "" : " ") + b;
@@ -514,19 +733,42 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
        << ',' << c.deadlock << ',' << c.safe << ',' << fmt(c.fraction(Outcome::kCrash), 6) << ','
        << fmt(c.fraction(Outcome::kNearMiss), 6) << ',' << fmt(c.fraction(Outcome::kDeadlock), 6) << ','
        << fmt(c.fraction(Outcome::kSafe), 6) << ',' << csv_field(builds) << ',' << c.incomplete << ','
-       << fmt(c.fraction(Outcome::kIncomplete), 6) << '\n';
+       << fmt(c.fraction(Outcome::kIncomplete), 6);
+    for (int k : {c.crash, c.near_miss, c.deadlock, c.incomplete, c.safe}) {
+      const Interval i = wilson_interval(k, c.runs);
+      oc << ',' << fmt(i.low, 6) << ',' << fmt(i.high, 6);
+    }
+    oc << '\n';
   }
   AC_TRY(write("outcomes.csv", oc.str()));
 
+  std::ostringstream og;  // the share table as printed (--by keys), one row per group
+  for (const auto& k : rep.by) og << csv_field(k) << ',';
+  og << "runs,configurations";
+  for (Outcome o : kClassOrder) og << ',' << outcome_name(o) << ',' << outcome_name(o) << "_ci95_low," << outcome_name(o) << "_ci95_high";
+  og << '\n';
+  for (const auto& g : rep.groups) {
+    for (const auto& [k, v] : g.keys) og << csv_field(v) << ',';
+    og << g.runs << ',' << g.configurations;
+    for (const auto& c : g.classes) og << ',' << fmt(c.share, 6) << ',' << fmt(c.ci95.low, 6) << ',' << fmt(c.ci95.high, 6);
+    og << '\n';
+  }
+  AC_TRY(write("groups.csv", og.str()));
+
   std::ostringstream os;
   os << "scenario,mode,collider_speed_kmh,runs,with_reaction,reaction_mean_s,reaction_min_s,reaction_max_s,"
-        "with_closest,closest_mean_m,closest_min_m,with_ttc,ttc_min_s,with_pet,pet_mean_s\n";
-  for (const auto& s : rep.by_speed)
+        "with_closest,closest_mean_m,closest_min_m,with_ttc,ttc_min_s,with_pet,pet_mean_s,reaction_ci95_low_s,"
+        "reaction_ci95_high_s,closest_ci95_low_m,closest_ci95_high_m\n";
+  for (const auto& s : rep.by_speed) {
     os << csv_field(s.scenario) << ',' << csv_field(s.mode) << ',' << fmt(s.collider_speed_kmh, 3) << ',' << s.runs
        << ',' << s.with_reaction << ',' << fmt(s.reaction_mean_s, 6) << ',' << fmt(s.reaction_min_s, 6) << ','
        << fmt(s.reaction_max_s, 6) << ',' << s.with_closest << ',' << fmt(s.closest_mean_m, 6) << ','
        << fmt(s.closest_min_m, 6) << ',' << s.with_ttc << ',' << fmt(s.ttc_min_s, 6) << ',' << s.with_pet << ','
-       << fmt(s.pet_mean_s, 6) << '\n';
+       << fmt(s.pet_mean_s, 6);
+    for (const auto& ci : {s.reaction_ci95, s.closest_ci95})
+      os << ',' << (ci ? fmt(ci->low, 6) : std::string()) << ',' << (ci ? fmt(ci->high, 6) : std::string());
+    os << '\n';
+  }
   AC_TRY(write("by_speed.csv", os.str()));
 
   std::ostringstream ch;

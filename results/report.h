@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "results/stats.h"
 #include "results/store.h"
 #include "sim/core/status.h"
 
@@ -62,7 +63,49 @@ struct SpeedStats {
   std::optional<double> ttc_min_s;
   int with_pet = 0;                       // runs whose paths shared a conflict area
   std::optional<double> pet_mean_s;
+  std::optional<Interval> reaction_ci95;  // t interval of the mean (2 runs or more)
+  std::optional<Interval> closest_ci95;
   bool operator==(const SpeedStats&) const = default;
+};
+
+// One class's share of a group's runs with its 95% Wilson interval.
+struct ClassShare {
+  std::string outcome;  // outcome_name
+  int k = 0;            // runs of this class
+  int n = 0;            // runs of the group
+  double share = 0.0;
+  Interval ci95;
+  bool operator==(const ClassShare&) const = default;
+};
+
+// The runs of one group (scenario x mode, or the values of the --by keys) over all their
+// configurations and repetitions.
+struct GroupShares {
+  std::vector<std::pair<std::string, std::string>> keys;  // key -> value, in --by order
+  int runs = 0;
+  int configurations = 0;
+  std::vector<ClassShare> classes;  // crash, near_miss, deadlock, incomplete, safe
+  bool operator==(const GroupShares&) const = default;
+};
+
+// A configuration's class distribution over its repetitions (seeds).
+struct ConfigDistribution {
+  std::string label;                 // scenario, mode and the parameters that tell configurations apart
+  int runs = 0;
+  std::map<std::string, int> classes;  // outcome name -> runs
+  bool operator==(const ConfigDistribution&) const = default;
+};
+
+// The widest class interval of the groups, and the repetitions per configuration that would bring
+// every interval under +-target points at the observed shares.
+struct RepetitionNeed {
+  std::string group;                 // its label
+  std::string outcome;
+  double half_width = 0.0;           // of the widest interval now
+  int repetitions = 0;               // per configuration now (the most common count)
+  double target = 0.05;
+  std::optional<int> needed;         // repetitions per configuration; empty beyond the search
+  bool operator==(const RepetitionNeed&) const = default;
 };
 
 // Channel studies: one row per varying radio.* parameter x value x scenario x mode.
@@ -152,12 +195,29 @@ struct Report {
   std::vector<RateMacPoint> rate_mac;    // when radio.rate_mbps varies; by scenario, mode, mac, rate
   std::vector<ZeroCrashRate> zero_crash; // one per scenario x mode x mac of rate_mac
   std::vector<AwarenessRow> awareness;   // by scenario, mode, penetration
+  std::vector<std::string> by;           // grouping keys of `groups`
+  std::vector<GroupShares> groups;       // class shares with intervals per group
+  std::vector<ConfigDistribution> configs;  // per configuration (sorted like outcomes, then label)
+  int max_repetitions = 0;               // the most runs of any configuration
+  std::optional<RepetitionNeed> repetition_need;
   bool operator==(const Report&) const = default;
 };
 
+struct ReportGrouping {
+  // Keys of the share table: "scenario", "mode", "seed" or parameter keys (flat, e.g.
+  // radio.rate_mbps). Empty: scenario, mode.
+  std::vector<std::string> by;
+  // A key missing from a run's parameters takes this value (flat key -> JSON value text, as
+  // RegressOptions::param_defaults); else "-".
+  std::map<std::string, std::string> param_defaults;
+};
+
 // Error when a run's params_json cannot be read (names the run id).
-Expected<Report> build_report(const StoreContents& contents);
+Expected<Report> build_report(const StoreContents& contents, const ReportGrouping& grouping = {});
 std::string format_report_text(const Report& report);
+// One object per group with, per class, share, ci95_low, ci95_high, n (and k); the configurations'
+// distributions, the speed statistics with intervals and the repetition need.
+std::string format_report_json(const Report& report);
 
 // The python interpreter for our scripts: `preferred` when given, else the first of $AUTOCAST_PYTHON
 // (if set), python3 on PATH and /usr/bin/python3 that can import `module` (empty: that runs at all).

@@ -39,8 +39,14 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
   spec.file = path;
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
-    if (key != "name" && key != "scenarios" && key != "axes" && key != "fixed" && key != "description")
-      return Error{at(path, v) + ": unknown key '" + key + "' (expected name, description, scenarios, axes, fixed)"};
+    if (key != "name" && key != "scenarios" && key != "axes" && key != "fixed" && key != "description" && key != "repeat")
+      return Error{at(path, v) + ": unknown key '" + key + "' (expected name, description, scenarios, axes, fixed, repeat)"};
+  }
+  if (const toml::node* rep = root.get("repeat")) {
+    const auto n = rep->value_exact<std::int64_t>();
+    if (!n || *n < 1 || *n > static_cast<std::int64_t>(kMaxSweepRuns))
+      return Error{at(path, *rep) + ": repeat: expected an integer >= 1 (repetitions, seeds 1..N of every configuration)"};
+    spec.repeat = static_cast<int>(*n);
   }
   spec.name = root["name"].value_or(std::filesystem::path(path).stem().string());
   const toml::array* sc = root["scenarios"].as_array();
@@ -102,7 +108,30 @@ Expected<SweepSpec> load_sweep(const std::string& path) {
   return spec;
 }
 
+namespace {
+constexpr long long kMaxSeed = 9000000000000000000LL;  // the seed parameter's range (scenarios/params.cc)
+bool sets_seed(const std::string& assignment) { return assignment.rfind("seed=", 0) == 0; }
+}  // namespace
+
+Status check_repetitions(int repeat, long long seed_offset) {
+  if (repeat < 1) return Error{"--repeat = " + std::to_string(repeat) + ": expected an integer >= 1 (repetitions per configuration)"};
+  if (seed_offset < 0 || seed_offset > kMaxSeed - repeat)
+    return Error{"--seed-offset = " + std::to_string(seed_offset) + ": expected an integer >= 0 (seeds run are offset + 1 .. offset + repeat)"};
+  return ok_status();
+}
+
 Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::vector<std::string>& extra_sets) {
+  AC_TRY(check_repetitions(spec.repeat, spec.seed_offset));
+  const bool repeated = spec.repeat > 1 || spec.seed_offset > 0;
+  if (repeated) {
+    // The seed is the repetition: a seed of its own would make every repetition the same run.
+    for (const auto& a : spec.axes)
+      if (a.key == "seed") return Error{spec.file + ": axes.seed: the seed is the repetition axis; use repeat = N (or --repeat) instead"};
+    for (const auto& f : spec.fixed)
+      if (sets_seed(f)) return Error{spec.file + ": fixed.seed: the seed is the repetition axis; drop it or drop repeat / --seed-offset"};
+    for (const auto& e : extra_sets)
+      if (sets_seed(e)) return Error{"--set " + e + ": the seed is the repetition axis; drop it or drop --repeat / --seed-offset"};
+  }
   std::size_t total = 0;
   for (std::size_t s = 0; s < spec.scenarios.size() && total <= kMaxSweepRuns; ++s) {
     std::size_t per_scenario = 1;
@@ -112,29 +141,35 @@ Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::v
     }
     total += per_scenario;
   }
+  total = total > kMaxSweepRuns / static_cast<std::size_t>(spec.repeat) ? kMaxSweepRuns + 1 : total * static_cast<std::size_t>(spec.repeat);
   if (total > kMaxSweepRuns)
     return Error{spec.file + ": the sweep expands to more than " + std::to_string(kMaxSweepRuns) + " runs"};
   std::vector<SweepRun> runs;
-  for (const auto& scenario : spec.scenarios) {
-    std::vector<std::size_t> idx(spec.axes.size(), 0);
-    while (true) {
-      SweepRun r;
-      r.index = runs.size();
-      r.scenario = scenario;
-      r.assignments = spec.fixed;
-      for (std::size_t a = 0; a < spec.axes.size(); ++a)
-        r.assignments.push_back(spec.axes[a].key + "=" + spec.axes[a].values[idx[a]]);
-      r.assignments.insert(r.assignments.end(), extra_sets.begin(), extra_sets.end());
-      runs.push_back(std::move(r));
-      // Odometer increment, last axis fastest.
-      std::size_t a = spec.axes.size();
-      while (a > 0 && ++idx[a - 1] == spec.axes[a - 1].values.size()) idx[--a] = 0;
-      if (a == 0) break;
+  for (int rep = 0; rep < spec.repeat; ++rep) {
+    for (const auto& scenario : spec.scenarios) {
+      std::vector<std::size_t> idx(spec.axes.size(), 0);
+      while (true) {
+        SweepRun r;
+        r.index = runs.size();
+        r.scenario = scenario;
+        r.assignments = spec.fixed;
+        for (std::size_t a = 0; a < spec.axes.size(); ++a)
+          r.assignments.push_back(spec.axes[a].key + "=" + spec.axes[a].values[idx[a]]);
+        r.assignments.insert(r.assignments.end(), extra_sets.begin(), extra_sets.end());
+        if (repeated) r.assignments.push_back("seed=" + std::to_string(spec.seed_offset + rep + 1));
+        runs.push_back(std::move(r));
+        // Odometer increment, last axis fastest.
+        std::size_t a = spec.axes.size();
+        while (a > 0 && ++idx[a - 1] == spec.axes[a - 1].values.size()) idx[--a] = 0;
+        if (a == 0) break;
+      }
     }
   }
-  // Validate every run up front so a bad value fails before anything runs or is written.
-  for (const auto& r : runs) {
-    auto sc = load_scenario(r.scenario, r.assignments);
+  // Validate every run up front so a bad value fails before anything runs or is written. The seed
+  // never makes a configuration invalid: the first seed-set stands for the others.
+  const std::size_t per_set = runs.size() / static_cast<std::size_t>(spec.repeat);
+  for (std::size_t k = 0; k < per_set; ++k) {
+    auto sc = load_scenario(runs[k].scenario, runs[k].assignments);
     if (!sc) return Error{spec.file + ": " + sc.error().message};
   }
   return runs;

@@ -8,8 +8,11 @@
 //   delta_s = { from = -2.0, to = 2.0, step = 0.25 }
 //   [fixed]                     # optional: parameters set for every run
 //   timeout_s = 40
+//   repeat = 5                  # optional, top level: seeds 1..5 of every configuration
 //
-// Expansion order: scenarios in file order, then axes in file order, the last axis varying fastest.
+// Expansion order: repetitions (seed-sets) outermost, then scenarios in file order, then axes in file
+// order, the last axis varying fastest. Repetition outermost: an interrupted sweep holds whole
+// seed-sets, and raising `repeat` later keeps the positions of the runs already made.
 #pragma once
 
 #include <cstddef>
@@ -33,6 +36,11 @@ struct SweepSpec {
   std::vector<std::string> scenarios;
   std::vector<SweepAxis> axes;
   std::vector<std::string> fixed;   // key=value
+  // Repetitions, as OMNeT++'s repeat with seed-set: every configuration runs with seeds
+  // seed_offset + 1 .. seed_offset + repeat. repeat = 1 and seed_offset = 0 set no seed (the
+  // configurations run as written, seed 1 by default). `sweep --repeat/--seed-offset` override.
+  int repeat = 1;
+  long long seed_offset = 0;
 };
 
 // One run of a sweep: a scenario and its --set assignments (fixed, then axes, then the CLI's).
@@ -48,7 +56,14 @@ inline constexpr std::size_t kMaxAxisValues = 100000;
 inline constexpr std::size_t kMaxSweepRuns = 1000000;
 
 Expected<SweepSpec> load_sweep(const std::string& path);
+// Checks a repetition count and seed offset (the sweep file's `repeat`, `sweep --repeat/--seed-offset`):
+// repeat >= 1, offset >= 0, and offset + repeat within the seed's range (the message names
+// --repeat / --seed-offset and the value).
+Status check_repetitions(int repeat, long long seed_offset);
+
 // Expands and validates every run (each is loaded once, so a bad value fails before anything runs).
+// With repetitions, a seed set in [fixed], an axis or extra_sets is an error (the seed is the
+// repetition).
 Expected<std::vector<SweepRun>> expand_sweep(const SweepSpec& spec, const std::vector<std::string>& extra_sets = {});
 // The share of shard i (0-based) of n: runs whose index % n == i.
 std::vector<SweepRun> shard(const std::vector<SweepRun>& runs, int i, int n);

@@ -1,5 +1,6 @@
 // `autocast runs | report | regress | merge`: read, compare and combine results stores.
-// Errors print one line on stderr and exit 2; `regress` exits 1 when any configuration got worse.
+// Errors print one line on stderr and exit 2; `regress` exits 1 when a configuration got significantly worse
+// (or, with one repetition per side, any did) or the candidate lacks baseline configurations.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -83,21 +84,6 @@ void cmd_runs(const std::string& db, bool json) {
   std::printf("%zu runs\n", contents.runs.size());
 }
 
-void cmd_report(const std::string& db, const std::string& out_dir) {
-  auto store = take(results::Store::open(db, results::Store::Mode::kExisting));
-  const auto contents = take(results::load_contents(store));
-  const auto report = take(results::build_report(contents));
-  std::cout << results::format_report_text(report);
-  if (out_dir.empty()) return;
-  std::cout << std::flush;  // the plot script shares stdout
-  const auto files = take(results::write_report_files(report, contents, out_dir));
-  std::cout << "\nwrote";
-  for (const auto& f : files.csvs) std::cout << " " << f;
-  for (const auto& f : files.pngs) std::cout << " " << f;
-  std::cout << "\n";
-  if (!files.plot_note.empty()) std::cerr << "autocast: " << files.plot_note << "\n";
-}
-
 // Every parameter's default as the JSON value text a run's params_json holds (scenarios::Params::to_json):
 // a baseline stored before a parameter existed matches a candidate run that has it at its default.
 std::map<std::string, std::string> param_defaults() {
@@ -109,8 +95,35 @@ std::map<std::string, std::string> param_defaults() {
   return out;
 }
 
+// --by keys: scenario, mode, seed or a parameter of the schema; an unknown key is bad input.
+void cmd_report(const std::string& db, const std::string& out_dir, const std::vector<std::string>& by, bool json) {
+  for (const auto& k : by)
+    if (k != "scenario" && k != "mode" && k != "seed" && !scenarios::find_param(k))
+      fail("report", "--by " + k + ": unknown key (expected scenario, mode, seed or a parameter `autocast scenarios` lists)");
+  auto store = take(results::Store::open(db, results::Store::Mode::kExisting));
+  const auto contents = take(results::load_contents(store));
+  const auto report = take(results::build_report(contents, {by, param_defaults()}));
+  std::cout << (json ? results::format_report_json(report) : results::format_report_text(report));
+  if (out_dir.empty()) return;
+  std::cout << std::flush;  // the plot script shares stdout
+  const auto files = take(results::write_report_files(report, contents, out_dir));
+  // With --json stdout is the JSON alone: the file list goes to stderr.
+  std::ostream& list = json ? std::cerr : std::cout;
+  list << "\nwrote";
+  for (const auto& f : files.csvs) list << " " << f;
+  for (const auto& f : files.pngs) list << " " << f;
+  list << "\n";
+  if (!files.plot_note.empty()) std::cerr << "autocast: " << files.plot_note << "\n";
+}
+
 void cmd_regress(const std::string& baseline, const std::string& candidate, results::RegressOptions opt,
-                 bool strict_fingerprints, bool json, bool all_rows) {
+                 bool strict_fingerprints, bool json, bool all_rows, bool allow_missing) {
+  // Checked before the files are read: NaN passes CLI11's range check and would turn a check off.
+  if (!(opt.alpha > 0.0 && opt.alpha < 1.0))
+    fail("regress", "--alpha = " + std::to_string(opt.alpha) + ": expected a number in (0, 1), e.g. 0.01");
+  for (const auto& [name, v] : {std::pair{"--tol-distance-m", opt.tol_distance_m}, std::pair{"--tol-reaction-s", opt.tol_reaction_s},
+                                std::pair{"--tol-ssm-s", opt.tol_ssm_s}})
+    if (!std::isfinite(v)) fail("regress", std::string(name) + " = " + std::to_string(v) + ": expected a finite number >= 0");
   opt.param_defaults = param_defaults();
   const auto rep = take(results::regress_files(baseline, candidate, opt));
   std::cout << (json ? results::format_regress_json(rep) : results::format_regress_text(rep, all_rows));
@@ -118,8 +131,13 @@ void cmd_regress(const std::string& baseline, const std::string& candidate, resu
   if (rep.matched == 0)
     fail("regress", "no candidate run matches a baseline configuration" +
                         std::string(opt.match_keys.empty() ? " (pair on fewer keys with --match, e.g. "
-                                                             "scenario,mode,collider_speed_kmh,delta_s,seed)"
+                                                             "scenario,mode,collider_speed_kmh,delta_s)"
                                                            : ""));
+  // A configuration the candidate lacks was not compared: no pass unless a partial check was asked for.
+  if (!rep.baseline_only.empty() && !allow_missing)
+    fail("regress", std::to_string(rep.baseline_only.size()) + " of " +
+                        std::to_string(rep.baseline_only.size() + static_cast<std::size_t>(rep.matched)) +
+                        " baseline configurations missing in the candidate (--allow-missing for a partial check)", 1);
   if (rep.any_worse() || (strict_fingerprints && !rep.fingerprint_changed.empty())) throw CLI::RuntimeError(1);
 }
 
@@ -152,6 +170,8 @@ void add_results_commands(CLI::App& app) {
     bool json = false;
     bool strict_fingerprints = false;
     bool all_rows = false;
+    bool allow_missing = false;
+    std::vector<std::string> by;
     results::RegressOptions regress;
   };
   auto o = std::make_shared<Options>();  // shared: CLI11 callbacks outlive this function
@@ -165,10 +185,16 @@ void add_results_commands(CLI::App& app) {
                                               "collider speed (Fig. 4.10), channel studies; CSV and PNG with --out");
   report->add_option("--db", o->db, "results database (SQLite)")->required();
   report->add_option("--out", o->out_dir, "directory for CSVs and PNG plots");
-  report->callback([o] { cmd_report(o->db, o->out_dir); });
+  report->add_option("--by", o->by,
+                     "group the share table by these keys (comma list of scenario, mode, seed and parameters); "
+                     "default scenario,mode")
+      ->delimiter(',');
+  report->add_flag("--json", o->json,
+                   "print JSON: per group and class share, ci95_low, ci95_high, n; configurations; speed statistics");
+  report->callback([o] { cmd_report(o->db, o->out_dir, o->by, o->json); });
 
-  auto* regress = app.add_subcommand("regress", "Compare a candidate results database with a baseline; exit 1 if "
-                                                "any configuration got worse");
+  auto* regress = app.add_subcommand("regress", "Compare a candidate results database with a baseline: exact tests "
+                                                "over repetitions; exit 1 on a significant worsening or missing configurations");
   regress->add_option("--baseline", o->baseline, "baseline results database")->required();
   regress->add_option("--candidate", o->candidate, "candidate results database")->required();
   regress->add_option("--tol-distance-m", o->regress.tol_distance_m, "allowed fall of the closest distance (m)")
@@ -178,7 +204,8 @@ void add_results_commands(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1000.0));
   regress->add_option("--match", o->regress.match_keys,
-                      "pair runs on these keys only (comma list of parameters and scenario, mode, seed)")
+                      "pair configurations on these keys only (comma list of parameters and scenario, mode); the seed is a "
+                      "repetition, unless listed here (then runs pair seed by seed)")
       ->delimiter(',');
   regress->add_flag("--fail-on-fingerprint", o->strict_fingerprints,
                     "also exit 1 when a matched run's fingerprint changed (behaviour moved; same binary and CPU "
@@ -188,7 +215,14 @@ void add_results_commands(CLI::App& app) {
       ->check(CLI::Range(0.0, 1000.0));
   regress->add_flag("--json", o->json, "print every matched pair with both sides' full results as JSON");
   regress->add_flag("--all", o->all_rows, "list every matched pair, not only those whose class changed or got worse");
-  regress->callback([o] { cmd_regress(o->baseline, o->candidate, o->regress, o->strict_fingerprints, o->json, o->all_rows); });
+  regress->add_option("--alpha", o->regress.alpha,
+                      "family-wise error rate of the rate tests (Holm over configurations and scenario x mode)")
+      ->capture_default_str();
+  regress->add_flag("--allow-missing", o->allow_missing,
+                    "pass although baseline configurations are missing in the candidate (a partial check)");
+  regress->callback([o] {
+    cmd_regress(o->baseline, o->candidate, o->regress, o->strict_fingerprints, o->json, o->all_rows, o->allow_missing);
+  });
 
   auto* merge = app.add_subcommand("merge", "Combine shard databases into one, without duplicate runs");
   merge->add_option("out", o->merge_out, "output database (created if missing)")->required();

@@ -48,6 +48,10 @@ struct SweepArgs {
   std::string estimate_from;  // --dry-run: price the runs by this database's wall times
   bool slurm = false;
   SlurmOptions slurm_opts;  // --tasks, --partition, --time (the rest is copied from above)
+  // --repeat / --seed-offset: override the sweep file's repeat (and offset 0) when given.
+  int repeat = 1;
+  long long seed_offset = 0;
+  bool repeat_given = false, seed_offset_given = false;
 };
 
 // Runs one configuration and stores it; a run that fails is stored as failed with its error.
@@ -124,6 +128,9 @@ std::string format_eta(double s) {
 void sweep_command(const SweepArgs& a) {
   auto spec = scenarios::load_sweep(a.file);
   if (!spec) fail(spec.error());
+  if (a.repeat_given) spec->repeat = a.repeat;
+  if (a.seed_offset_given) spec->seed_offset = a.seed_offset;
+  if (auto st = scenarios::check_repetitions(spec->repeat, spec->seed_offset); !st) fail("sweep", st.error());
   auto all = scenarios::expand_sweep(*spec, a.sets);
   if (!all) fail(all.error());
   std::vector<scenarios::SweepRun> runs = *all;
@@ -304,15 +311,24 @@ void add_sweep_command(CLI::App& app) {
                   "--dry-run: estimate the worker-hours from the wall time of the ok runs in this database "
                   "(e.g. the quick version's), per scenario")
       ->needs(cmd->get_option("--dry-run"));
+  auto* repeat = cmd->add_option("--repeat", args.repeat,
+                                 "repetitions: run seeds K+1..K+N of every configuration (K = --seed-offset, default 0); "
+                                 "overrides the sweep file's repeat");
+  auto* offset = cmd->add_option("--seed-offset", args.seed_offset,
+                                 "with --repeat: the seed-set starts at K+1 (e.g. 100 for seeds 101..105 with --repeat 5)");
   auto* slurm = cmd->add_flag("--slurm", args.slurm,
                               "submit as a Slurm job array (a shard per task, --jobs cores each) and a merge job "
                               "into --db; re-run to resubmit only the shards that miss runs");
   slurm->excludes(cmd->get_option("--shard"));
+  slurm->excludes(repeat);  // the Slurm tasks re-expand the file: put repeat = N in it instead
+  slurm->excludes(offset);
   cmd->add_option("--tasks", args.slurm_opts.tasks, "--slurm: array tasks (shards); default min(runs, 100)")
       ->needs(slurm);
   cmd->add_option("--partition", args.slurm_opts.partition, "--slurm: sbatch partition")->needs(slurm);
   cmd->add_option("--time", args.slurm_opts.time, "--slurm: time limit per task (sbatch --time)")->needs(slurm);
-  cmd->callback([] {
+  cmd->callback([repeat, offset] {
+    args.repeat_given = repeat->count() > 0;
+    args.seed_offset_given = offset->count() > 0;
     if (!args.slurm) return sweep_command(args);
     SlurmOptions o = args.slurm_opts;
     o.file = args.file;

@@ -49,34 +49,44 @@ def mode_key(m):
 
 
 def plot_outcomes(rows, out):
-    """Fig. 4.9: one stacked bar per mode, grouped by scenario."""
+    """Fig. 4.9: per scenario, one group of bars per mode, a bar per class with its 95% Wilson
+    interval as an error bar (a share of 5 repetitions is a wide interval, not a point)."""
     if not rows:
         return None
     scenarios = sorted({r["scenario"] for r in rows})
-    fig, axes = plt.subplots(1, len(scenarios), figsize=(3.2 * len(scenarios) + 1, 3.6), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(3.6 * len(scenarios) + 1, 3.6), squeeze=False, sharey=True)
+    shown = [o for o in OUTCOMES if any(num(r.get(o + "_frac")) for r in rows)] or ["safe"]
+    width = 0.8 / len(shown)
     for ax, sc in zip(axes[0], scenarios):
         mine = sorted((r for r in rows if r["scenario"] == sc), key=lambda r: mode_key(r["mode"]))
-        labels = [r["mode"] for r in mine]
-        bottom = [0.0] * len(mine)
-        for o in OUTCOMES:
-            vals = [100.0 * float(r.get(o + "_frac") or 0) for r in mine]
-            ax.bar(labels, vals, bottom=bottom, color=COLOURS[o], label=o.replace("_", "-"))
-            bottom = [b + v for b, v in zip(bottom, vals)]
+        for k, o in enumerate(shown):
+            xs = [i + (k - (len(shown) - 1) / 2) * width for i in range(len(mine))]
+            vals = [100.0 * (num(r.get(o + "_frac")) or 0.0) for r in mine]
+            lows = [100.0 * (num(r.get(o + "_ci95_low")) if num(r.get(o + "_ci95_low")) is not None else v / 100.0)
+                    for r, v in zip(mine, vals)]
+            highs = [100.0 * (num(r.get(o + "_ci95_high")) if num(r.get(o + "_ci95_high")) is not None else v / 100.0)
+                     for r, v in zip(mine, vals)]
+            err = [[max(0.0, v - lo) for v, lo in zip(vals, lows)], [max(0.0, hi - v) for v, hi in zip(vals, highs)]]
+            ax.bar(xs, vals, width * 0.95, color=COLOURS[o], label=o.replace("_", "-"), yerr=err, capsize=2,
+                   error_kw={"elinewidth": 0.8, "ecolor": "#333333"})
         for i, r in enumerate(mine):
-            ax.text(i, 101, "n=%s" % r["runs"], ha="center", va="bottom", fontsize=7)
+            ax.text(i, 103, "n=%s" % r["runs"], ha="center", va="bottom", fontsize=7)
+        ax.set_xticks(range(len(mine)))
+        ax.set_xticklabels([r["mode"] for r in mine])
         ax.set_title(sc)
-        ax.set_ylim(0, 110)
-    axes[0][0].set_ylabel("configurations (%)")
+        ax.set_ylim(0, 112)
+    axes[0][0].set_ylabel("runs (%), 95% Wilson interval")
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="center right", fontsize=8)
     fig.tight_layout(rect=(0, 0, 0.86, 1))
     return save(fig, out, "outcomes.png")
 
 
-def plot_by_speed(runs, out):
+def plot_by_speed(runs, out, speed_rows=()):
     """Fig. 4.10: per scenario, box plots of reaction time and closest distance by collider speed,
-    one box per mode side by side."""
+    one box per mode side by side, with the mean and its 95% interval as a black error bar."""
     key = "param.collider_speed_kmh"
+    stats = {(r["scenario"], r["mode"], num(r["collider_speed_kmh"])): r for r in speed_rows}
     runs = [r for r in runs if num(r.get(key)) is not None]
     if not runs:
         return None
@@ -105,6 +115,21 @@ def plot_by_speed(runs, out):
                         patch.set_facecolor(colour)
                         patch.set_alpha(0.6)
                     ax.plot([], [], color=colour, linewidth=6, alpha=0.6, label=mode)
+                    # The mean with its 95% t interval (from by_speed.csv) as an error bar over each box.
+                    for i, sp in enumerate(speeds):
+                        st = stats.get((sc, mode, sp))
+                        if not st:
+                            continue
+                        prefix = "reaction" if field == "reaction_time_s" else "closest"
+                        unit = "_s" if prefix == "reaction" else "_m"
+                        mean = num(st.get(prefix + "_mean" + unit))
+                        lo, hi = num(st.get(prefix + "_ci95_low" + unit)), num(st.get(prefix + "_ci95_high" + unit))
+                        if mean is None:
+                            continue
+                        x = i + (k - (len(modes) - 1) / 2) * width
+                        yerr = [[mean - lo], [hi - mean]] if lo is not None and hi is not None else None
+                        ax.errorbar([x], [mean], yerr=yerr, fmt="D", color="black", markersize=3, capsize=3,
+                                    elinewidth=0.9)
             if field == "closest_distance_m":
                 ax.axhline(2.0, color="grey", linestyle="--", linewidth=0.8)  # near-miss threshold
             ax.set_xticks(range(len(speeds)))
@@ -245,7 +270,8 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     written = [
         plot_outcomes(read_csv(os.path.join(args.csv_dir, "outcomes.csv")), args.out),
-        plot_by_speed(read_csv(os.path.join(args.csv_dir, "runs.csv")), args.out),
+        plot_by_speed(read_csv(os.path.join(args.csv_dir, "runs.csv")), args.out,
+                      read_csv(os.path.join(args.csv_dir, "by_speed.csv"))),
     ]
     written += plot_channel(read_csv(os.path.join(args.csv_dir, "channel.csv")), args.out)
     rate_mac = os.path.join(args.csv_dir, "rate_mac.csv")

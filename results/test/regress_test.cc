@@ -2,10 +2,12 @@
 // across program versions, a missing baseline is an error naming the file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <tuple>
 
 #include "results/regress.h"
+#include "results/stats.h"
 #include "results/test/test_util.h"
 
 namespace autocast::results {
@@ -52,7 +54,9 @@ TEST(Regress, TableShowsClassChangesAndJsonEveryPair) {
   ASSERT_EQ(rep->rows.size(), 3u);
   EXPECT_EQ(rep->worse.size(), 1u);
   const std::string text = format_regress_text(*rep);
-  EXPECT_NE(text.find("left_turn autocast delta_s=0 seed="), std::string::npos) << text;
+  EXPECT_NE(text.find("left_turn autocast delta_s=0 "), std::string::npos) << text;
+  EXPECT_EQ(text.find("seed="), std::string::npos) << "same seeds: the seed does not label\n" << text;
+  EXPECT_NE(text.find("noise cannot be told from effect"), std::string::npos) << text;
   EXPECT_NE(text.find("safe -> incomplete"), std::string::npos) << text;
   EXPECT_NE(text.find("WORSE: outcome safe -> incomplete"), std::string::npos) << text;
   EXPECT_NE(text.find("near_miss -> safe"), std::string::npos) << text;
@@ -197,14 +201,17 @@ TEST(Regress, MatchesByConfigWhenRunIdsDiffer) {
   EXPECT_EQ(rep->worse[0].candidate_run_id, "v2-r3");
   EXPECT_EQ(rep->candidate_only.size(), 1u);
 
-  // Different seed: not the same configuration.
+  // Another seed is another repetition of the same configuration: paired, one run a side, compared
+  // class by class with the seeds in the label.
   StoreContents other = baseline();
   for (auto& r : other.runs) { r.seed = 8; r.run_id += "s8"; }
   for (auto& o : other.outcomes) { o.run.seed = 8; o.run.run_id += "s8"; }
   auto rep2 = compare_stores(baseline(), other);
   ASSERT_TRUE(rep2.ok());
-  EXPECT_EQ(rep2->matched, 0);
-  EXPECT_EQ(rep2->baseline_only.size(), 3u);
+  EXPECT_EQ(rep2->matched, 3);
+  EXPECT_FALSE(rep2->statistical);
+  EXPECT_TRUE(rep2->baseline_only.empty());
+  EXPECT_NE(format_regress_text(*rep2, true).find("delta_s=0 seed=7/8"), std::string::npos) << format_regress_text(*rep2, true);
 }
 
 // A parameter added after the baseline was stored: the baseline rows lack it, and its default
@@ -289,6 +296,144 @@ TEST(Regress, FilesRoundTripAndMissingBaseline) {
   auto err2 = regress_files(a, missing);
   ASSERT_FALSE(err2.ok());
   EXPECT_NE(err2.error().message.find("candidate"), std::string::npos);
+}
+
+// Repetitions: configurations x seeds, each run's class from `classes[config][seed index]`.
+StoreContents repeated(const std::vector<std::string>& configs, const std::vector<std::vector<Outcome>>& classes,
+                       int first_seed, const std::string& mode = "single", const std::string& scenario = "red_light") {
+  StoreContents c;
+  for (std::size_t k = 0; k < configs.size(); ++k)
+    for (std::size_t i = 0; i < classes[k].size(); ++i) {
+      const int seed = first_seed + static_cast<int>(i);
+      RunRecord run = sample_run(scenario + mode + configs[k] + "s" + std::to_string(seed), scenario, mode,
+                                 R"({"delta_s": )" + configs[k] + R"(, "seed": )" + std::to_string(seed) + "}");
+      run.seed = static_cast<std::uint64_t>(seed);
+      const Outcome o = classes[k][i];
+      RunResult r = sample_result(o, o == Outcome::kCrash ? 0.0 : o == Outcome::kNearMiss ? 1.5 : 6.0);
+      c.runs.push_back(run);
+      c.outcomes.push_back({run, r});
+    }
+  return c;
+}
+
+StoreContents join(StoreContents a, const StoreContents& b) {
+  a.runs.insert(a.runs.end(), b.runs.begin(), b.runs.end());
+  a.outcomes.insert(a.outcomes.end(), b.outcomes.begin(), b.outcomes.end());
+  return a;
+}
+
+constexpr Outcome C = Outcome::kCrash, N = Outcome::kNearMiss, S = Outcome::kSafe;
+
+// A re-draw: other seeds, the classes moved (3 of 5 crashes -> 1 of 5, safe -> near miss) but
+// nothing a test can call worse: passes, listing the moves as "changed within noise".
+TEST(Regress, RedrawWithRepetitionsIsWithinNoise) {
+  const auto base = join(repeated({"-2", "0"}, {{C, C, C, S, S}, {S, S, N, S, S}}, 1),
+                         repeated({"-2", "0"}, {{S, S, S, S, S}, {S, S, S, S, S}}, 1, "autocast"));
+  const auto cand = join(repeated({"-2", "0"}, {{C, S, S, S, N}, {N, S, N, S, S}}, 101),
+                         repeated({"-2", "0"}, {{S, N, S, S, S}, {S, S, S, S, S}}, 101, "autocast"));
+  auto rep = compare_stores(base, cand);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_TRUE(rep->statistical);
+  EXPECT_EQ(rep->matched, 4);
+  EXPECT_EQ(rep->baseline_runs, 20);
+  EXPECT_FALSE(rep->any_worse()) << format_regress_text(*rep);
+  ASSERT_EQ(rep->configs.size(), 4u);
+  ASSERT_EQ(rep->cells.size(), 2u);
+  EXPECT_TRUE(rep->configs[0].changed);
+  EXPECT_FALSE(rep->configs[3].changed);
+  EXPECT_GE(rep->changed_within_noise(), 3);
+  const std::string text = format_regress_text(*rep);
+  EXPECT_NE(text.find("red_light single delta_s=-2"), std::string::npos) << text;
+  EXPECT_NE(text.find("changed within noise"), std::string::npos) << text;
+  EXPECT_NE(text.find("crash 3/5 -> 1/5"), std::string::npos) << text;
+  EXPECT_EQ(text.find("WORSE"), std::string::npos) << text;
+  EXPECT_EQ(text.find("noise cannot be told"), std::string::npos) << text;
+  EXPECT_NE(text.find(" 0 worse,"), std::string::npos) << text;
+  // Different seeds: no fingerprint pairs.
+  EXPECT_EQ(rep->fingerprints_compared, 0);
+}
+
+// A real regression: AutoCast crashes in 9 of its 10 runs where it crashed in none. The cell is named
+// (p = 6e-5, Holm x 6); the configuration with 5 of 5 alone (p = 1/252) is not enough; single, unchanged, is not.
+TEST(Regress, SignificantRiseIsWorseAndNamesTheCells) {
+  const auto base = join(repeated({"-2", "0"}, {{C, C, C, S, S}, {S, S, N, S, S}}, 1),
+                         repeated({"-2", "0"}, {{S, S, S, S, S}, {S, S, S, S, S}}, 1, "autocast"));
+  const auto cand = join(repeated({"-2", "0"}, {{C, C, C, S, S}, {S, S, N, S, S}}, 1),
+                         repeated({"-2", "0"}, {{C, C, C, C, C}, {C, C, C, C, S}}, 1, "autocast"));
+  auto rep = compare_stores(base, cand);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_TRUE(rep->any_worse());
+  const GroupCompare* autocast = nullptr;
+  for (const auto& g : rep->cells)
+    if (g.label == "red_light autocast") autocast = &g;
+  ASSERT_NE(autocast, nullptr);
+  EXPECT_TRUE(autocast->worse);
+  EXPECT_EQ(autocast->crash.candidate_events, 9);
+  EXPECT_NEAR(autocast->crash.p, fisher_greater(0, 10, 9, 10), 1e-15);
+  ASSERT_TRUE(autocast->crash.p_holm);
+  EXPECT_LE(*autocast->crash.p_holm, 0.01);
+  for (const auto& g : rep->cells)
+    if (g.label == "red_light single") EXPECT_FALSE(g.worse);
+  const std::string text = format_regress_text(*rep);
+  EXPECT_NE(text.find("red_light autocast"), std::string::npos) << text;
+  EXPECT_NE(text.find("WORSE"), std::string::npos) << text;
+  // The same seeds on both sides: fingerprints are compared run by run.
+  EXPECT_EQ(rep->fingerprints_compared, 0);  // sample runs carry none
+  // Holm counts only tests whose margins can reach alpha: unchanged cells with few events stay out.
+  EXPECT_GT(rep->left_out, 0);
+  EXPECT_EQ(rep->family + rep->left_out, 2 * (4 + 2));
+  const std::string json = format_regress_json(*rep);
+  EXPECT_NE(json.find("\"p_holm\""), std::string::npos);
+  EXPECT_NE(json.find("\"candidate_runs\""), std::string::npos);
+}
+
+// Holm, not per-test alpha: a rise significant on its own (p = 0.0054 < 0.01) is not worse once
+// several tests can reach alpha; at a looser alpha it is.
+TEST(Regress, HolmCorrectionOverTheFamily) {
+  // Cell: 0/10 -> 6/10 crash (p = C(10,6)/C(20,6) = 0.0054), and a second testable cell.
+  const auto base = join(repeated({"-2", "0"}, {{S, S, S, S, S}, {S, S, S, S, S}}, 1, "autocast"),
+                         repeated({"-2", "0"}, {{C, C, C, C, C}, {S, S, S, S, S}}, 1));
+  const auto cand = join(repeated({"-2", "0"}, {{C, C, C, S, S}, {C, C, C, S, S}}, 1, "autocast"),
+                         repeated({"-2", "0"}, {{S, S, S, S, S}, {C, C, C, C, C}}, 1));
+  auto rep = compare_stores(base, cand);
+  ASSERT_TRUE(rep.ok());
+  const GroupCompare& cell = rep->cells[0];
+  ASSERT_EQ(cell.label, "red_light autocast");
+  EXPECT_NEAR(cell.crash.p, 210.0 / 38760.0, 1e-12);
+  EXPECT_LT(cell.crash.p, 0.01);
+  EXPECT_GT(rep->family, 1);
+  EXPECT_FALSE(cell.worse) << format_regress_text(*rep);
+  RegressOptions loose;
+  loose.alpha = 0.2;
+  auto rep2 = compare_stores(base, cand, loose);
+  ASSERT_TRUE(rep2.ok());
+  EXPECT_TRUE(rep2->cells[0].worse) << format_regress_text(*rep2);
+}
+
+// Missing configurations are listed by their short labels; bad alpha and NaN tolerances are errors.
+TEST(Regress, MissingConfigurationsAndBadOptions) {
+  const auto base = repeated({"-2", "0", "2"}, {{S, S}, {S, S}, {C, S}}, 1);
+  const auto cand = repeated({"-2"}, {{S, S}}, 1);
+  auto rep = compare_stores(base, cand);
+  ASSERT_TRUE(rep.ok());
+  EXPECT_EQ(rep->matched, 1);
+  ASSERT_EQ(rep->baseline_only.size(), 2u);
+  EXPECT_EQ(rep->baseline_only[0], "red_light single delta_s=0");
+  const std::string text = format_regress_text(*rep);
+  EXPECT_NE(text.find("missing in candidate: red_light single delta_s=2\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("{"), std::string::npos) << "no parameter JSON in the text\n" << text;
+  for (double alpha : {0.0, 1.0, -0.5, std::nan("")}) {
+    RegressOptions o;
+    o.alpha = alpha;
+    auto bad = compare_stores(base, cand, o);
+    ASSERT_FALSE(bad.ok()) << alpha;
+    EXPECT_NE(bad.error().message.find("--alpha"), std::string::npos);
+  }
+  RegressOptions nan_tol;
+  nan_tol.tol_distance_m = std::nan("");
+  auto bad = compare_stores(base, cand, nan_tol);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("--tol-distance-m"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace

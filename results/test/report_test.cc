@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "results/params.h"
 #include "results/report.h"
 #include "results/test/test_util.h"
@@ -72,7 +74,7 @@ TEST(Report, OutcomeFractionsPerScenarioAndMode) {
   EXPECT_TRUE(rep->radio_params.empty());
 
   const std::string text = format_report_text(*rep);
-  EXPECT_NE(text.find("75.0%"), std::string::npos) << text;
+  EXPECT_NE(text.find("75.0 ["), std::string::npos) << text;
   EXPECT_NE(text.find("red_light"), std::string::npos);
   EXPECT_NE(text.find(" from build 3f73eb4a1b2c ("), std::string::npos) << text;  // the build it summarises
 }
@@ -98,6 +100,94 @@ TEST(Report, ReactionAndClosestBySpeed) {
   EXPECT_EQ(s40.runs, 2);
   EXPECT_EQ(s40.with_reaction, 0);
   EXPECT_FALSE(s40.reaction_mean_s.has_value());
+  // The mean's 95% t interval: 0.2 -+ t(1) s / sqrt(2) with s = 0.1 sqrt(2).
+  ASSERT_TRUE(s20.reaction_ci95);
+  EXPECT_NEAR(s20.reaction_ci95->low, 0.2 - 12.706 * 0.1, 1e-9);
+  EXPECT_NEAR(s20.reaction_ci95->high, 0.2 + 12.706 * 0.1, 1e-9);
+  EXPECT_FALSE(s40.reaction_ci95);  // no reaction time
+  EXPECT_FALSE(rep->by_speed[3].closest_ci95);  // one run
+}
+
+// Shares with Wilson intervals per scenario x mode, and per any --by grouping; every class of every
+// group carries share, ci95_low, ci95_high and n in the JSON.
+TEST(Report, SharesWithWilsonIntervalsPerGroup) {
+  auto rep = build_report(chapter_like());
+  ASSERT_TRUE(rep.ok());
+  ASSERT_EQ(rep->groups.size(), 3u);
+  const GroupShares& single = rep->groups[1];
+  ASSERT_EQ(single.keys.size(), 2u);
+  EXPECT_EQ(single.keys[0], (std::pair<std::string, std::string>{"scenario", "red_light"}));
+  EXPECT_EQ(single.keys[1].second, "single");
+  EXPECT_EQ(single.runs, 4);
+  EXPECT_EQ(single.configurations, 2);  // collider 20 and 40 km/h
+  ASSERT_EQ(single.classes.size(), 5u);
+  EXPECT_EQ(single.classes[0].outcome, "crash");
+  EXPECT_EQ(single.classes[0].k, 3);
+  EXPECT_EQ(single.classes[0].ci95, wilson_interval(3, 4));
+  const std::string text = format_report_text(*rep);
+  EXPECT_NE(text.find("75.0 [30.1,95.4]"), std::string::npos) << text;
+  EXPECT_NE(text.find("Widest interval +-"), std::string::npos) << text;
+  EXPECT_NE(text.find("repetitions per configuration at the observed shares"), std::string::npos) << text;
+
+  ReportGrouping by_speed;
+  by_speed.by = {"collider_speed_kmh"};
+  auto rep2 = build_report(chapter_like(), by_speed);
+  ASSERT_TRUE(rep2.ok());
+  ASSERT_EQ(rep2->groups.size(), 2u);
+  EXPECT_EQ(rep2->groups[0].keys[0].second, "20");
+  EXPECT_EQ(rep2->groups[0].runs, 4);  // s1, s2, a1, o1
+  EXPECT_EQ(rep2->groups[1].keys[0].second, "40");
+  // A key no run has takes its default, else "-".
+  by_speed.by = {"radio.mac"};
+  by_speed.param_defaults = {{"radio.mac", "\"tdma\""}};
+  auto rep3 = build_report(chapter_like(), by_speed);
+  ASSERT_TRUE(rep3.ok());
+  ASSERT_EQ(rep3->groups.size(), 1u);
+  EXPECT_EQ(rep3->groups[0].keys[0].second, "tdma");
+
+  const auto json = nlohmann::json::parse(format_report_json(*rep));
+  ASSERT_EQ(json["groups"].size(), 3u);
+  for (const auto& g : json["groups"]) {
+    ASSERT_EQ(g["classes"].size(), 5u) << g.dump();
+    for (const auto& [name, c] : g["classes"].items())
+      for (const char* field : {"share", "ci95_low", "ci95_high", "n"}) EXPECT_TRUE(c.contains(field)) << name << " " << field;
+  }
+  EXPECT_EQ(json["groups"][1]["scenario"], "red_light");
+  EXPECT_NEAR(json["groups"][1]["classes"]["crash"]["ci95_low"].get<double>(), wilson_interval(3, 4).low, 1e-12);
+}
+
+// Repetitions: each configuration's class distribution over its seeds, and how many repetitions
+// would bring the widest interval under +-5 points.
+TEST(Report, ClassDistributionPerConfigurationOverRepetitions) {
+  StoreContents c;
+  const Outcome classes[] = {Outcome::kCrash, Outcome::kCrash, Outcome::kSafe, Outcome::kNearMiss, Outcome::kSafe};
+  for (int seed = 1; seed <= 5; ++seed)
+    for (const char* delta : {"-2", "0"}) {
+      const std::string params = std::string(R"({"delta_s": )") + delta + R"(, "seed": )" + std::to_string(seed) + "}";
+      add(c, std::string("r") + delta + "s" + std::to_string(seed), "red_light", "single", params,
+          delta[0] == '-' ? classes[seed - 1] : Outcome::kSafe, 3.0);
+      c.runs.back().seed = c.outcomes.back().run.seed = static_cast<std::uint64_t>(seed);
+    }
+  auto rep = build_report(c);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->max_repetitions, 5);
+  ASSERT_EQ(rep->configs.size(), 2u);
+  EXPECT_EQ(rep->configs[0].label, "red_light single delta_s=-2");
+  EXPECT_EQ(rep->configs[0].runs, 5);
+  EXPECT_EQ(rep->configs[0].classes.at("crash"), 2);
+  EXPECT_EQ(rep->configs[0].classes.at("near_miss"), 1);
+  EXPECT_EQ(rep->groups[0].configurations, 2);
+  ASSERT_TRUE(rep->repetition_need);
+  // Widest: safe 7 of 10 (or crash 2 of 10); +-5 points at share 0.7 needs ~320 runs = 160 per configuration.
+  EXPECT_EQ(rep->repetition_need->repetitions, 5);
+  ASSERT_TRUE(rep->repetition_need->needed);
+  const int needed = *rep->repetition_need->needed;
+  const Interval at = wilson_interval(static_cast<int>(0.7 * 2 * needed), 2 * needed);
+  EXPECT_LE((at.high - at.low) / 2, 0.05 + 1e-3);
+  EXPECT_GT(needed, 100);
+  const std::string text = format_report_text(*rep);
+  EXPECT_NE(text.find("Class distribution per configuration"), std::string::npos) << text;
+  EXPECT_NE(text.find("red_light single delta_s=-2"), std::string::npos) << text;
 }
 
 TEST(Report, ChannelStudyAgainstEachVaryingRadioParameter) {
@@ -244,10 +334,13 @@ TEST(Report, WritesCsvsAndPlots) {
   opt.plots = false;
   auto files = write_report_files(*rep, c, dir, opt);
   ASSERT_TRUE(files.ok()) << files.error().message;
-  EXPECT_EQ(files->csvs.size(), 5u);
+  EXPECT_EQ(files->csvs.size(), 6u);
   const std::string outcomes = read(dir + "/outcomes.csv");
-  EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000,3f73eb4a1b2c,0,0.000000\n"),
+  // The counts and shares, then per class the Wilson interval (crash 3 of 4: 0.3006 .. 0.9544).
+  EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000,3f73eb4a1b2c,0,0.000000,0.300642,0.954413,"),
             std::string::npos) << outcomes;
+  const std::string groups = read(dir + "/groups.csv");
+  EXPECT_NE(groups.find("scenario,mode,runs,configurations,crash,crash_ci95_low,crash_ci95_high,"), std::string::npos) << groups;
   const std::string runs = read(dir + "/runs.csv");
   EXPECT_NE(runs.find("param.collider_speed_kmh"), std::string::npos);
   EXPECT_NE(runs.find("s2,red_light,single,7,near_miss,1.500000"), std::string::npos) << runs;
