@@ -39,6 +39,12 @@ target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FIL
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_cli_tests autocast)
 
+autocast_test(autocast_repeat_cli_tests SOURCES tests/repeat_cli_test.cc
+  LIBS autocast_results nlohmann_json::nlohmann_json LABELS sumo)
+target_compile_definitions(autocast_repeat_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
+  AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(autocast_repeat_cli_tests autocast)
+
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)
 target_compile_definitions(autocast_render_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")
@@ -49,8 +55,9 @@ target_compile_definitions(autocast_sweep_tests PRIVATE AUTOCAST_BIN="$<TARGET_F
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_sweep_tests autocast)
 
-# Crash/near-miss regression against the committed baseline (regenerate with:
-#   autocast sweep scenarios/sweeps/ci.toml --db results/baseline/ci.sqlite).
+# Crash/near-miss regression against the committed baseline: the 12-configuration CI subset x seeds
+# 1-5 (60 runs), compared by exact tests over the repetitions. Regenerate the baseline with:
+#   rm -f results/baseline/ci.sqlite && autocast sweep scenarios/sweeps/ci.toml --repeat 5 --jobs 2 --db results/baseline/ci.sqlite
 add_test(NAME autocast_ci_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/ci_regression.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
 set_tests_properties(autocast_ci_regression PROPERTIES LABELS slow ENVIRONMENT "SUMO_HOME=/usr/share/sumo")

@@ -139,6 +139,51 @@ TEST(Sweep, BadFilesGiveClearErrors) {
   EXPECT_NE(runs.error().message.find("ego_speed_kmh = -1"), std::string::npos) << runs.error().message;
 }
 
+// Repetitions: seeds offset+1..offset+N of every configuration, the seed-set outermost; the seed is
+// the repetition, so a seed of the sweep's own is refused.
+TEST(Sweep, RepeatRunsEachConfigurationWithSeedsOffsetPlusOneToN) {
+  auto spec = load_sweep((scenario_dir() / "sweeps" / "ci.toml").string());
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  auto plain = expand_sweep(*spec);
+  ASSERT_TRUE(plain.ok());
+  ASSERT_EQ(plain->size(), 12u);
+  for (const auto& r : *plain)
+    for (const auto& a : r.assignments) EXPECT_NE(a.rfind("seed=", 0), 0u) << "repeat 1 sets no seed: " << a;
+  spec->repeat = 5;
+  spec->seed_offset = 100;
+  auto runs = expand_sweep(*spec);
+  ASSERT_TRUE(runs.ok()) << runs.error().message;
+  ASSERT_EQ(runs->size(), 60u);
+  std::set<std::string> ids;
+  for (std::size_t k = 0; k < runs->size(); ++k) {
+    const auto& r = (*runs)[k];
+    EXPECT_EQ(r.index, k);
+    EXPECT_EQ(r.assignments.back(), "seed=" + std::to_string(101 + k / 12)) << k;
+    // Apart from the seed, repetition j is the plain expansion.
+    EXPECT_EQ(std::vector<std::string>(r.assignments.begin(), r.assignments.end() - 1), (*plain)[k % 12].assignments);
+    auto sc = load_scenario(r.scenario, r.assignments);
+    ASSERT_TRUE(sc.ok());
+    EXPECT_EQ(sc->config.run.seed, 101u + k / 12);
+  }
+  // A seed of its own would make every repetition the same run.
+  EXPECT_FALSE(expand_sweep(*spec, {"seed=3"}).ok());
+  auto with_axis = load_sweep(write("seed_axis.toml", "repeat = 3\nscenarios = [\"red_light\"]\n[axes]\nseed = [1, 2]\n"));
+  ASSERT_TRUE(with_axis.ok()) << with_axis.error().message;
+  EXPECT_EQ(with_axis->repeat, 3);
+  auto bad = expand_sweep(*with_axis);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("axes.seed: the seed is the repetition axis"), std::string::npos) << bad.error().message;
+  for (const char* text : {"repeat = 0\nscenarios = [\"red_light\"]\n", "repeat = 2.5\nscenarios = [\"red_light\"]\n",
+                           "repeat = \"5\"\nscenarios = [\"red_light\"]\n"}) {
+    auto r = load_sweep(write("bad_repeat.toml", text));
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.error().message.find("repeat: expected an integer >= 1"), std::string::npos) << r.error().message;
+  }
+  EXPECT_FALSE(check_repetitions(0, 0).ok());
+  EXPECT_FALSE(check_repetitions(5, -1).ok());
+  EXPECT_TRUE(check_repetitions(5, 100).ok());
+}
+
 TEST(Sweep, ShardSyntax) {
   int i = 0, n = 0;
   EXPECT_TRUE(parse_shard("2/4", i, n).ok());
