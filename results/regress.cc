@@ -143,6 +143,13 @@ bool RegressReport::any_worse() const {
   return false;
 }
 
+int RegressReport::worse_count() const {
+  int n = static_cast<int>(worse.size());
+  for (const auto* groups : {&configs, &cells})
+    for (const auto& g : *groups) n += g.worse;
+  return n;
+}
+
 int RegressReport::changed_within_noise() const {
   int n = 0;
   for (const auto* groups : {&configs, &cells})
@@ -494,13 +501,7 @@ std::string format_regress_text(const RegressReport& rep, bool all_rows) {
     os << "CHANGED " << f.config << " [" << f.baseline_run_id << "]: " << f.reasons.front() << "\n";
   for (const auto& k : rep.baseline_only) os << "missing in candidate: " << k << "\n";
   for (const auto& k : rep.candidate_only) os << "new in candidate: " << k << "\n";
-  int worse = static_cast<int>(rep.worse.size());
-  if (rep.statistical) {
-    worse = 0;
-    for (const auto* groups : {&rep.configs, &rep.cells})
-      for (const auto& g : *groups) worse += g.worse;
-  }
-  os << rep.matched << " matched, " << worse << " worse, ";
+  os << rep.matched << " matched, " << rep.worse_count() << " worse, ";
   if (rep.statistical) os << rep.changed_within_noise() << " changed within noise, ";
   os << rep.baseline_only.size() << " missing in candidate, " << rep.candidate_only.size()
      << " new in candidate; fingerprints: " << rep.fingerprint_changed.size() << " of " << rep.fingerprints_compared
@@ -550,7 +551,7 @@ std::string format_regress_json(const RegressReport& rep) {
   j["matched"] = rep.matched;
   j["baseline_run_count"] = rep.baseline_runs;
   j["candidate_run_count"] = rep.candidate_runs;
-  j["worse"] = rep.any_worse();
+  j["worse"] = rep.worse_count();
   j["changed_within_noise"] = rep.changed_within_noise();
   j["baseline_only"] = rep.baseline_only;
   j["candidate_only"] = rep.candidate_only;

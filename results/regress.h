@@ -106,6 +106,7 @@ struct RegressReport {
   std::vector<RegressFinding> fingerprint_changed;
   int fingerprints_compared = 0;
   bool any_worse() const;
+  int worse_count() const;           // worse pairs (one repetition) or groups (configurations and cells)
   int changed_within_noise() const;  // groups (configurations and cells) changed but not worse
   bool operator==(const RegressReport&) const = default;
 };

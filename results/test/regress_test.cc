@@ -372,8 +372,11 @@ TEST(Regress, SignificantRiseIsWorseAndNamesTheCells) {
   EXPECT_NEAR(autocast->crash.p, fisher_greater(0, 10, 9, 10), 1e-15);
   ASSERT_TRUE(autocast->crash.p_holm);
   EXPECT_LE(*autocast->crash.p_holm, 0.01);
-  for (const auto& g : rep->cells)
-    if (g.label == "red_light single") EXPECT_FALSE(g.worse);
+  for (const auto& g : rep->cells) {
+    if (g.label == "red_light single") {
+      EXPECT_FALSE(g.worse);
+    }
+  }
   const std::string text = format_regress_text(*rep);
   EXPECT_NE(text.find("red_light autocast"), std::string::npos) << text;
   EXPECT_NE(text.find("WORSE"), std::string::npos) << text;
