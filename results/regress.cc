@@ -161,6 +161,9 @@ namespace {
 
 bool is_crash(const RunResult& r) { return r.outcome == Outcome::kCrash; }
 bool is_crash_or_near(const RunResult& r) { return r.outcome == Outcome::kCrash || r.outcome == Outcome::kNearMiss; }
+// Any class but safe (incomplete, near miss, deadlock, crash): the one-repetition compare calls
+// safe -> deadlock worse, so the test must see a rise in deadlocks too.
+bool is_not_safe(const RunResult& r) { return r.outcome != Outcome::kSafe; }
 
 // A group's runs on one side: ok runs count in the rates, failed ones are listed apart.
 void add_side(const std::vector<const Entry*>& runs, std::vector<std::string>& ids, std::vector<std::optional<RunResult>>& results,
@@ -320,7 +323,8 @@ Expected<RegressReport> compare_stores(const StoreContents& baseline, const Stor
     for (auto& g : *groups) {
       g.crash = rate_test(g, is_crash);
       g.crash_or_near_miss = rate_test(g, is_crash_or_near);
-      for (RateTest* t : {&g.crash, &g.crash_or_near_miss}) {
+      g.not_safe = rate_test(g, is_not_safe);
+      for (RateTest* t : {&g.crash, &g.crash_or_near_miss, &g.not_safe}) {
         if (fisher_greater_min(t->baseline_events, t->baseline_runs, t->candidate_events, t->candidate_runs) <= options.alpha)
           family.push_back(t);
         else
@@ -346,6 +350,7 @@ Expected<RegressReport> compare_stores(const StoreContents& baseline, const Stor
                   share(g.candidate_classes, static_cast<int>(g.candidate.size()));
       if (g.crash.worse) g.reasons.push_back("crash rate " + rate_text(g.crash));
       if (g.crash_or_near_miss.worse) g.reasons.push_back("crash-or-near-miss rate " + rate_text(g.crash_or_near_miss));
+      if (g.not_safe.worse) g.reasons.push_back("not-safe rate " + rate_text(g.not_safe));
       const auto failed = [](const std::map<std::string, int>& classes) {
         const auto it = classes.find("failed");
         return it == classes.end() ? 0 : it->second;
@@ -443,7 +448,7 @@ void group_lines(std::ostringstream& os, const std::vector<GroupCompare>& groups
   for (const auto& g : groups) width = std::max(width, g.label.size());
   for (const auto& g : groups) {
     os << "  " << pad_to(g.label, width + 2) << pad_to(test_cell("crash", g.crash), 42)
-       << pad_to(test_cell("crash|near", g.crash_or_near_miss), 47)
+       << pad_to(test_cell("crash|near", g.crash_or_near_miss), 47) << pad_to(test_cell("not safe", g.not_safe), 45)
        << (g.worse ? "WORSE" : g.changed ? "changed within noise" : "same") << failed_note(g) << "\n";
   }
 }
@@ -456,8 +461,8 @@ std::string format_regress_text(const RegressReport& rep, bool all_rows) {
   os << "candidate: " << format_builds(rep.candidate_builds) << "\n";
   if (rep.statistical) {
     os << "repetitions: " << rep.baseline_runs << " baseline and " << rep.candidate_runs << " candidate runs of "
-       << rep.matched << " configurations; one-sided Fisher exact tests of a rise in the crash and the crash-or-near-miss "
-       << "rate, Holm-corrected over " << rep.family << " tests at alpha " << shortest(rep.alpha) << " ("
+       << rep.matched << " configurations; one-sided Fisher exact tests of a rise in the crash, the crash-or-near-miss "
+       << "and the not-safe rate, Holm-corrected over " << rep.family << " tests at alpha " << shortest(rep.alpha) << " ("
        << rep.left_out << " that cannot reach it left out); distance and reaction tolerances apply to one-repetition "
           "compares only\n";
     os << "per configuration (baseline -> candidate events/runs):\n";
@@ -519,7 +524,7 @@ nlohmann::json test_json(const RateTest& t) {
 
 nlohmann::json group_json(const GroupCompare& g, bool with_runs) {
   nlohmann::json j = {{"label", g.label}, {"baseline_classes", g.baseline_classes}, {"candidate_classes", g.candidate_classes},
-                      {"crash", test_json(g.crash)}, {"crash_or_near_miss", test_json(g.crash_or_near_miss)},
+                      {"crash", test_json(g.crash)}, {"crash_or_near_miss", test_json(g.crash_or_near_miss)}, {"not_safe", test_json(g.not_safe)},
                       {"worse", g.worse}, {"changed", g.changed}, {"reasons", g.reasons}};
   if (!with_runs) return j;
   j["key"] = g.key;

@@ -1,6 +1,7 @@
 // Regression compare of two results stores. Configurations are paired on their parameters (or on
-// --match keys); the seed is a repetition, not a key. With repetitions, the crash rate and the
-// crash-or-near-miss rate of every configuration and of every scenario x mode are compared with a
+// --match keys); the seed is a repetition, not a key. With repetitions, the crash rate, the
+// crash-or-near-miss rate and the not-safe rate (any class but safe, so deadlocks count) of every
+// configuration and of every scenario x mode are compared with a
 // one-sided Fisher exact test, Holm-corrected at alpha: only a significant rise is worse, a class
 // distribution that moved without one is "changed within noise". With one repetition per side noise
 // cannot be told from effect, and runs are compared class by class as before (safe < incomplete <
@@ -54,6 +55,7 @@ struct GroupCompare {
   std::vector<std::uint64_t> baseline_seeds, candidate_seeds;
   std::map<std::string, int> baseline_classes, candidate_classes;  // outcome name (or "failed") -> runs
   RateTest crash, crash_or_near_miss;
+  RateTest not_safe;              // any class but safe: a rise in deadlocks or incomplete runs too
   bool worse = false;             // a significant rise, or candidate runs failed where the baseline's did not
   bool changed = false;           // the class counts differ (share of each class)
   std::vector<std::string> reasons;

@@ -384,10 +384,25 @@ TEST(Regress, SignificantRiseIsWorseAndNamesTheCells) {
   EXPECT_EQ(rep->fingerprints_compared, 0);  // sample runs carry none
   // Holm counts only tests whose margins can reach alpha: unchanged cells with few events stay out.
   EXPECT_GT(rep->left_out, 0);
-  EXPECT_EQ(rep->family + rep->left_out, 2 * (4 + 2));
+  EXPECT_EQ(rep->family + rep->left_out, 3 * (4 + 2));
   const std::string json = format_regress_json(*rep);
   EXPECT_NE(json.find("\"p_holm\""), std::string::npos);
   EXPECT_NE(json.find("\"candidate_runs\""), std::string::npos);
+}
+
+// A rise in deadlocks is a regression too (safe -> deadlock is worse one run at a time): the
+// not-safe rate catches it where the crash rates do not move.
+TEST(Regress, DeadlockRiseIsWorse) {
+  constexpr Outcome D = Outcome::kDeadlock;
+  const auto base = repeated({"-2", "0"}, {{S, S, S, S, S}, {S, S, S, S, S}}, 1, "autocast", "overtaking");
+  const auto cand = repeated({"-2", "0"}, {{D, D, D, D, S}, {D, D, D, D, D}}, 1, "autocast", "overtaking");
+  auto rep = compare_stores(base, cand);
+  ASSERT_TRUE(rep.ok());
+  ASSERT_EQ(rep->cells.size(), 1u);
+  EXPECT_TRUE(rep->cells[0].worse) << format_regress_text(*rep);
+  EXPECT_FALSE(rep->cells[0].crash.worse);
+  ASSERT_FALSE(rep->cells[0].reasons.empty());
+  EXPECT_EQ(rep->cells[0].reasons[0], "not-safe rate 0/10 -> 9/10");
 }
 
 // Holm, not per-test alpha: a rise significant on its own (p = 0.0054 < 0.01) is not worse once
