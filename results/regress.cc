@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -282,7 +283,18 @@ Expected<RegressReport> compare_stores(const StoreContents& baseline, const Stor
     return rep;
   }
 
-  // Repetitions: per configuration, and per scenario x mode over its matched configurations.
+  // Repetitions: per configuration, and per scenario x mode over its matched configurations, in the
+  // tables' order (scenario, mode as the chapter, label), not the order parallel workers stored them.
+  const auto mode_rank = [](const std::string& m) {
+    static const char* const kOrder[] = {"none", "single", "autocast", "oracle"};
+    for (int i = 0; i < 4; ++i)
+      if (m == kOrder[i]) return i;
+    return 4;
+  };
+  std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& x, const auto& y) {
+    return std::tuple(x.first->scenario, mode_rank(x.first->mode), x.first->label) <
+           std::tuple(y.first->scenario, mode_rank(y.first->mode), y.first->label);
+  });
   std::map<std::pair<std::string, std::string>, std::size_t> cell_at;
   std::vector<std::pair<std::vector<const Entry*>, std::vector<const Entry*>>> cell_runs;
   for (const auto& [b, c] : pairs) {
@@ -429,9 +441,13 @@ std::string p_text(double p) {
   return buf;
 }
 
-// "crash 0/10 -> 8/10 p=3.6e-04 holm=0.004" (holm "-" when the test is left out of the family).
+// "crash 0/10->8/10 p=3.6e-04 holm=0.004"; counts only when the test is left out of the family
+// (its margins cannot reach alpha, so its p says nothing).
 std::string test_cell(const char* name, const RateTest& t) {
-  return std::string(name) + " " + rate_text(t) + " p=" + p_text(t.p) + " holm=" + (t.p_holm ? p_text(*t.p_holm) : std::string("-"));
+  std::string out = std::string(name) + " " + std::to_string(t.baseline_events) + "/" + std::to_string(t.baseline_runs) + "->" +
+                    std::to_string(t.candidate_events) + "/" + std::to_string(t.candidate_runs);
+  if (t.p_holm) out += " p=" + p_text(t.p) + " holm=" + p_text(*t.p_holm);
+  return out;
 }
 
 std::string failed_note(const GroupCompare& g) {
@@ -447,8 +463,8 @@ void group_lines(std::ostringstream& os, const std::vector<GroupCompare>& groups
   std::size_t width = 0;
   for (const auto& g : groups) width = std::max(width, g.label.size());
   for (const auto& g : groups) {
-    os << "  " << pad_to(g.label, width + 2) << pad_to(test_cell("crash", g.crash), 42)
-       << pad_to(test_cell("crash|near", g.crash_or_near_miss), 47) << pad_to(test_cell("not safe", g.not_safe), 45)
+    os << "  " << pad_to(g.label, width + 2) << pad_to(test_cell("crash", g.crash), 38)
+       << pad_to(test_cell("crash|near", g.crash_or_near_miss), 43) << pad_to(test_cell("not-safe", g.not_safe), 41)
        << (g.worse ? "WORSE" : g.changed ? "changed within noise" : "same") << failed_note(g) << "\n";
   }
 }
@@ -465,7 +481,7 @@ std::string format_regress_text(const RegressReport& rep, bool all_rows) {
        << "and the not-safe rate, Holm-corrected over " << rep.family << " tests at alpha " << shortest(rep.alpha) << " ("
        << rep.left_out << " that cannot reach it left out); distance and reaction tolerances apply to one-repetition "
           "compares only\n";
-    os << "per configuration (baseline -> candidate events/runs):\n";
+    os << "per configuration (baseline->candidate events/runs; p and Holm-adjusted p where the test can reach alpha):\n";
     group_lines(os, rep.configs);
     os << "per scenario x mode:\n";
     group_lines(os, rep.cells);

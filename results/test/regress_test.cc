@@ -345,7 +345,7 @@ TEST(Regress, RedrawWithRepetitionsIsWithinNoise) {
   const std::string text = format_regress_text(*rep);
   EXPECT_NE(text.find("red_light single delta_s=-2"), std::string::npos) << text;
   EXPECT_NE(text.find("changed within noise"), std::string::npos) << text;
-  EXPECT_NE(text.find("crash 3/5 -> 1/5"), std::string::npos) << text;
+  EXPECT_NE(text.find("crash 3/5->1/5"), std::string::npos) << text;
   EXPECT_EQ(text.find("WORSE"), std::string::npos) << text;
   EXPECT_EQ(text.find("noise cannot be told"), std::string::npos) << text;
   EXPECT_NE(text.find(" 0 worse,"), std::string::npos) << text;
@@ -415,7 +415,9 @@ TEST(Regress, HolmCorrectionOverTheFamily) {
                          repeated({"-2", "0"}, {{S, S, S, S, S}, {C, C, C, C, C}}, 1));
   auto rep = compare_stores(base, cand);
   ASSERT_TRUE(rep.ok());
-  const GroupCompare& cell = rep->cells[0];
+  ASSERT_EQ(rep->cells.size(), 2u);
+  EXPECT_EQ(rep->cells[0].label, "red_light single");  // the chapter's mode order, whatever the stored order
+  const GroupCompare& cell = rep->cells[1];
   ASSERT_EQ(cell.label, "red_light autocast");
   EXPECT_NEAR(cell.crash.p, 210.0 / 38760.0, 1e-12);
   EXPECT_LT(cell.crash.p, 0.01);
@@ -425,7 +427,7 @@ TEST(Regress, HolmCorrectionOverTheFamily) {
   loose.alpha = 0.2;
   auto rep2 = compare_stores(base, cand, loose);
   ASSERT_TRUE(rep2.ok());
-  EXPECT_TRUE(rep2->cells[0].worse) << format_regress_text(*rep2);
+  EXPECT_TRUE(rep2->cells[1].worse) << format_regress_text(*rep2);
 }
 
 // Missing configurations are listed by their short labels; bad alpha and NaN tolerances are errors.
