@@ -465,7 +465,7 @@ void group_lines(std::ostringstream& os, const std::vector<GroupCompare>& groups
   for (const auto& g : groups) {
     os << "  " << pad_to(g.label, width + 2) << pad_to(test_cell("crash", g.crash), 38)
        << pad_to(test_cell("crash|near", g.crash_or_near_miss), 43) << pad_to(test_cell("not-safe", g.not_safe), 41)
-       << (g.worse ? "WORSE" : g.changed ? "changed within noise" : "same") << failed_note(g) << "\n";
+       << " " << (g.worse ? "WORSE" : g.changed ? "changed within noise" : "same") << failed_note(g) << "\n";
   }
 }
 
