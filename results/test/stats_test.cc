@@ -1,5 +1,5 @@
 // Statistics against published values: Wilson intervals (Newcombe 1998, Table I, method 3), Fisher's
-// exact test (R's TeaTasting example, Agresti 2002 section 3.5.1), Holm's order, t quantiles, power.
+// exact test (R's fisher.test TeaTasting example, exact hypergeometric tables), Holm's order, t quantiles, power.
 #include <gtest/gtest.h>
 
 #include <cmath>
