@@ -131,6 +131,8 @@ const Writer kWriters[] = {
     {"report", [](const std::string& in, const std::string& out) { return "report --db " + in + " --out " + out; }},
 };
 
+void PrintTo(const Writer& w, std::ostream* os) { *os << w.name; }
+
 class WritingCommand : public ::testing::TestWithParam<Writer> {};
 
 TEST_P(WritingCommand, NeverWritesOverItsInputOrAnExistingDatabase) {
