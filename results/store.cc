@@ -473,11 +473,12 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
 
   if (must_exist) {
     auto has_table = table_exists(path, raw, "schema_version");
-    if (!has_table && read_only && ro.has_log)
+    std::error_code shm_ec;
+    if (!has_table && read_only && ro.has_log && !fs::exists(path + "-shm", shm_ec))
       return Error{"results database '" + path + "': its write-ahead log '" + path +
-                   "-wal' holds runs not yet in the file, and reading it needs '" + path +
-                   "-shm', which is missing and cannot be created here (" + has_table.error().message +
-                   "); read it where its folder is writable, or from a copy of both files"};
+                   "-wal' holds runs not yet in the file; reading it needs '" + path +
+                   "-shm', which is missing and cannot be created in this folder: read it where the folder is "
+                   "writable, or from a copy of both files"};
     AC_ASSIGN_OR_RETURN(const bool has, std::move(has_table));
     if (!has) return Error{"results database '" + path + "' is not an autocast results store (no schema_version table)"};
   }

@@ -51,7 +51,6 @@ Status check_output_path(const std::string& option, const std::string& path, con
     if (exists && fs::exists(in, e2) && fs::equivalent(p, in, e2))
       return Error{what + " is the input '" + in + "'; refusing to write over an input"};
   }
-  if (overwrite == Overwrite::kUpdate && !exists) return Error{what + " does not exist"};
   if (exists && overwrite != Overwrite::kUpdate && is_sqlite_file(p))
     return Error{what + " is an existing SQLite database; refusing to write over it (choose another path)"};
   if (exists && overwrite == Overwrite::kNever)

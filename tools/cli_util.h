@@ -33,7 +33,7 @@ bool is_sqlite_file(const std::filesystem::path& path);
 enum class Overwrite {
   kNever,          // an existing file is refused (export without --force, merge)
   kPlainFiles,     // an existing file is replaced unless it is an SQLite database (render, export --force)
-  kUpdate,         // the path is an existing file to be replaced by an update of it (merge --update)
+  kUpdate,         // an existing file there is replaced by an update of it (merge --update); none is fine
 };
 
 // The checks every writing command makes before its work: `option` ("--geojson") names the path in the

@@ -501,7 +501,7 @@ std::optional<std::array<double, 4>> parse_view(const std::string& text) {
 void render_command(const RenderArgs& a) {
   const fs::path out(a.out);
   // Before the replay, which takes seconds: a folder, the database or another SQLite file is refused.
-  if (auto st = check_output_path("--out", a.out, {a.db}, Overwrite::kPlainFiles); !st) fail("render", st.error());
+  if (auto st = check_output_path("--out", a.out, {a.db, a.sumocfg}, Overwrite::kPlainFiles); !st) fail("render", st.error());
   const std::string ext = out.extension().string();
   if (ext != ".png" && ext != ".mp4")
     fail(Error{"--out '" + a.out + "': unsupported extension '" + ext + "'; expected .png or .mp4"});

@@ -2,6 +2,7 @@
 // Errors print one line on stderr and exit 2; `regress` exits 1 when any configuration got worse.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
@@ -108,7 +109,8 @@ void cmd_runs(const std::string& db, bool json) {
     auto p = results::flatten_params(r.params_json);
     params.push_back(p ? std::move(*p) : std::map<std::string, results::ParamValue>{});
   }
-  const auto keys = differing_keys(params);
+  auto keys = differing_keys(params);
+  keys.erase(std::remove(keys.begin(), keys.end(), "mode"), keys.end());  // a column of its own
   std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %-18s  %s\n", "run_id", "scenario", "mode", "status",
               "outcome", "closest_m", "react_s", "wall_s", "build", "differs in");
   constexpr std::size_t kErrorChars = 100;
@@ -194,7 +196,8 @@ void cmd_regress(const std::string& baseline, const std::string& candidate, resu
 }
 
 // Merges into a new OUT (written under a temporary name, renamed at the end) or, with --update, into
-// an existing OUT, whose runs then count as the first input. With a sweep file, every input must hold
+// OUT whether or not it exists; an existing OUT's runs then count as the first input (the Slurm merge
+// job uses it: a resubmitted sweep merges again into the output of the first merge). With a sweep file, every input must hold
 // only runs of that sweep's expansion: a shard database of another sweep is refused before the output
 // is touched. Conflicts between inputs follow Store::merge_into's rules.
 struct MergeArgs {
@@ -210,7 +213,7 @@ void cmd_merge(const MergeArgs& a) {
   namespace fs = std::filesystem;
   std::error_code ec;
   std::vector<std::string> inputs = a.inputs;
-  if (a.update) {
+  if (a.update && fs::exists(a.out, ec)) {
     if (auto st = check_output_path("--update output", a.out, a.inputs, Overwrite::kUpdate); !st) fail("merge", st.error());
     const auto wal = fs::file_size(a.out + "-wal", ec);
     if (!ec && wal > 0)
@@ -303,7 +306,7 @@ void add_results_commands(CLI::App& app) {
   merge->add_flag("--allow-mixed-builds", o->merge.allow_mixed_builds,
                   "merge runs of different builds (git commits) of autocast");
   merge->add_flag("--update", o->merge.update,
-                  "OUT exists: its runs join the inputs (first) under the same rules, and the result replaces it atomically");
+                  "OUT may exist: its runs join the inputs (first) under the same rules, and the result replaces it atomically");
   merge->callback([o] { cmd_merge(o->merge); });
 }
 

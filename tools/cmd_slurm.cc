@@ -422,8 +422,9 @@ void slurm_sweep(const SlurmOptions& o) {
   const std::string merge_sh =
       "#!/bin/bash\n# Merges the shard databases of " + now.file + " into " + now.out +
       " once every task succeeded (written by autocast sweep --slurm).\n" + header + "set -eu\n" +
-      "exec " + shell_quote(bin) + " merge --sweep " + shell_quote(now.file) + sets + " " + shell_quote(now.out) +
-      inputs + "\n";
+      // --update: a resubmission merges again into the first merge's output (merge refuses an existing one otherwise).
+      "exec " + shell_quote(bin) + " merge --sweep " + shell_quote(now.file) + sets + " --update " +
+      (o.allow_mixed_builds ? "--allow-mixed-builds " : "") + shell_quote(now.out) + inputs + "\n";
 
   std::vector<std::string> indices;
   for (int k : submit) indices.push_back(std::to_string(k));

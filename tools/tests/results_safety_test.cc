@@ -261,7 +261,10 @@ TEST(Merge, UpdateKeepsTheOutputsRunsByTheSameRules) {
   const CliResult r = run_cli("merge --update " + out.string() + " " + more.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(run_cli("runs --db " + out.string()).out.find("2 runs"), std::string::npos);
-  expect_refused(run_cli("merge --update " + (dir / "none.sqlite").string() + " " + more.string()), "does not exist");
+  // Without an output yet, --update creates it (the first Slurm merge).
+  const CliResult fresh = run_cli("merge --update " + (dir / "none.sqlite").string() + " " + more.string());
+  EXPECT_EQ(fresh.code, 0) << fresh.out;
+  EXPECT_NE(run_cli("runs --db " + (dir / "none.sqlite").string()).out.find("2 runs"), std::string::npos);
 }
 
 // --- readers
