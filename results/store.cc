@@ -1,13 +1,15 @@
 #include "results/store.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
-#include <cstdio>
 #include <map>
 #include <set>
 #include <utility>
@@ -450,6 +452,13 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
     return Error{"results database '" + path + "' does not exist"};
   if (exists && !fs::is_regular_file(path, ec))
     return Error{"results database '" + path + "' is not a regular file"};
+  if (!exists) {  // kCreate: say which folder is wrong (SQLite's errno is that of its last attempt)
+    const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+    if (!fs::is_directory(dir, ec)) return Error{"results database '" + path + "': folder '" + dir.string() + "' does not exist"};
+    if (access(dir.c_str(), W_OK | X_OK) != 0)
+      return Error{"results database '" + path + "' cannot be created: folder '" + dir.string() + "' is not writable (" +
+                   std::strerror(errno) + ")"};
+  }
 
   // Always a URI, so ATTACH (merge) may pass its inputs' read-only URIs too.
   int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;
