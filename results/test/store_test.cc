@@ -611,6 +611,13 @@ TEST(Store, ReadOnlyOpenReadsInAReadOnlyFolder) {
   EXPECT_FALSE(fs::exists(path + "-shm"));
 }
 
+// Creating a store where that cannot be done names the folder and why.
+TEST(Store, CreatingInAMissingFolderNamesIt) {
+  auto r = Store::open("/nonexistent/dir/x.sqlite");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("folder '/nonexistent/dir' does not exist"), std::string::npos) << r.error().message;
+}
+
 // A file that is not SQLite says so, instead of "cannot read the schema: file is not a database".
 TEST(Store, ANonDatabaseFileIsNamedAsSuch) {
   const std::string text = temp_path("notes.geojson");

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -265,6 +266,50 @@ TEST(Merge, UpdateKeepsTheOutputsRunsByTheSameRules) {
   const CliResult fresh = run_cli("merge --update " + (dir / "none.sqlite").string() + " " + more.string());
   EXPECT_EQ(fresh.code, 0) << fresh.out;
   EXPECT_NE(run_cli("runs --db " + (dir / "none.sqlite").string()).out.find("2 runs"), std::string::npos);
+}
+
+// SIGTERM or SIGINT during a merge removes its temporary database (and its -wal / -shm); the output
+// never appears half-written, and the process still ends by that signal.
+TEST(Merge, InterruptedMergeLeavesNothing) {
+  const fs::path dir = test_dir();
+  const fs::path in = dir / "big.sqlite";
+  {
+    auto store = Store::open(in.string());
+    ASSERT_TRUE(store.ok());
+    std::vector<SeriesRow> series;
+    for (int i = 0; i < 400000; ++i) series.push_back({i * 0.02, "ego", 1.0 * i, 0.0, 0.0, 10.0});
+    ASSERT_TRUE(store->write_run(run_record("r0"), result(), series).ok());
+  }
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const fs::path out = dir / "m.sqlite";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      signal(SIGINT, SIG_DFL);  // a background shell may have left it ignored
+      if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) _exit(126);
+      execl(AUTOCAST_BIN, AUTOCAST_BIN, "merge", out.c_str(), in.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    bool seen = false;
+    int status = 0;
+    while (!seen) {
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().find("m.partial") != std::string::npos) seen = true;
+      if (!seen && waitpid(pid, &status, WNOHANG) == pid) break;  // finished before we looked
+    }
+    ASSERT_TRUE(seen) << "the merge finished before its temporary was seen";
+    ASSERT_EQ(kill(pid, sig), 0);
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {  // it finished in between: a whole output
+      EXPECT_EQ(run_cli("runs --db " + out.string()).code, 0);
+      fs::remove(out);
+      continue;
+    }
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ", status " << status;
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+  }
 }
 
 // --- readers
