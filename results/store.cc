@@ -245,7 +245,8 @@ std::string file_uri(const std::string& path, const std::string& query) {
 // empty is complete in its file: opened immutable (SQLite then takes no locks and never creates -wal
 // or -shm, so a read-only folder or a chmod 444 file reads as it is). A non-empty -wal holds runs
 // not yet in the file (a sweep still writing, or one killed): it is read with mode=ro, which needs
-// a -shm there or a writable folder to create it.
+// a -shm there or a writable folder to create it. (A writer that opens the file after this check
+// writes into its own -wal; the file itself changes only when that writer checkpoints.)
 struct ReadOnlyUri {
   std::string uri;
   bool has_log = false;

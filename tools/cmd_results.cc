@@ -4,11 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <variant>
@@ -36,23 +37,14 @@ std::vector<std::string> differing_keys(const std::vector<std::map<std::string, 
   std::set<std::string> keys;
   for (const auto& p : params)
     for (const auto& [k, v] : p) keys.insert(k);
+  const auto value = [](const std::map<std::string, results::ParamValue>& p, const std::string& k) {
+    const auto it = p.find(k);
+    return it == p.end() ? std::optional<results::ParamValue>() : std::optional<results::ParamValue>(it->second);
+  };
   std::vector<std::string> out;
-  for (const auto& k : keys) {
-    const results::ParamValue* first = nullptr;
-    bool differs = false, first_seen = false;
-    for (const auto& p : params) {
-      const auto it = p.find(k);
-      const results::ParamValue* v = it == p.end() ? nullptr : &it->second;
-      if (!first_seen) {
-        first = v;
-        first_seen = true;
-      } else if ((v == nullptr) != (first == nullptr) || (v && !(*v == *first))) {
-        differs = true;
-        break;
-      }
-    }
-    if (differs) out.push_back(k);
-  }
+  for (const auto& k : keys)
+    if (std::any_of(params.begin(), params.end(), [&](const auto& p) { return value(p, k) != value(params.front(), k); }))
+      out.push_back(k);
   return out;
 }
 
@@ -197,9 +189,9 @@ void cmd_regress(const std::string& baseline, const std::string& candidate, resu
 
 // Merges into a new OUT (written under a temporary name, renamed at the end) or, with --update, into
 // OUT whether or not it exists; an existing OUT's runs then count as the first input (the Slurm merge
-// job uses it: a resubmitted sweep merges again into the output of the first merge). With a sweep file, every input must hold
-// only runs of that sweep's expansion: a shard database of another sweep is refused before the output
-// is touched. Conflicts between inputs follow Store::merge_into's rules.
+// job uses it: a resubmitted sweep merges again into the first merge's output). With a sweep file,
+// every input must hold only runs of that sweep's expansion: a shard database of another sweep is
+// refused before the output is touched. Conflicts between inputs follow Store::merge_into's rules.
 struct MergeArgs {
   std::string out;
   std::vector<std::string> inputs;
