@@ -1,295 +1,25 @@
 #include "sim/run.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "results/fingerprint.h"
-#include "scenarios/sumo_files.h"
 #include "sim/actor_plan.h"
 #include "sim/cooperation.h"
-#include "sim/core/build_info.h"
 #include "sim/core/rng.h"
+#include "sim/run_clock.h"
 #include "sim/sumo_traffic.h"
 
-#ifndef AUTOCAST_VERSION
-#define AUTOCAST_VERSION "0.0.0"
-#endif
+// The event loop of a run (sim/run.h): traffic steps, outcome sampling, fleet updates, LiDAR frames,
+// decision intervals and the end-of-step check; the set-up is sim/run_setup.cc.
 
 namespace autocast::sim {
-
-std::string program_version() { return AUTOCAST_VERSION; }
-
-std::string run_id(const scenarios::Scenario& sc) {
-  const std::string key = sc.name + "\n" + sc.params.to_json();
-  // Two independent 64-bit FNV-1a hashes (different salts) -> 128 bits, printed as hex.
-  char hex[33];
-  std::snprintf(hex, sizeof hex, "%016llx%016llx", static_cast<unsigned long long>(fnv1a64(key)),
-                static_cast<unsigned long long>(fnv1a64("autocast-run\n" + key)));
-  return hex;
-}
-
-results::RunExtras run_extras(const scenarios::Scenario& sc, const RunOutput& out) {
-  results::RunExtras extras{out.equipped, out.rsus, std::nullopt};
-  if (!sc.sumocfg.empty())
-    if (auto loc = scenarios::read_net_location(sc.sumocfg_net))
-      extras.geo = results::GeoReference{loc->proj, loc->offset_x_m, loc->offset_y_m};
-  return extras;
-}
-
-results::RunRecord run_record(const scenarios::Scenario& sc) {
-  results::RunRecord rec;
-  rec.run_id = run_id(sc);
-  rec.scenario = sc.name;
-  rec.mode = scenarios::mode_name(sc.config.mode);
-  rec.params_json = sc.params.to_json();
-  rec.seed = sc.config.run.seed;
-  rec.program_version = program_version();
-  rec.build = build_source();
-  return rec;
-}
-
-namespace {
-
-results::MetricsParams metrics_params(const scenarios::OutcomeConfig& o) {
-  results::MetricsParams mp;
-  mp.classify = {o.near_miss_m, o.ttc_s, o.pet_s};
-  mp.deadlock_after_s = o.deadlock_s;
-  mp.block_ahead_m = o.block_ahead_m;
-  return mp;
-}
-
-BuildingRules building_rules(const scenarios::BuildingConfig& b) { return {b.types, b.default_height_m, b.level_height_m}; }
-
-// SUMO started and the network read: a failure here is the inputs' (*input_error).
-Expected<std::unique_ptr<SumoTraffic>> load_traffic(const SumoOptions& opt, const scenarios::BuildingConfig& buildings,
-                                                    RoadNetwork& net, bool* input_error) {
-  auto traffic = SumoTraffic::start(opt);
-  if (traffic) {
-    auto read = (*traffic)->read_network(building_rules(buildings));
-    if (read) {
-      net = std::move(*read);
-      return traffic;
-    }
-    traffic = read.error();
-  }
-  if (input_error) *input_error = true;
-  return traffic.error();
-}
-
-Expected<RunOutput> run_sumocfg(const scenarios::Scenario& sc, RunOutput out, bool* input_error) {
-  SumoOptions opt;
-  opt.sumocfg = sc.sumocfg;
-  opt.step = sc.config.run.traffic_step;
-  opt.seed = sc.config.run.seed;
-  RoadNetwork net;
-  auto traffic = load_traffic(opt, sc.config.buildings, net, input_error);
-  if (!traffic) return traffic.error();
-  const Time end = sc.config.run.timeout;
-  results::MetricsParams mp = metrics_params(sc.config.outcome);
-  mp.series_all_vehicles = true;
-  results::Metrics metrics(mp);
-  std::set<std::string> seen;
-  while ((*traffic)->now() < end) {
-    if (auto st = (*traffic)->step(); !st) return st.error();
-    const auto& w = (*traffic)->world();
-    metrics.observe(w);
-    out.max_vehicles = std::max(out.max_vehicles, static_cast<int>(w.vehicles.size()));
-    for (const auto& v : w.vehicles) seen.insert(v.name);
-    ++out.traffic_steps;
-  }
-  out.departed = static_cast<int>(seen.size());
-  out.result = metrics.result(/*ego_cleared=*/false);  // no ego to get through: never "safe"
-  out.series = metrics.series();
-  out.result.fingerprint = results::fingerprint(out.series, {});
-  out.record.sim_s = (*traffic)->now().seconds();
-  return out;
-}
-
-}  // namespace
-
-namespace {
-
-// The opening tags <vehicle ...>, <trip ...> and <flow ...> of a SUMO route file (outside comments),
-// as the text up to their '>'.
-std::vector<std::pair<std::string, std::string>> demand_elements(const std::string& xml) {
-  std::vector<std::pair<std::string, std::string>> out;
-  for (std::size_t at = 0; (at = xml.find('<', at)) != std::string::npos;) {
-    if (xml.compare(at, 4, "<!--") == 0) {
-      const std::size_t end = xml.find("-->", at);
-      at = end == std::string::npos ? xml.size() : end + 3;
-      continue;
-    }
-    const std::size_t end = std::min(xml.find('>', at), xml.size());
-    for (const char* tag : {"vehicle", "trip", "flow"}) {
-      const std::size_t n = std::char_traits<char>::length(tag);
-      if (xml.compare(at + 1, n, tag) != 0 || at + 1 + n >= xml.size()) continue;
-      const char next = xml[at + 1 + n];
-      if (next == ' ' || next == '\t' || next == '\n' || next == '\r') out.emplace_back(tag, xml.substr(at, end - at));
-    }
-    at = end;
-  }
-  return out;
-}
-
-std::optional<std::string> xml_attribute(const std::string& elem, const std::string& name) {
-  for (const char q : {'"', '\''}) {
-    for (std::size_t at = 0; (at = elem.find(name + "=" + q, at)) != std::string::npos; at += name.size()) {
-      const char before = at == 0 ? ' ' : elem[at - 1];
-      if (before != ' ' && before != '\t' && before != '\n' && before != '\r') continue;
-      const std::size_t from = at + name.size() + 2;
-      const std::size_t to = elem.find(q, from);
-      if (to != std::string::npos) return elem.substr(from, to - from);
-    }
-  }
-  return std::nullopt;
-}
-
-std::optional<double> number(const std::optional<std::string>& text) {
-  if (!text || text->empty()) return std::nullopt;
-  char* end = nullptr;
-  const double v = std::strtod(text->c_str(), &end);
-  if (end != text->c_str() + text->size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-}  // namespace
-
-Status check_sumocfg_ego(const scenarios::Scenario& sc) {
-  const std::string& ego = sc.config.equip.ego;
-  if (ego.empty()) return ok_status();
-  if (sc.sumocfg.empty())
-    return Error{"--set ego = " + ego + ": only for --sumocfg runs (scenario " + sc.name + " has its own ego)"};
-  const std::string where = "--set ego = " + ego + " (" + sc.sumocfg.string() + ")";
-  if (sc.config.mode == scenarios::Mode::kNone)
-    return Error{where + ": mode none senses and plans nothing; use --set mode=single, autocast or oracle"};
-  AC_ASSIGN_OR_RETURN(const scenarios::SumoConfigFiles files, scenarios::read_sumocfg(sc.sumocfg));
-  std::vector<std::filesystem::path> demand = files.routes;
-  demand.insert(demand.end(), files.additionals.begin(), files.additionals.end());
-  const double timeout_s = sc.config.run.timeout.seconds();
-  const auto too_late = [&](double depart_s, const std::string& how) -> Status {
-    if (depart_s <= timeout_s) return ok_status();
-    return Error{where + ": departs at " + std::to_string(depart_s) + " s (" + how + "), after timeout_s = " +
-                 std::to_string(timeout_s) + ": it would never be driven"};
-  };
-  for (const auto& file : demand) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return Error{file.string() + ": cannot read the route file"};
-    std::ostringstream text;
-    text << in.rdbuf();
-    for (const auto& [tag, elem] : demand_elements(text.str())) {
-      const std::optional<std::string> id = xml_attribute(elem, "id");
-      if (!id) continue;
-      if (tag != "flow") {
-        if (*id != ego) continue;
-        // depart="triggered" or similar: only the run can tell.
-        if (const auto d = number(xml_attribute(elem, "depart"))) return too_late(*d, "its depart in " + file.filename().string());
-        return ok_status();
-      }
-      // Flow FLOW's vehicles are FLOW.0, FLOW.1, ... (SUMO's naming), the n-th at begin + n periods.
-      if (ego.size() <= id->size() + 1 || ego.compare(0, id->size(), *id) != 0 || ego[id->size()] != '.') continue;
-      const std::string tail = ego.substr(id->size() + 1);
-      if (tail.find_first_not_of("0123456789") != std::string::npos) continue;
-      const double n = std::strtod(tail.c_str(), nullptr);
-      const double begin = number(xml_attribute(elem, "begin")).value_or(0.0);
-      const std::optional<double> end = number(xml_attribute(elem, "end"));
-      const std::optional<double> count = number(xml_attribute(elem, "number"));
-      std::optional<double> period = number(xml_attribute(elem, "period"));
-      if (!period)
-        if (const auto vph = number(xml_attribute(elem, "vehsPerHour")); vph && *vph > 0) period = 3600.0 / *vph;
-      if (!period && count && end && *count > 0) period = (*end - begin) / *count;
-      if (count && n >= *count)
-        return Error{where + ": flow " + *id + " in " + file.filename().string() + " has only " + std::to_string(static_cast<long long>(*count)) + " vehicles"};
-      if (!period) return ok_status();  // a random flow (probability, exp period): only the run can tell
-      const double depart = begin + n * *period;
-      if (end && depart >= *end)
-        return Error{where + ": flow " + *id + " in " + file.filename().string() + " ends at " + std::to_string(*end) + " s, before its vehicle " + tail};
-      return too_late(depart, "flow " + *id + ": begin + " + tail + " x " + std::to_string(*period) + " s");
-    }
-  }
-  return Error{where + ": no vehicle, trip or flow of the route files defines it"};
-}
-
-namespace {
-double wall_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
 
 ScenarioRun::~ScenarioRun() = default;
 
 const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
 
 CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : CooperationFrame{}; }
-
-Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scenario& sc,
-                                                         std::vector<std::string> extra_sumo_args, bool* input_error) {
-  if (auto st = check_sumocfg_ego(sc); !st) {
-    if (input_error) *input_error = true;
-    return st.error();
-  }
-  std::unique_ptr<ScenarioRun> r(new ScenarioRun());
-  r->wall_start_s_ = wall_now_s();
-  r->sc_ = sc;
-  const scenarios::RunConfig& c = sc.config;
-  RunOutput& out = r->out_;
-  out.record = run_record(sc);
-
-  SumoOptions opt;
-  if (sc.sumocfg.empty()) {
-    AC_ASSIGN_OR_RETURN(opt.net_file, scenarios::build_network(sc.network_prefix));
-  } else {
-    opt.sumocfg = sc.sumocfg;  // a user's configuration: SUMO drives everyone, no scenario actors
-  }
-  opt.step = c.run.traffic_step;
-  opt.seed = c.run.seed;
-  opt.extra_args = std::move(extra_sumo_args);
-  AC_ASSIGN_OR_RETURN(r->traffic_, load_traffic(opt, c.buildings, r->network_, input_error));
-  SumoTraffic& traffic = *r->traffic_;
-  if (sc.sumocfg.empty()) {
-    AC_ASSIGN_OR_RETURN(r->plan_, plan_scenario(sc, r->network_));
-  }
-
-  for (const auto& vt : sc.vtypes)
-    AC_TRY(traffic.add_vtype(vt.id, {vt.sumo_vclass, vt.length_m, vt.width_m, vt.height_m, c.background.min_gap_m}));
-  for (const auto& a : r->plan_.actors) {
-    AC_TRY(traffic.add_actor(a.id, a.role, a.vtype, a.edges));
-    traffic.place_actor(a.id, a.path.pose_at(a.start_s_m), a.speed_mps);
-  }
-  // --set ego: a vehicle of the user's routes, actor 0 from the start (VehicleId 0, the fleet's slot
-  // 0, always equipped); its route and planner come when it departs (take_over_ego).
-  if (!sc.sumocfg.empty() && !c.equip.ego.empty()) {
-    traffic.reserve(c.equip.ego, Role::kEgo);
-    ActorPlan ego;
-    ego.id = c.equip.ego;
-    ego.role = Role::kEgo;
-    r->plan_.actors.push_back(std::move(ego));
-    r->sumo_ego_ = true;
-  }
-  // Background stream: Poisson arrivals from our own stream (SUMO's flows would draw from SUMO's RNG).
-  if (c.background.enabled && c.background.count == 0 && !sc.background.edges.empty()) {
-    r->background_rng_.emplace(c.run.seed, "background");
-    r->background_rate_per_s_ = c.background.veh_per_h / 3600.0;
-    if (r->background_rate_per_s_ > 0) r->next_background_s_ = r->background_rng_->exponential(r->background_rate_per_s_);
-  }
-  results::MetricsParams mp = metrics_params(c.outcome);
-  mp.series_all_vehicles = !sc.sumocfg.empty();  // no actors: the series is everyone's (GeoJSON export)
-  mp.ego_vs_all = r->sumo_ego_;                  // no collider: the ego against everyone
-  r->metrics_ = std::make_unique<results::Metrics>(mp);
-  r->step_ = opt.step;
-  r->end_ = c.run.timeout;
-  r->done_.assign(r->plan_.actors.size(), false);
-  if (c.mode != scenarios::Mode::kNone) {
-    AC_ASSIGN_OR_RETURN(r->coop_, Cooperation::create(sc, r->network_, r->plan_));
-  }
-  ScenarioRun* self = r.get();
-  r->queue_.schedule(r->step_, kTraffic, [self] { self->traffic_step(); });
-  return r;
-}
 
 void ScenarioRun::fail(Status st) {
   if (status_ && !st) status_ = std::move(st);
@@ -375,6 +105,7 @@ void ScenarioRun::traffic_step() {
     traffic.place_actor(a.id, a.path.pose_at(s), a.speed_mps);
   }
   if (auto st = traffic.step(); !st) return fail(st);
+  if (progress_) progress_->sim_ns.store(traffic.now().ns, std::memory_order_relaxed);
   queue_.schedule(now, kOutcome, [this] {
     metrics_->observe(traffic_->world());
     ++out_.traffic_steps;
@@ -536,31 +267,6 @@ Expected<SceneAt> scene_when(const scenarios::Scenario& sc,
 Expected<SceneAt> scene_at(const scenarios::Scenario& sc, double t_s) {
   const Time at = Time::from_seconds(t_s);
   return scene_when(sc, [at](const WorldSnapshot& w, const ScenarioPlan&) { return w.time >= at; });
-}
-
-Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error) {
-  if (input_error) *input_error = false;
-  if (!sc.sumocfg.empty() && sc.config.mode == scenarios::Mode::kNone) {  // traffic only: no sensing
-    if (auto st = check_sumocfg_ego(sc); !st) {  // ScenarioRun::start checks it on the other path
-      if (input_error) *input_error = true;
-      return st.error();
-    }
-    RunOutput out;
-    const double t0 = wall_now_s();
-    out.record = run_record(sc);
-    auto r = run_sumocfg(sc, std::move(out), input_error);
-    if (r) r->record.wall_s = wall_now_s() - t0;
-    return r;
-  }
-  auto run = ScenarioRun::start(sc, {}, input_error);
-  if (!run) return run.error();
-  while (!(*run)->finished())
-    if (auto st = (*run)->step(); !st) return st.error();
-  if (auto st = (*run)->ego_status(); !st) {
-    if (input_error) *input_error = true;
-    return st.error();
-  }
-  return (*run)->finish();
 }
 
 }  // namespace autocast::sim

@@ -12,6 +12,7 @@ add_executable(autocast
   cmd_sweep.cc
   cmd_slurm.cc
   sweep_plan.cc
+  supervise.cc
   cmd_render.cc
   cmd_export.cc)
 target_link_libraries(autocast PRIVATE
@@ -45,6 +46,19 @@ autocast_test(autocast_results_safety_tests SOURCES tests/results_safety_test.cc
 target_compile_definitions(autocast_results_safety_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_results_safety_tests autocast)
+
+# Run identity from the inputs' content, crashes inside SUMO, failed runs in sweeps (issue 35).
+autocast_test(autocast_run_identity_tests SOURCES tests/run_identity_test.cc LIBS autocast_core LABELS sumo)
+target_compile_definitions(autocast_run_identity_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
+  AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(autocast_run_identity_tests autocast)
+
+# The SUMO-input fuzzer's findings, replayed (tools/fuzz/sumo_inputs.py; tools/fuzz/run fuzzes).
+add_test(NAME autocast_sumo_inputs_replay
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sumo_inputs.py replay $<TARGET_FILE:autocast>
+          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/sumo_inputs/connection_replaced_segfaults_libsumo.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/sumo_inputs/unknown_route_edge_two_line_message.json)
+set_tests_properties(autocast_sumo_inputs_replay PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)

@@ -62,7 +62,7 @@ struct Replay {
 
 // The scenario a stored run ran: the named scenario with every stored parameter applied, checked
 // against the stored run id (which hashes exactly these).
-// A --sumocfg run is stored under "sumocfg:<file name>" (its run id hashes that name, not the path),
+// A --sumocfg run is stored under "sumocfg:<folder>/<file name>" (scenarios::sumocfg_scenario_name; not the path),
 // so its configuration is given again with --sumocfg.
 scenarios::Scenario rebuild_scenario(const results::RunRecord& rec, const std::string& sumocfg) {
   constexpr std::string_view kSumocfg = "sumocfg:";
@@ -72,7 +72,7 @@ scenarios::Scenario rebuild_scenario(const results::RunRecord& rec, const std::s
                "': give its path with --sumocfg FILE"});
   if (!from_sumocfg && !sumocfg.empty())
     fail(Error{"--sumocfg " + sumocfg + ": run " + rec.run_id + " ran scenario '" + rec.scenario + "', not a SUMO configuration"});
-  if (from_sumocfg && fs::path(sumocfg).filename().string() != rec.scenario.substr(kSumocfg.size()))
+  if (from_sumocfg && scenarios::sumocfg_scenario_name(sumocfg) != rec.scenario)  // its folder and file name
     fail(Error{"--sumocfg " + sumocfg + ": run " + rec.run_id + " ran '" + rec.scenario.substr(kSumocfg.size()) + "'"});
   auto sc = from_sumocfg ? scenarios::sumocfg_scenario(sumocfg, {}) : scenarios::load_scenario(rec.scenario);
   if (!sc) fail(Error{"run " + rec.run_id + ": scenario '" + rec.scenario + "' cannot be loaded: " + sc.error().message});
