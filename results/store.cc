@@ -1,13 +1,15 @@
 #include "results/store.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
-#include <cstdio>
 #include <map>
 #include <set>
 #include <utility>
@@ -246,7 +248,8 @@ std::string file_uri(const std::string& path, const std::string& query) {
 // empty is complete in its file: opened immutable (SQLite then takes no locks and never creates -wal
 // or -shm, so a read-only folder or a chmod 444 file reads as it is). A non-empty -wal holds runs
 // not yet in the file (a sweep still writing, or one killed): it is read with mode=ro, which needs
-// a -shm there or a writable folder to create it.
+// a -shm there or a writable folder to create it. (A writer that opens the file after this check
+// writes into its own -wal; the file itself changes only when that writer checkpoints.)
 struct ReadOnlyUri {
   std::string uri;
   bool has_log = false;
@@ -472,6 +475,13 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
     return Error{"results database '" + path + "' does not exist"};
   if (exists && !fs::is_regular_file(path, ec))
     return Error{"results database '" + path + "' is not a regular file"};
+  if (!exists) {  // kCreate: say which folder is wrong (SQLite's errno is that of its last attempt)
+    const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+    if (!fs::is_directory(dir, ec)) return Error{"results database '" + path + "': folder '" + dir.string() + "' does not exist"};
+    if (access(dir.c_str(), W_OK | X_OK) != 0)
+      return Error{"results database '" + path + "' cannot be created: folder '" + dir.string() + "' is not writable (" +
+                   std::strerror(errno) + ")"};
+  }
 
   // Always a URI, so ATTACH (merge) may pass its inputs' read-only URIs too.
   int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;
@@ -495,11 +505,12 @@ Expected<Store> Store::open(const std::string& path, Mode mode) {
 
   if (must_exist) {
     auto has_table = table_exists(path, raw, "schema_version");
-    if (!has_table && read_only && ro.has_log)
+    std::error_code shm_ec;
+    if (!has_table && read_only && ro.has_log && !fs::exists(path + "-shm", shm_ec))
       return Error{"results database '" + path + "': its write-ahead log '" + path +
-                   "-wal' holds runs not yet in the file, and reading it needs '" + path +
-                   "-shm', which is missing and cannot be created here (" + has_table.error().message +
-                   "); read it where its folder is writable, or from a copy of both files"};
+                   "-wal' holds runs not yet in the file; reading it needs '" + path +
+                   "-shm', which is missing and cannot be created in this folder: read it where the folder is "
+                   "writable, or from a copy of both files"};
     AC_ASSIGN_OR_RETURN(const bool has, std::move(has_table));
     if (!has) return Error{"results database '" + path + "' is not an autocast results store (no schema_version table)"};
   }

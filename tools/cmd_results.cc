@@ -3,12 +3,14 @@
 // (or, with one repetition per side, any did) or the candidate lacks baseline configurations.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <variant>
@@ -36,23 +38,14 @@ std::vector<std::string> differing_keys(const std::vector<std::map<std::string, 
   std::set<std::string> keys;
   for (const auto& p : params)
     for (const auto& [k, v] : p) keys.insert(k);
+  const auto value = [](const std::map<std::string, results::ParamValue>& p, const std::string& k) {
+    const auto it = p.find(k);
+    return it == p.end() ? std::optional<results::ParamValue>() : std::optional<results::ParamValue>(it->second);
+  };
   std::vector<std::string> out;
-  for (const auto& k : keys) {
-    const results::ParamValue* first = nullptr;
-    bool differs = false, first_seen = false;
-    for (const auto& p : params) {
-      const auto it = p.find(k);
-      const results::ParamValue* v = it == p.end() ? nullptr : &it->second;
-      if (!first_seen) {
-        first = v;
-        first_seen = true;
-      } else if ((v == nullptr) != (first == nullptr) || (v && !(*v == *first))) {
-        differs = true;
-        break;
-      }
-    }
-    if (differs) out.push_back(k);
-  }
+  for (const auto& k : keys)
+    if (std::any_of(params.begin(), params.end(), [&](const auto& p) { return value(p, k) != value(params.front(), k); }))
+      out.push_back(k);
   return out;
 }
 
@@ -114,7 +107,8 @@ void cmd_runs(const std::string& db, bool json, bool failed_only) {
     auto p = results::flatten_params(r.params_json);
     params.push_back(p ? std::move(*p) : std::map<std::string, results::ParamValue>{});
   }
-  const auto keys = differing_keys(params);
+  auto keys = differing_keys(params);
+  keys.erase(std::remove(keys.begin(), keys.end(), "mode"), keys.end());  // a column of its own
   std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %-18s  %s\n", "run_id", "scenario", "mode", "status",
               "outcome", "closest_m", "react_s", "wall_s", "build", "differs in");
   constexpr std::size_t kErrorChars = 100;
@@ -217,9 +211,10 @@ void cmd_regress(const std::string& baseline, const std::string& candidate, resu
 }
 
 // Merges into a new OUT (written under a temporary name, renamed at the end) or, with --update, into
-// an existing OUT, whose runs then count as the first input. With a sweep file, every input must hold
-// only runs of that sweep's expansion: a shard database of another sweep is refused before the output
-// is touched. Conflicts between inputs follow Store::merge_into's rules.
+// OUT whether or not it exists; an existing OUT's runs then count as the first input (the Slurm merge
+// job uses it: a resubmitted sweep merges again into the first merge's output). With a sweep file,
+// every input must hold only runs of that sweep's expansion: a shard database of another sweep is
+// refused before the output is touched. Conflicts between inputs follow Store::merge_into's rules.
 struct MergeArgs {
   std::string out;
   std::vector<std::string> inputs;
@@ -233,7 +228,7 @@ void cmd_merge(const MergeArgs& a) {
   namespace fs = std::filesystem;
   std::error_code ec;
   std::vector<std::string> inputs = a.inputs;
-  if (a.update) {
+  if (a.update && fs::exists(a.out, ec)) {
     if (auto st = check_output_path("--update output", a.out, a.inputs, Overwrite::kUpdate); !st) fail("merge", st.error());
     const auto wal = fs::file_size(a.out + "-wal", ec);
     if (!ec && wal > 0)
@@ -344,7 +339,7 @@ void add_results_commands(CLI::App& app) {
   merge->add_flag("--allow-mixed-builds", o->merge.allow_mixed_builds,
                   "merge runs of different builds (git commits) of autocast");
   merge->add_flag("--update", o->merge.update,
-                  "OUT exists: its runs join the inputs (first) under the same rules, and the result replaces it atomically");
+                  "OUT may exist: its runs join the inputs (first) under the same rules, and the result replaces it atomically");
   merge->callback([o] { cmd_merge(o->merge); });
 }
 
