@@ -194,4 +194,18 @@ TEST(Cli, ScenariosListsAllThreeWithParameters) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
+
+// docs/parameters.md is generated (`autocast scenarios --markdown`); a schema change must regenerate it.
+TEST(Cli, ParametersDocEqualsScenariosMarkdown) {
+  const Result r = run("scenarios --markdown");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(AUTOCAST_SOURCE_DIR "/docs/parameters.md");
+  ASSERT_TRUE(in.good()) << "docs/parameters.md is missing";
+  const std::string committed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(committed == r.out) << "docs/parameters.md is stale: regenerate it with "
+                                     "`build/tools/autocast scenarios --markdown > docs/parameters.md`";
+  for (const char* key : {"| `collider_speed_kmh` |", "| `radio.mac` |", "| `left_turn` |"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+}
+
 }  // namespace
