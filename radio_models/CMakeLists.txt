@@ -2,6 +2,7 @@
 # (no SUMO / Embree / OpenCV / SQLite): it builds and tests with AUTOCAST_SCHEDULER_RADIO_ONLY=ON.
 add_library(autocast_radio
   pathloss.cc
+  pathloss_reference.cc
   link_state.cc
   shadowing.cc
   link_budget.cc

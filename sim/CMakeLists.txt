@@ -17,6 +17,7 @@ add_library(autocast_sim
   rsu.cc
   run.cc
   sensing.cc
+  ssm_crosscheck.cc
   sumo_traffic.cc)
 target_link_libraries(autocast_sim
   PUBLIC autocast_core autocast_build_info autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler

@@ -13,7 +13,8 @@ add_executable(autocast
   cmd_slurm.cc
   sweep_plan.cc
   cmd_render.cc
-  cmd_export.cc)
+  cmd_export.cc
+  cmd_validate.cc)
 target_link_libraries(autocast PRIVATE
   autocast_render autocast_studies
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
@@ -37,7 +38,8 @@ endforeach()
 autocast_test(autocast_cli_tests SOURCES tests/cli_test.cc LIBS autocast_core LABELS sumo)
 target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(autocast_cli_tests autocast)
+# validate --quick runs the LiDAR bench beside the CLI.
+add_dependencies(autocast_cli_tests autocast bench_lidar)
 
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)

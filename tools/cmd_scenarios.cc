@@ -92,7 +92,8 @@ void print_markdown() {
       const std::string v = scenarios::param_to_string(sc.params.values().at(spec.key));
       if (v != def) differs += (differs.empty() ? "" : ", ") + sc.name + ": `" + v + "`";
     }
-    std::printf("| `%s` | `%s` | %s | %s | %s | %s |\n", spec.key.c_str(), md_cell(def).c_str(), md_cell(differs).c_str(),
+    const std::string def_cell = def.empty() ? "(empty)" : "`" + md_cell(def) + "`";
+    std::printf("| `%s` | %s | %s | %s | %s | %s |\n", spec.key.c_str(), def_cell.c_str(), md_cell(differs).c_str(),
                 md_cell(spec.unit).c_str(), md_cell(scenarios::param_range(spec)).c_str(), md_cell(spec.help).c_str());
   }
 }

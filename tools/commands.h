@@ -16,5 +16,6 @@ void add_sweep_command(CLI::App& app);       // sweep, sweep --slurm          (i
 void add_sweep_status_command(CLI::App& app);  // sweep-status                (issue 16)
 void add_render_command(CLI::App& app);      // render                        (issue 7)
 void add_export_command(CLI::App& app);      // export --geojson              (issue 14)
+void add_validate_command(CLI::App& app);    // validate [--quick]            (issue 28)
 
 }  // namespace autocast::tools

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   autocast::tools::add_sweep_status_command(app);
   autocast::tools::add_render_command(app);
   autocast::tools::add_export_command(app);
+  autocast::tools::add_validate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

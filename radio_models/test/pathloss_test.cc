@@ -8,50 +8,28 @@
 
 #include "radio_models/link_state.h"
 #include "radio_models/pathloss.h"
+#include "radio_models/pathloss_reference.h"
 
 namespace autocast::radio {
 namespace {
 
-constexpr double kTolDb = 0.01;
-constexpr double kDistances[] = {10, 50, 100, 300, 500, 1000};
+constexpr double kTolDb = kPathLossReferenceTolDb;
 
-struct Case {
-  PathLossModel model;
-  LinkState state;
-  double env_height_m;  // B1 environment height
-  double expected_db[6];
-};
-
-// Median loss at 5.9 GHz, antennas 1.5 m, car blocker 1.6 m (mu_a = 9 + max(0, 15 log10 d - 41)).
-const Case kCases[] = {
-    {PathLossModel::kTr37885Highway, LinkState::kLos, 1.0, {67.8170, 81.7964, 87.8170, 97.3595, 101.7964, 107.8170}},
-    {PathLossModel::kTr37885Highway, LinkState::kNlosv, 1.0, {76.8170, 90.7964, 96.8170, 106.3595, 110.7964, 120.8170}},
-    {PathLossModel::kTr37885Highway, LinkState::kNlos, 1.0, {81.4191, 102.3882, 111.4191, 125.7327, 132.3882, 141.4191}},
-    {PathLossModel::kTr37885Urban, LinkState::kLos, 1.0, {69.4995, 81.1723, 86.1995, 94.1674, 97.8723, 102.8995}},
-    {PathLossModel::kTr37885Urban, LinkState::kNlosv, 1.0, {78.4995, 90.1723, 95.1995, 103.1674, 106.8723, 115.8995}},
-    {PathLossModel::kTr37885Urban, LinkState::kNlos, 1.0, {81.4191, 102.3882, 111.4191, 125.7327, 132.3882, 141.4191}},
-    {PathLossModel::kFreeSpace, LinkState::kLos, 1.0, {67.8648, 81.8442, 87.8648, 97.4072, 101.8442, 107.8648}},
-    {PathLossModel::kFreeSpace, LinkState::kNlosv, 1.0, {76.8648, 90.8442, 96.8648, 106.4072, 110.8442, 120.8648}},
-    {PathLossModel::kTr36885B1, LinkState::kLos, 1.0, {65.1170, 88.0157, 100.0569, 119.1418, 128.0157, 140.0569}},
-    {PathLossModel::kTr36885B1, LinkState::kLos, 0.0, {65.1170, 80.9837, 87.8170, 102.6334, 111.5073, 123.5485}},
-    {PathLossModel::kTr36885B1, LinkState::kNlosv, 1.0, {74.1170, 97.0157, 109.0569, 128.1418, 137.0157, 153.0569}},
-    {PathLossModel::kTr36885B1, LinkState::kNlos, 1.0, {62.5335, 99.6407, 119.6607, 149.3098, 160.8418, 174.2893}},
-};
-
-class PathLossTable : public ::testing::TestWithParam<Case> {};
+class PathLossTable : public ::testing::TestWithParam<PathLossReferenceCase> {};
 
 TEST_P(PathLossTable, MatchesHandComputedValues) {
-  const Case& c = GetParam();
+  const PathLossReferenceCase& c = GetParam();
   PathLossParams p;
   p.b1_environment_height_m = c.env_height_m;
-  for (int i = 0; i < 6; ++i) {
-    auto pl = median_pathloss_db(c.model, c.state, kDistances[i], p);
+  for (std::size_t i = 0; i < kPathLossReferenceDistances.size(); ++i) {
+    const double d = kPathLossReferenceDistances[i];
+    auto pl = median_pathloss_db(c.model, c.state, d, p);
     ASSERT_TRUE(pl.ok()) << pl.error().message;
     EXPECT_NEAR(*pl, c.expected_db[i], kTolDb) << pathloss_model_name(c.model) << " " << link_state_name(c.state)
-                                               << " d=" << kDistances[i];
+                                               << " d=" << d;
   }
 }
-INSTANTIATE_TEST_SUITE_P(AllModels, PathLossTable, ::testing::ValuesIn(kCases));
+INSTANTIATE_TEST_SUITE_P(AllModels, PathLossTable, ::testing::ValuesIn(pathloss_reference_cases()));
 
 TEST(PathLoss, B1BreakpointAndChannelMdFigures) {
   PathLossParams p;  // h' = 0.5
@@ -59,9 +37,11 @@ TEST(PathLoss, B1BreakpointAndChannelMdFigures) {
   p.b1_environment_height_m = 0.0;  // h' = 1.5 -> 177 m at 5.9 GHz
   EXPECT_NEAR(b1_breakpoint_m(p), 177.0, 0.001);
   // channel.md §1a: 102.6 dB (h'=1.5) and 119.1 dB (h'=0.5) at 300 m.
-  EXPECT_NEAR(b1_los_db(300, p), 102.6, 0.05);
+  for (const B1Figure& f : b1_channel_md_figures()) {
+    p.b1_environment_height_m = f.env_height_m;
+    EXPECT_NEAR(b1_los_db(f.d_m, p), f.expected_db, kB1FigureTolDb) << f.env_height_m;
+  }
   p.b1_environment_height_m = 1.0;
-  EXPECT_NEAR(b1_los_db(300, p), 119.1, 0.05);
   // Below the 3 m minimum the distance is clipped.
   EXPECT_DOUBLE_EQ(b1_los_db(1.0, p), b1_los_db(3.0, p));
 }

@@ -5,13 +5,16 @@
 add_library(autocast_studies
   highway_study.cc
   generator.cc
-  sweep.cc)
+  sweep.cc
+  ieee80211p_reference.cc
+  umh_mode4_reference.cc)
 target_link_libraries(autocast_studies PUBLIC autocast_radio autocast_scheduler autocast_core)
 
 autocast_test(autocast_studies_tests
-  SOURCES test/highway_study_test.cc test/generator_test.cc test/sweep_test.cc
+  SOURCES test/highway_study_test.cc test/generator_test.cc test/sweep_test.cc test/umh_mode4_reference_test.cc
   LIBS autocast_studies
   LABELS unit)
+target_compile_definitions(autocast_studies_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # 802.11p against the published simulation of Sepulcre et al. 2021 (~2 min in Release on a loaded 2-core machine): label slow.
 autocast_test(autocast_ieee80211p_reference_tests

@@ -1,0 +1,89 @@
+#include "tools/studies/umh_mode4_reference.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "tools/studies/highway_study.h"
+
+namespace autocast::radio {
+
+const std::vector<Umh2019Config> umh2019_configs() {
+  std::vector<Umh2019Config> out;
+  for (double beta : {0.1, 0.2, 0.3})
+    for (const Umh2019Config c : {Umh2019Config{beta, 10, 20, 4}, Umh2019Config{beta, 10, 20, 2},
+                                  Umh2019Config{beta, 10, 23, 4}, Umh2019Config{beta, 20, 20, 4}})
+      out.push_back(c);
+  return out;
+}
+
+std::filesystem::path umh2019_data_file(const std::filesystem::path& source_dir) {
+  return source_dir / "tools/studies/test/data/umh2019_mode4_pdr.csv";
+}
+
+Expected<std::map<int, double>> umh2019_published(const std::filesystem::path& data_file, const Umh2019Config& c) {
+  std::ifstream in(data_file);
+  if (!in.good()) return Error{data_file.string() + ": cannot read the published PDR data"};
+  std::map<int, double> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string f[7];
+    for (auto& x : f) std::getline(ss, x, ',');
+    try {
+      if (std::abs(std::stod(f[0]) - c.density_veh_per_m) < 1e-9 && std::stoi(f[1]) == c.rate_hz &&
+          std::stoi(f[2]) == c.tx_power_dbm && std::stoi(f[3]) == c.subchannels)
+        out[std::stoi(f[5])] = std::stod(f[6]);
+    } catch (const std::exception&) {
+      return Error{data_file.string() + ": line '" + line + "': expected beta,rate_hz,tx_power_dbm,subchannels,payload_bytes,distance_m,pdr"};
+    }
+  }
+  if (out.empty())
+    return Error{data_file.string() + ": no rows for beta " + std::to_string(c.density_veh_per_m) + ", " +
+                 std::to_string(c.rate_hz) + " Hz, " + std::to_string(c.tx_power_dbm) + " dBm, S " + std::to_string(c.subchannels)};
+  return out;
+}
+
+std::vector<std::string> umh2019_settings(const Umh2019Config& c, int seed) {
+  // MCS 9 (QPSK, the highest QPSK index) puts 190 B into one 12-PRB subchannel as their S = 4 does.
+  return {"mac=sps", c.subchannels == 4 ? "mcs=9" : "mcs=7", "tx_power_dbm=" + std::to_string(c.tx_power_dbm), "rate_hz=" + std::to_string(c.rate_hz),
+          "packet_bytes=190", "density_veh_per_km=" + std::to_string(c.density_veh_per_m * 1000.0), "length_m=5000",
+          "lanes=6", "speed_mps=30", "duration_s=3", "warmup_s=1", "seed=" + std::to_string(seed),
+          "pathloss=tr36885-b1", "link_state=los", "freq_ghz=5.91", "antenna_height_m=1.5", "b1_environment_height_m=0",
+          "b1_free_space_floor=true", "shadowing=true", "antenna_gain_dbi=0", "noise_figure_db=9", "bandwidth_mhz=10",
+          "subchannel_size_prb=" + std::to_string(c.subchannels == 4 ? 12 : 25), "rx_sensitivity_dbm=-90.5",
+          "bin_m=10", "max_distance_m=500", "log_packets=false"};
+}
+
+Expected<std::vector<PdrPoint>> compare_with_umh2019(const std::filesystem::path& data_file, const Umh2019Config& c,
+                                                     int seeds, const std::vector<std::string>& extra) {
+  AC_ASSIGN_OR_RETURN(const auto theirs, umh2019_published(data_file, c));
+  std::vector<PrrBin> pooled;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    HighwayStudyConfig hc;
+    for (const auto& s : umh2019_settings(c, seed)) AC_TRY(apply_setting(hc, s));
+    for (const auto& s : extra) AC_TRY(apply_setting(hc, s));
+    AC_ASSIGN_OR_RETURN(const HighwayStudyResult res, run_highway_study(hc));
+    if (pooled.empty()) pooled.resize(res.prr.size());
+    if (pooled.size() != res.prr.size()) return Error{"mode-4 reference: the seeds gave different distance bins"};
+    for (std::size_t i = 0; i < pooled.size(); ++i) {
+      pooled[i].lo_m = res.prr[i].lo_m;
+      pooled[i].hi_m = res.prr[i].hi_m;
+      pooled[i].intended += res.prr[i].intended;
+      pooled[i].received += res.prr[i].received;
+    }
+  }
+  std::vector<PdrPoint> out;
+  for (int d = 25; d <= 475; d += 50) {
+    double ours = -1.0;
+    for (const auto& b : pooled)
+      if (b.lo_m <= d && d < b.hi_m) ours = b.prr();
+    const auto it = theirs.find(d);
+    if (it == theirs.end()) return Error{data_file.string() + ": no published PDR at " + std::to_string(d) + " m"};
+    out.push_back({d, ours, it->second});
+  }
+  return out;
+}
+
+}  // namespace autocast::radio
