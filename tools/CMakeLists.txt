@@ -38,8 +38,12 @@ endforeach()
 autocast_test(autocast_cli_tests SOURCES tests/cli_test.cc LIBS autocast_core LABELS sumo)
 target_compile_definitions(autocast_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# validate --quick runs the LiDAR bench beside the CLI.
-add_dependencies(autocast_cli_tests autocast bench_lidar)
+add_dependencies(autocast_cli_tests autocast)
+
+autocast_test(autocast_validate_tests SOURCES tests/validate_test.cc LIBS autocast_core LABELS slow)
+target_compile_definitions(autocast_validate_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")
+# validate runs the LiDAR bench beside the CLI.
+add_dependencies(autocast_validate_tests autocast bench_lidar)
 
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)

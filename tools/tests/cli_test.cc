@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <regex>
 #include <string>
 
 #include "tools/tests/cli_runner.h"
@@ -207,23 +206,6 @@ TEST(Cli, ParametersDocEqualsScenariosMarkdown) {
                                      "`build/tools/autocast scenarios --markdown > docs/parameters.md`";
   for (const char* key : {"| `collider_speed_kmh` |", "| `radio.mac` |", "| `left_turn` |"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
-}
-
-// validate --quick: every comparison with published results at reduced sample sizes; exit 0 on a
-// good build, and the report names the build it was made by.
-TEST(Cli, ValidateQuickPassesAndNamesTheBuild) {
-  const fs::path dir = autocast::test::fresh_temp_path("autocast_cli_test", "validate");
-  fs::remove_all(dir);
-  const Result r = run("validate --quick --jobs 2 --out " + dir.string());
-  EXPECT_EQ(r.code, 0) << r.out;
-  std::ifstream in(dir / "validation.md");
-  ASSERT_TRUE(in.good()) << r.out;
-  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_TRUE(std::regex_search(md, std::regex("- build: `([0-9a-f]{12}(-dirty)?|unknown)`"))) << md.substr(0, 400);
-  EXPECT_NE(md.find("**--quick**"), std::string::npos);
-  for (const char* section : {"## Path loss", "## 802.11p PDR", "## Schedulers", "## LiDAR", "## NHTSA", "## Surrogate safety"})
-    EXPECT_NE(md.find(section), std::string::npos) << section;
-  EXPECT_EQ(md.find("**FAIL**"), std::string::npos) << md;
 }
 
 TEST(Cli, ValidateWithoutOutIsBadInput) {
