@@ -25,6 +25,7 @@ add_library(autocast_sim
   sumocfg_ego.cc
   sensing.cc
   sumo_network.cc
+  ssm_crosscheck.cc
   sumo_traffic.cc)
 target_link_libraries(autocast_sim
   PUBLIC autocast_core autocast_build_info autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler

@@ -14,7 +14,8 @@ add_executable(autocast
   sweep_plan.cc
   supervise.cc
   cmd_render.cc
-  cmd_export.cc)
+  cmd_export.cc
+  cmd_validate.cc)
 target_link_libraries(autocast PRIVATE
   autocast_render autocast_studies
   autocast_sim autocast_scenarios autocast_radio autocast_perception autocast_planner
@@ -65,6 +66,11 @@ autocast_test(autocast_repeat_cli_tests SOURCES tests/repeat_cli_test.cc
 target_compile_definitions(autocast_repeat_cli_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>"
   AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(autocast_repeat_cli_tests autocast)
+
+autocast_test(autocast_validate_tests SOURCES tests/validate_test.cc LIBS autocast_core LABELS slow)
+target_compile_definitions(autocast_validate_tests PRIVATE AUTOCAST_BIN="$<TARGET_FILE:autocast>")
+# validate runs the LiDAR bench beside the CLI.
+add_dependencies(autocast_validate_tests autocast bench_lidar)
 
 autocast_test(autocast_render_tests SOURCES tests/render_test.cc
   LIBS autocast_render autocast_results nlohmann_json::nlohmann_json LABELS sumo)
