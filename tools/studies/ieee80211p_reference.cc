@@ -54,18 +54,18 @@ std::vector<std::string> sepulcre2021_settings(const Sepulcre2021Config& c, int 
           "rx_sensitivity_dbm=-85", "per_model=goubet", "bin_m=10", "max_distance_m=400", "log_packets=false"};
 }
 
-Expected<std::vector<PdrPoint>> compare_with_sepulcre2021(const std::filesystem::path& data_file,
-                                                          const Sepulcre2021Config& c, int seeds,
-                                                          const std::vector<std::string>& extra) {
-  AC_ASSIGN_OR_RETURN(const auto theirs, sepulcre2021_published(data_file, c));
+Expected<std::vector<PdrPoint>> compare_pooled_pdr(const std::string& what, const std::filesystem::path& data_file,
+                                                   const std::map<int, double>& theirs,
+                                                   const std::function<std::vector<std::string>(int seed)>& settings,
+                                                   int seeds, const std::vector<std::string>& extra, int max_distance_m) {
   std::vector<PrrBin> pooled;
   for (int seed = 1; seed <= seeds; ++seed) {
     HighwayStudyConfig hc;
-    for (const auto& s : sepulcre2021_settings(c, seed)) AC_TRY(apply_setting(hc, s));
+    for (const auto& s : settings(seed)) AC_TRY(apply_setting(hc, s));
     for (const auto& s : extra) AC_TRY(apply_setting(hc, s));
     AC_ASSIGN_OR_RETURN(const HighwayStudyResult res, run_highway_study(hc));
     if (pooled.empty()) pooled.resize(res.prr.size());
-    if (pooled.size() != res.prr.size()) return Error{"802.11p reference: the seeds gave different distance bins"};
+    if (pooled.size() != res.prr.size()) return Error{what + ": the seeds gave different distance bins"};
     for (std::size_t i = 0; i < pooled.size(); ++i) {
       pooled[i].lo_m = res.prr[i].lo_m;
       pooled[i].hi_m = res.prr[i].hi_m;
@@ -74,7 +74,7 @@ Expected<std::vector<PdrPoint>> compare_with_sepulcre2021(const std::filesystem:
     }
   }
   std::vector<PdrPoint> out;
-  for (int d = 25; d <= 375; d += 50) {
+  for (int d = 25; d <= max_distance_m; d += 50) {
     double ours = -1.0;
     for (const auto& b : pooled)
       if (b.lo_m <= d && d < b.hi_m) ours = b.prr();
@@ -83,6 +83,14 @@ Expected<std::vector<PdrPoint>> compare_with_sepulcre2021(const std::filesystem:
     out.push_back({d, ours, it->second});
   }
   return out;
+}
+
+Expected<std::vector<PdrPoint>> compare_with_sepulcre2021(const std::filesystem::path& data_file,
+                                                          const Sepulcre2021Config& c, int seeds,
+                                                          const std::vector<std::string>& extra) {
+  AC_ASSIGN_OR_RETURN(const auto theirs, sepulcre2021_published(data_file, c));
+  return compare_pooled_pdr("802.11p reference", data_file, theirs, [&](int seed) { return sepulcre2021_settings(c, seed); },
+                            seeds, extra, 375);
 }
 
 }  // namespace autocast::radio

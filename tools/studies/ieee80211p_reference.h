@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -47,6 +48,14 @@ struct PdrPoint {
   double theirs = 0.0;
   bool operator==(const PdrPoint&) const = default;
 };
+
+// Ours against a published curve: the highway study run with settings(seed) then `extra` for seeds
+// 1..seeds, the seeds' distance bins pooled, compared at 25, 75, ... <= max_distance_m. `what` names the
+// comparison and `data_file` the published data in errors. Shared by the 802.11p and mode-4 comparisons.
+Expected<std::vector<PdrPoint>> compare_pooled_pdr(const std::string& what, const std::filesystem::path& data_file,
+                                                   const std::map<int, double>& theirs,
+                                                   const std::function<std::vector<std::string>(int seed)>& settings,
+                                                   int seeds, const std::vector<std::string>& extra, int max_distance_m);
 
 // Ours (seeds 1..seeds pooled: vehicles in one direction keep their spacing, so one placement's
 // geometry stays frozen, and its luck moves a curve by up to 0.03) against theirs at 25, 75, ..., 375 m.

@@ -59,31 +59,8 @@ std::vector<std::string> umh2019_settings(const Umh2019Config& c, int seed) {
 Expected<std::vector<PdrPoint>> compare_with_umh2019(const std::filesystem::path& data_file, const Umh2019Config& c,
                                                      int seeds, const std::vector<std::string>& extra) {
   AC_ASSIGN_OR_RETURN(const auto theirs, umh2019_published(data_file, c));
-  std::vector<PrrBin> pooled;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    HighwayStudyConfig hc;
-    for (const auto& s : umh2019_settings(c, seed)) AC_TRY(apply_setting(hc, s));
-    for (const auto& s : extra) AC_TRY(apply_setting(hc, s));
-    AC_ASSIGN_OR_RETURN(const HighwayStudyResult res, run_highway_study(hc));
-    if (pooled.empty()) pooled.resize(res.prr.size());
-    if (pooled.size() != res.prr.size()) return Error{"mode-4 reference: the seeds gave different distance bins"};
-    for (std::size_t i = 0; i < pooled.size(); ++i) {
-      pooled[i].lo_m = res.prr[i].lo_m;
-      pooled[i].hi_m = res.prr[i].hi_m;
-      pooled[i].intended += res.prr[i].intended;
-      pooled[i].received += res.prr[i].received;
-    }
-  }
-  std::vector<PdrPoint> out;
-  for (int d = 25; d <= 475; d += 50) {
-    double ours = -1.0;
-    for (const auto& b : pooled)
-      if (b.lo_m <= d && d < b.hi_m) ours = b.prr();
-    const auto it = theirs.find(d);
-    if (it == theirs.end()) return Error{data_file.string() + ": no published PDR at " + std::to_string(d) + " m"};
-    out.push_back({d, ours, it->second});
-  }
-  return out;
+  return compare_pooled_pdr("mode-4 reference", data_file, theirs, [&](int seed) { return umh2019_settings(c, seed); }, seeds,
+                            extra, 475);
 }
 
 }  // namespace autocast::radio
