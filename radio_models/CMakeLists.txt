@@ -8,6 +8,7 @@ add_library(autocast_radio
   per.cc
   phy.cc
   mac_kind.cc
+  data_plane_mac.cc
   medium.cc
   tdma_mac.cc
   csma_mac.cc

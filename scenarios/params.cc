@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <sstream>
 
+#include "radio_models/data_plane_mac.h"
+#include "scenarios/run_config.h"
+#include "scheduler/registry.h"
 #include "sim/core/check.h"
 
 namespace autocast::scenarios {
@@ -58,11 +61,46 @@ std::string unit_of_key(const std::string& key) {
   return "";
 }
 
+namespace {
+
+struct ModeChoices {
+  std::vector<std::string> names{kNoCooperation};
+  std::string help = std::string(kNoCooperation) + " = scripted actors never react (calibration)";
+  bool read = false;  // the schema was built: a later registration would not be seen
+};
+ModeChoices& mode_choices() {
+  static ModeChoices m;  // function-local: initialised on first use, whatever the order of statics
+  return m;
+}
+
+// "name = doc; ..." of a registry's entries, for a key's help.
+template <class Entries>
+std::string registry_help(const Entries& entries) {
+  std::string out;
+  for (const auto& e : entries) out += (out.empty() ? "" : "; ") + std::string(e.name) + " = " + std::string(e.doc);
+  return out;
+}
+
+ParamSpec mode_spec() {
+  ModeChoices& m = mode_choices();
+  m.read = true;
+  return choice("mode", kNoCooperation, m.names, m.help);
+}
+
+}  // namespace
+
+void register_mode_choice(std::string name, std::string help) {
+  ModeChoices& m = mode_choices();
+  AC_CHECK_MSG(!m.read, "mode " + name + " registered after the parameter schema was read");
+  m.help += "; " + name + " = " + help;
+  m.names.push_back(std::move(name));
+}
+
 const std::vector<ParamSpec>& param_schema() {
   static const std::vector<ParamSpec> schema = {
-      choice("mode", "none", {"none", "single", "autocast", "oracle"},
-             "none = scripted actors never react (calibration); single = own sensors; autocast = shared objects; oracle = every relevant object delivered instantly"),
-      choice("scheduler", "greedy", {"greedy", "fptas", "optimal", "agnostic", "round_robin"}, "AutoCast scheduler at the RSU (mode=autocast)"),
+      mode_spec(),  // none and sim's registered cooperation modes (register_mode_choice)
+      // The accepted names are the registry's (scheduler/registry.h): a new scheduler needs no line here.
+      choice("scheduler", "greedy", scheduler::scheduler_names(), "AutoCast scheduler at the RSU (mode=autocast): " + registry_help(scheduler::registered_schedulers())),
       integer("seed", 1, 0, 9.0e18, "run seed: SUMO --seed and every random stream"),
       dbl("timeout_s", 40.0, 0.0, 3600.0, "simulated time limit", true),
       integer("step_ms", 20, 0, 100, "traffic step; must divide the decision interval (interval_ms)", true),
@@ -103,8 +141,7 @@ const std::vector<ParamSpec>& param_schema() {
       choice("radio.link_state", "geometry", {"geometry", "probability", "los"}, "LOS/NLOSv/NLOS from the scene's geometry, the 3GPP probabilities, or always LOS"),
       boolean("radio.shadowing", true, "correlated log-normal shadowing"),
       boolean("radio.fading", false, "Rayleigh fading per packet"),
-      choice("radio.mac", "tdma", {"tdma", "csma", "sps"},
-             "data-plane MAC: central TDMA in the RSU's frames (AutoCast), 802.11p CSMA/CA, or LTE-V2X mode 4 sensing-based SPS"),
+      choice("radio.mac", "tdma", radio::mac_names(), "data-plane MAC: " + registry_help(radio::registered_macs())),  // the registry's
       integer("radio.mcs", 7, 0, 28, "LTE-V2X MCS of the PER curve (table has 4, 5, 7, 9, 11)"),
       dbl("radio.domain_radius_m", 150.0, 0.0, 5000.0, "RSU scheduling domain radius R/2 (plus the speed-limit guard band)", true),
       choice("rsu", "auto", {},

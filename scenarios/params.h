@@ -36,6 +36,14 @@ std::string unit_of_key(const std::string& key);
 
 // The schema of every parameter of a scenario run.
 const std::vector<ParamSpec>& param_schema();
+
+// The cooperation modes (mode = NAME) are sim's registry (sim/modes.h), and scenarios cannot include
+// sim (core <- modules <- sim <- tools). So sim hands its registry's names to the schema: each entry of
+// sim/modes.cc's table is registered here while that file's statics initialise, before main and so
+// before any schema is read (the check fails on a later registration). `mode` accepts none and the
+// registered names, in registration order. A process without sim (the scenarios tests) registers
+// stand-ins itself.
+void register_mode_choice(std::string name, std::string help);
 const ParamSpec* find_param(const std::string& key);
 
 // Parses `text` as the spec's type and checks its range; `where` names the source for messages

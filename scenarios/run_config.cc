@@ -10,26 +10,7 @@
 
 namespace autocast::scenarios {
 
-const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::kNone: return "none";
-    case Mode::kSingle: return "single";
-    case Mode::kAutocast: return "autocast";
-    case Mode::kOracle: return "oracle";
-  }
-  return "?";
-}
-
 namespace {
-
-// The schema's choices are checked before this runs, so a string here is one of them.
-Mode parse_mode(const std::string& s) {
-  if (s == "single") return Mode::kSingle;
-  if (s == "autocast") return Mode::kAutocast;
-  if (s == "oracle") return Mode::kOracle;
-  AC_CHECK_MSG(s == "none", "mode " + s);
-  return Mode::kNone;
-}
 
 bool parse_number(std::string_view t, double& out) {
   while (!t.empty() && t.front() == ' ') t.remove_prefix(1);
@@ -93,7 +74,7 @@ radio::LinkStateSource parse_link_state(const std::string& s) {
 
 Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   RunConfig c;
-  c.mode = parse_mode(p.get_string("mode"));
+  c.mode = p.get_string("mode");  // the schema's choices: none or a registered mode
 
   c.run.seed = static_cast<std::uint64_t>(p.get_int("seed"));
   c.run.timeout = Time::from_seconds(p.get_double("timeout_s"));
@@ -180,7 +161,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   co.parked_trajectory_s = p.get_double("cooperation.parked_trajectory_s");
   co.inbox_lifetime = Time::from_seconds(p.get_double("fusion.inbox_lifetime_s"));
   co.duplicate_gate_m = p.get_double("fusion.duplicate_gate_m");
-  AC_ASSIGN_OR_RETURN(co.scheduler, scheduler::parse_algorithm(p.get_string("scheduler")));
+  co.scheduler = p.get_string("scheduler");  // one of the registered names: the schema checked it
   AC_TRY(parse_rsu(p.get_string("rsu"), where, co));
   co.rsu_height_m = p.get_double("rsu.height_m");
   co.rsu_max_offset_m = p.get_double("rsu.max_offset_m");
@@ -194,7 +175,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   r.link_state = parse_link_state(p.get_string("radio.link_state"));
   r.shadowing = p.get_bool("radio.shadowing");
   r.fading = p.get_bool("radio.fading");
-  AC_ASSIGN_OR_RETURN(r.mac, radio::parse_mac_kind(p.get_string("radio.mac")));
+  r.mac = p.get_string("radio.mac");  // one of the registered names: the schema checked it
   r.mcs = static_cast<int>(p.get_int("radio.mcs"));
   r.domain_radius_m = p.get_double("radio.domain_radius_m");
   r.guard_speed_mps = p.get_double("radio.guard_speed_mps");

@@ -20,8 +20,9 @@ namespace autocast::scenarios {
 
 class Params;
 
-enum class Mode { kNone, kSingle, kAutocast, kOracle };
-const char* mode_name(Mode m);  // "none", "single", "autocast", "oracle"
+// mode = none: no cooperation stack at all (nothing senses or plans; the scripted actors never react).
+// Every other mode is a cooperation mode registered by sim (sim/modes.h; see register_mode_choice).
+inline constexpr const char* kNoCooperation = "none";
 
 // Where the AutoCast scheduler runs.
 enum class RsuPlacement { kAuto, kJunction, kClusterHead, kNone, kList };
@@ -133,7 +134,7 @@ struct CooperationConfig {
   double parked_trajectory_s = 5.0;     // a parked vehicle broadcasts its pose held this long
   Time inbox_lifetime{Time::from_ms(1500)};  // a received object is dropped when older
   double duplicate_gate_m = 1.5;        // fusion: a received object this close to an own track is it
-  scheduler::Algorithm scheduler = scheduler::Algorithm::kGreedy;
+  std::string scheduler = "greedy";   // a registered scheduler's name (scheduler/registry.h)
   RsuPlacement rsu = RsuPlacement::kAuto;
   std::vector<RsuItem> rsu_list;        // rsu = a list (kList)
   double cluster_cell_m = 300.0;        // distributed AutoCast's grid cell side R (resolved: 0 = 2 x domain radius)
@@ -151,7 +152,7 @@ struct RadioConfig {
   radio::LinkStateSource link_state = radio::LinkStateSource::kGeometry;
   bool shadowing = true;
   bool fading = false;
-  radio::MacKind mac = radio::MacKind::kTdma;
+  std::string mac = "tdma";           // a registered data-plane MAC's name (radio_models/data_plane_mac.h)
   int mcs = 7;
   double domain_radius_m = 150.0;
   double guard_speed_mps = 17.9;        // speed limit for the domain's guard band (40 mph)
@@ -219,7 +220,8 @@ struct ExecutionConfig {
 };
 
 struct RunConfig {
-  Mode mode = Mode::kNone;
+  std::string mode = kNoCooperation;  // kNoCooperation or a registered cooperation mode's name
+  bool cooperates() const { return mode != kNoCooperation; }
   ExecutionConfig execution;
   RunTiming run;
   ActorTiming actors;

@@ -350,7 +350,7 @@ Expected<Scenario> sumocfg_scenario(const fs::path& sumocfg, const std::vector<s
   AC_CHECK(sc.params.set("timeout_s", 60.0, "default").ok());
   if (auto st = apply_assignments(sc, assignments); !st) return st.error();
   // What needs scenario actors is bad input here, before anything runs.
-  if (sc.config.cooperation.rsu == RsuPlacement::kClusterHead && sc.config.mode != Mode::kNone)
+  if (sc.config.cooperation.rsu == RsuPlacement::kClusterHead && sc.config.cooperates())
     return Error{"--set rsu = cluster_head: a --sumocfg run has no ego to be cluster head (use auto or junction)"};
   if (sc.config.attack.active())
     return Error{"--sumocfg: attack.* needs scenario actors (the ego, occluders); not supported on a SUMO configuration"};

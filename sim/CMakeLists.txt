@@ -30,6 +30,12 @@ target_link_libraries(autocast_sim
   PUBLIC autocast_core autocast_build_info autocast_scenarios autocast_results autocast_perception autocast_planner autocast_radio autocast_scheduler
   PRIVATE ${SUMOCPP_LIBRARY} TBB::tbb)
 target_compile_definitions(autocast_sim PRIVATE AUTOCAST_VERSION="${PROJECT_VERSION}")
+# sim/modes.cc hands the cooperation modes' names to the parameter schema while its statics initialise
+# (sim/modes.h): compiled into every binary that links autocast_sim, never dropped from the archive.
+add_library(autocast_sim_modes OBJECT modes.cc)
+target_link_libraries(autocast_sim_modes PRIVATE autocast_core autocast_scenarios autocast_results autocast_perception autocast_planner
+                      autocast_radio autocast_scheduler)
+target_sources(autocast_sim INTERFACE $<TARGET_OBJECTS:autocast_sim_modes>)
 
 autocast_test(autocast_sim_path_tests SOURCES test/path_test.cc LIBS autocast_sim LABELS unit)
 autocast_test(autocast_sim_tests SOURCES test/run_test.cc test/sumo_traffic_test.cc test/occlusion_test.cc test/cooperation_test.cc test/sensor_phase_test.cc test/fault_test.cc test/attack_test.cc LIBS autocast_sim LABELS sumo)

@@ -150,21 +150,7 @@ Status Cooperation::decide(const WorldSnapshot& world) {
   const Time now = world.time;
   m.last_decision = now;
   m.update_antennas();
-  if (m.sharing()) {
-    std::vector<Trajectory> broadcast(m.fleet.size());
-    for (std::size_t j = 0; j < m.fleet.size(); ++j)
-      if (m.fleet.vehicles()[j].present) broadcast[j] = m.broadcast_of(SensorSlot{static_cast<int>(j)}, now);
-    const auto chance = [&m](SensorSlot from, SensorSlot to) {
-      return m.control_chance(m.fleet.node_of(from), m.fleet.node_of(to));
-    };
-    const std::vector<bool> in_reach = m.scheduler_reach();
-    auto messages = control_plane(m.fleet, broadcast, now, m.control, chance, m.control_rng, m.pool.get(), in_reach);
-    m.misbehaviour.misbehave(m.fleet, now, messages, in_reach, m.ego_sensor, m.has_collider() ? m.fleet[m.collider_sensor].id : VehicleId{},
-                             m.control);
-    AC_TRY(m.share_objects(now, messages));
-  } else if (m.config.mode == scenarios::Mode::kOracle) {
-    m.oracle.deliver(m.fleet, m.ego_sensor, now, [&m, now](SensorSlot s) { return m.broadcast_of(s, now); });
-  }
+  AC_TRY(m.mode->interval(m, now));  // share, deliver or nothing (sim/modes.h)
   m.plan_agents(now);
   // Received objects expire as they do at the ego's fusion (fusion.inbox_lifetime_s).
   for (FleetVehicle& v : m.fleet.vehicles())
@@ -179,7 +165,7 @@ void Cooperation::Impl::plan_agents(Time now) {
     AgentSlot& a = agents[k];
     FleetVehicle& self = fleet[a.sensor];
     const bool is_ego = ego_agent && k == *ego_agent;
-    PlannerInput in = is_ego && fuses() ? fused_input(self, fleet, now, config.cooperation.inbox_lifetime,
+    PlannerInput in = is_ego && mode->fuses() ? fused_input(self, fleet, now, config.cooperation.inbox_lifetime,
                                                       perception::FusionConfig{config.cooperation.duplicate_gate_m},
                                                       misbehaviour.defense())
                                         : own_input(self);
@@ -205,7 +191,7 @@ void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>&
                        std::vector<results::DeliveryRow>& deliveries) const {
   const Impl& m = *impl_;
   if (m.ego_agent && m.has_collider()) m.awareness.fill(r);
-  m.log.stats.fill(r, m.sharing());
+  m.log.stats.fill(r, m.mode->shares());
   m.figures.fill(r);
   schedules = m.log.schedule_rows;
   deliveries = m.log.delivery_rows;

@@ -1,4 +1,5 @@
-// Modes single, autocast and oracle: the stages of one decision interval wired together. Every
+// The cooperation hub: the stages of one decision interval wired together, for every cooperation
+// mode (single, autocast, oracle, ...: sim/modes.h, which says what the interval shares). Every
 // scenario actor and every background vehicle present senses (sim/sensing.h); ego and collider plan
 // and drive (planner::Agent), SUMO drives the background; in autocast mode the control plane
 // (sim/control_plane.h), the RSU (sim/rsu.h), the scheduler and the data plane (sim/data_plane.h)

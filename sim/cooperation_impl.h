@@ -20,6 +20,7 @@
 #include "radio_models/link_budget.h"
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
+#include "scheduler/registry.h"
 #include "results/awareness.h"
 #include "results/v2x_stats.h"
 #include "sim/control_plane.h"
@@ -31,7 +32,7 @@
 #include "sim/domains.h"
 #include "sim/faults.h"
 #include "sim/misbehaviour.h"
-#include "sim/oracle.h"
+#include "sim/modes.h"
 #include "sim/parallel.h"
 #include "sim/planning.h"
 #include "sim/rsu.h"
@@ -90,13 +91,14 @@ struct Cooperation::Impl final : DomainScheduler {
   std::unique_ptr<DataPlane> data_plane;
   radio::PerModel per;
   RsuStage rsu;
+  const scheduler::SchedulerEntry* schedule_with = nullptr;  // config.cooperation.scheduler, looked up once
   RngStream control_rng{1};
   std::unique_ptr<WorkerPool> pool;  // the per-vehicle stages (config.execution.threads)
   // The stages that own their state.
   FaultInjection faults;
   Misbehaviour misbehaviour;
-  std::optional<DistributedRegions> distributed;  // --sumocfg runs in mode autocast
-  Oracle oracle;
+  std::unique_ptr<CooperationMode> mode;          // config.mode's (sim/modes.h)
+  std::optional<DistributedRegions> distributed;  // --sumocfg runs whose mode shares
   CpFigures figures;
   // Outcome bookkeeping.
   results::Awareness awareness;
@@ -107,8 +109,6 @@ struct Cooperation::Impl final : DomainScheduler {
       : config(c), fleet(std::move(lidar), c.run.seed, period, c.perception.phase == scenarios::LidarPhase::kRandom), per(p),
         pool(std::make_unique<WorkerPool>(c.execution.threads)), faults(c.fault, c.run.seed), misbehaviour(c), figures(c) {}
 
-  bool sharing() const { return config.mode == scenarios::Mode::kAutocast; }
-  bool fuses() const { return config.mode == scenarios::Mode::kAutocast || config.mode == scenarios::Mode::kOracle; }
   bool has_collider() const;  // a --sumocfg ego has none: slot 0 is the ego itself
   // The link's chance without interference: what the RSU plans with and what decides control messages
   // (the chapter's schedule is interference-free; under CSMA/SPS the data plane's real SINR differs).

@@ -104,6 +104,9 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   auto impl = std::make_unique<Impl>(c, lidar_config(c.perception), period, *per);
   Impl& m = *impl;
   m.plan = &plan;
+  AC_ASSIGN_OR_RETURN(m.schedule_with, scheduler::find_scheduler(c.cooperation.scheduler));
+  AC_ASSIGN_OR_RETURN(const ModeEntry* mode, find_mode(c.mode));
+  m.mode = mode->make(c, plan);
   m.control_rng = RngStream(c.run.seed, "control_plane");
   m.sensing.steady = {c.perception.steady_min_hits, c.perception.steady_sigma_ratio, c.perception.steady_covered_ratio};
   perception::SceneConfig scene_config;
@@ -125,7 +128,6 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   m.control.relevance.horizon_s = c.cooperation.relevance_horizon_s;
   m.control.relevance.time_slack_s = c.cooperation.relevance_slack_s;
   m.control.parked_trajectory_s = c.cooperation.parked_trajectory_s;
-  m.oracle = Oracle(OracleConfig{m.control.relevance, plan.actors.empty() || !c.equip.ego.empty()});
 
   bool collider_found = false;  // the first collider of a stream is "the" collider
   for (std::size_t k = 0; k < plan.actors.size(); ++k) {
@@ -177,7 +179,7 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
       return Error{"--sumocfg: attack.* needs scenario actors (the ego, occluders); not supported on a SUMO configuration"};
     // Where no RSU serves, vehicles run distributed AutoCast (sim/clusters.h). The built-in
     // scenarios keep their one scheduler (RSU or the ego as cluster head).
-    if (c.mode == scenarios::Mode::kAutocast) {
+    if (m.mode->shares()) {
       const RsuConfig rc = m.rsu_config();
       m.distributed.emplace(DistributedConfig{ClusterConfig{c.cooperation.cluster_cell_m, rc.guard_m}, rc.domain_radius_m + rc.guard_m,
                                               c.run.seed, c.radio.rate_bps, c.run.decision_interval, c.radio.frames});
@@ -239,7 +241,7 @@ CooperationFrame Cooperation::frame() const {
     v.visible_area = perception::visible_area(s.cloud, m.config.perception.range_m);
     for (const auto& w : a.agent.trajectory().waypoints) v.planned_path.push_back(w.pose.position());
     for (const auto& t : s.tracks) v.own_tracks.push_back(t.box);
-    v.fuses_shared = m.ego_agent && k == *m.ego_agent && m.fuses();
+    v.fuses_shared = m.ego_agent && k == *m.ego_agent && m.mode->fuses();
     if (v.fuses_shared)
       for (const auto& [key, obj] : s.inbox) {
         const auto world = perception::transform_points(obj.points_sender, obj.sender_pose, Eigen::Isometry3d::Identity());

@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "perception/fusion.h"
-#include "scheduler/algorithms.h"
+#include "scheduler/registry.h"
 #include "sim/cooperation_impl.h"
 
 namespace autocast::sim {
@@ -69,7 +69,7 @@ Expected<std::optional<PlannedDomain>> Cooperation::Impl::plan_domain(Time now, 
     for (const auto& in : o.interests) log.stats.requested_reward += in.reward;
   scheduler::SchedulerOptions opt;
   opt.seed = scheduler_seed;
-  AC_ASSIGN_OR_RETURN(const scheduler::Schedule schedule, scheduler::run_scheduler(config.cooperation.scheduler, problem, opt));
+  AC_ASSIGN_OR_RETURN(const scheduler::Schedule schedule, schedule_with->schedule(problem, opt));
 
   std::vector<bool> sends(dp.domain.size(), false);
   std::vector<int> owner_node(dp.domain.size());

@@ -2,6 +2,9 @@
 
 #include <set>
 
+#include "radio_models/data_plane_mac.h"
+#include "sim/core/check.h"
+
 namespace autocast::sim {
 
 CpFigures::CpFigures(const scenarios::RunConfig& c)
@@ -12,9 +15,10 @@ CpMetricsConfig CpFigures::metrics_config(const scenarios::RunConfig& c) {
   m.ttc_conflict_s = c.outcome.ttc_s;
   m.pet_conflict_s = c.outcome.pet_s;
   m.near_miss_m = c.outcome.near_miss_m;
-  // 802.11p counts the channel busy from its CCA threshold (-85 dBm, ETSI TS 102 687 uses the same
-  // for its CBR); LTE-V2X from an S-RSSI of -94 dBm (ETSI TS 103 574, as our SPS MAC).
-  m.cbr_threshold_dbm = c.radio.mac == radio::MacKind::kCsma ? -85.0 : -94.0;
+  // The MAC's own busy threshold (radio_models/data_plane_mac.cc gives each MAC's source).
+  const auto mac = radio::find_mac(c.radio.mac);
+  AC_CHECK_MSG(mac.ok(), mac.ok() ? "" : mac.error().message);  // the schema accepts registered names only
+  m.cbr_threshold_dbm = (*mac)->cbr_threshold_dbm;
   return m;
 }
 

@@ -11,17 +11,16 @@
 #include <memory>
 #include <vector>
 
-#include "radio_models/mac_kind.h"
+#include "radio_models/data_plane_mac.h"
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
-#include "radio_models/sps_bulk.h"
 #include "scheduler/problem.h"
 #include "sim/core/status.h"
 
 namespace autocast::sim {
 
 struct DataPlaneConfig {
-  radio::MacKind mac = radio::MacKind::kTdma;
+  std::string mac = "tdma";  // a registered MAC (radio_models/data_plane_mac.h)
   double rate_bps = 7.2e6;
   double tx_power_dbm = 23.0;
   double bandwidth_hz = 10e6;
@@ -76,8 +75,7 @@ class DataPlane {
  private:
   DataPlaneConfig config_;
   radio::PerModel per_;
-  std::unique_ptr<radio::SpsBulkMac> sps_;  // mode-4 reservations persist from interval to interval
-  std::uint64_t intervals_ = 0;             // CSMA backoff epoch
+  std::unique_ptr<radio::DataPlaneMac> mac_;  // the registry's: state that persists (SPS reservations) is its own
   std::vector<radio::TxRecord> on_air_;
 };
 

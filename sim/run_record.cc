@@ -36,7 +36,7 @@ results::RunRecord run_record(const scenarios::Scenario& sc) {
   results::RunRecord rec;
   rec.run_id = run_id(sc);
   rec.scenario = sc.name;
-  rec.mode = scenarios::mode_name(sc.config.mode);
+  rec.mode = sc.config.mode;
   rec.params_json = sc.params.to_json();
   rec.seed = sc.config.run.seed;
   rec.program_version = program_version();

@@ -130,7 +130,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   r->step_ = opt.step;
   r->end_ = c.run.timeout;
   r->done_.assign(r->plan_.actors.size(), false);
-  if (c.mode != scenarios::Mode::kNone) {
+  if (c.cooperates()) {
     AC_ASSIGN_OR_RETURN(r->coop_, Cooperation::create(sc, r->network_, r->plan_));
   }
   ScenarioRun* self = r.get();
@@ -140,7 +140,7 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
 
 Expected<RunOutput> run_scenario(const scenarios::Scenario& sc, bool* input_error) {
   if (input_error) *input_error = false;
-  if (!sc.sumocfg.empty() && sc.config.mode == scenarios::Mode::kNone) {  // traffic only: no sensing
+  if (!sc.sumocfg.empty() && !sc.config.cooperates()) {  // traffic only: no sensing
     if (auto st = check_sumocfg_ego(sc); !st) {  // ScenarioRun::start checks it on the other path
       if (input_error) *input_error = true;
       return st.error();

@@ -63,7 +63,7 @@ Status check_sumocfg_ego(const scenarios::Scenario& sc) {
   if (sc.sumocfg.empty())
     return Error{"--set ego = " + ego + ": only for --sumocfg runs (scenario " + sc.name + " has its own ego)"};
   const std::string where = "--set ego = " + ego + " (" + sc.sumocfg.string() + ")";
-  if (sc.config.mode == scenarios::Mode::kNone)
+  if (!sc.config.cooperates())
     return Error{where + ": mode none senses and plans nothing; use --set mode=single, autocast or oracle"};
   AC_ASSIGN_OR_RETURN(const scenarios::SumoConfigFiles files, scenarios::read_sumocfg(sc.sumocfg));
   std::vector<std::filesystem::path> demand = files.routes;

@@ -36,9 +36,9 @@ std::string other_value(const ParamSpec& spec) {
 TEST(RunConfig, DefaultsResolve) {
   const auto c = resolve_config(Params{});
   ASSERT_TRUE(c.ok()) << c.error().message;
-  EXPECT_EQ(c->mode, Mode::kNone);
+  EXPECT_EQ(c->mode, "none");
   EXPECT_EQ(c->run.decision_interval, Time::from_ms(100));
-  EXPECT_EQ(c->radio.mac, radio::MacKind::kTdma);
+  EXPECT_EQ(c->radio.mac, "tdma");
   EXPECT_DOUBLE_EQ(c->radio.rate_bps, 7.2e6);
   EXPECT_EQ(c->cooperation.inbox_lifetime, Time::from_ms(1500));
   EXPECT_EQ(c->perception.phase, LidarPhase::kAligned);

@@ -21,10 +21,10 @@ using testing::world_of;
 TEST(CpFigures, ThresholdsFollowTheRunsOutcomeAndMac) {
   scenarios::RunConfig c;
   c.outcome.ttc_s = 2.5;
-  c.radio.mac = radio::MacKind::kCsma;
+  c.radio.mac = "csma";
   EXPECT_EQ(CpFigures::metrics_config(c).cbr_threshold_dbm, -85.0);
   EXPECT_EQ(CpFigures::metrics_config(c).ttc_conflict_s, 2.5);
-  c.radio.mac = radio::MacKind::kSps;
+  c.radio.mac = "sps";
   EXPECT_EQ(CpFigures::metrics_config(c).cbr_threshold_dbm, -94.0);
 }
 

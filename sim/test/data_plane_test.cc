@@ -157,7 +157,7 @@ TEST(DataPlane, CsmaPacketEndingAfterTheIntervalIsNotDelivered) {
   scheduler::SchedulingProblem p = problem_of({{0, 100}, {1, 2250}});
   radio::Medium medium = line_medium(radio::PathLossModel::kFreeSpace);
   DataPlaneConfig cfg;
-  cfg.mac = radio::MacKind::kCsma;
+  cfg.mac = "csma";
   cfg.interval = Time::from_ms(1);
   DataPlane dp(cfg, lte_per(), 4, 1);
   const auto short_rx = dp.transmit(medium, {Packet{0, 0, 0, Time{}, Time{}, Time{}}}, p);
@@ -181,7 +181,7 @@ TEST(DataPlane, SpsSingleSenderDeliversItsPacketsInOrder) {
   scheduler::SchedulingProblem p = problem_of({{0, 1000}, {0, 2000}});
   radio::Medium medium = line_medium(radio::PathLossModel::kFreeSpace);
   DataPlaneConfig cfg;
-  cfg.mac = radio::MacKind::kSps;
+  cfg.mac = "sps";
   DataPlane dp(cfg, lte_per(), 4, 1);
   const std::vector<Packet> packets{Packet{0, 0, 0, Time{}, Time{}, Time{}}, Packet{0, 1, 0, Time{}, Time{}, Time{}}};
   const auto rx = dp.transmit(medium, packets, p);
@@ -207,7 +207,7 @@ namespace {
 // Alone each packet reaches node 1; together they collide there (SINR ~0 dB). Receptions come back
 // per schedule with the schedule's own packet indices.
 TEST(DataPlane, CoChannelSchedulesOnAirTogetherInterfere) {
-  for (const auto mac : {radio::MacKind::kTdma, radio::MacKind::kSps}) {
+  for (const std::string mac : {"tdma", "sps"}) {
     const scheduler::SchedulingProblem a = problem_of({{0, 9000}}), b = problem_of({{0, 9000}});
     scheduler::Schedule s;
     s.frames = {{{0, 0}}, {}, {}, {}};
@@ -235,9 +235,9 @@ TEST(DataPlane, CoChannelSchedulesOnAirTogetherInterfere) {
     ASSERT_EQ(together->size(), 2u);
     for (const auto& rx : *together) {
       const auto r = at_node1(rx);
-      ASSERT_TRUE(r) << radio::mac_kind_name(mac);
+      ASSERT_TRUE(r) << mac;
       EXPECT_EQ(r->packet, 0);
-      if (mac == radio::MacKind::kTdma) {
+      if (mac == "tdma") {
         EXPECT_FALSE(r->delivered) << "co-channel packets at the same time";
       }
     }

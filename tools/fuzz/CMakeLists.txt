@@ -2,9 +2,11 @@
 # libFuzzer binary fuzz_<name>; in the normal build each becomes fuzz_<name>_replay, a ctest that runs
 # the harness once over its committed corpus and regression inputs.
 set(AUTOCAST_FUZZ_HARNESSES scenario_toml sweep_toml set_param results_db)
-set(AUTOCAST_FUZZ_LIBS_scenario_toml autocast_scenarios)
-set(AUTOCAST_FUZZ_LIBS_sweep_toml autocast_scenarios)
-set(AUTOCAST_FUZZ_LIBS_set_param autocast_scenarios)
+# The scenario parsers link autocast_sim for its cooperation modes: sim/modes.cc hands their names to
+# the parameter schema (sim/modes.h), so `mode = autocast` parses as it does in the CLI.
+set(AUTOCAST_FUZZ_LIBS_scenario_toml autocast_sim)
+set(AUTOCAST_FUZZ_LIBS_sweep_toml autocast_sim)
+set(AUTOCAST_FUZZ_LIBS_set_param autocast_sim)
 set(AUTOCAST_FUZZ_LIBS_results_db autocast_results)
 
 foreach(h ${AUTOCAST_FUZZ_HARNESSES})
