@@ -18,6 +18,6 @@ add_library(autocast_radio
 target_link_libraries(autocast_radio PUBLIC autocast_core)
 
 autocast_test(autocast_radio_tests
-  SOURCES test/pathloss_test.cc test/shadowing_test.cc test/per_phy_test.cc test/mac_test.cc test/sps_bulk_test.cc
+  SOURCES test/pathloss_test.cc test/shadowing_test.cc test/per_phy_test.cc test/mac_test.cc test/sps_bulk_test.cc test/data_plane_mac_test.cc
   LIBS autocast_radio
   LABELS unit)

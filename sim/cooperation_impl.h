@@ -3,8 +3,9 @@
 // from the run's configuration and draws the render view. The hub holds what the decision interval
 // hands from stage to stage (fleet, radio, RSUs, planners, the run's rows); every stage with a
 // concern of its own owns its state in its own file: fault injection (sim/faults.h), misbehaving
-// senders and the defence (sim/misbehaviour.h), distributed regions (sim/distributed.h), the oracle
-// (sim/oracle.h), the collective-perception figures (sim/cp_figures.h).
+// senders and the defence (sim/misbehaviour.h), distributed regions (sim/distributed.h), the
+// collective-perception figures (sim/cp_figures.h), and the run's cooperation mode (sim/modes.h; the
+// oracle mode owns the oracle stage, sim/oracle.h).
 #pragma once
 
 #include <map>
