@@ -190,7 +190,7 @@ void sweep_command(const SweepArgs& a) {
       }
       first.emplace(id, k);
       ids.push_back(id);
-      config_keys.push_back(configuration_key(sc->name, scenarios::mode_name(sc->config.mode), sc->params.to_json()));
+      config_keys.push_back(configuration_key(sc->name, sc->config.mode, sc->params.to_json()));
       unique.push_back(runs[k]);
     }
     runs = std::move(unique);
