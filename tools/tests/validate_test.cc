@@ -19,8 +19,10 @@ Result run(const std::string& args) { return autocast::test::run_cli(args); }
 // validate --quick: every comparison with published results at reduced sample sizes; exit 0 on a
 // good build, and the report names the build it was made by.
 TEST(Validate, QuickPassesAndNamesTheBuild) {
-  const fs::path dir = autocast::test::fresh_temp_path("autocast_validate_test", "out");
+  // A folder (fresh_temp_path removes files only: a previous run's folder made it throw).
+  const fs::path dir = fs::temp_directory_path() / "autocast_validate_test" / "out";
   fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
   const Result r = run("validate --quick --jobs 2 --out " + dir.string());
   EXPECT_EQ(r.code, 0) << r.out;
   std::ifstream in(dir / "validation.md");
