@@ -1,5 +1,6 @@
 #include "tools/studies/ieee80211p_reference.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -18,28 +19,35 @@ std::filesystem::path sepulcre2021_data_file(const std::filesystem::path& source
   return source_dir / "tools/studies/test/data/sepulcre2021_80211p_pdr.csv";
 }
 
-Expected<std::map<int, double>> sepulcre2021_published(const std::filesystem::path& data_file, const Sepulcre2021Config& c) {
+Expected<std::map<int, double>> published_pdr(const std::filesystem::path& data_file, const std::string& columns,
+                                              const std::vector<double>& key, const std::string& which) {
   std::ifstream in(data_file);
   if (!in.good()) return Error{data_file.string() + ": cannot read the published PDR data"};
+  const std::size_t fields = static_cast<std::size_t>(std::count(columns.begin(), columns.end(), ',')) + 1;
   std::map<int, double> out;
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::stringstream ss(line);
-    std::string f[5];
+    std::vector<std::string> f(fields);
     for (auto& x : f) std::getline(ss, x, ',');
     try {
-      if (std::abs(std::stod(f[0]) - c.density_veh_per_m) < 1e-9 && std::stoi(f[1]) == c.rate_hz &&
-          std::stoi(f[2]) == c.payload_bytes)
-        out[std::stoi(f[3])] = std::stod(f[4]);
+      bool match = true;
+      for (std::size_t k = 0; k < key.size(); ++k) match = match && std::abs(std::stod(f[k]) - key[k]) < 1e-9;
+      if (match) out[std::stoi(f[fields - 2])] = std::stod(f[fields - 1]);
     } catch (const std::exception&) {
-      return Error{data_file.string() + ": line '" + line + "': expected beta,rate_hz,payload_B,distance_m,pdr"};
+      return Error{data_file.string() + ": line '" + line + "': expected " + columns};
     }
   }
-  if (out.empty())
-    return Error{data_file.string() + ": no rows for " + std::to_string(c.density_veh_per_m) + " veh/m, " +
-                 std::to_string(c.rate_hz) + " Hz, " + std::to_string(c.payload_bytes) + " B"};
+  if (out.empty()) return Error{data_file.string() + ": no rows for " + which};
   return out;
+}
+
+Expected<std::map<int, double>> sepulcre2021_published(const std::filesystem::path& data_file, const Sepulcre2021Config& c) {
+  return published_pdr(data_file, "beta,rate_hz,payload_B,distance_m,pdr",
+                       {c.density_veh_per_m, static_cast<double>(c.rate_hz), static_cast<double>(c.payload_bytes)},
+                       std::to_string(c.density_veh_per_m) + " veh/m, " + std::to_string(c.rate_hz) + " Hz, " +
+                           std::to_string(c.payload_bytes) + " B");
 }
 
 std::vector<std::string> sepulcre2021_settings(const Sepulcre2021Config& c, int seed) {

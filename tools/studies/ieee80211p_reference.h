@@ -49,6 +49,12 @@ struct PdrPoint {
   bool operator==(const PdrPoint&) const = default;
 };
 
+// distance (m) -> published PDR of the rows of a CSV (`columns`: key fields, then distance_m, pdr) whose
+// first key.size() fields equal `key`; Error naming the file when it cannot be read, a line does not
+// parse, or no row matches (`which` describes the configuration). Shared by both comparisons.
+Expected<std::map<int, double>> published_pdr(const std::filesystem::path& data_file, const std::string& columns,
+                                              const std::vector<double>& key, const std::string& which);
+
 // Ours against a published curve: the highway study run with settings(seed) then `extra` for seeds
 // 1..seeds, the seeds' distance bins pooled, compared at 25, 75, ... <= max_distance_m. `what` names the
 // comparison and `data_file` the published data in errors. Shared by the 802.11p and mode-4 comparisons.

@@ -22,27 +22,11 @@ std::filesystem::path umh2019_data_file(const std::filesystem::path& source_dir)
 }
 
 Expected<std::map<int, double>> umh2019_published(const std::filesystem::path& data_file, const Umh2019Config& c) {
-  std::ifstream in(data_file);
-  if (!in.good()) return Error{data_file.string() + ": cannot read the published PDR data"};
-  std::map<int, double> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream ss(line);
-    std::string f[7];
-    for (auto& x : f) std::getline(ss, x, ',');
-    try {
-      if (std::abs(std::stod(f[0]) - c.density_veh_per_m) < 1e-9 && std::stoi(f[1]) == c.rate_hz &&
-          std::stoi(f[2]) == c.tx_power_dbm && std::stoi(f[3]) == c.subchannels)
-        out[std::stoi(f[5])] = std::stod(f[6]);
-    } catch (const std::exception&) {
-      return Error{data_file.string() + ": line '" + line + "': expected beta,rate_hz,tx_power_dbm,subchannels,payload_bytes,distance_m,pdr"};
-    }
-  }
-  if (out.empty())
-    return Error{data_file.string() + ": no rows for beta " + std::to_string(c.density_veh_per_m) + ", " +
-                 std::to_string(c.rate_hz) + " Hz, " + std::to_string(c.tx_power_dbm) + " dBm, S " + std::to_string(c.subchannels)};
-  return out;
+  return published_pdr(data_file, "beta,rate_hz,tx_power_dbm,subchannels,payload_bytes,distance_m,pdr",
+                       {c.density_veh_per_m, static_cast<double>(c.rate_hz), static_cast<double>(c.tx_power_dbm),
+                        static_cast<double>(c.subchannels)},
+                       "beta " + std::to_string(c.density_veh_per_m) + ", " + std::to_string(c.rate_hz) + " Hz, " +
+                           std::to_string(c.tx_power_dbm) + " dBm, S " + std::to_string(c.subchannels));
 }
 
 std::vector<std::string> umh2019_settings(const Umh2019Config& c, int seed) {
