@@ -59,7 +59,62 @@ std::string label_of(const std::map<std::string, results::ParamValue>& params, c
   return out.empty() ? "-" : out;
 }
 
-void cmd_runs(const std::string& db, bool json, bool failed_only) {
+// Every parameter's default as the JSON value text a run's params_json holds (scenarios::Params::to_json):
+// a baseline stored before a parameter existed matches a candidate run that has it at its default.
+std::map<std::string, std::string> param_defaults() {
+  std::map<std::string, std::string> out;
+  for (const auto& spec : scenarios::param_schema()) {
+    const std::string text = scenarios::param_to_string(spec.default_value);
+    out[spec.key] = std::holds_alternative<std::string>(spec.default_value) ? nlohmann::json(text).dump() : text;
+  }
+  return out;
+}
+
+// The repetitions (seeds) of each configuration, configurations in first-seen order: a key is the
+// scenario, the mode and the parameters without the seed (as regress pairs them).
+struct Configuration {
+  std::vector<std::size_t> runs;  // indices into the listing, by seed
+};
+std::vector<Configuration> group_repetitions(const std::vector<results::RunRecord>& runs) {
+  const auto defaults = param_defaults();
+  std::map<std::string, std::size_t> index;
+  std::vector<Configuration> out;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& r = runs[k];
+    const auto params = results::canonical_params(r.params_json, {"program_version", "seed"}, defaults);
+    const std::string key = r.scenario + '\x1f' + r.mode + '\x1f' + (params ? *params : r.params_json);
+    const auto [it, fresh] = index.emplace(key, out.size());
+    if (fresh) out.emplace_back();
+    out[it->second].runs.push_back(k);
+  }
+  for (auto& c : out)
+    std::stable_sort(c.runs.begin(), c.runs.end(), [&](std::size_t a, std::size_t b) { return runs[a].seed < runs[b].seed; });
+  return out;
+}
+
+// "1-5" for consecutive seeds, else "1,3,7".
+std::string seed_list(const std::vector<results::RunRecord>& runs, const Configuration& c) {
+  const std::uint64_t first = runs[c.runs.front()].seed, last = runs[c.runs.back()].seed;
+  bool consecutive = true;
+  for (std::size_t i = 0; i < c.runs.size(); ++i) consecutive = consecutive && runs[c.runs[i]].seed == first + i;
+  if (consecutive && c.runs.size() > 1) return std::to_string(first) + "-" + std::to_string(last);
+  std::string out;
+  for (std::size_t i : c.runs) out += (out.empty() ? "" : ",") + std::to_string(runs[i].seed);
+  return out;
+}
+
+// "5 runs in 5 configurations (1 repetition each)", "(2-5 repetitions)".
+std::string count_line(std::size_t runs, const std::vector<Configuration>& configs) {
+  std::size_t lo = runs, hi = 0;
+  for (const auto& c : configs) lo = std::min(lo, c.runs.size()), hi = std::max(hi, c.runs.size());
+  if (configs.empty()) return "0 runs";
+  const std::string reps = lo == hi ? std::to_string(lo) + (lo == 1 ? " repetition each" : " repetitions each")
+                                    : std::to_string(lo) + "-" + std::to_string(hi) + " repetitions";
+  const auto plural = [](std::size_t n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); };
+  return plural(runs, "run") + " in " + plural(configs.size(), "configuration") + " (" + reps + ")";
+}
+
+void cmd_runs(const std::string& db, bool json, bool failed_only, bool per_config) {
   auto store = take(results::Store::open(db, results::Store::Mode::kReadOnly));
   auto contents = take(results::load_contents(store));
   // --failed: just the runs that failed (their error says why: a SUMO crash, a message).
@@ -67,6 +122,56 @@ void cmd_runs(const std::string& db, bool json, bool failed_only) {
     std::erase_if(contents.runs, [](const results::RunRecord& r) { return r.status != results::RunStatus::kFailed; });
   std::map<std::string, const results::RunResult*> by_id;
   for (const auto& o : contents.outcomes) by_id[o.run.run_id] = &o.result;
+  const auto configs = group_repetitions(contents.runs);
+  // A run's class, "failed" for a failed run, "-" for one without a stored outcome.
+  const auto class_of = [&](const results::RunRecord& r) -> std::string {
+    if (r.status == results::RunStatus::kFailed) return "failed";
+    const auto it = by_id.find(r.run_id);
+    return it == by_id.end() ? "-" : results::outcome_name(it->second->outcome);
+  };
+  std::vector<std::map<std::string, results::ParamValue>> params;
+  for (const auto& r : contents.runs) {
+    auto p = results::flatten_params(r.params_json);
+    params.push_back(p ? std::move(*p) : std::map<std::string, results::ParamValue>{});
+  }
+  auto keys = differing_keys(params);
+  // The mode has a column of its own; the seed too (a repetition, not part of the configuration).
+  std::erase_if(keys, [](const std::string& k) { return k == "mode" || k == "seed"; });
+  if (per_config) {
+    // One line (or object) per configuration: its repetitions and their class counts.
+    constexpr const char* kClasses[] = {"crash", "near_miss", "deadlock", "incomplete", "safe", "failed", "-"};
+    nlohmann::json out = nlohmann::json::array();
+    if (!json)
+      std::printf("%-20s %-9s %5s %-9s  %-40s  %s\n", "scenario", "mode", "reps", "seeds", "classes", "differs in");
+    for (const auto& c : configs) {
+      std::map<std::string, int> counts;
+      for (std::size_t i : c.runs) ++counts[class_of(contents.runs[i])];
+      const auto& first = contents.runs[c.runs.front()];
+      if (json) {
+        nlohmann::json j = {{"scenario", first.scenario}, {"mode", first.mode}, {"repetitions", c.runs.size()}};
+        auto p = nlohmann::json::parse(first.params_json, nullptr, false);
+        if (p.is_object()) p.erase("seed");
+        j["params"] = p.is_discarded() ? nlohmann::json(first.params_json) : p;
+        j["seeds"] = nlohmann::json::array();
+        j["run_ids"] = nlohmann::json::array();
+        for (std::size_t i : c.runs) j["seeds"].push_back(contents.runs[i].seed), j["run_ids"].push_back(contents.runs[i].run_id);
+        j["classes"] = counts;
+        out.push_back(std::move(j));
+        continue;
+      }
+      std::string classes;
+      for (const char* name : kClasses)
+        if (const auto it = counts.find(name); it != counts.end())
+          classes += (classes.empty() ? "" : " ") + std::string(name) + " " + std::to_string(it->second);
+      std::printf("%-20s %-9s %5zu %-9s  %-40s  %s\n", first.scenario.c_str(), first.mode.c_str(), c.runs.size(),
+                  seed_list(contents.runs, c).c_str(), classes.c_str(), label_of(params[c.runs.front()], keys).c_str());
+    }
+    if (json)
+      std::cout << out.dump(2) << "\n";
+    else
+      std::printf("%s\n", count_line(contents.runs.size(), configs).c_str());
+    return;
+  }
   if (json) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& r : contents.runs) {
@@ -101,18 +206,14 @@ void cmd_runs(const std::string& db, bool json, bool failed_only) {
     return;
   }
   // One short line per run, labelled by the parameters that differ between the runs listed (the
-  // full parameters are in --json): a dozen runs used to print 30 KB of JSON.
-  std::vector<std::map<std::string, results::ParamValue>> params;
-  for (const auto& r : contents.runs) {
-    auto p = results::flatten_params(r.params_json);
-    params.push_back(p ? std::move(*p) : std::map<std::string, results::ParamValue>{});
-  }
-  auto keys = differing_keys(params);
-  keys.erase(std::remove(keys.begin(), keys.end(), "mode"), keys.end());  // a column of its own
-  std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8s  %-18s  %s\n", "run_id", "scenario", "mode", "status",
-              "outcome", "closest_m", "react_s", "wall_s", "build", "differs in");
+  // full parameters are in --json): a dozen runs used to print 30 KB of JSON. The repetitions of a
+  // configuration stand together, by seed.
+  std::printf("%-32s %-20s %-9s %6s %-7s %-10s %10s %9s %8s  %-18s  %s\n", "run_id", "scenario", "mode", "seed",
+              "status", "outcome", "closest_m", "react_s", "wall_s", "build", "differs in");
   constexpr std::size_t kErrorChars = 100;
-  for (std::size_t k = 0; k < contents.runs.size(); ++k) {
+  std::vector<std::size_t> order;
+  for (const auto& c : configs) order.insert(order.end(), c.runs.begin(), c.runs.end());
+  for (const std::size_t k : order) {
     const auto& r = contents.runs[k];
     const auto it = by_id.find(r.run_id);
     std::string outcome = "-";
@@ -125,12 +226,12 @@ void cmd_runs(const std::string& db, bool json, bool failed_only) {
     }
     std::string error = r.error.substr(0, r.error.find('\n'));
     if (error.size() > kErrorChars) error = error.substr(0, kErrorChars) + "... (runs --json has it all)";
-    std::printf("%-18s %-20s %-9s %-7s %-10s %10s %9s %8.2f  %-18s  %s%s\n", r.run_id.c_str(), r.scenario.c_str(),
-                r.mode.c_str(), results::run_status_name(r.status), outcome.c_str(), closest, react, r.wall_s,
+    std::printf("%-32s %-20s %-9s %6llu %-7s %-10s %10s %9s %8.2f  %-18s  %s%s\n", r.run_id.c_str(), r.scenario.c_str(),
+                r.mode.c_str(), static_cast<unsigned long long>(r.seed), results::run_status_name(r.status), outcome.c_str(), closest, react, r.wall_s,
                 results::build_label(r.build).c_str(), label_of(params[k], keys).c_str(),
                 error.empty() ? "" : ("  error: " + error).c_str());
   }
-  std::printf("%zu runs\n", contents.runs.size());
+  std::printf("%s\n", count_line(contents.runs.size(), configs).c_str());
 }
 
 // report --out is a folder of CSVs and PNGs: refused when it is a file (the database, say) or when a
@@ -150,17 +251,6 @@ void check_report_folder(const std::string& db, const std::string& out_dir) {
       fail("report", "--out '" + out_dir + "': '" + e.path().filename().string() +
                          "' there is an SQLite database (the report would write over it); choose another folder");
   }
-}
-
-// Every parameter's default as the JSON value text a run's params_json holds (scenarios::Params::to_json):
-// a baseline stored before a parameter existed matches a candidate run that has it at its default.
-std::map<std::string, std::string> param_defaults() {
-  std::map<std::string, std::string> out;
-  for (const auto& spec : scenarios::param_schema()) {
-    const std::string text = scenarios::param_to_string(spec.default_value);
-    out[spec.key] = std::holds_alternative<std::string>(spec.default_value) ? nlohmann::json(text).dump() : text;
-  }
-  return out;
 }
 
 // --by keys: scenario, mode, seed or a parameter of the schema; an unknown key is bad input.
@@ -272,6 +362,7 @@ void add_results_commands(CLI::App& app) {
     MergeArgs merge;
     bool json = false;
     bool failed_only = false;
+    bool per_config = false;
     bool strict_fingerprints = false;
     bool all_rows = false;
     bool allow_missing = false;
@@ -284,7 +375,9 @@ void add_results_commands(CLI::App& app) {
   runs->add_option("--db", o->db, "results database (SQLite)")->required();
   runs->add_flag("--json", o->json, "print a JSON array instead of a table");
   runs->add_flag("--failed", o->failed_only, "only the runs that failed, with their errors");
-  runs->callback([o] { cmd_runs(o->db, o->json, o->failed_only); });
+  runs->add_flag("--per-config", o->per_config,
+                 "one line (--json: object) per configuration: its repetitions (seeds) and their class counts");
+  runs->callback([o] { cmd_runs(o->db, o->json, o->failed_only, o->per_config); });
 
   auto* report = app.add_subcommand("report", "Outcome table (Fig. 4.9), reaction time and closest distance by "
                                               "collider speed (Fig. 4.10), channel studies; CSV and PNG with --out");

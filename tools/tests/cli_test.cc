@@ -178,7 +178,7 @@ TEST(Cli, RunStoresOneRowAndPrintsJson) {
                           "\"closest_distance_m\"", "\"wall_s\"", "\"sim_s\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
   const Result runs = run("runs --db " + db.string());
-  EXPECT_NE(runs.out.find("1 runs"), std::string::npos) << runs.out;
+  EXPECT_NE(runs.out.find("1 run in 1 configuration (1 repetition each)"), std::string::npos) << runs.out;
   EXPECT_NE(runs.out.find(" build "), std::string::npos) << runs.out;  // the column header
   const Result json = run("runs --json --db " + db.string());
   EXPECT_NE(json.out.find("\"build\": \""), std::string::npos) << json.out;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -165,3 +166,48 @@ TEST(RepeatCli, SweepRepeatStoresOneRunPerSeed) {
 }
 
 }  // namespace
+
+// `runs` keeps the repetitions of a configuration together, by seed, and `runs --per-config` gives
+// one line (or JSON object) per configuration with its seeds and class counts.
+TEST(RepeatCli, RunsGroupsTheRepetitionsOfAConfiguration) {
+  const std::string db = store("runs.sqlite", kBase, 1);
+  const Result per = run("runs --per-config --db " + db);
+  ASSERT_EQ(per.code, 0) << per.out;
+  EXPECT_EQ(lines(per.out), 6) << per.out;  // header, 4 configurations, count
+  EXPECT_NE(per.out.find("20 runs in 4 configurations (5 repetitions each)"), std::string::npos) << per.out;
+  const auto line_with = [&](const std::string& text, const std::string& needle) {
+    const std::size_t at = text.find(needle);
+    return at == std::string::npos ? std::string() : text.substr(text.rfind('\n', at) + 1, text.find('\n', at) - text.rfind('\n', at) - 1);
+  };
+  const std::string single_m2 = line_with(per.out, "crash 3 safe 2");
+  EXPECT_NE(single_m2.find("single"), std::string::npos) << per.out;
+  EXPECT_NE(single_m2.find("1-5"), std::string::npos) << single_m2;
+  EXPECT_NE(single_m2.find("delta_s=-2"), std::string::npos) << single_m2;
+  EXPECT_NE(line_with(per.out, "near_miss 1 safe 4").find("delta_s=0"), std::string::npos) << per.out;
+
+  const Result js = run("runs --per-config --json --db " + db);
+  ASSERT_EQ(js.code, 0) << js.out;
+  const auto j = nlohmann::json::parse(js.out);
+  ASSERT_EQ(j.size(), 4u);
+  for (const auto& c : j) {
+    EXPECT_EQ(c["repetitions"], 5);
+    EXPECT_EQ(c["seeds"], nlohmann::json({1, 2, 3, 4, 5}));
+    EXPECT_FALSE(c["params"].contains("seed"));
+    int total = 0;
+    for (const auto& [name, n] : c["classes"].items()) total += n.get<int>();
+    EXPECT_EQ(total, 5);
+  }
+  EXPECT_EQ(j[0]["classes"], nlohmann::json({{"crash", 3}, {"safe", 2}}));
+
+  // The plain listing: the five seeds of each configuration in a row, 1 to 5.
+  const Result all = run("runs --db " + db);
+  ASSERT_EQ(all.code, 0) << all.out;
+  std::vector<std::string> ids;
+  std::istringstream in(all.out);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line) && line.find(" runs in ") == std::string::npos) ids.push_back(line.substr(0, line.find(' ')));
+  ASSERT_EQ(ids.size(), 20u) << all.out;
+  for (std::size_t k = 0; k < ids.size(); ++k) EXPECT_EQ(ids[k].substr(ids[k].rfind('-') + 1), std::to_string(k % 5 + 1)) << all.out;
+  EXPECT_EQ(ids[0].substr(0, ids[0].rfind('-')), ids[4].substr(0, ids[4].rfind('-')));
+}
