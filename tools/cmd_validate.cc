@@ -50,7 +50,13 @@ struct Options {
   std::string out;
   bool quick = false;
   int jobs = 0;  // sweep workers; 0 = the cores
+  int repeat = 5;          // repetitions (seeds 1..N) of every NHTSA configuration in the full run
+  std::string nhtsa_db;    // a store of that sweep already run: reported instead of running it again
+  std::vector<std::string> only;  // section names (kSectionNames) to run; empty: all
 };
+
+// The names `--only` takes, in report order.
+constexpr const char* kSectionNames[] = {"pathloss", "80211p", "mode4", "schedulers", "lidar", "nhtsa", "ssm"};
 
 // One comparison: what it compares, how, and whether ours is within the tolerance.
 struct Section {
@@ -365,7 +371,9 @@ delta_s = [-2.0, -1.0, 0.0, 1.0, 2.0]
 collider_speed_kmh = 30
 )toml";
 
-Section nhtsa_section(bool quick, int jobs, const fs::path& files, const fs::path& work) {
+Section nhtsa_section(const Options& o, int jobs, const fs::path& files, const fs::path& work) {
+  const bool quick = o.quick;
+  const int repeat = quick ? 1 : o.repeat;
   Section s;
   s.title = "NHTSA scenarios against the chapter's Fig. 4.9 and 4.10";
   s.source = "AutoCast chapter 4, Fig. 4.9 (outcome shares per scenario and mode) and Fig. 4.10 (reaction time), "
@@ -375,20 +383,27 @@ Section nhtsa_section(bool quick, int jobs, const fs::path& files, const fs::pat
     sweep_file = work / "validate_quick.toml";
     std::ofstream(sweep_file) << kQuickSweep;
   }
+  const std::string reps = repeat == 1 ? "seed 1" : "seeds 1-" + std::to_string(repeat);
   s.setup = quick ? std::string("--quick: the three scenarios x Single / AutoCast at collider 30 km/h x delta_s -2..+2 s "
-                                "in 1 s steps, seed 1 (30 runs; the full run is `scenarios/sweeps/nhtsa.toml`, 306 runs).")
-                  : std::string("`autocast sweep scenarios/sweeps/nhtsa.toml` (the three scenarios x Single / AutoCast x "
-                                "collider 20/30/40 km/h x delta_s -2..+2 s in 0.25 s steps, seed 1: 306 runs), then "
-                                "`autocast report`.");
+                                "in 1 s steps, seed 1 (30 runs; the full run is `scenarios/sweeps/nhtsa.toml` x 5 "
+                                "repetitions, 1,530 runs).")
+                  : "`autocast sweep scenarios/sweeps/nhtsa.toml --repeat " + std::to_string(repeat) +
+                        "` (the three scenarios x Single / AutoCast x collider 20/30/40 km/h x delta_s -2..+2 s in 0.25 s "
+                        "steps, " + reps + ": " + std::to_string(306 * repeat) + " runs), then `autocast report`.";
   s.tolerance = "AutoCast: no crash in any scenario (the chapter's claim); AutoCast's safe share >= Single's and its mean "
                 "reaction time > Single's in every scenario. The class shares are compared, not checked: the set-ups "
                 "differ (docs/scenarios.md)";
-  const fs::path db = work / "nhtsa.sqlite";
-  const std::string cmd = results::shell_quote(self_exe().string()) + " sweep " + results::shell_quote(sweep_file.string()) +
-                          " --jobs " + std::to_string(jobs) + " --db " + results::shell_quote(db.string()) + " 2>&1";
-  const auto [code, out] = capture(cmd);
-  if (code != 0) fail(kCommand, "the NHTSA sweep failed (exit " + std::to_string(code) + "): " + out, 1);
-  auto store = results::Store::open(db.string(), results::Store::Mode::kExisting);
+  fs::path db = work / "nhtsa.sqlite";
+  if (!o.nhtsa_db.empty()) {
+    db = o.nhtsa_db;
+  } else {
+    const std::string cmd = results::shell_quote(self_exe().string()) + " sweep " + results::shell_quote(sweep_file.string()) +
+                            " --repeat " + std::to_string(repeat) + " --jobs " + std::to_string(jobs) + " --db " +
+                            results::shell_quote(db.string()) + " 2>&1";
+    const auto [code, out] = capture(cmd);
+    if (code != 0) fail(kCommand, "the NHTSA sweep failed (exit " + std::to_string(code) + "): " + out, 1);
+  }
+  auto store = results::Store::open(db.string(), o.nhtsa_db.empty() ? results::Store::Mode::kExisting : results::Store::Mode::kReadOnly);
   if (!store.ok()) fail(kCommand, store.error(), 1);
   auto contents = results::load_contents(*store);
   if (!contents.ok()) fail(kCommand, contents.error(), 1);
@@ -396,23 +411,41 @@ Section nhtsa_section(bool quick, int jobs, const fs::path& files, const fs::pat
   if (!report.ok()) fail(kCommand, report.error(), 1);
   auto written = results::write_report_files(*report, *contents, (files / "nhtsa").string());
   if (!written.ok()) fail(kCommand, written.error(), 1);
+  if (!o.nhtsa_db.empty())  // what the store holds, not what the sweep would have run
+    s.setup = "The runs of `" + fs::path(o.nhtsa_db).filename().string() + "` (`--nhtsa-db`, not run here): " +
+              std::to_string(contents->runs.size()) + " runs of " + std::to_string(report->configs.size()) +
+              " configurations, up to " + std::to_string(report->max_repetitions) +
+              " repetitions each; the full grid is `autocast sweep scenarios/sweeps/nhtsa.toml --repeat 5` (1,530 runs).";
 
+  // Each class's share with its 95% Wilson interval over all runs of the scenario x mode.
   std::ostringstream b;
-  b << "| scenario | mode | runs | crash | near miss | deadlock | incomplete | safe | chapter (Fig. 4.9) |\n"
+  b << "Each share is over all runs of the scenario x mode (configurations x repetitions), with its 95% Wilson "
+       "interval in brackets.\n\n"
+       "| scenario | mode | runs | crash | near miss | deadlock | incomplete | safe | chapter (Fig. 4.9) |\n"
        "|---|---|---:|---:|---:|---:|---:|---:|---|\n";
   std::map<std::string, std::map<std::string, results::OutcomeCounts>> oc;
-  for (const auto& o : report->outcomes) {
-    oc[o.scenario][o.mode] = o;
-    const auto ch = kChapterFig49.find(o.scenario);
-    const std::string chapter = ch != kChapterFig49.end() && ch->second.count(o.mode) ? ch->second.at(o.mode) : "-";
-    b << "| " << o.scenario << " | " << o.mode << " | " << o.runs << " | " << pct(o.fraction(results::Outcome::kCrash))
-      << " | " << pct(o.fraction(results::Outcome::kNearMiss)) << " | " << pct(o.fraction(results::Outcome::kDeadlock))
-      << " | " << pct(o.fraction(results::Outcome::kIncomplete)) << " | " << pct(o.fraction(results::Outcome::kSafe))
-      << " | " << chapter << " |\n";
+  for (const auto& o : report->outcomes) oc[o.scenario][o.mode] = o;
+  for (const auto& g : report->groups) {
+    std::map<std::string, std::string> kv(g.keys.begin(), g.keys.end());
+    const std::string scenario = kv["scenario"], mode = kv["mode"];
+    std::map<std::string, std::string> cell;
+    for (const auto& c : g.classes)
+      cell[c.outcome] = pct(c.share) + " [" + fmt("%.1f", 100.0 * c.ci95.low) + ", " + fmt("%.1f", 100.0 * c.ci95.high) + "]";
+    const auto ch = kChapterFig49.find(scenario);
+    const std::string chapter = ch != kChapterFig49.end() && ch->second.count(mode) ? ch->second.at(mode) : "-";
+    b << "| " << scenario << " | " << mode << " | " << g.runs << " | " << cell["crash"] << " | " << cell["near_miss"] << " | "
+      << cell["deadlock"] << " | " << cell["incomplete"] << " | " << cell["safe"] << " | " << chapter << " |\n";
+  }
+  if (report->repetition_need) {
+    const auto& need = *report->repetition_need;
+    b << "\nWidest interval: +-" << fmt("%.1f", 100.0 * need.half_width) << " points (" << need.outcome << " of "
+      << need.group << ", " << need.repetitions << " repetitions per configuration); " << (need.needed ? std::to_string(*need.needed) + " repetitions per configuration would bring every interval under +-" + fmt("%.0f", 100.0 * need.target) + " points"
+                                                    : std::string("more repetitions than searched would be needed for +-") + fmt("%.0f", 100.0 * need.target) + " points")
+      << ".\n";
   }
   // Mean reaction time per scenario x mode (over runs that have one), by speed as Fig. 4.10.
   std::map<std::string, std::map<std::string, std::pair<double, int>>> reaction;
-  b << "\n| scenario | mode | collider km/h | runs with a reaction time | mean reaction (s) | chapter (Fig. 4.10) |\n"
+  b << "\n| scenario | mode | collider km/h | runs with a reaction time | mean reaction (s) [95% t interval] | chapter (Fig. 4.10) |\n"
        "|---|---|---:|---:|---:|---|\n";
   for (const auto& r : report->by_speed) {
     if (r.reaction_mean_s) {
@@ -422,7 +455,11 @@ Section nhtsa_section(bool quick, int jobs, const fs::path& files, const fs::pat
     }
     const auto ch = kChapterFig410.find(r.scenario);
     b << "| " << r.scenario << " | " << r.mode << " | " << fmt("%.0f", r.collider_speed_kmh) << " | " << r.with_reaction
-      << " | " << (r.reaction_mean_s ? fmt("%.2f", *r.reaction_mean_s) : std::string("-")) << " | "
+      << " | "
+      << (r.reaction_mean_s ? fmt("%.2f", *r.reaction_mean_s) +
+                                  (r.reaction_ci95 ? " [" + fmt("%.2f", r.reaction_ci95->low) + ", " + fmt("%.2f", r.reaction_ci95->high) + "]" : "")
+                            : std::string("-"))
+      << " | "
       << (ch != kChapterFig410.end() ? ch->second : "-") << " |\n";
   }
   b << "\n| check | scenario | ours | verdict |\n|---|---|---|---|\n";
@@ -510,7 +547,22 @@ std::string anchor(const std::string& title) {
   return a;
 }
 
+// " --only nhtsa --nhtsa-db FILE" as the report's command line shows them.
+std::string only_args(const Options& o) {
+  std::string out;
+  for (const auto& n : o.only) out += (out.empty() ? " --only " : ",") + n;
+  if (!o.nhtsa_db.empty()) out += " --nhtsa-db " + fs::path(o.nhtsa_db).filename().string();
+  if (!o.quick && o.repeat != 5) out += " --repeat " + std::to_string(o.repeat);
+  return out;
+}
+
 void run(const Options& o) {
+  for (const auto& n : o.only)
+    if (std::find(std::begin(kSectionNames), std::end(kSectionNames), n) == std::end(kSectionNames)) {
+      std::string names;
+      for (const char* k : kSectionNames) names += (names.empty() ? "" : ", ") + std::string(k);
+      fail(kCommand, "--only " + n + ": unknown section (expected some of " + names + ")");
+    }
   if (o.jobs < 0) fail(kCommand, "--jobs " + std::to_string(o.jobs) + ": expected >= 0 (0 = the cores)");
   const fs::path out(o.out);
   const fs::path files = out / "validation";
@@ -530,13 +582,14 @@ void run(const Options& o) {
     std::fprintf(stderr, "validate: %-62s %s (%.0f s)\n", s.title.c_str(), verdict(s).c_str(), s.seconds);
     sections.push_back(std::move(s));
   };
-  add(timed([] { return pathloss_section(); }));
-  add(timed([&] { return ieee80211p_section(o.quick, files); }));
-  add(timed([&] { return mode4_section(o.quick, files); }));
-  add(timed([&] { return scheduler_section(o.quick, files); }));
-  add(timed([&] { return lidar_section(o.quick); }));
-  add(timed([&] { return nhtsa_section(o.quick, jobs, files, work); }));
-  add(timed([] { return ssm_section(); }));
+  const auto wanted = [&](const char* name) { return o.only.empty() || std::find(o.only.begin(), o.only.end(), name) != o.only.end(); };
+  if (wanted("pathloss")) add(timed([] { return pathloss_section(); }));
+  if (wanted("80211p")) add(timed([&] { return ieee80211p_section(o.quick, files); }));
+  if (wanted("mode4")) add(timed([&] { return mode4_section(o.quick, files); }));
+  if (wanted("schedulers")) add(timed([&] { return scheduler_section(o.quick, files); }));
+  if (wanted("lidar")) add(timed([&] { return lidar_section(o.quick); }));
+  if (wanted("nhtsa")) add(timed([&] { return nhtsa_section(o, jobs, files, work); }));
+  if (wanted("ssm")) add(timed([] { return ssm_section(); }));
   fs::remove_all(work, ec);
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -548,7 +601,7 @@ void run(const Options& o) {
   }
   std::ostringstream md;
   md << "# Validation against published results\n\n"
-     << "Generated by `autocast validate" << (o.quick ? " --quick" : "") << " --out DIR`; do not edit by hand.\n\n"
+     << "Generated by `autocast validate" << (o.quick ? " --quick" : "") << only_args(o) << " --out DIR`; do not edit by hand.\n\n"
      << "- build: `" << build << "` (source commit; `-dirty`: tracked files differed from it), program version "
      << AUTOCAST_VERSION << "\n"
      << "- run: " << (o.quick ? "**--quick** (reduced sample sizes, stated per section; the full run is `autocast validate --out DIR`)"
@@ -586,6 +639,15 @@ void add_validate_command(CLI::App& app) {
                                              "(exit 1 when one is outside its tolerance)");
   cmd->add_option("--out", o->out, "directory for validation.md and validation/ (figures, CSVs)")->required();
   cmd->add_flag("--quick", o->quick, "reduced sample sizes (a few minutes; what CI runs)");
+  cmd->add_option("--repeat", o->repeat, "repetitions (seeds 1..N) of each NHTSA configuration in the full run")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--nhtsa-db", o->nhtsa_db,
+                  "report the NHTSA section from this store of `sweep scenarios/sweeps/nhtsa.toml --repeat N` instead of "
+                  "running the sweep")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--only", o->only, "run only these sections (comma list of pathloss, 80211p, mode4, schedulers, lidar, nhtsa, ssm)")
+      ->delimiter(',');
   cmd->add_option("--jobs,-j", o->jobs, "worker processes of the NHTSA sweep (0 = the cores)")->capture_default_str();
   cmd->callback([o] { run(*o); });
 }

@@ -33,6 +33,9 @@ TEST(Validate, QuickPassesAndNamesTheBuild) {
   for (const char* section : {"## Path loss", "## 802.11p PDR", "## Schedulers", "## LiDAR", "## NHTSA", "## Surrogate safety"})
     EXPECT_NE(md.find(section), std::string::npos) << section;
   EXPECT_EQ(md.find("**FAIL**"), std::string::npos) << md;
+  // Every NHTSA share carries its 95% Wilson interval, e.g. "| 0.0% [0.0, 43.4] |" (5 runs per cell).
+  EXPECT_TRUE(std::regex_search(md, std::regex(R"(\| red_light \| single \| 5 \| [0-9.]+% \[[0-9.]+, [0-9.]+\] \|)"))) << md;
+  EXPECT_NE(md.find("repetitions per configuration would bring every interval under +-5 points"), std::string::npos) << md;
 }
 
 }  // namespace
