@@ -104,7 +104,7 @@ std::unique_ptr<DataPlaneMac> make(const MacSettings& s) {
 // (ETSI TS 103 574, as our SPS MAC).
 constexpr std::array kMacs{
     MacEntry{"tdma", "central TDMA in the RSU's frames (AutoCast)", -94.0, make<TdmaDataPlane>},
-    MacEntry{"csma", "802.11p CSMA/CA", -85.0, make<CsmaDataPlane>},
+    MacEntry{"csma", "802.11p CSMA/CA", -85.0, make<CsmaDataPlane>, AutoPer::kGoubet80211p},
     MacEntry{"sps", "LTE-V2X mode 4 sensing-based SPS", -94.0, make<SpsDataPlane>},
 };
 
@@ -125,6 +125,25 @@ std::vector<std::string> mac_names() {
   std::vector<std::string> out;
   for (const MacEntry& e : kMacs) out.emplace_back(e.name);
   return out;
+}
+
+std::vector<std::string> per_model_names() { return {"auto", "logistic", "goubet"}; }
+
+Expected<PerModel> data_plane_per(std::string_view per_model, std::string_view mac, int lte_mcs, double rate_bps, double bandwidth_hz) {
+  AC_ASSIGN_OR_RETURN(const MacEntry* entry, find_mac(mac));
+  bool goubet = false;
+  if (per_model == "auto") goubet = entry->auto_per == AutoPer::kGoubet80211p;
+  else if (per_model == "goubet") goubet = true;
+  else if (per_model != "logistic")
+    return Error{"--set radio.per_model = " + std::string(per_model) + ": expected auto, logistic or goubet"};
+  if (goubet) {
+    auto per = PerModel::goubet_80211p(rate_bps, bandwidth_hz);
+    if (!per) return Error{"--set radio.per_model = " + std::string(per_model) + " (radio.mac = " + std::string(mac) + "): " + per.error().message};
+    return *per;
+  }
+  auto per = PerModel::logistic(RadioTech::kLteV2x, lte_mcs);
+  if (!per) return Error{"--set radio.mcs = " + std::to_string(lte_mcs) + ": " + per.error().message};
+  return *per;
 }
 
 }  // namespace autocast::radio

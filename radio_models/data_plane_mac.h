@@ -53,16 +53,30 @@ class DataPlaneMac {
 
 using MacFactory = std::unique_ptr<DataPlaneMac> (*)(const MacSettings& settings);
 
+// The receiver a MAC decodes with under radio.per_model = auto: the LTE-V2X MCS curve of radio.mcs,
+// or the 802.11p receiver validated against Sepulcre et al. 2021 (Goubet et al.'s FER table; the
+// preamble lock and the decoding over segments are the CSMA MAC's own, radio_models/csma_mac.h).
+enum class AutoPer { kMcsCurve, kGoubet80211p };
+
 struct MacEntry {
   std::string_view name;      // what --set radio.mac= accepts
   std::string_view doc;       // one line for the parameter's help
   double cbr_threshold_dbm;   // received power from which the channel counts busy (the CBR figure)
   MacFactory make;
+  AutoPer auto_per = AutoPer::kMcsCurve;  // its receiver under radio.per_model = auto
 };
 
 std::span<const MacEntry> registered_macs();  // in registration order
 // The entry of `name`; an Error listing the registered names when there is none.
 Expected<const MacEntry*> find_mac(std::string_view name);
 std::vector<std::string> mac_names();
+
+// radio.per_model's values: "auto" (the MAC's auto_per), "logistic" (the LTE-V2X MCS curve of
+// radio.mcs, what every MAC decoded with before auto) and "goubet" (Goubet et al.'s 802.11p FER table).
+std::vector<std::string> per_model_names();
+// The data plane's PER model for per_model (one of per_model_names()) and the MAC `mac` (a registered
+// name). lte_mcs: radio.mcs; rate_bps and bandwidth_hz: the PHY's (Goubet's Eb/N0 = SINR + 10 log10(B/R)).
+// Error naming the key and value when the MCS has no curve or a name is unknown.
+Expected<PerModel> data_plane_per(std::string_view per_model, std::string_view mac, int lte_mcs, double rate_bps, double bandwidth_hz);
 
 }  // namespace autocast::radio

@@ -63,4 +63,22 @@ struct CollectivePerception {
   bool operator==(const CollectivePerception&) const = default;
 };
 
+// The ETSI collective perception messages of a run (mode cpm, sim/cpm.h): how many CPMs the
+// equipped vehicles generated, how many objects each carried and how many bytes went on air.
+struct CpmFigures {
+  std::int64_t messages = 0;         // CPMs generated (a segmented CPM counts once)
+  std::int64_t segments = 0;         // packets on air (segments; one per unsegmented CPM)
+  std::int64_t objects = 0;          // perceived objects over all CPMs
+  std::int64_t bytes = 0;            // on air: every segment's UPER octets plus cpm.overhead_bytes
+  std::int64_t with_sensor_info = 0; // CPMs that carried the sensor information container
+  double vehicle_seconds = 0.0;      // equipped vehicles present x time
+  std::vector<std::int64_t> objects_histogram;  // [k] = CPMs with k objects
+  double messages_per_vehicle_s() const { return vehicle_seconds > 0 ? messages / vehicle_seconds : 0.0; }
+  double bytes_per_vehicle_s() const { return vehicle_seconds > 0 ? bytes / vehicle_seconds : 0.0; }
+  double objects_per_message() const { return messages > 0 ? static_cast<double>(objects) / static_cast<double>(messages) : 0.0; }
+  // The k below which `share` of the CPMs' object counts lie (0 <= share <= 1), from the histogram.
+  int objects_quantile(double share) const;
+  bool operator==(const CpmFigures&) const = default;
+};
+
 }  // namespace autocast::results

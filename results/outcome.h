@@ -70,6 +70,7 @@ struct RunResult {
   std::optional<DefenseCounts> defense;         // with defense.plausibility only
   std::optional<AwarenessRatio> awareness_ratio;  // modes single/autocast/oracle with equipped vehicles
   std::optional<CollectivePerception> collective_perception;  // the same runs (results/cp_metrics.h)
+  std::optional<CpmFigures> cpm;               // mode cpm: the CPMs generated (results/cp_metrics.h)
 
   bool operator==(const RunResult&) const = default;
 };

@@ -143,6 +143,10 @@ const std::vector<ParamSpec>& param_schema() {
       boolean("radio.fading", false, "Rayleigh fading per packet"),
       choice("radio.mac", "tdma", radio::mac_names(), "data-plane MAC: " + registry_help(radio::registered_macs())),  // the registry's
       integer("radio.mcs", 7, 0, 28, "LTE-V2X MCS of the PER curve (table has 4, 5, 7, 9, 11)"),
+      choice("radio.per_model", "auto", radio::per_model_names(),
+             "data-plane receiver: auto = the MAC's own (csma: the 802.11p receiver validated against Sepulcre et al. 2021, Goubet et al.'s FER table "
+             "with the preamble lock and decoding over segments; tdma, sps: the radio.mcs curve); logistic = the radio.mcs curve for every MAC "
+             "(the model before auto); goubet = Goubet et al.'s 802.11p FER table"),
       dbl("radio.domain_radius_m", 150.0, 0.0, 5000.0, "RSU scheduling domain radius R/2 (plus the speed-limit guard band)", true),
       choice("rsu", "auto", {},
              "where the scheduler runs: auto | junction | cluster_head | none | a list. Built-in scenarios: the junction's RSU, or the ego as cluster head; "
@@ -219,6 +223,17 @@ const std::vector<ParamSpec>& param_schema() {
       integer("defense.free_rays", 10, 1, 100000, "the ego's own LiDAR rays through a received object's volume, with no return inside it, that make its spot free space"),
       dbl("defense.ground_clear_m", 0.3, 0.0, 5.0, "... that volume starts this far above the object's lowest point (ground returns)"),
       dbl("defense.around_m", 10.0, 0.0, 200.0, "a witness reporting an object this close to the spot observes its area (contradicts when it reports none at the spot)"),
+      // ETSI collective perception (mode cpm, sim/cpm.h): TS 103 324 V2.1.1's generation rules and message.
+      choice("cpm.mac", "csma", {"csma", "sps"}, "mode cpm: the MAC the CPMs go out on (802.11p CSMA/CA, or LTE-V2X mode 4 SPS); radio.mac is AutoCast's"),
+      dbl("cpm.check_ms", 100.0, 1.0, 10000.0, "mode cpm: T_GenCpm, how often each vehicle checks the generation rules (at decision intervals)"),
+      dbl("cpm.position_m", 4.0, 0.0, 1000.0, "mode cpm: an object is included again when it moved more than this since its last inclusion"),
+      dbl("cpm.speed_mps", 0.5, 0.0, 100.0, "mode cpm: ... or its speed changed by more than this"),
+      dbl("cpm.heading_deg", 4.0, 0.0, 180.0, "mode cpm: ... or its heading by more than this"),
+      dbl("cpm.max_gap_ms", 1000.0, 0.0, 60000.0, "mode cpm: ... or this long passed (T_GenCpmMax)"),
+      dbl("cpm.person_max_gap_ms", 500.0, 0.0, 60000.0, "mode cpm: persons (boxes of at most 1.2 m x 1.2 m: we have no classifier) are included when new or after this long"),
+      dbl("cpm.sensor_info_ms", 1000.0, 0.0, 60000.0, "mode cpm: the sensor information container is added when it was last sent this long ago"),
+      integer("cpm.mtu_bytes", 1100, 100, 65535, "mode cpm: a CPM larger than this is segmented (at most 8 segments; objects that do not fit wait for the next check)"),
+      integer("cpm.overhead_bytes", 0, 0, 2000, "mode cpm: lower layers' bytes added to every segment on air (GeoNetworking, BTP, security, MAC); 0 = the UPER message only, as AutoCast's object payloads"),
       boolean("planner.use_trajectories", false, "planners also yield to the trajectories other vehicles broadcast (cooperative awareness), not only to objects"),
       dbl("planner.max_brake_mps2", 6.0, 0.0, 20.0, "braking limit of the controller and of the reaction-time bookkeeping", true),
       // Execution (changes no result; not part of the run's parameters or id).

@@ -177,6 +177,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   r.fading = p.get_bool("radio.fading");
   r.mac = p.get_string("radio.mac");  // one of the registered names: the schema checked it
   r.mcs = static_cast<int>(p.get_int("radio.mcs"));
+  r.per_model = p.get_string("radio.per_model");
   r.domain_radius_m = p.get_double("radio.domain_radius_m");
   r.guard_speed_mps = p.get_double("radio.guard_speed_mps");
   co.cluster_cell_m = p.get_double("cluster.cell_m") > 0 ? p.get_double("cluster.cell_m") : 2 * r.domain_radius_m;
@@ -235,6 +236,18 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   at.phantom_length_m = p.get_double("attack.phantom_length_m");
   at.phantom_width_m = p.get_double("attack.phantom_width_m");
   at.phantom_height_m = p.get_double("attack.phantom_height_m");
+  CpmConfig& cpm = c.cpm;
+  cpm.mac = p.get_string("cpm.mac");
+  cpm.check_ms = p.get_double("cpm.check_ms");
+  cpm.position_m = p.get_double("cpm.position_m");
+  cpm.speed_mps = p.get_double("cpm.speed_mps");
+  cpm.heading_deg = p.get_double("cpm.heading_deg");
+  cpm.max_gap_ms = p.get_double("cpm.max_gap_ms");
+  cpm.person_max_gap_ms = p.get_double("cpm.person_max_gap_ms");
+  cpm.sensor_info_ms = p.get_double("cpm.sensor_info_ms");
+  cpm.mtu_bytes = static_cast<int>(p.get_int("cpm.mtu_bytes"));
+  cpm.overhead_bytes = static_cast<int>(p.get_int("cpm.overhead_bytes"));
+
   DefenseConfig& d = c.defense;
   d.plausibility = p.get_bool("defense.plausibility");
   d.support_m = p.get_double("defense.support_m");

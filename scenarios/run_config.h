@@ -154,6 +154,7 @@ struct RadioConfig {
   bool fading = false;
   std::string mac = "tdma";           // a registered data-plane MAC's name (radio_models/data_plane_mac.h)
   int mcs = 7;
+  std::string per_model = "auto";     // radio::per_model_names(): auto = the MAC's own receiver (radio::data_plane_per)
   double domain_radius_m = 150.0;
   double guard_speed_mps = 17.9;        // speed limit for the domain's guard band (40 mph)
   bool operator==(const RadioConfig&) const = default;
@@ -213,6 +214,21 @@ struct DefenseConfig {
   bool operator==(const DefenseConfig&) const = default;
 };
 
+// ETSI collective perception (mode cpm, sim/cpm.h; cpm.* keys).
+struct CpmConfig {
+  std::string mac = "csma";            // the CPMs' MAC (radio.mac is AutoCast's data plane)
+  double check_ms = 100.0;             // T_GenCpm
+  double position_m = 4.0;             // inclusion thresholds since the last inclusion
+  double speed_mps = 0.5;
+  double heading_deg = 4.0;
+  double max_gap_ms = 1000.0;          // T_GenCpmMax
+  double person_max_gap_ms = 500.0;
+  double sensor_info_ms = 1000.0;      // sensor information container period
+  int mtu_bytes = 1100;                // segmentation threshold
+  int overhead_bytes = 0;              // lower layers' bytes per segment on air
+  bool operator==(const CpmConfig&) const = default;
+};
+
 // How a run executes; changes no result (left out of the run id).
 struct ExecutionConfig {
   int threads = 1;                     // per-vehicle stages' worker threads (resolved: 0 = the cores)
@@ -236,6 +252,7 @@ struct RunConfig {
   FaultConfig fault;
   AttackConfig attack;
   DefenseConfig defense;
+  CpmConfig cpm;
   bool operator==(const RunConfig&) const = default;
 };
 

@@ -193,6 +193,7 @@ void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>&
   if (m.ego_agent && m.has_collider()) m.awareness.fill(r);
   m.log.stats.fill(r, m.mode->shares());
   m.figures.fill(r);
+  m.mode->fill(r);
   schedules = m.log.schedule_rows;
   deliveries = m.log.delivery_rows;
 }

@@ -97,16 +97,22 @@ Status place_rsu(Cooperation::Impl& m, const RoadNetwork& net, const ScenarioPla
 
 Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scenario& sc, const RoadNetwork& net,
                                                            const ScenarioPlan& plan) {
-  const scenarios::RunConfig& c = sc.config;
-  auto per = radio::PerModel::logistic(radio::RadioTech::kLteV2x, c.radio.mcs);
-  if (!per) return Error{"--set radio.mcs = " + std::to_string(c.radio.mcs) + ": " + per.error().message};
+  AC_ASSIGN_OR_RETURN(const ModeEntry* mode, find_mode(sc.config.mode));
+  std::unique_ptr<CooperationMode> made = mode->make(sc.config, plan);
+  // A mode may send on a MAC of its own (mode cpm: cpm.mac); the data plane, its receiver and the
+  // figures' busy threshold follow it.
+  scenarios::RunConfig with_mac = sc.config;
+  if (auto mac = made->data_plane_mac()) with_mac.radio.mac = *mac;
+  const scenarios::RunConfig& c = with_mac;
+  // radio.per_model = auto: csma decodes with the validated 802.11p receiver, tdma and sps with radio.mcs's curve.
+  auto per = radio::data_plane_per(c.radio.per_model, c.radio.mac, c.radio.mcs, c.radio.rate_bps, c.radio.bandwidth_hz);
+  if (!per) return per.error();
   const Time period = Time::from_seconds(1.0 / c.perception.rotation_hz);
   auto impl = std::make_unique<Impl>(c, lidar_config(c.perception), period, *per);
   Impl& m = *impl;
   m.plan = &plan;
   AC_ASSIGN_OR_RETURN(m.schedule_with, scheduler::find_scheduler(c.cooperation.scheduler));
-  AC_ASSIGN_OR_RETURN(const ModeEntry* mode, find_mode(c.mode));
-  m.mode = mode->make(c, plan);
+  m.mode = std::move(made);
   m.control_rng = RngStream(c.run.seed, "control_plane");
   m.sensing.steady = {c.perception.steady_min_hits, c.perception.steady_sigma_ratio, c.perception.steady_covered_ratio};
   perception::SceneConfig scene_config;

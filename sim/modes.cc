@@ -5,6 +5,7 @@
 
 #include "scenarios/params.h"
 #include "sim/cooperation_impl.h"
+#include "sim/cpm.h"
 #include "sim/oracle.h"
 
 namespace autocast::sim {
@@ -57,6 +58,7 @@ constexpr std::array kModes{
     ModeEntry{"single", "own sensors", make_single_mode},
     ModeEntry{"autocast", "shared objects", make_autocast_mode},
     ModeEntry{"oracle", "every relevant object delivered instantly", make_oracle_mode},
+    ModeEntry{"cpm", "ETSI collective perception messages (TS 103 324) on cpm.mac", make_cpm_mode},
 };
 
 // Hands the names to the parameter schema before main (see sim/modes.h).

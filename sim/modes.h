@@ -11,9 +11,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <string>
 #include <span>
 #include <string_view>
 
+#include "results/outcome.h"
 #include "scenarios/run_config.h"
 #include "sim/actor_plan.h"
 #include "sim/cooperation.h"
@@ -31,6 +34,10 @@ class CooperationMode {
   // What the mode does at decision interval `now`, after sensing and before the planners, on the
   // hub's stages (fleet, radio, RSUs, ...).
   virtual Status interval(Cooperation::Impl& hub, Time now) = 0;
+  // The data-plane MAC the mode transmits on when it is not radio.mac (mode cpm's cpm.mac).
+  virtual std::optional<std::string> data_plane_mac() const { return std::nullopt; }
+  // The mode's own figures into the run's result (mode cpm's CPM counts).
+  virtual void fill(results::RunResult& result) const { (void)result; }
 };
 
 using ModeFactory = std::unique_ptr<CooperationMode> (*)(const scenarios::RunConfig& config, const ScenarioPlan& plan);

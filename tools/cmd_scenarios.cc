@@ -220,6 +220,24 @@ void print_run(const RunArgs& a, const scenarios::Scenario& scenario, const sim:
     if (r.awareness_ratio)
       j["awareness"] = {{"radius_m", r.awareness_ratio->radius_m}, {"own", r.awareness_ratio->own},
                         {"combined", r.awareness_ratio->combined}, {"samples", r.awareness_ratio->samples}};
+    if (r.cpm) {  // mode cpm: the CPMs generated, per message and per vehicle-second
+      const results::CpmFigures& f = *r.cpm;
+      nlohmann::json cpm = {{"messages", f.messages}, {"segments", f.segments}, {"objects", f.objects}, {"bytes", f.bytes},
+                            {"with_sensor_info", f.with_sensor_info}, {"vehicle_seconds", f.vehicle_seconds},
+                            {"messages_per_vehicle_s", f.messages_per_vehicle_s()}, {"bytes_per_vehicle_s", f.bytes_per_vehicle_s()},
+                            {"objects_per_message", {{"mean", f.objects_per_message()}, {"median", f.objects_quantile(0.5)},
+                                                     {"p95", f.objects_quantile(0.95)}, {"histogram", f.objects_histogram}}}};
+      if (r.collective_perception) {
+        const results::CollectivePerception& cp = *r.collective_perception;
+        cpm["cbr_mean"] = cp.cbr_mean;
+        cpm["aoi_mean_ms"] = cp.aoi_mean_ms;
+        nlohmann::json prr = nlohmann::json::array();
+        for (const auto& b : cp.prr) prr.push_back({{"lo_m", b.lo_m}, {"hi_m", b.hi_m}, {"intended", b.intended}, {"received", b.received}});
+        cpm["prr"] = prr;
+      }
+      if (r.awareness_ratio) cpm["ear"] = r.awareness_ratio->combined;
+      j["cpm"] = cpm;
+    }
     std::cout << j.dump() << "\n";
   } else if (!sc->sumocfg.empty()) {
     std::printf("%s  %s  mode=%s  vehicles departed %d, at most %d at once, equipped %zu, RSUs %zu, %d steps, sim %.1f s, wall %.2f s\n",

@@ -8,6 +8,7 @@ const bool registered = [] {
   autocast::scenarios::register_mode_choice("single", "own sensors");
   autocast::scenarios::register_mode_choice("autocast", "shared objects");
   autocast::scenarios::register_mode_choice("oracle", "every relevant object delivered instantly");
+  autocast::scenarios::register_mode_choice("cpm", "ETSI collective perception messages (TS 103 324) on cpm.mac");
   return true;
 }();
 }  // namespace

@@ -22,7 +22,7 @@ TEST(Modes, TheSchemaAcceptsNoneAndTheRegisteredModes) {
   std::vector<std::string> expected{scenarios::kNoCooperation};
   for (const ModeEntry& e : registered_modes()) expected.emplace_back(e.name);
   EXPECT_EQ(choices_of("mode"), expected);
-  EXPECT_EQ(expected, (std::vector<std::string>{"none", "single", "autocast", "oracle"}));
+  EXPECT_EQ(expected, (std::vector<std::string>{"none", "single", "autocast", "oracle", "cpm"}));
   for (const ModeEntry& e : registered_modes())
     EXPECT_NE(scenarios::find_param("mode")->help.find(std::string(e.name) + " = " + std::string(e.doc)), std::string::npos);
 }
@@ -39,7 +39,7 @@ TEST(Modes, EachModeSaysWhetherItFusesAndShares) {
     const char* name;
     bool fuses, shares;
   };
-  for (const Case k : {Case{"single", false, false}, Case{"autocast", true, true}, Case{"oracle", true, false}}) {
+  for (const Case k : {Case{"single", false, false}, Case{"autocast", true, true}, Case{"oracle", true, false}, Case{"cpm", true, false}}) {
     auto e = find_mode(k.name);
     ASSERT_TRUE(e.ok()) << k.name;
     const auto mode = (*e)->make(c, plan);
@@ -48,7 +48,7 @@ TEST(Modes, EachModeSaysWhetherItFusesAndShares) {
   }
   auto bad = find_mode("none");  // no cooperation is not a mode
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error().message, "mode 'none': expected one of single, autocast, oracle");
+  EXPECT_EQ(bad.error().message, "mode 'none': expected one of single, autocast, oracle, cpm");
 }
 
 }  // namespace

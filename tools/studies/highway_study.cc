@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "radio_models/csma_mac.h"
+#include "radio_models/data_plane_mac.h"
 #include "radio_models/phy.h"
 #include "radio_models/sps_mac.h"
 #include "radio_models/tdma_mac.h"
@@ -155,12 +156,14 @@ const std::map<std::string, Key, std::less<>>& keys() {
                        if (v == "logistic") c.per_model = PerChoice::kLogistic;
                        else if (v == "threshold") c.per_model = PerChoice::kThreshold;
                        else if (v == "goubet") c.per_model = PerChoice::kGoubet;
-                       else return Error{"--set " + std::string(k) + "=" + std::string(v) + ": expected logistic, threshold or goubet"};
+                       else if (v == "auto") c.per_model = PerChoice::kAuto;
+                       else return Error{"--set " + std::string(k) + "=" + std::string(v) + ": expected logistic, threshold, goubet or auto"};
                        return ok_status();
                      },
                      [](const C& c) {
                        return std::string(c.per_model == PerChoice::kLogistic ? "logistic"
-                                          : c.per_model == PerChoice::kThreshold ? "threshold" : "goubet");
+                                          : c.per_model == PerChoice::kThreshold ? "threshold"
+                                          : c.per_model == PerChoice::kGoubet    ? "goubet" : "auto");
                      }}},
       {"csma_receiver_lock", boolean(&C::csma_receiver_lock)},
       {"csma_per_over_segments", boolean(&C::csma_per_over_segments)},
@@ -205,7 +208,12 @@ std::vector<std::pair<std::string, std::string>> study_parameters(const HighwayS
   return out;
 }
 
-Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& c) {
+Expected<HighwayStudyResult> run_highway_study(const HighwayStudyConfig& config) {
+  HighwayStudyConfig c = config;
+  if (c.per_model == PerChoice::kAuto) {  // the scenario path's rule (radio.per_model = auto)
+    AC_ASSIGN_OR_RETURN(const MacEntry* entry, find_mac(mac_kind_name(c.mac)));
+    c.per_model = entry->auto_per == AutoPer::kGoubet80211p ? PerChoice::kGoubet : PerChoice::kLogistic;
+  }
   if (c.warmup_s >= c.duration_s)
     return Error{"warmup_s = " + fmt(c.warmup_s) + " must be below duration_s = " + fmt(c.duration_s)};
   const int n = static_cast<int>(std::lround(c.density_veh_per_km * c.length_m / 1000.0));

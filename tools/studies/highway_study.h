@@ -19,7 +19,7 @@
 
 namespace autocast::radio {
 
-enum class PerChoice { kLogistic, kThreshold, kGoubet };
+enum class PerChoice { kLogistic, kThreshold, kGoubet, kAuto };
 
 struct HighwayStudyConfig {
   double length_m = 2000.0;             // ring length
@@ -50,7 +50,8 @@ struct HighwayStudyConfig {
   int subchannel_size_prb = 10;
   // PER model: logistic curves (default), step threshold, or, for 802.11p (csma), the FER table of
   // Goubet et al. that Sepulcre et al. 2021 use (PerModel::goubet_80211p). Key per_model; the older
-  // key threshold_per=true is per_model=threshold.
+  // key threshold_per=true is per_model=threshold. auto = what a scenario run decodes with under
+  // radio.per_model = auto (the MAC registry's AutoPer: Goubet for csma, the logistic curve otherwise).
   PerChoice per_model = PerChoice::kLogistic;
   // csma: the preamble lock (CsmaParams::receiver_lock); false = the pre-lock model.
   bool csma_receiver_lock = true;

@@ -52,14 +52,15 @@ Expected<std::map<int, double>> sepulcre2021_published(const std::filesystem::pa
 
 std::vector<std::string> sepulcre2021_settings(const Sepulcre2021Config& c, int seed) {
   return {"mac=csma", "mcs=2", "tx_power_dbm=23", "rate_hz=" + std::to_string(c.rate_hz),
-          // 30 B of MAC/LLC headers on top of the payload, as their H = 30 B.
+          // 30 B of MAC/LLC headers on top of the payload, as their H = 30 B. per_model=auto: the
+          // receiver a scenario run with radio.mac=csma decodes with (Goubet et al.'s table, as theirs).
           "packet_bytes=" + std::to_string(c.payload_bytes + 30),
           "density_veh_per_km=" + std::to_string(c.density_veh_per_m * 1000.0), "length_m=5000",
           "speed_mps=30", "duration_s=3", "warmup_s=0.5", "seed=" + std::to_string(seed), "pathloss=tr36885-b1",
           "link_state=los",
           "freq_ghz=5.89", "antenna_height_m=1.5", "b1_environment_height_m=0.5", "b1_free_space_floor=true",
           "shadowing=true", "antenna_gain_dbi=0", "noise_figure_db=9", "bandwidth_mhz=10",
-          "rx_sensitivity_dbm=-85", "per_model=goubet", "bin_m=10", "max_distance_m=400", "log_packets=false"};
+          "rx_sensitivity_dbm=-85", "per_model=auto", "bin_m=10", "max_distance_m=400", "log_packets=false"};
 }
 
 Expected<std::vector<PdrPoint>> compare_pooled_pdr(const std::string& what, const std::filesystem::path& data_file,
