@@ -20,10 +20,11 @@ namespace {
 
 // Modes in the order the chapter presents them; unknown modes sort after, alphabetically.
 int mode_rank(const std::string& m) {
-  static const char* const kOrder[] = {"none", "single", "autocast", "oracle"};
-  for (int i = 0; i < 4; ++i)
+  // The standard's CPM between own sensors and AutoCast, so the three sit side by side.
+  static const char* const kOrder[] = {"none", "single", "cpm", "autocast", "oracle"};
+  for (int i = 0; i < 5; ++i)
     if (m == kOrder[i]) return i;
-  return 4;
+  return 5;
 }
 
 std::string fmt(double v, int digits) {
@@ -245,8 +246,18 @@ void build_awareness_rows(const StoreContents& contents, const std::vector<std::
         }
       }
     }
+    if (const auto& f = row.result.cpm) {
+      ++r.cpm_runs;
+      r.cpm_messages_per_vehicle_s += f->messages_per_vehicle_s();
+      r.cpm_objects_per_message += f->objects_per_message();
+      r.cpm_bytes_per_vehicle_s += f->bytes_per_vehicle_s();
+      if (r.cpm_objects_histogram.size() < f->objects_histogram.size()) r.cpm_objects_histogram.resize(f->objects_histogram.size(), 0);
+      for (std::size_t k = 0; k < f->objects_histogram.size(); ++k) r.cpm_objects_histogram[k] += f->objects_histogram[k];
+    }
   }
   for (auto& [k, r] : rows) {
+    if (r.cpm_runs > 0)
+      for (double* v : {&r.cpm_messages_per_vehicle_s, &r.cpm_objects_per_message, &r.cpm_bytes_per_vehicle_s}) *v /= r.cpm_runs;
     r.own_mean /= r.runs;
     r.combined_mean /= r.runs;
     if (r.cp_runs > 0)
@@ -669,6 +680,26 @@ std::string format_report_text(const Report& rep) {
          << pad(prr(100, 200), 12, false) << pad(prr(200, 300), 12, false) << pad(fmt(a.conflicts, 1), 11, false) << "\n";
     }
   }
+  bool any_cpm = false;
+  for (const auto& a : rep.awareness) any_cpm = any_cpm || a.cpm_runs > 0;
+  if (any_cpm) {
+    os << "\nETSI CPM (mode cpm; means over runs; per vehicle-second of equipped vehicles present; objects per CPM: mean and\n"
+          "the share of CPMs with at most one object)\n";
+    os << pad("scenario", 28) << pad("mode", 10) << pad("penetration", 13, false) << pad("runs", 6, false) << pad("cpm/veh/s", 11, false)
+       << pad("obj/cpm", 9, false) << pad("<=1 obj", 9, false) << pad("B/veh/s", 10, false) << "\n";
+    for (const auto& a : rep.awareness) {
+      if (a.cpm_runs == 0) continue;
+      std::int64_t total = 0, few = 0;
+      for (std::size_t k = 0; k < a.cpm_objects_histogram.size(); ++k) {
+        total += a.cpm_objects_histogram[k];
+        if (k <= 1) few += a.cpm_objects_histogram[k];
+      }
+      os << pad(a.scenario, 28) << pad(a.mode, 10) << pad(fmt(a.penetration, 2), 13, false) << pad(std::to_string(a.cpm_runs), 6, false)
+         << pad(fmt(a.cpm_messages_per_vehicle_s, 2), 11, false) << pad(fmt(a.cpm_objects_per_message, 2), 9, false)
+         << pad(total > 0 ? pct(static_cast<double>(few) / static_cast<double>(total)) : std::string("-"), 9, false)
+         << pad(fmt(a.cpm_bytes_per_vehicle_s, 0), 10, false) << "\n";
+    }
+  }
   return os.str();
 }
 
@@ -805,6 +836,19 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
            << fmt(static_cast<double>(b.received) / static_cast<double>(b.intended), 6) << '\n';
     }
     AC_TRY(write("awareness.csv", aw.str()));
+    std::ostringstream cp;
+    cp << "scenario,mode,penetration,cpm_runs,cpm_per_vehicle_s,objects_per_cpm,bytes_per_vehicle_s,objects_histogram\n";
+    bool any_cpm = false;
+    for (const auto& a : rep.awareness) {
+      if (a.cpm_runs == 0) continue;
+      any_cpm = true;
+      std::string hist;
+      for (std::size_t k = 0; k < a.cpm_objects_histogram.size(); ++k) hist += (k ? ";" : "") + std::to_string(a.cpm_objects_histogram[k]);
+      cp << csv_field(a.scenario) << ',' << csv_field(a.mode) << ',' << fmt(a.penetration, 6) << ',' << a.cpm_runs << ','
+         << fmt(a.cpm_messages_per_vehicle_s, 6) << ',' << fmt(a.cpm_objects_per_message, 6) << ',' << fmt(a.cpm_bytes_per_vehicle_s, 6)
+         << ',' << hist << '\n';
+    }
+    if (any_cpm) AC_TRY(write("cpm.csv", cp.str()));
     AC_TRY(write("prr_distance.csv", pr.str()));
   }
 

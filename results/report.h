@@ -180,6 +180,12 @@ struct AwarenessRow {
   double objects_per_vehicle_s = 0.0;
   double conflicts = 0.0;    // per run
   std::vector<PrrDistanceBin> prr;  // pooled over the runs (intended and received summed per bin)
+  // ETSI CPM figures (mode cpm, results/cp_metrics.h CpmFigures), means over the runs that have them.
+  int cpm_runs = 0;
+  double cpm_messages_per_vehicle_s = 0.0;
+  double cpm_objects_per_message = 0.0;
+  double cpm_bytes_per_vehicle_s = 0.0;
+  std::vector<std::int64_t> cpm_objects_histogram;  // pooled: [k] = CPMs with k objects
   bool operator==(const AwarenessRow&) const = default;
 };
 

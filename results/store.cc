@@ -208,6 +208,18 @@ ALTER TABLE deliveries ADD COLUMN y_m REAL;
     {10, "runs.inputs_json: the files a run read and their content digests", R"sql(
 ALTER TABLE runs ADD COLUMN inputs_json TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(inputs_json));
 )sql"},
+    {11, "cpm: the ETSI collective perception messages of a run (mode cpm)", R"sql(
+CREATE TABLE IF NOT EXISTS cpm (
+  run_id TEXT PRIMARY KEY NOT NULL REFERENCES runs(run_id),
+  messages INTEGER NOT NULL,
+  segments INTEGER NOT NULL,
+  objects INTEGER NOT NULL,
+  bytes INTEGER NOT NULL,
+  with_sensor_info INTEGER NOT NULL,
+  vehicle_seconds REAL NOT NULL,
+  objects_histogram TEXT NOT NULL CHECK (json_valid(objects_histogram))
+);
+)sql"},
 };
 
 // The oldest schema a read-only store may have: reading one without runs.build is supported.
@@ -701,6 +713,24 @@ Status Store::write_run(const RunRecord& run, const std::optional<RunResult>& re
       if (!t.ok()) return sql_error(path_, db_, "cannot write the collective-perception series of " + where);
     }
   }
+  if (result && result->cpm) {
+    const CpmFigures& f = *result->cpm;
+    std::string hist = "[";
+    for (std::size_t k = 0; k < f.objects_histogram.size(); ++k) hist += (k ? "," : "") + std::to_string(f.objects_histogram[k]);
+    hist += "]";
+    Stmt s(db_, "INSERT INTO cpm (run_id, messages, segments, objects, bytes, with_sensor_info, vehicle_seconds, objects_histogram) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+    s.bind(1, run.run_id);
+    s.bind(2, f.messages);
+    s.bind(3, f.segments);
+    s.bind(4, f.objects);
+    s.bind(5, f.bytes);
+    s.bind(6, f.with_sensor_info);
+    s.bind(7, f.vehicle_seconds);
+    s.bind(8, hist);
+    s.step();
+    if (!s.ok()) return sql_error(path_, db_, "cannot write the CPM figures of " + where);
+  }
   for (const std::string& v : extras.equipped) {
     Stmt s(db_, "INSERT INTO equipped (run_id, vehicle) VALUES (?1, ?2)");
     s.bind(1, run.run_id);
@@ -897,6 +927,19 @@ Expected<std::vector<OutcomeRow>> Store::load_outcomes() const {
       out[it->second].result.collective_perception->series.push_back(
           {t.real(1), static_cast<int>(t.int64(2)), t.int64(3), t.real(4), t.real(5), t.real(6), t.int64(7), t.int64(8)});
   if (!t.ok()) return sql_error(path_, db_, "cannot read the collective-perception series");
+  AC_ASSIGN_OR_RETURN(const bool has_cpm, table_exists(path_, db_, "cpm"));  // from version 11
+  if (!has_cpm) return out;
+  Stmt m(db_, "SELECT run_id, messages, segments, objects, bytes, with_sensor_info, vehicle_seconds, objects_histogram FROM cpm");
+  while (m.step())
+    if (const auto it = index.find(m.text(0)); it != index.end()) {
+      CpmFigures f{m.int64(1), m.int64(2), m.int64(3), m.int64(4), m.int64(5), m.real(6), {}};
+      const auto hist = nlohmann::json::parse(m.text(7), nullptr, /*allow_exceptions=*/false);
+      if (hist.is_array())
+        for (const auto& n : hist)
+          if (n.is_number_integer()) f.objects_histogram.push_back(n.get<std::int64_t>());
+      out[it->second].result.cpm = std::move(f);
+    }
+  if (!m.ok()) return sql_error(path_, db_, "cannot read the CPM figures");
   return out;
 }
 
