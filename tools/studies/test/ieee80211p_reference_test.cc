@@ -3,11 +3,13 @@
 // every 50 m from 25 to 375 m, seeds 1-4 pooled. Fixed seeds, deterministic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "tools/studies/highway_study.h"
 #include "tools/studies/ieee80211p_reference.h"
 
 namespace autocast::radio {
@@ -53,6 +55,29 @@ TEST(Sepulcre2021Discriminates, PreLockModelIsOutsideTheTolerance) {
   for (const PdrPoint& p : compare({0.06, 10, 500}, {"csma_receiver_lock=false", "per_model=logistic"}))
     worst = std::max(worst, std::abs(p.ours - p.theirs));
   EXPECT_GT(worst, kSepulcre2021TolPdr);
+}
+
+// The comparison takes its receiver the way a scenario run does: per_model=auto, which for csma is
+// Goubet et al.'s table (the same PDR, packet for packet, as per_model=goubet set by hand) and for
+// the LTE MACs the logistic curve.
+TEST(Sepulcre2021ScenarioPath, AutoIsTheScenarioReceiver) {
+  const auto settings = sepulcre2021_settings({0.06, 10, 190}, 1);
+  EXPECT_NE(std::find(settings.begin(), settings.end(), "per_model=auto"), settings.end());
+  const auto prr = [&](const std::vector<std::string>& extra) {
+    HighwayStudyConfig hc;
+    for (const auto& s : settings) EXPECT_TRUE(apply_setting(hc, s).ok()) << s;
+    for (const auto& s : extra) EXPECT_TRUE(apply_setting(hc, s).ok()) << s;
+    hc.duration_s = 1.5;
+    auto res = run_highway_study(hc);
+    EXPECT_TRUE(res.ok()) << (res.ok() ? "" : res.error().message);
+    return res.ok() ? res->prr : std::vector<PrrBin>{};
+  };
+  const auto by_auto = prr({}), goubet = prr({"per_model=goubet"}), logistic = prr({"per_model=logistic"});
+  ASSERT_FALSE(by_auto.empty());
+  for (std::size_t i = 0; i < by_auto.size(); ++i) EXPECT_EQ(by_auto[i].received, goubet[i].received) << i;
+  bool differs = false;
+  for (std::size_t i = 0; i < by_auto.size() && i < logistic.size(); ++i) differs = differs || by_auto[i].received != logistic[i].received;
+  EXPECT_TRUE(differs);
 }
 
 }  // namespace
