@@ -2,6 +2,7 @@
 add_library(autocast_results
   awareness.cc
   channel_log.cc
+  channel_need.cc
   cp_metrics.cc
   env_awareness.cc
   fingerprint.cc
@@ -27,7 +28,7 @@ target_compile_definitions(autocast_results PRIVATE
   AUTOCAST_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/results/plots/report.py")
 
 autocast_test(autocast_results_tests
-  SOURCES test/awareness_test.cc test/env_awareness_test.cc test/fingerprint_test.cc test/geojson_test.cc test/outcome_test.cc test/metrics_test.cc test/store_test.cc test/store_inputs_test.cc test/report_test.cc test/regress_test.cc test/ssm_test.cc test/stats_test.cc test/v2x_stats_test.cc
+  SOURCES test/awareness_test.cc test/channel_need_test.cc test/env_awareness_test.cc test/fingerprint_test.cc test/geojson_test.cc test/outcome_test.cc test/metrics_test.cc test/store_test.cc test/store_inputs_test.cc test/report_test.cc test/regress_test.cc test/ssm_test.cc test/stats_test.cc test/v2x_stats_test.cc
   LIBS autocast_results autocast_scenarios SQLite::SQLite3 nlohmann_json::nlohmann_json
   LABELS unit)
 target_compile_definitions(autocast_results_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

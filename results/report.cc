@@ -518,7 +518,20 @@ Expected<Report> build_report(const StoreContents& contents, const ReportGroupin
   build_rate_mac(contents, params, radio_values, rep);
   build_awareness_rows(contents, params, rep);
   build_shares(contents, params, grouping, rep);
+  rep.alpha = grouping.alpha;
+  rep.channel_need = build_channel_need(contents.outcomes, params, ChannelNeedOptions{grouping.alpha});
   return rep;
+}
+
+Status explain_report(const Store& store, const StoreContents& contents, Report& rep) {
+  if (rep.channel_need.empty()) return ok_status();
+  std::vector<std::map<std::string, ParamValue>> params;
+  for (const auto& row : contents.outcomes) {
+    auto p = flatten_params(row.run.params_json);
+    if (!p.ok()) return Error{"run '" + row.run.run_id + "': " + p.error().message};
+    params.push_back(std::move(p).value());
+  }
+  return explain_channel_need(store, contents.outcomes, params, rep.channel_need, ChannelNeedOptions{rep.alpha});
 }
 
 namespace {
@@ -631,6 +644,7 @@ std::string format_report_text(const Report& rep) {
       os << "  " << pad(z.scenario, 22) << pad(z.mode, 10) << pad(z.mac, 6)
          << (z.rate_mbps ? fmt_value(*z.rate_mbps) + " Mbps" : std::string("none (crashes at the highest rate studied)")) << "\n";
   }
+  os << format_channel_need_text(rep.channel_need, rep.alpha);
   if (!rep.attacks.empty()) {
     os << "\nAttacks and the plausibility defence (detection: forged objects rejected; false rejection: honest ones)\n";
     os << pad("attack", 10) << pad("defense", 9) << pad("scenario", 22) << pad("runs", 6, false) << outcome_header()
@@ -698,6 +712,7 @@ std::string format_report_json(const Report& rep) {
                              {"runs", s.runs}, {"reaction_n", s.with_reaction}, {"reaction_mean_s", opt(s.reaction_mean_s)},
                              {"reaction_ci95_s", ci(s.reaction_ci95)}, {"closest_n", s.with_closest},
                              {"closest_mean_m", opt(s.closest_mean_m)}, {"closest_ci95_m", ci(s.closest_ci95)}});
+  if (!rep.channel_need.empty()) j["channel_need"] = nlohmann::json::parse(channel_need_json(rep.channel_need, rep.alpha));
   if (const auto& n = rep.repetition_need)
     j["repetition_need"] = {{"group", n->group}, {"outcome", n->outcome}, {"half_width", n->half_width},
                             {"repetitions", n->repetitions}, {"target_half_width", n->target},
@@ -787,6 +802,7 @@ Expected<ReportFiles> write_report_files(const Report& rep, const StoreContents&
     rm << csv_field(p.scenario) << ',' << csv_field(p.mode) << ',' << csv_field(p.mac) << ',' << fmt(p.rate_mbps, 6)
        << ',' << p.runs << ',' << fmt(p.crash_rate(), 6) << ',' << fmt(p.near_miss_rate(), 6) << '\n';
   AC_TRY(write("rate_mac.csv", rm.str()));
+  AC_TRY(write("channel_need.csv", channel_need_csv(rep.channel_need)));  // header only without a rate axis
 
   if (!rep.awareness.empty()) {
     std::ostringstream aw;

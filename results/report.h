@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "results/channel_need.h"
 #include "results/stats.h"
 #include "results/store.h"
 #include "sim/core/status.h"
@@ -200,6 +201,9 @@ struct Report {
   std::vector<ConfigDistribution> configs;  // per configuration (sorted like outcomes, then label)
   int max_repetitions = 0;               // the most runs of any configuration
   std::optional<RepetitionNeed> repetition_need;
+  // When radio.rate_mbps varies for AutoCast: per scenario x MAC x load, the rate it needs (results/channel_need.h).
+  std::vector<ChannelNeed> channel_need;
+  double alpha = 0.05;                   // the level channel_need used
   bool operator==(const Report&) const = default;
 };
 
@@ -210,10 +214,15 @@ struct ReportGrouping {
   // A key missing from a run's parameters takes this value (flat key -> JSON value text, as
   // RegressOptions::param_defaults); else "-".
   std::map<std::string, std::string> param_defaults;
+  // One-sided level of channel_need's Fisher tests.
+  double alpha = 0.05;
 };
 
 // Error when a run's params_json cannot be read (names the run id).
 Expected<Report> build_report(const StoreContents& contents, const ReportGrouping& grouping = {});
+// Fills the channel_need rows' reasons from the store's schedules, deliveries and series (the
+// contents' runs at each row's reference rate).
+Status explain_report(const Store& store, const StoreContents& contents, Report& report);
 std::string format_report_text(const Report& report);
 // One object per group with, per class, share, ci95_low, ci95_high, n (and k); the configurations'
 // distributions, the speed statistics with intervals and the repetition need.

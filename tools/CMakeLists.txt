@@ -89,6 +89,11 @@ add_test(NAME autocast_ci_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/ci_regression.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
 set_tests_properties(autocast_ci_regression PROPERTIES LABELS slow ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 
+# The channel-knee study in CI size (issue 34): its sweep runs and report --json has channel_need rows.
+add_test(NAME autocast_channel_knee_quick
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/channel_knee_quick.sh $<TARGET_FILE:autocast> ${PROJECT_SOURCE_DIR})
+set_tests_properties(autocast_channel_knee_quick PROPERTIES LABELS slow ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+
 # Crash-safe storage: SIGKILL at 20 seeded moments and resume, two concurrent writers, a read-only
 # path and a full disk (tools/tests/crash_safety.sh).
 add_test(NAME autocast_crash_safety

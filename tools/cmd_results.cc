@@ -164,14 +164,16 @@ std::map<std::string, std::string> param_defaults() {
 }
 
 // --by keys: scenario, mode, seed or a parameter of the schema; an unknown key is bad input.
-void cmd_report(const std::string& db, const std::string& out_dir, const std::vector<std::string>& by, bool json) {
+void cmd_report(const std::string& db, const std::string& out_dir, const std::vector<std::string>& by, bool json, double alpha) {
+  if (!(alpha > 0 && alpha < 1)) fail("report", "--alpha " + std::to_string(alpha) + ": expected a level in (0, 1)");
   for (const auto& k : by)
     if (k != "scenario" && k != "mode" && k != "seed" && !scenarios::find_param(k))
       fail("report", "--by " + k + ": unknown key (expected scenario, mode, seed or a parameter `autocast scenarios` lists)");
   if (!out_dir.empty()) check_report_folder(db, out_dir);
   auto store = take(results::Store::open(db, results::Store::Mode::kReadOnly));
   const auto contents = take(results::load_contents(store));
-  const auto report = take(results::build_report(contents, {by, param_defaults()}));
+  auto report = take(results::build_report(contents, {by, param_defaults(), alpha}));
+  if (auto st = results::explain_report(store, contents, report); !st) fail(st.error(), 1);
   std::cout << (json ? results::format_report_json(report) : results::format_report_text(report));
   if (out_dir.empty()) return;
   std::cout << std::flush;  // the plot script shares stdout
@@ -276,6 +278,7 @@ void add_results_commands(CLI::App& app) {
     bool all_rows = false;
     bool allow_missing = false;
     std::vector<std::string> by;
+    double report_alpha = 0.05;
     results::RegressOptions regress;
   };
   auto o = std::make_shared<Options>();  // shared: CLI11 callbacks outlive this function
@@ -296,7 +299,9 @@ void add_results_commands(CLI::App& app) {
       ->delimiter(',');
   report->add_flag("--json", o->json,
                    "print JSON: per group and class share, ci95_low, ci95_high, n; configurations; speed statistics");
-  report->callback([o] { cmd_report(o->db, o->out_dir, o->by, o->json); });
+  report->add_option("--alpha", o->report_alpha,
+                     "one-sided level of the channel-need Fisher tests (crash rate above the highest rate's); default 0.05");
+  report->callback([o] { cmd_report(o->db, o->out_dir, o->by, o->json, o->report_alpha); });
 
   auto* regress = app.add_subcommand("regress", "Compare a candidate results database with a baseline: exact tests "
                                                 "over repetitions; exit 1 on a significant worsening or missing configurations");

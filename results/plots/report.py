@@ -223,6 +223,54 @@ def plot_rate_mac(rows, out):
     return save(fig, out, "rate_mac.png")
 
 
+def plot_channel_need(rows, out):
+    """The channel-knee study: crash, near-miss and safe shares of AutoCast against the data-plane rate
+    (log axis) with their 95% Wilson intervals as error bars; one figure per scenario, a panel per MAC
+    (columns) and background load (rows); the knee (min_rate_mbps) dotted, Single's crash share grey."""
+    paths = []
+    for sc in sorted({r["scenario"] for r in rows}):
+        mine = [r for r in rows if r["scenario"] == sc]
+        macs = sorted({r["mac"] for r in mine})
+        loads = sorted({float(r["load_veh_per_h"]) for r in mine})
+        fig, axes = plt.subplots(len(loads), len(macs), figsize=(4.2 * len(macs), 3.2 * len(loads)), squeeze=False,
+                                 sharex=True, sharey=True)
+        for i, load in enumerate(loads):
+            for j, mac in enumerate(macs):
+                ax = axes[i][j]
+                g = sorted((r for r in mine if r["mac"] == mac and float(r["load_veh_per_h"]) == load),
+                           key=lambda r: float(r["rate_mbps"]))
+                if not g:
+                    ax.set_visible(False)
+                    continue
+                x = [float(r["rate_mbps"]) for r in g]
+                for cls, marker in (("crash", "o"), ("near_miss", "s"), ("safe", "^")):
+                    y = [100 * float(r[cls + "_share"]) for r in g]
+                    lo = [100 * (float(r[cls + "_share"]) - float(r[cls + "_ci95_low"])) for r in g]
+                    hi = [100 * (float(r[cls + "_ci95_high"]) - float(r[cls + "_share"])) for r in g]
+                    ax.errorbar(x, y, yerr=[lo, hi], fmt="-" + marker, color=COLOURS[cls], markersize=4, capsize=2,
+                                linewidth=1, label=cls.replace("_", " "))
+                single = num(g[0].get("single_crash_share"))
+                if single is not None:
+                    ax.axhspan(100 * float(g[0]["single_crash_ci95_low"]), 100 * float(g[0]["single_crash_ci95_high"]),
+                               color="0.85", zorder=0, label="Single crash (95% CI)")
+                ax.axvline(float(g[0]["min_rate_mbps"]), color="0.3", linestyle=":", label="knee (min rate)")
+                ax.set_xscale("log")
+                ax.set_xticks(x)
+                ax.set_xticklabels(["%g" % v for v in x], fontsize=7)
+                ax.minorticks_off()
+                ax.set_ylim(-5, 105)
+                ax.set_title("%s, load %s" % (mac, "none" if load == 0 else "%g veh/h" % load), fontsize=9)
+                if i == len(loads) - 1:
+                    ax.set_xlabel("radio.rate_mbps (log)")
+                if j == 0:
+                    ax.set_ylabel("AutoCast runs (%)")
+        axes[0][0].legend(fontsize=6, loc="center left")
+        fig.suptitle("%s: outcome shares against the data-plane rate" % sc, fontsize=10)
+        fig.tight_layout()
+        paths.append(save(fig, out, "channel_need_%s.png" % sc))
+    return paths
+
+
 def plot_awareness(rows, prr_rows, out):
     """Collective perception against market penetration: the environmental awareness ratio by own
     sensors (dashed) and with what was received (solid), one line per scenario and mode; and PRR vs
@@ -277,6 +325,9 @@ def main():
     rate_mac = os.path.join(args.csv_dir, "rate_mac.csv")
     if os.path.exists(rate_mac):
         written.append(plot_rate_mac(read_csv(rate_mac), args.out))
+    need = os.path.join(args.csv_dir, "channel_need.csv")
+    if os.path.exists(need):
+        written += plot_channel_need(read_csv(need), args.out)
     awareness = os.path.join(args.csv_dir, "awareness.csv")
     if os.path.exists(awareness):
         prr = os.path.join(args.csv_dir, "prr_distance.csv")
