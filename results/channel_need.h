@@ -34,11 +34,24 @@ struct KneeRate {
   CountShare crash, near_miss, safe;
   double crash_p = 1.0;      // one-sided Fisher: is the crash rate above the reference's? (fisher_greater)
   bool crash_above = false;  // crash_p <= alpha
-  bool safe_inside = true;   // safe share within the reference safe share's Wilson interval
+  // Safe share not below the reference safe share's Wilson interval. Above it counts as inside: a rate
+  // that does better than the reference does not need more channel (safe_above says so).
+  bool safe_inside = true;
+  bool safe_above = false;
   bool passes() const { return !crash_above && safe_inside; }
   // One-sided Fisher: Single's crash rate above this rate's (AutoCast still safer than Single); empty
   // without Single runs of the group's scenario and load.
   std::optional<double> benefit_p;
+  // Means over the runs that have them: scheduled (object, receiver) pairs the channel lost (what a
+  // MAC loses to collisions, half duplex, reservations) and delivered over requested reward (what the
+  // rate leaves out of the schedule).
+  std::optional<double> object_loss_mean, reward_ratio_mean;
+  // From the store (explain_channel_need): runs in which the ego received a cloud of the collider; the
+  // median of the largest such cloud; and the median time the ego was blind to the collider: from the
+  // arrival of its last shared cloud before its own sensors saw it to that moment (runs with both).
+  int shared_runs = 0;
+  std::optional<double> largest_delivered_bytes;
+  std::optional<double> blind_s;
   bool operator==(const KneeRate&) const = default;
 };
 
@@ -53,7 +66,16 @@ struct KneeRunBytes {
   std::int64_t interval_bytes = 0;  // everything that interval's schedule sent
   std::optional<double> latency_ms;           // its first delivery to the ego: end of reception from the interval start
   std::optional<double> last_brake_s;         // first awareness + reaction time (reaction time > 0 only)
-  std::optional<std::int64_t> min_bytes;      // smallest collider cloud scheduled for the ego up to last_brake_s
+  // The collider clouds scheduled for the ego up to last_brake_s (all of them without it): the
+  // smallest, the largest, and the last one (the cloud the ego had when it had to decide).
+  std::optional<std::int64_t> min_bytes, max_bytes, last_bytes;
+  // What reached the ego: the largest collider cloud delivered, and when (interval + latency) the last
+  // one arrived before its own sensors saw the collider (before the run's end when they never did).
+  std::optional<std::int64_t> largest_delivered;
+  std::optional<double> last_shared_s;
+  // The smallest collider cloud scheduled for the ego in the inbox lifetime before its own sensors saw
+  // the collider: the cloud that must get through so that the shared track has not expired by then.
+  std::optional<std::int64_t> bridge_bytes;
   bool operator==(const KneeRunBytes&) const = default;
 };
 
@@ -69,14 +91,22 @@ struct KneeReason {
   std::optional<double> latency_ms;  // median first-delivery latency at the reference rate
   std::optional<double> time_had_s;  // median last_brake_s - need_s
   double min_bytes = 0.0;            // median smallest cloud scheduled up to the last braking moment
+  double max_bytes = 0.0;            // median largest
+  double last_bytes = 0.0;           // median last one before it
+  std::optional<double> bridge_bytes;  // median KneeRunBytes::bridge_bytes
+  double inbox_lifetime_s = 1.5;     // fusion.inbox_lifetime_s
   int frames = 4;                    // radio.frames
   double interval_s = 0.1;           // interval_ms / 1000
   // Rates: the first cloud alone within the time the ego had; with what the schedule sent before it;
-  // the smallest rate at which the smallest cloud fits one TDMA frame (interval / frames), below which
-  // the scheduler can never place it.
+  // the smallest rate at which a cloud fits one scheduler frame (rate x interval / frames bytes), below
+  // which the scheduler can never place it: the smallest cloud, the last one before the braking
+  // moment, the largest.
   std::optional<double> alone_in_time_mbps;
   std::optional<double> with_before_in_time_mbps;
-  double fits_frame_mbps = 0.0;
+  double fits_frame_mbps = 0.0;       // the smallest cloud
+  double fits_frame_last_mbps = 0.0;  // the last cloud before the braking moment
+  double fits_frame_max_mbps = 0.0;   // the largest
+  std::optional<double> fits_frame_bridge_mbps;  // the bridge cloud: no blind gap longer than the inbox lifetime
   std::vector<KneeRunBytes> per_run;
   bool operator==(const KneeReason&) const = default;
 };
@@ -120,7 +150,8 @@ std::vector<ChannelNeed> build_channel_need(const std::vector<OutcomeRow>& outco
 // position at that time.
 std::optional<KneeRunBytes> knee_run_bytes(const OutcomeRow& run, const std::vector<ScheduleRow>& schedules,
                                            const std::vector<DeliveryRow>& deliveries,
-                                           const std::vector<SeriesRow>& series, double match_m = 4.0);
+                                           const std::vector<SeriesRow>& series, double inbox_lifetime_s = 1.5,
+                                           double match_m = 4.0);
 
 // Fills each need's reason from the store's runs at its reference rate.
 Status explain_channel_need(const Store& store, const std::vector<OutcomeRow>& outcomes,

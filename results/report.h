@@ -247,7 +247,7 @@ struct ReportOptions {
 };
 
 struct ReportFiles {
-  std::vector<std::string> csvs;   // outcomes.csv, by_speed.csv, channel.csv, rate_mac.csv, runs.csv
+  std::vector<std::string> csvs;   // outcomes.csv, groups.csv, by_speed.csv, channel.csv, rate_mac.csv, channel_need.csv, runs.csv
   std::vector<std::string> pngs;   // what the plot script wrote
   std::string plot_note;           // why plots were skipped ("" when drawn)
 };

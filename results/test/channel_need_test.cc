@@ -87,6 +87,20 @@ TEST(ChannelNeed, SafeShareOutsideTheReferenceIntervalFailsWithoutAnyCrash) {
   EXPECT_EQ(needs[0].below_rate_mbps, 0.05);
 }
 
+TEST(ChannelNeed, ASafeShareAboveTheReferenceIntervalIsNoNeedForMoreChannel) {
+  // 2 of 10 safe at the reference ([6, 51]), all safe at 1 Mbps: better, so it passes (marked above).
+  const auto needs = needs_of(contents_of({
+      {"autocast", "tdma", 0.1, "false", 0, 10, 0},
+      {"autocast", "tdma", 1, "false", 0, 0, 10},
+      {"autocast", "tdma", 20, "false", 0, 8, 2},
+  }));
+  ASSERT_EQ(needs.size(), 1u);
+  EXPECT_TRUE(needs[0].rates[1].safe_above);
+  EXPECT_TRUE(needs[0].rates[1].passes());
+  EXPECT_FALSE(needs[0].rates[0].passes());  // 0 of 10 safe is below [6, 51]
+  EXPECT_EQ(needs[0].min_rate_mbps, 1);
+}
+
 TEST(ChannelNeed, MonotoneALuckyLowRateBelowAFailingOneIsNoKnee) {
   const auto needs = needs_of(contents_of({
       {"autocast", "csma", 0.01, "2400", 0, 0, 10},  // passes
@@ -210,6 +224,16 @@ TEST(ChannelNeed, RunBytesAreTheColliderCloudWhenFirstScheduledForTheEgo) {
   ASSERT_TRUE(b->last_brake_s);
   EXPECT_NEAR(*b->last_brake_s, 3.1, 1e-12);
   EXPECT_EQ(b->min_bytes, 240);
+  EXPECT_EQ(b->max_bytes, 480);
+  EXPECT_EQ(b->last_bytes, 240);  // at 2.0 s; the 24 B cloud at 3.5 s came after the last moment to brake
+  // Delivered to the ego: 480 B at 1.0 s (arrives 1.0315 s) and 24 B at 3.5 s, after its own sighting
+  // at 2.5 s; the 240 B cloud at 2.0 s was lost.
+  EXPECT_EQ(b->largest_delivered, 480);
+  ASSERT_TRUE(b->last_shared_s);
+  EXPECT_NEAR(*b->last_shared_s, 1.0315, 1e-12);
+  // Own sighting at 2.5 s, lifetime 1.5 s: clouds scheduled for the ego in [1.0, 2.5] are 480 and 240 B.
+  EXPECT_EQ(b->bridge_bytes, 240);
+  EXPECT_EQ(knee_run_bytes(run, sched, del, series, 0.2)->bridge_bytes, std::nullopt);
   // Nothing of the collider scheduled for the ego: no bytes.
   EXPECT_FALSE(knee_run_bytes(run, {sched[0], sched[1]}, del, series));
   // Without positions (a store older than schema 9) no object can be told to be the collider's.
@@ -257,6 +281,13 @@ TEST(ChannelNeed, ReasonFromAStoreComparesTheRatesWithTheKnee) {
   EXPECT_NEAR(*why.alone_in_time_mbps, 8.0 * 1200 / 1.5 / 1e6, 1e-12);
   EXPECT_NEAR(*why.with_before_in_time_mbps, 8.0 * 3600 / 1.5 / 1e6, 1e-12);
   EXPECT_NEAR(why.fits_frame_mbps, 8.0 * 1200 * 4 / 0.1 / 1e6, 1e-12);  // 0.384 Mbps: inside (0.05, 20]
+  EXPECT_EQ(why.last_bytes, 1200);
+  EXPECT_EQ(why.fits_frame_last_mbps, why.fits_frame_mbps);
+  // Per rate: the reference runs received the collider's 1200 B cloud; the 0.05 Mbps runs nothing.
+  EXPECT_EQ(n.rates[1].shared_runs, 2);
+  EXPECT_EQ(n.rates[1].largest_delivered_bytes, 1200);
+  EXPECT_FALSE(n.rates[1].blind_s);  // the ego's own sensors never saw it here
+  EXPECT_EQ(n.rates[0].shared_runs, 0);
   const auto j = nlohmann::json::parse(format_report_json(*rep));
   EXPECT_EQ(j["channel_need"][0]["reason"]["fits_frame_vs_knee"], "inside");
   EXPECT_EQ(j["channel_need"][0]["reason"]["alone_in_time_vs_knee"], "below");

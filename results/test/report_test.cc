@@ -334,7 +334,7 @@ TEST(Report, WritesCsvsAndPlots) {
   opt.plots = false;
   auto files = write_report_files(*rep, c, dir, opt);
   ASSERT_TRUE(files.ok()) << files.error().message;
-  EXPECT_EQ(files->csvs.size(), 6u);
+  EXPECT_EQ(files->csvs.size(), 7u);  // channel_need.csv too, a header only here
   const std::string outcomes = read(dir + "/outcomes.csv");
   // The counts and shares, then per class the Wilson interval (crash 3 of 4: 0.3006 .. 0.9544).
   EXPECT_NE(outcomes.find("red_light,single,4,3,1,0,0,0.750000,0.250000,0.000000,0.000000,3f73eb4a1b2c,0,0.000000,0.300642,0.954413,"),
