@@ -232,6 +232,7 @@ def plot_channel_need(rows, out):
         mine = [r for r in rows if r["scenario"] == sc]
         macs = sorted({r["mac"] for r in mine})
         loads = sorted({float(r["load_veh_per_h"]) for r in mine})
+        rates = sorted({float(r["rate_mbps"]) for r in mine})
         fig, axes = plt.subplots(len(loads), len(macs), figsize=(4.2 * len(macs), 3.2 * len(loads)), squeeze=False,
                                  sharex=True, sharey=True)
         for i, load in enumerate(loads):
@@ -255,8 +256,8 @@ def plot_channel_need(rows, out):
                                color="0.85", zorder=0, label="Single crash (95% CI)")
                 ax.axvline(float(g[0]["min_rate_mbps"]), color="0.3", linestyle=":", label="knee (min rate)")
                 ax.set_xscale("log")
-                ax.set_xticks(x)
-                ax.set_xticklabels(["%g" % v for v in x], fontsize=7)
+                ax.set_xticks(rates)  # the panels share their x axis: every rate of the scenario
+                ax.set_xticklabels(["%g" % v for v in rates], fontsize=7)
                 ax.minorticks_off()
                 ax.set_ylim(-5, 105)
                 ax.set_title("%s, load %s" % (mac, "none" if load == 0 else "%g veh/h" % load), fontsize=9)
