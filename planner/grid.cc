@@ -18,25 +18,57 @@ DrivableGrid::DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, doubl
   blocked_.assign(cells_.size(), 0);
 }
 
-Expected<DrivableGrid> DrivableGrid::from_network(const RoadNetwork& net, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy,
-                                                  double cell_m, std::int64_t max_cells) {
+double grid_cells(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m) {
+  return std::ceil((max_xy.x() - min_xy.x()) / cell_m) * std::ceil((max_xy.y() - min_xy.y()) / cell_m);
+}
+
+RoadRaster::RoadRaster(const RoadNetwork& net) {
+  for (const auto& lane : net.lanes) {
+    if (!lane.allows_cars || lane.shape.size() < 2) continue;
+    Strip s;
+    for (const auto& p : lane.shape) s.line.emplace_back(p.x(), p.y());
+    s.width_m = lane.width_m;
+    s.lo = s.hi = s.line.front();
+    for (const auto& p : s.line) s.lo = s.lo.cwiseMin(p), s.hi = s.hi.cwiseMax(p);
+    // add_lane's strips reach half a width across and (at joints) half a width along the line.
+    const Eigen::Vector2d r = Eigen::Vector2d::Constant(lane.width_m + 1e-3);
+    s.lo -= r, s.hi += r;
+    lanes_.push_back(std::move(s));
+  }
+  for (const auto& j : net.junctions) {
+    if (j.outline.size() < 3) continue;
+    Area a{j.outline, j.outline.front(), j.outline.front()};
+    for (const auto& p : a.polygon) a.lo = a.lo.cwiseMin(p), a.hi = a.hi.cwiseMax(p);
+    areas_.push_back(std::move(a));
+  }
+}
+
+Expected<DrivableGrid> RoadRaster::grid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m,
+                                        std::int64_t max_cells, const std::string& advice) const {
   if (!(cell_m > 0)) return Error{"planner grid: cell_m = " + std::to_string(cell_m) + ", expected > 0"};
   if (!(max_xy.x() > min_xy.x() && max_xy.y() > min_xy.y()))
     return Error{"planner grid: empty area, expected max_xy > min_xy"};
-  const double cells = std::ceil((max_xy.x() - min_xy.x()) / cell_m) * std::ceil((max_xy.y() - min_xy.y()) / cell_m);
+  const double cells = grid_cells(min_xy, max_xy, cell_m);
   if (cells > static_cast<double>(max_cells))
     return Error{"planner grid: " + std::to_string(static_cast<std::int64_t>(cells)) + " cells exceed the limit of " +
-                 std::to_string(max_cells) + "; use a smaller area or larger cell_m"};
+                 std::to_string(max_cells) + "; " + advice};
   DrivableGrid g(min_xy, max_xy, cell_m);
-  for (const auto& lane : net.lanes) {
-    if (!lane.allows_cars || lane.shape.size() < 2) continue;
-    std::vector<Eigen::Vector2d> pts;
-    for (const auto& p : lane.shape) pts.emplace_back(p.x(), p.y());
-    g.add_lane(pts, lane.width_m);
-  }
-  for (const auto& j : net.junctions)
-    if (j.outline.size() >= 3) g.add_open_area(j.outline);
+  // Pieces that miss the grid (which reaches up to a cell past max_xy) mark no cell: skipping them
+  // changes nothing but the time.
+  const Eigen::Vector2d top = g.origin() + cell_m * Eigen::Vector2d(g.nx(), g.ny());
+  const auto overlaps = [&](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+    return lo.x() <= top.x() && lo.y() <= top.y() && hi.x() >= min_xy.x() && hi.y() >= min_xy.y();
+  };
+  for (const auto& s : lanes_)
+    if (overlaps(s.lo, s.hi)) g.add_lane(s.line, s.width_m);
+  for (const auto& a : areas_)
+    if (overlaps(a.lo, a.hi)) g.add_open_area(a.polygon);
   return g;
+}
+
+Expected<DrivableGrid> DrivableGrid::from_network(const RoadNetwork& net, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy,
+                                                  double cell_m, std::int64_t max_cells) {
+  return RoadRaster(net).grid(min_xy, max_xy, cell_m, max_cells);
 }
 
 Eigen::Vector2d DrivableGrid::center(int ix, int iy) const {

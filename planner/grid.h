@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -119,6 +120,36 @@ class DrivableGrid {
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;
   std::vector<std::uint8_t> blocked_;
+};
+
+// Cells of a grid over [min_xy, max_xy] (what DrivableGrid's constructor allocates), as a double so
+// that a huge area does not overflow.
+double grid_cells(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
+
+// The network's car lanes (normal and internal) and junction outlines with their bounding boxes: a
+// grid over any part of the map is rasterised from it in time proportional to what overlaps that part
+// (the planner's moving window is rebuilt from it as the ego drives).
+class RoadRaster {
+ public:
+  RoadRaster() = default;
+  explicit RoadRaster(const RoadNetwork& net);
+  // The drivable grid over [min_xy, max_xy] (DrivableGrid::from_network). Errors if the rectangle is
+  // empty or would exceed max_cells; `advice` ends that message (what the user can change).
+  Expected<DrivableGrid> grid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m, std::int64_t max_cells,
+                              const std::string& advice = "use a smaller area or larger cell_m") const;
+
+ private:
+  struct Strip {
+    std::vector<Eigen::Vector2d> line;
+    double width_m = 0.0;
+    Eigen::Vector2d lo, hi;  // bounding box of every cell centre add_lane can mark
+  };
+  struct Area {
+    std::vector<Eigen::Vector2d> polygon;
+    Eigen::Vector2d lo, hi;
+  };
+  std::vector<Strip> lanes_;
+  std::vector<Area> areas_;
 };
 
 // Per-cell progress s and lateral offset d relative to the reference path, for cells within

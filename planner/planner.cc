@@ -4,22 +4,123 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
+#include <tuple>
 
 namespace autocast::planner {
+
+namespace {
+
+// How far ahead along the route a plan at speed_mps reaches (Planner::plan's goal, and its last step).
+double lookahead_m(const PlannerParams& P, double speed_mps) {
+  return std::max(P.plan_min_m, P.plan_time_s * std::max(P.speed.target_speed_mps, speed_mps)) + P.search.max_step_m +
+         P.grid_margin_m;
+}
+
+// How far round the route the moving window reaches: the sensor's range, at least the grid margin.
+double window_reach_m(const PlannerParams& P) { return std::max(P.grid_margin_m, P.sensor_range_m); }
+
+// Bounding box of the route between s0 and s1.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> span_box(const ReferencePath& route, double s0, double s1) {
+  Eigen::Vector2d lo = route.point_at(s0), hi = lo;
+  const Eigen::Vector2d end = route.point_at(s1);
+  lo = lo.cwiseMin(end), hi = hi.cwiseMax(end);
+  const auto& s = route.s();
+  for (auto i = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), s0) - s.begin()); i < s.size() && s[i] < s1; ++i)
+    lo = lo.cwiseMin(route.points()[i]), hi = hi.cwiseMax(route.points()[i]);
+  return {lo, hi};
+}
+
+// The moving window for the ego at route position s_m at speed_mps: the route from grid_margin_m behind
+// to twice the plan's reach ahead, grown by window_reach_m, with its corners on the lattice of the full
+// route grid (every window's cells are cells of that grid, whatever the ego's position).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> window_box(const ReferencePath& route, const PlannerParams& P,
+                                                       const Eigen::Vector2d& lattice, double s_m, double speed_mps) {
+  auto [lo, hi] = span_box(route, s_m - P.grid_margin_m, s_m + 2 * lookahead_m(P, speed_mps));
+  const Eigen::Vector2d r = Eigen::Vector2d::Constant(window_reach_m(P));
+  const auto snap = [&](const Eigen::Vector2d& p, bool up) -> Eigen::Vector2d {
+    const Eigen::Vector2d k = (p - lattice) / P.cell_m;
+    const Eigen::Vector2d n = up ? Eigen::Vector2d(k.array().ceil()) : Eigen::Vector2d(k.array().floor());
+    return lattice + P.cell_m * n;
+  };
+  return {snap(lo - r, false), snap(hi + r, true)};
+}
+
+}  // namespace
 
 Expected<Planner> Planner::create(const RoadNetwork& net, ReferencePath route, const PlannerParams& params) {
   if (route.empty()) return Error{"planner: empty route, expected at least two distinct points"};
   Eigen::Vector2d lo = route.points().front(), hi = lo;
   for (const auto& p : route.points()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const Eigen::Vector2d m(params.grid_margin_m, params.grid_margin_m);
-  AC_ASSIGN_OR_RETURN(DrivableGrid grid, DrivableGrid::from_network(net, lo - m, hi + m, params.cell_m));
+  if (!(params.cell_m > 0)) return Error{"planner grid: cell_m = " + std::to_string(params.cell_m) + ", expected > 0"};
+  auto road = std::make_shared<const RoadRaster>(net);
+  // The grid over the whole route (what the planner always had) when it is no larger than a window
+  // round the ego: every route that fits such a window plans as before. A window's span of the route
+  // is at most span_m long, so its box is at most span_m + 2 reach on a side.
+  const double full = grid_cells(lo - m, hi + m, params.cell_m);
+  const auto [w_lo, w_hi] = window_box(route, params, lo - m, 0.0, params.speed.target_speed_mps);
+  const double window0 = grid_cells(w_lo, w_hi, params.cell_m);
+  const double span_m = params.grid_margin_m + 2 * lookahead_m(params, params.speed.target_speed_mps);
+  const double side_cells = std::ceil((span_m + 2 * window_reach_m(params)) / params.cell_m) + 2;
+  const double worst = side_cells * side_cells;
+  const auto limit = static_cast<double>(params.max_grid_cells);
+  if (full <= limit && (full <= window0 || worst > limit)) {
+    AC_ASSIGN_OR_RETURN(DrivableGrid grid, road->grid(lo - m, hi + m, params.cell_m, params.max_grid_cells));
+    grid.keep_off_road_edge(params.obstacles.ego_half_width_m - params.road_overhang_m);
+    return Planner(std::move(grid), std::move(route), params);
+  }
+  if (worst > limit) {
+    const auto n = [](double v) { return std::to_string(static_cast<std::int64_t>(std::round(v))); };
+    return Error{"planner grid: the route's area needs " + n(full) + " cells and a window moving with the ego up to " +
+                 n(worst) + " (" + n(span_m) + " m of route grown by " + n(window_reach_m(params)) + " m, cells of " +
+                 std::to_string(params.cell_m).substr(0, 4) + " m), over the limit of " + n(limit) +
+                 "; lower lidar.range_m (the window's reach round the route, now " + n(params.sensor_range_m) +
+                 " m) or the vehicle's speed (the window spans twice the planning distance ahead, " +
+                 std::to_string(params.plan_time_s).substr(0, 4) + " s at " + std::to_string(params.speed.target_speed_mps).substr(0, 5) +
+                 " m/s)"};
+  }
+  AC_ASSIGN_OR_RETURN(DrivableGrid grid, road->grid(w_lo, w_hi, params.cell_m, params.max_grid_cells));
   grid.keep_off_road_edge(params.obstacles.ego_half_width_m - params.road_overhang_m);
-  return Planner(std::move(grid), std::move(route), params);
+  Planner p(std::move(grid), std::move(route), params);
+  p.road_ = std::move(road);
+  p.lattice_ = lo - m;
+  return p;
 }
 
 Planner::Planner(DrivableGrid road, ReferencePath route, const PlannerParams& params)
     : params_(params), route_(std::move(route)), grid_(std::move(road)) {
   field_ = RouteField(grid_, route_);
+}
+
+bool Planner::follow_ego(const EgoState& ego) {
+  const PlannerParams& P = params_;
+  const Eigen::Vector2d at = ego.pose.position();
+  const double s = last_s_ ? route_.project(at, *last_s_ - 10.0, *last_s_ + 60.0).s_m : route_.project(at).s_m;
+  // What this tick needs: the sensor's reach round the ego's place on the route (not round the ego:
+  // pulled out to overtake, it would stick out of every window by its offset), and the route to the
+  // plan's reach ahead with the grid margin round it.
+  const Eigen::Vector2d g_lo = grid_.origin(), g_hi = g_lo + grid_.cell_m() * Eigen::Vector2d(grid_.nx(), grid_.ny());
+  const auto inside = [&](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+    return lo.x() >= g_lo.x() && lo.y() >= g_lo.y() && hi.x() <= g_hi.x() && hi.y() <= g_hi.y();
+  };
+  const Eigen::Vector2d reach = Eigen::Vector2d::Constant(window_reach_m(P));
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(P.grid_margin_m);
+  const auto [r_lo, r_hi] = span_box(route_, s, s + lookahead_m(P, ego.speed_mps));
+  const Eigen::Vector2d here = route_.point_at(s);
+  if (inside(here - reach, here + reach) && inside(r_lo - margin, r_hi + margin)) return false;
+  auto [lo, hi] = window_box(route_, P, lattice_, s, ego.speed_mps);
+  // Faster than the target speed, the window may outgrow the limit: then one for the target speed
+  // (the size create checked), whose far end the plan may reach before the next rebuild.
+  if (grid_cells(lo, hi, P.cell_m) > static_cast<double>(P.max_grid_cells))
+    std::tie(lo, hi) = window_box(route_, P, lattice_, s, P.speed.target_speed_mps);
+  auto grid = road_->grid(lo, hi, P.cell_m, P.max_grid_cells);
+  if (!grid) return false;  // cannot happen for a window create accepted; keep the old one
+  grid->keep_off_road_edge(P.obstacles.ego_half_width_m - P.road_overhang_m);
+  grid_ = std::move(*grid);
+  field_ = RouteField(grid_, route_);
+  ++rebuilds_;
+  return true;
 }
 
 namespace {
@@ -125,6 +226,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   const PlannerParams& P = params_;
   Plan out;
   out.time = now;
+  if (road_) out.grid_moved = follow_ego(ego);
 
   // Objects: static ones into the grid, moving ones to conflict prediction.
   std::vector<perception::Track> statics;

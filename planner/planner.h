@@ -4,6 +4,8 @@
 // in, plain values out; the only state is the reusable grid and the progress along the route.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +27,12 @@ namespace autocast::planner {
 struct PlannerParams {
   double cell_m = 0.5;                 // grid cell (AutoCast's A* uses 0.5 m)
   double grid_margin_m = 20.0;         // grid = route bounding box grown by this
+  // A route whose grid would be larger than a window round the ego gets a moving window instead
+  // (Planner::create): the route from grid_margin_m behind the ego to twice the planning distance
+  // (plus the search's step and grid_margin_m) ahead, grown by the larger of grid_margin_m and
+  // sensor_range_m, rebuilt when what the ego needs leaves it.
+  double sensor_range_m = 0.0;         // the ego's LiDAR range (lidar.range_m)
+  std::int64_t max_grid_cells = 4'000'000;
   ObstacleParams obstacles;
   SearchParams search;
   SpeedParams speed;
@@ -75,6 +83,7 @@ struct Plan {
   double route_s_m = 0.0;             // ego progress along the route
   double goal_s_m = 0.0;
   int blocked_cells = 0;
+  bool grid_moved = false;            // the moving grid window was rebuilt round the ego this tick
   bool crawl = false;                 // creeping on at crawl clearance and speed (PlannerParams::crawl_speed_mps)
   std::vector<PredictedObject> predicted;  // the moving objects considered
   bool operator==(const Plan&) const = default;
@@ -88,8 +97,10 @@ Trajectory continue_along_route(const Trajectory& t, const ReferencePath& route,
 
 class Planner {
  public:
-  // Grid over the route's bounding box (+ grid_margin_m) rasterised from the network.
+  // Grid over the route's bounding box (+ grid_margin_m) rasterised from the network, or, when that
+  // is larger than a window round the ego (PlannerParams::sensor_range_m), a window that moves with it.
   static Expected<Planner> create(const RoadNetwork& net, ReferencePath route, const PlannerParams& params);
+  // A fixed grid.
   Planner(DrivableGrid road, ReferencePath route, const PlannerParams& params);
 
   // One planning tick. tracks: own and received objects (Track::shared); received: other vehicles'
@@ -100,8 +111,13 @@ class Planner {
   const ReferencePath& route() const { return route_; }
   const DrivableGrid& grid() const { return grid_; }
   const PlannerParams& params() const { return params_; }
+  bool moving_grid() const { return road_ != nullptr; }
+  int grid_rebuilds() const { return rebuilds_; }
 
  private:
+  // Rebuilds the moving window when the route ahead or the sensor's reach round the ego leaves it.
+  bool follow_ego(const EgoState& ego);
+
   PlannerParams params_;
   ReferencePath route_;
   DrivableGrid grid_;
@@ -115,6 +131,9 @@ class Planner {
     bool operator==(const HeldConflict&) const = default;
   };
   std::optional<HeldConflict> held_;
+  std::shared_ptr<const RoadRaster> road_;  // the network to rebuild the window from (moving grid only)
+  Eigen::Vector2d lattice_{0, 0};           // the full route grid's origin
+  int rebuilds_ = 0;
 };
 
 }  // namespace autocast::planner

@@ -27,6 +27,7 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   ap.planner.search.allow_oncoming = !spec.keep_lane;
   ap.planner.predict_along_lanes = spec.keep_lane;
   ap.planner.speed.target_speed_mps = speed_mps;
+  ap.planner.sensor_range_m = c.perception.range_m;  // a moving grid window reaches this far round the route
   ap.planner.conflict.moving_speed_mps = c.planner.moving_speed_mps;
   ap.planner.obstacles.moving_speed_mps = c.planner.moving_speed_mps;
   ap.planner.obstacles.clearance_m = c.planner.clearance_m;

@@ -1,0 +1,105 @@
+// Planner cost per tick against route length (issue 37): an agent (planner + controller, closed loop)
+// drives 1 km and 10 km straight two-lane roads at 25 m/s, overtaking a parked truck every 400 m,
+// planning every 0.1 s, for the same 30 s (750 m) on both. The 1 km route fits a window, so it plans
+// on the whole route's grid as before; the 10 km one gets the grid window that moves with the ego.
+// For contrast the 10 km route is also driven on one whole-route grid (what the planner built before:
+// 1.6 million cells here, fitting the old limit only because the road is straight and axis-aligned).
+// Prints one line per case: mean, p99 and max ms per tick, grid cells, rebuilds; then the ratio of
+// the 10 km window's mean to the 1 km mean.
+//   build/tools/bench/planner_route_length [--seconds 30] [--lidar_m 100]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "planner/controller.h"
+#include "planner/planner.h"
+#include "planner/test/fixtures.h"
+
+using namespace autocast;
+using namespace autocast::planner;
+
+namespace {
+
+struct Result {
+  double mean_ms = 0, p99_ms = 0, max_ms = 0;
+  long long cells = 0;
+  int rebuilds = 0;
+  double end_x = 0;
+};
+
+Result drive(const RoadNetwork& net, double seconds, double lidar_m, bool whole_grid) {
+  PlannerParams pp;
+  pp.speed.target_speed_mps = 25.0;
+  pp.sensor_range_m = lidar_m;
+  const ReferencePath route = *ReferencePath::from_lanes(net, {"E0_0"});
+  Planner planner = [&] {
+    if (!whole_grid) return *Planner::create(net, route, pp);
+    DrivableGrid g = *DrivableGrid::from_network(net, net.min_xy - Eigen::Vector2d(20, 20), net.max_xy + Eigen::Vector2d(20, 20),
+                                                 pp.cell_m, 100'000'000);
+    g.keep_off_road_edge(pp.obstacles.ego_half_width_m - pp.road_overhang_m);
+    return Planner(std::move(g), route, pp);
+  }();
+  const Controller controller;
+  ControllerState state;
+  state.pose = Pose2{20, -1.6, 0};
+  state.speed_mps = 25.0;
+  std::vector<double> ms;
+  Result r;
+  const Time dt = Time::from_ms(100);
+  for (Time now = Time::from_ms(0); now.seconds() < seconds; now = now + dt) {
+    const double x = state.pose.x_m;
+    std::vector<perception::Track> tracks;  // the trucks within the LiDAR's range
+    for (double t = 400; t < net.max_xy.x(); t += 400)
+      if (std::abs(t - x) < lidar_m) tracks.push_back(testing::make_track(static_cast<int>(t), {t, -1.6}, 12, 2.5, 0, {0, 0}, now));
+    const EgoState ego{VehicleId{0}, state.pose, state.speed_mps, 4.5, 1.8};
+    const auto t0 = std::chrono::steady_clock::now();
+    const Plan plan = planner.plan(now, ego, tracks, {});
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    r.cells = std::max<long long>(r.cells, 1LL * planner.grid().nx() * planner.grid().ny());
+    for (int k = 0; k < 2; ++k) state = controller.step(state, plan.trajectory, 0.05);
+  }
+  for (double m : ms) r.mean_ms += m / static_cast<double>(ms.size());
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  r.p99_ms = sorted[static_cast<std::size_t>(0.99 * static_cast<double>(sorted.size() - 1))];
+  r.max_ms = sorted.back();
+  r.rebuilds = planner.grid_rebuilds();
+  r.end_x = state.pose.x_m;
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 30, lidar_m = 100;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--lidar_m")) lidar_m = std::atof(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "planner_route_length: unknown option %s (expected --seconds S, --lidar_m M)\n", argv[i]);
+      return 2;
+    }
+  }
+  struct Case {
+    const char* name;
+    double length_m;
+    bool whole;
+  };
+  const Case cases[] = {{"1km", 1000, false}, {"10km_window", 10000, false}, {"10km_whole_grid", 10000, true}};
+  double base = 0, window = 0;
+  for (const Case& c : cases) {
+    RoadNetwork net = testing::two_lane_road(c.length_m);
+    const Result r = drive(net, seconds, lidar_m, c.whole);
+    std::printf("planner_route_length %-16s route %5.0f m: %.3f ms/tick mean, p99 %.3f, max %.3f; grid up to %lld cells, %d rebuilds"
+                " (%.0f s, ego at x = %.0f m)\n",
+                c.name, c.length_m, r.mean_ms, r.p99_ms, r.max_ms, r.cells, r.rebuilds, seconds, r.end_x);
+    if (c.length_m == 1000) base = r.mean_ms;
+    if (c.length_m == 10000 && !c.whole) window = r.mean_ms;
+  }
+  std::printf("planner_route_length ratio 10km_window / 1km = %.2f\n", window / base);
+  return 0;
+}
