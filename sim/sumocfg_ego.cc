@@ -72,8 +72,10 @@ Status check_sumocfg_ego(const scenarios::Scenario& sc) {
   const auto too_late = [&](double depart_s, const std::string& how) -> Status {
     if (depart_s <= timeout_s) return ok_status();
     return Error{where + ": departs at " + std::to_string(depart_s) + " s (" + how + "), after timeout_s = " +
-                 std::to_string(timeout_s) + ": it would never be driven"};
+                 std::to_string(timeout_s) + ": it would never be driven; raise --set timeout_s above " +
+                 std::to_string(static_cast<long long>(std::ceil(depart_s))) + " or pick a vehicle that departs earlier"};
   };
+  std::vector<std::string> known;  // a few ids the user could pick instead (for the message)
   for (const auto& file : demand) {
     std::ifstream in(file, std::ios::binary);
     if (!in) return Error{file.string() + ": cannot read the route file"};
@@ -82,6 +84,7 @@ Status check_sumocfg_ego(const scenarios::Scenario& sc) {
     for (const auto& [tag, elem] : demand_elements(text.str())) {
       const std::optional<std::string> id = xml_attribute(elem, "id");
       if (!id) continue;
+      if (known.size() < 4) known.push_back(tag == "flow" ? *id + ".0" : *id);
       if (tag != "flow") {
         if (*id != ego) continue;
         // depart="triggered" or similar: only the run can tell.
@@ -101,7 +104,9 @@ Status check_sumocfg_ego(const scenarios::Scenario& sc) {
         if (const auto vph = number(xml_attribute(elem, "vehsPerHour")); vph && *vph > 0) period = 3600.0 / *vph;
       if (!period && count && end && *count > 0) period = (*end - begin) / *count;
       if (count && n >= *count)
-        return Error{where + ": flow " + *id + " in " + file.filename().string() + " has only " + std::to_string(static_cast<long long>(*count)) + " vehicles"};
+        return Error{where + ": flow " + *id + " in " + file.filename().string() + " has only " +
+                     std::to_string(static_cast<long long>(*count)) + " vehicles; use ego = " + *id + ".0 .. " + *id + "." +
+                     std::to_string(static_cast<long long>(*count) - 1)};
       if (!period) return ok_status();  // a random flow (probability, exp period): only the run can tell
       const double depart = begin + n * *period;
       if (end && depart >= *end)
@@ -109,7 +114,11 @@ Status check_sumocfg_ego(const scenarios::Scenario& sc) {
       return too_late(depart, "flow " + *id + ": begin + " + tail + " x " + std::to_string(*period) + " s");
     }
   }
-  return Error{where + ": no vehicle, trip or flow of the route files defines it"};
+  std::string some;
+  for (const auto& k : known) some += (some.empty() ? "" : ", ") + k;
+  return Error{where + ": no vehicle, trip or flow of the route files defines it" +
+               (known.empty() ? std::string{" (they define none)"}
+                              : "; they define e.g. " + some + " (a flow F's vehicles are F.0, F.1, ...)")};
 }
 
 }  // namespace autocast::sim

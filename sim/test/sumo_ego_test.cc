@@ -151,6 +151,8 @@ TEST_P(SumoEgoRefused, BeforeAnythingRuns) {
 INSTANTIATE_TEST_SUITE_P(Cases, SumoEgoRefused, ::testing::Values(
     Refused{{"ego=nobody"}, "ego = nobody"},
     Refused{{"ego=nobody"}, "no vehicle, trip or flow"},
+    Refused{{"ego=nobody"}, "they define e.g. "},                  // ids the user can pick instead
+    Refused{{"ego=ns.100"}, "raise --set timeout_s above 600"},    // what to change
     Refused{{"ego=ns.100"}, "departs at 600"},  // begin 0 + 100 x 3600/600 s, after timeout_s = 50
     Refused{{"ego=ns.0", "mode=none"}, "mode none senses and plans nothing"}));
 
