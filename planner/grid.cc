@@ -9,13 +9,17 @@
 
 namespace autocast::planner {
 
-DrivableGrid::DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m)
-    : origin_(min_xy), cell_m_(cell_m), inv_cell_(1.0 / cell_m) {
+DrivableGrid::DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m) { reset(min_xy, max_xy, cell_m); }
+
+void DrivableGrid::reset(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m) {
   AC_CHECK(cell_m > 0);
+  origin_ = min_xy, cell_m_ = cell_m, inv_cell_ = 1.0 / cell_m;
   nx_ = std::max(1, static_cast<int>(std::ceil((max_xy.x() - min_xy.x()) / cell_m)));
   ny_ = std::max(1, static_cast<int>(std::ceil((max_xy.y() - min_xy.y()) / cell_m)));
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, Cell{});
   blocked_.assign(cells_.size(), 0);
+  marked_.clear();
+  hard_blocked_ = 0;
 }
 
 double grid_cells(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m) {
@@ -45,6 +49,13 @@ RoadRaster::RoadRaster(const RoadNetwork& net) {
 
 Expected<DrivableGrid> RoadRaster::grid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m,
                                         std::int64_t max_cells, const std::string& advice) const {
+  DrivableGrid g;
+  AC_TRY(fill(g, min_xy, max_xy, cell_m, max_cells, advice));
+  return g;
+}
+
+Status RoadRaster::fill(DrivableGrid& g, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m,
+                        std::int64_t max_cells, const std::string& advice) const {
   if (!(cell_m > 0)) return Error{"planner grid: cell_m = " + std::to_string(cell_m) + ", expected > 0"};
   if (!(max_xy.x() > min_xy.x() && max_xy.y() > min_xy.y()))
     return Error{"planner grid: empty area, expected max_xy > min_xy"};
@@ -52,7 +63,7 @@ Expected<DrivableGrid> RoadRaster::grid(Eigen::Vector2d min_xy, Eigen::Vector2d 
   if (cells > static_cast<double>(max_cells))
     return Error{"planner grid: " + std::to_string(static_cast<std::int64_t>(cells)) + " cells exceed the limit of " +
                  std::to_string(max_cells) + "; " + advice};
-  DrivableGrid g(min_xy, max_xy, cell_m);
+  g.reset(min_xy, max_xy, cell_m);
   // Pieces that miss the grid (which reaches up to a cell past max_xy) mark no cell: skipping them
   // changes nothing but the time.
   const Eigen::Vector2d top = g.origin() + cell_m * Eigen::Vector2d(g.nx(), g.ny());
@@ -63,7 +74,7 @@ Expected<DrivableGrid> RoadRaster::grid(Eigen::Vector2d min_xy, Eigen::Vector2d 
     if (overlaps(s.lo, s.hi)) g.add_lane(s.line, s.width_m);
   for (const auto& a : areas_)
     if (overlaps(a.lo, a.hi)) g.add_open_area(a.polygon);
-  return g;
+  return ok_status();
 }
 
 Expected<DrivableGrid> DrivableGrid::from_network(const RoadNetwork& net, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy,
@@ -146,7 +157,8 @@ int DrivableGrid::keep_off_road_edge(double inset_m) {
   const int reach = static_cast<int>(std::floor((inset_m + cell_m_ / 2) / cell_m_));
   const double reach2 = std::pow((inset_m + cell_m_ / 2) / cell_m_, 2);
   const auto off_road = [&](int ix, int iy) { return in_bounds(ix, iy) && !drivable(index(ix, iy)); };
-  std::vector<char> remove(cells_.size(), 0);
+  std::vector<char>& remove = scratch_;
+  remove.assign(cells_.size(), 0);
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) {
       if (!drivable(index(ix, iy))) continue;
@@ -179,7 +191,13 @@ Travel DrivableGrid::travel(int cell, double heading_rad, double tolerance_rad) 
   return best;
 }
 
-void DrivableGrid::clear_obstacles() { std::fill(blocked_.begin(), blocked_.end(), 0); }
+// Only the cells marked since the last clear: per tick, the obstacle layer costs what the objects
+// cover, not the grid's size (a window round the ego is larger than a short route's grid).
+void DrivableGrid::clear_obstacles() {
+  for (const int cell : marked_) blocked_[cell] = 0;
+  marked_.clear();
+  hard_blocked_ = 0;
+}
 
 BodyDiscs body_discs(double length_m, double width_m) {
   const double l = std::max(length_m, 0.0), w = std::max(width_m, 0.0);
@@ -201,7 +219,10 @@ void DrivableGrid::block_box(const OrientedBox2& box, double radius_m, bool hard
     const Eigen::Vector2d r = c - box.center;
     const double along = std::max(0.0, std::abs(r.dot(axis)) - box.length_m / 2);
     const double across = std::max(0.0, std::abs(axis.x() * r.y() - axis.y() * r.x()) - box.width_m / 2);
-    if (along * along + across * across <= radius_m * radius_m) blocked_[cell] = std::max(blocked_[cell], v);
+    if (along * along + across * across > radius_m * radius_m || blocked_[cell] >= v) return;
+    if (blocked_[cell] == 0) marked_.push_back(cell);
+    if (v == 2) ++hard_blocked_;
+    blocked_[cell] = v;
   });
 }
 
@@ -218,14 +239,17 @@ void DrivableGrid::block_tracks(const std::vector<perception::Track>& tracks, Ti
 }
 
 int DrivableGrid::blocked_count() const {
-  return static_cast<int>(std::count(blocked_.begin(), blocked_.end(), std::uint8_t{2}));
+  return hard_blocked_;
 }
 
-RouteField::RouteField(const DrivableGrid& g, const ReferencePath& ref, double corridor_m) {
+RouteField::RouteField(const DrivableGrid& g, const ReferencePath& ref, double corridor_m) { build(g, ref, corridor_m); }
+
+void RouteField::build(const DrivableGrid& g, const ReferencePath& ref, double corridor_m) {
   const std::size_t n = static_cast<std::size_t>(g.nx()) * g.ny();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   s_.assign(n, nan), d_.assign(n, nan), h_.assign(n, nan), w_.assign(n, nan), cos_.assign(n, nan), sin_.assign(n, nan);
-  std::vector<float> best(n, std::numeric_limits<float>::infinity());
+  std::vector<float>& best = best_;
+  best.assign(n, std::numeric_limits<float>::infinity());
   const auto& pts = ref.points();
   const auto& s = ref.s();
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {

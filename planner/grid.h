@@ -56,6 +56,9 @@ class DrivableGrid {
   DrivableGrid() = default;
   // An empty (undrivable) grid covering [min_xy, max_xy].
   DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
+  // Makes this the empty grid over [min_xy, max_xy], reusing its memory (a moving window is rebuilt
+  // often: fresh allocations cost more in page faults than the rasterising).
+  void reset(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
   // Rasterises every car lane of the network (normal and internal) that overlaps [min_xy, max_xy],
   // and marks junction outlines drivable in any direction (turning vehicles use the whole box).
   // Errors if the rectangle is empty or would exceed max_cells.
@@ -120,6 +123,9 @@ class DrivableGrid {
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;
   std::vector<std::uint8_t> blocked_;
+  std::vector<int> marked_;  // cells of blocked_ above 0 (clear_obstacles resets only these)
+  std::vector<char> scratch_;  // keep_off_road_edge's cells to remove
+  int hard_blocked_ = 0;     // cells of blocked_ at 2
 };
 
 // Cells of a grid over [min_xy, max_xy] (what DrivableGrid's constructor allocates), as a double so
@@ -137,6 +143,9 @@ class RoadRaster {
   // empty or would exceed max_cells; `advice` ends that message (what the user can change).
   Expected<DrivableGrid> grid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m, std::int64_t max_cells,
                               const std::string& advice = "use a smaller area or larger cell_m") const;
+  // The same into `into`, reusing its memory; `into` is untouched on an error.
+  Status fill(DrivableGrid& into, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m, std::int64_t max_cells,
+              const std::string& advice = "use a smaller area or larger cell_m") const;
 
  private:
   struct Strip {
@@ -159,6 +168,8 @@ class RouteField {
  public:
   RouteField() = default;
   RouteField(const DrivableGrid& grid, const ReferencePath& ref, double corridor_m = 10.0);
+  // The field of grid anew, reusing the memory.
+  void build(const DrivableGrid& grid, const ReferencePath& ref, double corridor_m = 10.0);
   bool known(int cell) const { return !std::isnan(s_[cell]); }
   float s_m(int cell) const { return s_[cell]; }
   float d_m(int cell) const { return d_[cell]; }
@@ -170,6 +181,7 @@ class RouteField {
 
  private:
   std::vector<float> s_, d_, h_, w_, cos_, sin_;
+  std::vector<float> best_;  // scratch: distance of each cell's closest segment
 };
 
 }  // namespace autocast::planner

@@ -114,11 +114,9 @@ bool Planner::follow_ego(const EgoState& ego) {
   // (the size create checked), whose far end the plan may reach before the next rebuild.
   if (grid_cells(lo, hi, P.cell_m) > static_cast<double>(P.max_grid_cells))
     std::tie(lo, hi) = window_box(route_, P, lattice_, s, P.speed.target_speed_mps);
-  auto grid = road_->grid(lo, hi, P.cell_m, P.max_grid_cells);
-  if (!grid) return false;  // cannot happen for a window create accepted; keep the old one
-  grid->keep_off_road_edge(P.obstacles.ego_half_width_m - P.road_overhang_m);
-  grid_ = std::move(*grid);
-  field_ = RouteField(grid_, route_);
+  if (!road_->fill(grid_, lo, hi, P.cell_m, P.max_grid_cells)) return false;  // cannot happen for a window create accepted
+  grid_.keep_off_road_edge(P.obstacles.ego_half_width_m - P.road_overhang_m);
+  field_.build(grid_, route_);
   ++rebuilds_;
   return true;
 }

@@ -50,5 +50,5 @@ autocast_test(autocast_sim_penetration_tests SOURCES test/penetration_test.cc te
 target_compile_definitions(autocast_sim_penetration_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 autocast_test(autocast_sim_buildings_tests SOURCES test/buildings_test.cc LIBS autocast_sim LABELS sumo)
 target_compile_definitions(autocast_sim_buildings_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-autocast_test(autocast_sim_ego_tests SOURCES test/sumo_ego_test.cc LIBS autocast_sim LABELS sumo)
+autocast_test(autocast_sim_ego_tests SOURCES test/sumo_ego_test.cc test/long_route_ego_test.cc LIBS autocast_sim LABELS sumo)
 target_compile_definitions(autocast_sim_ego_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

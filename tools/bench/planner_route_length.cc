@@ -1,6 +1,6 @@
-// Planner cost per tick against route length (issue 37): an agent (planner + controller, closed loop)
-// drives 1 km and 10 km straight two-lane roads at 25 m/s, overtaking a parked truck every 400 m,
-// planning every 0.1 s, for the same 30 s (750 m) on both. The 1 km route fits a window, so it plans
+// Planner cost per tick against route length (issue 37): a planner and controller (closed loop) drive
+// 1 km and 10 km straight two-lane roads at 25 m/s, overtaking a parked truck every 400 m (and, in
+// the _free cases, on an empty road), planning every 0.1 s, for the same 30 s on both. The 1 km route fits a window, so it plans
 // on the whole route's grid as before; the 10 km one gets the grid window that moves with the ego.
 // For contrast the 10 km route is also driven on one whole-route grid (what the planner built before:
 // 1.6 million cells here, fitting the old limit only because the road is straight and axis-aligned).
@@ -25,17 +25,18 @@ using namespace autocast::planner;
 namespace {
 
 struct Result {
-  double mean_ms = 0, p99_ms = 0, max_ms = 0;
+  double setup_ms = 0, mean_ms = 0, p99_ms = 0, max_ms = 0;
   long long cells = 0;
   int rebuilds = 0;
   double end_x = 0;
 };
 
-Result drive(const RoadNetwork& net, double seconds, double lidar_m, bool whole_grid) {
+Result drive(const RoadNetwork& net, double seconds, double lidar_m, bool whole_grid, bool trucks) {
   PlannerParams pp;
   pp.speed.target_speed_mps = 25.0;
   pp.sensor_range_m = lidar_m;
   const ReferencePath route = *ReferencePath::from_lanes(net, {"E0_0"});
+  const auto t_setup = std::chrono::steady_clock::now();
   Planner planner = [&] {
     if (!whole_grid) return *Planner::create(net, route, pp);
     DrivableGrid g = *DrivableGrid::from_network(net, net.min_xy - Eigen::Vector2d(20, 20), net.max_xy + Eigen::Vector2d(20, 20),
@@ -43,17 +44,18 @@ Result drive(const RoadNetwork& net, double seconds, double lidar_m, bool whole_
     g.keep_off_road_edge(pp.obstacles.ego_half_width_m - pp.road_overhang_m);
     return Planner(std::move(g), route, pp);
   }();
+  Result r;
+  r.setup_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_setup).count();
   const Controller controller;
   ControllerState state;
   state.pose = Pose2{20, -1.6, 0};
   state.speed_mps = 25.0;
   std::vector<double> ms;
-  Result r;
   const Time dt = Time::from_ms(100);
   for (Time now = Time::from_ms(0); now.seconds() < seconds; now = now + dt) {
     const double x = state.pose.x_m;
     std::vector<perception::Track> tracks;  // the trucks within the LiDAR's range
-    for (double t = 400; t < net.max_xy.x(); t += 400)
+    for (double t = 400; trucks && t < net.max_xy.x(); t += 400)
       if (std::abs(t - x) < lidar_m) tracks.push_back(testing::make_track(static_cast<int>(t), {t, -1.6}, 12, 2.5, 0, {0, 0}, now));
     const EgoState ego{VehicleId{0}, state.pose, state.speed_mps, 4.5, 1.8};
     const auto t0 = std::chrono::steady_clock::now();
@@ -87,19 +89,22 @@ int main(int argc, char** argv) {
   struct Case {
     const char* name;
     double length_m;
-    bool whole;
+    bool whole, trucks;
   };
-  const Case cases[] = {{"1km", 1000, false}, {"10km_window", 10000, false}, {"10km_whole_grid", 10000, true}};
-  double base = 0, window = 0;
+  const Case cases[] = {{"1km", 1000, false, true},           {"10km_window", 10000, false, true},
+                        {"10km_whole_grid", 10000, true, true}, {"1km_free", 1000, false, false},
+                        {"10km_free_window", 10000, false, false}};
+  double base = 0, window = 0, base_free = 0, window_free = 0;
   for (const Case& c : cases) {
     RoadNetwork net = testing::two_lane_road(c.length_m);
-    const Result r = drive(net, seconds, lidar_m, c.whole);
-    std::printf("planner_route_length %-16s route %5.0f m: %.3f ms/tick mean, p99 %.3f, max %.3f; grid up to %lld cells, %d rebuilds"
+    const Result r = drive(net, seconds, lidar_m, c.whole, c.trucks);
+    std::printf("planner_route_length %-16s route %5.0f m: set-up %.1f ms, %.3f ms/tick mean, p99 %.3f, max %.3f; grid up to %lld cells, %d rebuilds"
                 " (%.0f s, ego at x = %.0f m)\n",
-                c.name, c.length_m, r.mean_ms, r.p99_ms, r.max_ms, r.cells, r.rebuilds, seconds, r.end_x);
-    if (c.length_m == 1000) base = r.mean_ms;
-    if (c.length_m == 10000 && !c.whole) window = r.mean_ms;
+                c.name, c.length_m, r.setup_ms, r.mean_ms, r.p99_ms, r.max_ms, r.cells, r.rebuilds, seconds, r.end_x);
+    if (c.length_m == 1000) (c.trucks ? base : base_free) = r.mean_ms;
+    if (c.length_m == 10000 && !c.whole) (c.trucks ? window : window_free) = r.mean_ms;
   }
-  std::printf("planner_route_length ratio 10km_window / 1km = %.2f\n", window / base);
+  std::printf("planner_route_length ratio 10km_window / 1km = %.2f (overtaking trucks), %.2f (free road)\n", window / base,
+              window_free / base_free);
   return 0;
 }

@@ -1,0 +1,92 @@
+// --set ego on long routes (issue 37), where the planner's grid is a window that moves with the ego:
+// - a 10 km motorway, three lanes each way, made here with netgenerate, traffic from randomTrips.py
+//   (seed 1), and a vehicle "ego" whose route is the whole eastbound carriageway. The run is cut at
+//   timeout_s (a unit test cannot spend the 300 s the whole road takes): the ego must have driven on
+//   through several windows, with an outcome.
+// - Debian's sumo-tools highway.sumocfg (when installed), the ego merging from the on-ramp: refused
+//   before ("6777414 cells exceed the limit of 4000000").
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "results/metrics.h"
+#include "results/report.h"
+#include "scenarios/scenario.h"
+#include "sim/run.h"
+
+namespace autocast::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Writes the motorway scenario into dir; false (with the reason printed) when SUMO's tools fail.
+bool make_motorway(const fs::path& dir) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto python = results::find_python("");
+  if (!python) return false;
+  const std::string gen = "netgenerate --grid --grid.x-number 11 --grid.y-number 1 --grid.x-length 1000 --default.lanenumber 3 "
+                          "--default.speed 33.33 --no-turnarounds -o " + (dir / "mw.net.xml").string() + " > /dev/null 2>&1 && " +
+                          results::shell_quote(*python) + " /usr/share/sumo/tools/randomTrips.py -n " + (dir / "mw.net.xml").string() +
+                          " -o " + (dir / "trips.xml").string() + " -e 200 -p 4 --seed 1 --fringe-factor 100 > /dev/null 2>&1";
+  if (std::system(gen.c_str()) != 0) return false;
+  std::ofstream(dir / "ego.rou.xml") << R"(<routes>
+  <vehicle id="ego" depart="5" departLane="best" departSpeed="max">
+    <route edges="A0B0 B0C0 C0D0 D0E0 E0F0 F0G0 G0H0 H0I0 I0J0 J0K0"/>
+  </vehicle>
+</routes>
+)";
+  std::ofstream(dir / "mw.sumocfg") << R"(<configuration>
+  <input>
+    <net-file value="mw.net.xml"/>
+    <route-files value="trips.xml,ego.rou.xml"/>
+  </input>
+  <time><begin value="0"/><end value="400"/><step-length value="0.1"/></time>
+</configuration>
+)";
+  return true;
+}
+
+TEST(LongRouteEgo, DrivesATenKilometreMotorwayThroughAMovingGrid) {
+  setenv("SUMO_HOME", "/usr/share/sumo", 0);
+  const fs::path dir = fs::temp_directory_path() / "autocast_long_route_ego";
+  ASSERT_TRUE(make_motorway(dir)) << "netgenerate / randomTrips.py failed (packages sumo, sumo-tools)";
+  auto sc = scenarios::sumocfg_scenario(dir / "mw.sumocfg", {"mode=autocast", "penetration=0.2", "seed=1", "timeout_s=40",
+                                                              "lidar.model=VLP-16", "ego=ego"});
+  ASSERT_TRUE(sc) << sc.error().message;
+  auto out = run_scenario(*sc);
+  ASSERT_TRUE(out) << out.error().message;
+  double x_end = 0, x_start = 1e9;
+  for (const auto& r : out->series)
+    if (r.actor == "ego") x_end = std::max(x_end, r.x_m), x_start = std::min(x_start, r.x_m);
+  std::printf("ego: %s, closest %.2f m, from x = %.0f to %.0f m in %.1f s simulated, wall %.2f s\n",
+              results::outcome_name(out->result.outcome), out->result.closest_distance_m, x_start, x_end, out->record.sim_s,
+              out->record.wall_s);
+  // 35 s after its departure at up to 33 m/s: on past the first window (a few hundred metres).
+  EXPECT_GT(x_end - x_start, 700.0);
+  EXPECT_NE(out->result.outcome, results::Outcome::kCrash);
+  fs::remove_all(dir);
+}
+
+TEST(LongRouteEgo, MergesFromTheRampOfSumoToolsHighway) {
+  const fs::path cfg = "/usr/share/sumo/tools/game/highway.sumocfg";
+  if (!fs::exists(cfg)) GTEST_SKIP() << cfg << " not installed (package sumo-tools)";
+  setenv("SUMO_HOME", "/usr/share/sumo", 0);
+  auto sc = scenarios::sumocfg_scenario(cfg, {"mode=autocast", "penetration=0.3", "seed=1", "timeout_s=20", "ego=ramp.2"});
+  ASSERT_TRUE(sc) << sc.error().message;
+  auto out = run_scenario(*sc);
+  ASSERT_TRUE(out) << out.error().message;
+  double x_end = 0, x_start = 1e9;
+  for (const auto& r : out->series)
+    if (r.actor == "ramp.2") x_end = std::max(x_end, r.x_m), x_start = std::min(x_start, r.x_m);
+  std::printf("ramp.2: %s, closest %.2f m, x from %.0f to %.0f m, wall %.2f s\n", results::outcome_name(out->result.outcome),
+              out->result.closest_distance_m, x_start, x_end, out->record.wall_s);
+  EXPECT_GT(x_end - x_start, 100.0);  // departed at 3.6 s: driven, not refused
+  EXPECT_NE(out->result.outcome, results::Outcome::kCrash);
+}
+
+}  // namespace
+}  // namespace autocast::sim
