@@ -7,6 +7,7 @@
 //   before ("6777414 cells exceed the limit of 4000000").
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,7 +32,7 @@ bool make_motorway(const fs::path& dir) {
   const std::string gen = "netgenerate --grid --grid.x-number 11 --grid.y-number 1 --grid.x-length 1000 --default.lanenumber 3 "
                           "--default.speed 33.33 --no-turnarounds -o " + (dir / "mw.net.xml").string() + " > /dev/null 2>&1 && " +
                           results::shell_quote(*python) + " /usr/share/sumo/tools/randomTrips.py -n " + (dir / "mw.net.xml").string() +
-                          " -o " + (dir / "trips.xml").string() + " -e 200 -p 4 --seed 1 --fringe-factor 100 > /dev/null 2>&1";
+                          " -o " + (dir / "trips.xml").string() + " -e 200 -p 4 --seed 1 --fringe-factor 100 --validate > /dev/null 2>&1";
   if (std::system(gen.c_str()) != 0) return false;
   std::ofstream(dir / "ego.rou.xml") << R"(<routes>
   <vehicle id="ego" depart="5" departLane="best" departSpeed="max">
@@ -79,12 +80,17 @@ TEST(LongRouteEgo, MergesFromTheRampOfSumoToolsHighway) {
   ASSERT_TRUE(sc) << sc.error().message;
   auto out = run_scenario(*sc);
   ASSERT_TRUE(out) << out.error().message;
-  double x_end = 0, x_start = 1e9;
+  // The ramp curves round: the distance driven, not the span of x.
+  double driven = 0;
+  const results::SeriesRow* last = nullptr;
   for (const auto& r : out->series)
-    if (r.actor == "ramp.2") x_end = std::max(x_end, r.x_m), x_start = std::min(x_start, r.x_m);
-  std::printf("ramp.2: %s, closest %.2f m, x from %.0f to %.0f m, wall %.2f s\n", results::outcome_name(out->result.outcome),
-              out->result.closest_distance_m, x_start, x_end, out->record.wall_s);
-  EXPECT_GT(x_end - x_start, 100.0);  // departed at 3.6 s: driven, not refused
+    if (r.actor == "ramp.2") {
+      if (last) driven += std::hypot(r.x_m - last->x_m, r.y_m - last->y_m);
+      last = &r;
+    }
+  std::printf("ramp.2: %s, closest %.2f m, %.0f m driven, wall %.2f s\n", results::outcome_name(out->result.outcome),
+              out->result.closest_distance_m, driven, out->record.wall_s);
+  EXPECT_GT(driven, 100.0);  // departed at 3.6 s: driven, not refused
   EXPECT_NE(out->result.outcome, results::Outcome::kCrash);
 }
 
