@@ -16,8 +16,11 @@ void DrivableGrid::reset(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double 
   origin_ = min_xy, cell_m_ = cell_m, inv_cell_ = 1.0 / cell_m;
   nx_ = std::max(1, static_cast<int>(std::ceil((max_xy.x() - min_xy.x()) / cell_m)));
   ny_ = std::max(1, static_cast<int>(std::ceil((max_xy.y() - min_xy.y()) / cell_m)));
-  cells_.assign(static_cast<std::size_t>(nx_) * ny_, Cell{});
-  blocked_.assign(cells_.size(), 0);
+  const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
+  // A window a little larger than the last would reallocate (and page-fault) everything: headroom.
+  if (!cells_.empty() && cells_.capacity() < n) cells_.reserve(n + n / 4), blocked_.reserve(n + n / 4);
+  cells_.assign(n, Cell{});
+  blocked_.assign(n, 0);
   marked_.clear();
   hard_blocked_ = 0;
 }
@@ -158,6 +161,7 @@ int DrivableGrid::keep_off_road_edge(double inset_m) {
   const double reach2 = std::pow((inset_m + cell_m_ / 2) / cell_m_, 2);
   const auto off_road = [&](int ix, int iy) { return in_bounds(ix, iy) && !drivable(index(ix, iy)); };
   std::vector<char>& remove = scratch_;
+  if (!remove.empty() && remove.capacity() < cells_.size()) remove.reserve(cells_.capacity());
   remove.assign(cells_.size(), 0);
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) {
@@ -247,6 +251,8 @@ RouteField::RouteField(const DrivableGrid& g, const ReferencePath& ref, double c
 void RouteField::build(const DrivableGrid& g, const ReferencePath& ref, double corridor_m) {
   const std::size_t n = static_cast<std::size_t>(g.nx()) * g.ny();
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  if (!s_.empty() && s_.capacity() < n)  // rebuilt for a larger window: headroom (DrivableGrid::reset)
+    for (auto* v : {&s_, &d_, &h_, &w_, &cos_, &sin_, &best_}) v->reserve(n + n / 4);
   s_.assign(n, nan), d_.assign(n, nan), h_.assign(n, nan), w_.assign(n, nan), cos_.assign(n, nan), sin_.assign(n, nan);
   std::vector<float>& best = best_;
   best.assign(n, std::numeric_limits<float>::infinity());

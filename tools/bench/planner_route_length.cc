@@ -4,11 +4,13 @@
 // on the whole route's grid as before; the 10 km one gets the grid window that moves with the ego.
 // For contrast the 10 km route is also driven on one whole-route grid (what the planner built before:
 // 1.6 million cells here, fitting the old limit only because the road is straight and axis-aligned).
-// Prints one line per case: mean, p99 and max ms per tick, grid cells, rebuilds; then the ratio of
-// the 10 km window's mean to the 1 km mean.
+// A 100 km free road shows the window's cost does not grow further. Times are the thread's CPU
+// time (the machine may be shared). Prints one line per case:
+// set-up (Planner::create), mean, p99 and max ms per tick, grid cells, rebuilds; then the ratios.
 //   build/tools/bench/planner_route_length [--seconds 30] [--lidar_m 100]
+#include <time.h>
+
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +26,13 @@ using namespace autocast::planner;
 
 namespace {
 
+// The thread's CPU time in ms: on a shared machine, wall time per tick counts the waits for a core.
+double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
 struct Result {
   double setup_ms = 0, mean_ms = 0, p99_ms = 0, max_ms = 0;
   long long cells = 0;
@@ -36,7 +45,7 @@ Result drive(const RoadNetwork& net, double seconds, double lidar_m, bool whole_
   pp.speed.target_speed_mps = 25.0;
   pp.sensor_range_m = lidar_m;
   const ReferencePath route = *ReferencePath::from_lanes(net, {"E0_0"});
-  const auto t_setup = std::chrono::steady_clock::now();
+  const double t_setup = cpu_ms();
   Planner planner = [&] {
     if (!whole_grid) return *Planner::create(net, route, pp);
     DrivableGrid g = *DrivableGrid::from_network(net, net.min_xy - Eigen::Vector2d(20, 20), net.max_xy + Eigen::Vector2d(20, 20),
@@ -45,7 +54,7 @@ Result drive(const RoadNetwork& net, double seconds, double lidar_m, bool whole_
     return Planner(std::move(g), route, pp);
   }();
   Result r;
-  r.setup_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_setup).count();
+  r.setup_ms = cpu_ms() - t_setup;
   const Controller controller;
   ControllerState state;
   state.pose = Pose2{20, -1.6, 0};
@@ -58,9 +67,9 @@ Result drive(const RoadNetwork& net, double seconds, double lidar_m, bool whole_
     for (double t = 400; trucks && t < net.max_xy.x(); t += 400)
       if (std::abs(t - x) < lidar_m) tracks.push_back(testing::make_track(static_cast<int>(t), {t, -1.6}, 12, 2.5, 0, {0, 0}, now));
     const EgoState ego{VehicleId{0}, state.pose, state.speed_mps, 4.5, 1.8};
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_ms();
     const Plan plan = planner.plan(now, ego, tracks, {});
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(cpu_ms() - t0);
     r.cells = std::max<long long>(r.cells, 1LL * planner.grid().nx() * planner.grid().ny());
     for (int k = 0; k < 2; ++k) state = controller.step(state, plan.trajectory, 0.05);
   }
@@ -93,8 +102,8 @@ int main(int argc, char** argv) {
   };
   const Case cases[] = {{"1km", 1000, false, true},           {"10km_window", 10000, false, true},
                         {"10km_whole_grid", 10000, true, true}, {"1km_free", 1000, false, false},
-                        {"10km_free_window", 10000, false, false}};
-  double base = 0, window = 0, base_free = 0, window_free = 0;
+                        {"10km_free_window", 10000, false, false}, {"100km_free_window", 100000, false, false}};
+  double base = 0, window = 0, base_free = 0, window_free = 0, window_100 = 0;
   for (const Case& c : cases) {
     RoadNetwork net = testing::two_lane_road(c.length_m);
     const Result r = drive(net, seconds, lidar_m, c.whole, c.trucks);
@@ -103,8 +112,9 @@ int main(int argc, char** argv) {
                 c.name, c.length_m, r.setup_ms, r.mean_ms, r.p99_ms, r.max_ms, r.cells, r.rebuilds, seconds, r.end_x);
     if (c.length_m == 1000) (c.trucks ? base : base_free) = r.mean_ms;
     if (c.length_m == 10000 && !c.whole) (c.trucks ? window : window_free) = r.mean_ms;
+    if (c.length_m == 100000) window_100 = r.mean_ms;
   }
-  std::printf("planner_route_length ratio 10km_window / 1km = %.2f (overtaking trucks), %.2f (free road)\n", window / base,
-              window_free / base_free);
+  std::printf("planner_route_length ratio 10km_window / 1km = %.2f (overtaking trucks), %.2f (free road); 100 km / 10 km (free) = %.2f\n",
+              window / base, window_free / base_free, window_100 / window_free);
   return 0;
 }
