@@ -32,7 +32,7 @@ bool make_motorway(const fs::path& dir) {
   const std::string gen = "netgenerate --grid --grid.x-number 11 --grid.y-number 1 --grid.x-length 1000 --default.lanenumber 3 "
                           "--default.speed 33.33 --no-turnarounds -o " + (dir / "mw.net.xml").string() + " > /dev/null 2>&1 && " +
                           results::shell_quote(*python) + " /usr/share/sumo/tools/randomTrips.py -n " + (dir / "mw.net.xml").string() +
-                          " -o " + (dir / "trips.xml").string() + " -e 200 -p 4 --seed 1 --fringe-factor 100 --validate > /dev/null 2>&1";
+                          " -o " + (dir / "trips.xml").string() + " -r " + (dir / "routes.rou.xml").string() + " -e 200 -p 4 --seed 1 --fringe-factor 100 --validate > /dev/null 2>&1";
   if (std::system(gen.c_str()) != 0) return false;
   std::ofstream(dir / "ego.rou.xml") << R"(<routes>
   <vehicle id="ego" depart="5" departLane="best" departSpeed="max">
