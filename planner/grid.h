@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,6 +56,9 @@ class DrivableGrid {
   DrivableGrid() = default;
   // An empty (undrivable) grid covering [min_xy, max_xy].
   DrivableGrid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
+  // Makes this the empty grid over [min_xy, max_xy], reusing its memory (a moving window is rebuilt
+  // often: fresh allocations cost more in page faults than the rasterising).
+  void reset(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
   // Rasterises every car lane of the network (normal and internal) that overlaps [min_xy, max_xy],
   // and marks junction outlines drivable in any direction (turning vehicles use the whole box).
   // Errors if the rectangle is empty or would exceed max_cells.
@@ -119,6 +123,42 @@ class DrivableGrid {
   int nx_ = 0, ny_ = 0;
   std::vector<Cell> cells_;
   std::vector<std::uint8_t> blocked_;
+  std::vector<int> marked_;  // cells of blocked_ above 0 (clear_obstacles resets only these)
+  std::vector<char> scratch_;  // keep_off_road_edge's cells to remove
+  int hard_blocked_ = 0;     // cells of blocked_ at 2
+};
+
+// Cells of a grid over [min_xy, max_xy] (what DrivableGrid's constructor allocates), as a double so
+// that a huge area does not overflow.
+double grid_cells(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m);
+
+// The network's car lanes (normal and internal) and junction outlines with their bounding boxes: a
+// grid over any part of the map is rasterised from it in time proportional to what overlaps that part
+// (the planner's moving window is rebuilt from it as the ego drives).
+class RoadRaster {
+ public:
+  RoadRaster() = default;
+  explicit RoadRaster(const RoadNetwork& net);
+  // The drivable grid over [min_xy, max_xy] (DrivableGrid::from_network). Errors if the rectangle is
+  // empty or would exceed max_cells; `advice` ends that message (what the user can change).
+  Expected<DrivableGrid> grid(Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m, std::int64_t max_cells,
+                              const std::string& advice = "use a smaller area or larger cell_m") const;
+  // The same into `into`, reusing its memory; `into` is untouched on an error.
+  Status fill(DrivableGrid& into, Eigen::Vector2d min_xy, Eigen::Vector2d max_xy, double cell_m, std::int64_t max_cells,
+              const std::string& advice = "use a smaller area or larger cell_m") const;
+
+ private:
+  struct Strip {
+    std::vector<Eigen::Vector2d> line;
+    double width_m = 0.0;
+    Eigen::Vector2d lo, hi;  // bounding box of every cell centre add_lane can mark
+  };
+  struct Area {
+    std::vector<Eigen::Vector2d> polygon;
+    Eigen::Vector2d lo, hi;
+  };
+  std::vector<Strip> lanes_;
+  std::vector<Area> areas_;
 };
 
 // Per-cell progress s and lateral offset d relative to the reference path, for cells within
@@ -128,6 +168,8 @@ class RouteField {
  public:
   RouteField() = default;
   RouteField(const DrivableGrid& grid, const ReferencePath& ref, double corridor_m = 10.0);
+  // The field of grid anew, reusing the memory.
+  void build(const DrivableGrid& grid, const ReferencePath& ref, double corridor_m = 10.0);
   bool known(int cell) const { return !std::isnan(s_[cell]); }
   float s_m(int cell) const { return s_[cell]; }
   float d_m(int cell) const { return d_[cell]; }
@@ -139,6 +181,7 @@ class RouteField {
 
  private:
   std::vector<float> s_, d_, h_, w_, cos_, sin_;
+  std::vector<float> best_;  // scratch: distance of each cell's closest segment
 };
 
 }  // namespace autocast::planner
