@@ -7,7 +7,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <string>
 
 #include "perception/spatial.h"
@@ -318,37 +317,49 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     g.drivable.clear();
   }
 
-  cv::Mat occ(g.size, g.size, CV_8U, cv::Scalar(0));
-  std::vector<std::int32_t> point_cell(cloud.points_world.size(), -1);
+  // One pass over the points keeps the above-ground ones that count (in cloud order, with their
+  // cell); the occupancy image is then made for their window only. Most points are ground and on a
+  // flat map need nothing but their height, so that test comes first.
+  struct ObjectPoint {
+    std::uint32_t index;
+    std::int32_t col, row;
+  };
+  std::vector<ObjectPoint> kept;
+  kept.reserve(cloud.points_world.size() / 8);
   const double inv_cell = 1.0 / c.cell_m;
   const bool flat_map = map_ && map_->flat();
+  const double flat_z = !map_ ? 0.0 : map_->base_z();
   int col_lo = g.size, col_hi = -1, row_lo = g.size, row_hi = -1;  // object cells' bounding window
   for (std::size_t i = 0; i < cloud.points_world.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points_world[i];
-    const int col = floor_int((p.x() - g.origin.x()) * inv_cell);
-    const int row = floor_int((p.y() - g.origin.y()) * inv_cell);
-    if (col < 0 || row < 0 || col >= g.size || row >= g.size) continue;
-    const std::size_t k = static_cast<std::size_t>(row) * g.size + col;
-    // Most points are ground: on a flat map they need no look-up at all.
     const std::ptrdiff_t map_cell = map_ && !flat_map ? map_->cell(p.x(), p.y()) : -1;
-    const double h = p.z() - (!map_ ? 0.0 : flat_map ? map_->base_z() : map_->ground_z_at(map_cell));
+    const double h = p.z() - (!map_ || flat_map ? flat_z : map_->ground_z_at(map_cell));
     if (h < c.ground_clearance_m) {
-      if (want_cells && g.cells[k] == CellState::kUnknown) g.cells[k] = CellState::kGround;
+      if (want_cells) {
+        const int col = floor_int((p.x() - g.origin.x()) * inv_cell), row = floor_int((p.y() - g.origin.y()) * inv_cell);
+        if (col >= 0 && row >= 0 && col < g.size && row < g.size) {
+          CellState& cell = g.cells[static_cast<std::size_t>(row) * g.size + col];
+          if (cell == CellState::kUnknown) cell = CellState::kGround;
+        }
+      }
       continue;
     }
     if (h > c.max_height_m) continue;
+    const int col = floor_int((p.x() - g.origin.x()) * inv_cell);
+    const int row = floor_int((p.y() - g.origin.y()) * inv_cell);
+    if (col < 0 || row < 0 || col >= g.size || row >= g.size) continue;
     if (c.drivable_only && map_ && !map_->drivable_at(flat_map ? map_->cell(p.x(), p.y()) : map_cell)) continue;
-    if (want_cells) g.cells[k] = CellState::kObject;
-    occ.at<std::uint8_t>(row, col) = 255;
-    point_cell[i] = static_cast<std::int32_t>(k);
+    if (want_cells) g.cells[static_cast<std::size_t>(row) * g.size + col] = CellState::kObject;
+    kept.push_back({static_cast<std::uint32_t>(i), col, row});
     col_lo = std::min(col_lo, col), col_hi = std::max(col_hi, col);
     row_lo = std::min(row_lo, row), row_hi = std::max(row_hi, row);
   }
 
   // Closing and labelling run on the window around the object cells only (a frame's objects cover a
-  // few percent of the grid). Its margin of 2 x merge_gap_cells + 1 cells keeps the result that of the
-  // whole grid: the closing's dilation reaches merge_gap_cells beyond an object cell, its erosion as
-  // far again, and everything farther is empty in both; labels keep their order (below).
+  // few percent of the grid), an image of its own. Its margin of 2 x merge_gap_cells + 1 empty cells
+  // keeps the result that of the whole grid: the closing's dilation reaches merge_gap_cells beyond an
+  // object cell, and any cell whose erosion neighbourhood leaves the window is itself empty after the
+  // dilation, whatever lies beyond; labels keep their order (below).
   cv::Mat labels;
   int n = 1;  // the background label only
   std::vector<std::vector<std::size_t>> members;
@@ -357,8 +368,9 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     // The origin on even cells: OpenCV labels 2 x 2 blocks in raster order, so an odd origin would
     // shift the blocks and reorder labels of components that start in the same block row.
     const int c0 = std::max(0, col_lo - pad) & ~1, r0 = std::max(0, row_lo - pad) & ~1;
-    const cv::Rect window(c0, r0, std::min(g.size, col_hi + pad + 1) - c0, std::min(g.size, row_hi + pad + 1) - r0);
-    cv::Mat roi = occ(window);
+    const int w = std::min(g.size, col_hi + pad + 1) - c0, hgt = std::min(g.size, row_hi + pad + 1) - r0;
+    cv::Mat roi(hgt, w, CV_8U, cv::Scalar(0));
+    for (const ObjectPoint& q : kept) roi.at<std::uint8_t>(q.row - r0, q.col - c0) = 255;
     if (c.merge_gap_cells > 0) {
       const int k = 2 * c.merge_gap_cells + 1;
       cv::morphologyEx(roi, roi, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(k, k)));
@@ -366,10 +378,9 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     n = cv::connectedComponents(roi, labels, 8, CV_32S);
     // Label order from OpenCV is raster order of first pixel: deterministic ids.
     members.resize(static_cast<std::size_t>(std::max(0, n)));
-    for (std::size_t i = 0; i < point_cell.size(); ++i) {
-      if (point_cell[i] < 0) continue;
-      const int l = labels.at<std::int32_t>(point_cell[i] / g.size - r0, point_cell[i] % g.size - c0);
-      if (l > 0) members[l].push_back(i);
+    for (const ObjectPoint& q : kept) {
+      const int l = labels.at<std::int32_t>(q.row - r0, q.col - c0);
+      if (l > 0) members[l].push_back(q.index);
     }
   }
   members.resize(static_cast<std::size_t>(std::max(1, n)));
@@ -421,6 +432,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
       }
   }
   std::vector<DetectedObject> out;
+  std::vector<std::pair<std::int32_t, int>> votes;
   for (int l = 1; l < n; ++l) {
     const auto& idx = members[l];  // in cloud order, as refit saw them: boxes[l] is this object's box
     if (static_cast<int>(idx.size()) < c.min_points) continue;
@@ -429,17 +441,23 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     o.points_world.reserve(idx.size());
     o.z_min_m = std::numeric_limits<double>::infinity();
     o.z_max_m = -o.z_min_m;
-    std::map<std::int32_t, int> votes;
+    votes.clear();  // (vehicle, points): an object's points hit one or a few vehicles
     for (std::size_t i : idx) {
       const auto& p = cloud.points_world[i];
       o.points_world.push_back(p);
       o.z_min_m = std::min<double>(o.z_min_m, p.z());
       o.z_max_m = std::max<double>(o.z_max_m, p.z());
-      if (i < cloud.tags.size() && cloud.tags[i].kind == HitKind::kVehicle) votes[cloud.tags[i].vehicle.value]++;
+      if (i < cloud.tags.size() && cloud.tags[i].kind == HitKind::kVehicle) {
+        const std::int32_t v = cloud.tags[i].vehicle.value;
+        auto it = std::find_if(votes.begin(), votes.end(), [v](const auto& e) { return e.first == v; });
+        if (it == votes.end()) votes.emplace_back(v, 1);
+        else ++it->second;
+      }
     }
+    // The vehicle with most points; on a tie the lowest id.
     int best = 0;
     for (const auto& [v, k] : votes)
-      if (k > best) { best = k; o.truth_vehicle = VehicleId{v}; }
+      if (k > best || (k == best && best > 0 && v < o.truth_vehicle.value)) { best = k; o.truth_vehicle = VehicleId{v}; }
     if (!spans_azimuth(o.points_world, s, c.min_azimuth_span_deg * kPi / 180.0)) continue;
     o.box = boxes[l];
     // Close up, the top beam passes a tall face just above the sensor: reaching over the sensor's
