@@ -182,30 +182,42 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
   const float ch = static_cast<float>(std::cos(self.pose.heading_rad)), sh = static_cast<float>(std::sin(self.pose.heading_rad));
   const std::size_t nb = elevations_rad_.size();
   const float tfar = static_cast<float>(max_range_m_);
-  rays_.clear();
+  const float min_r = static_cast<float>(config_.min_range_m), max_r = static_cast<float>(max_range_m_);
+  const bool noisy = config_.range_noise_m > 0, drops = config_.dropout > 0;
+  // Rays go to the scene a chunk at a time (a multiple of the 16-ray packet, so the packets are those
+  // of the whole frame), and their returns are taken in ray order: the chunk stays in cache, and a
+  // sensor keeps kChunk rays of scratch instead of a frame's (57,600 for an HDL-64E at 0.4 degrees:
+  // 2.7 MB per vehicle, first touched by every vehicle that joins).
+  rays_.resize(kChunk);
+  hits_.resize(kChunk);
+  std::size_t filled = 0;
+  auto flush = [&] {
+    const std::span<const Ray> rays(rays_.data(), filled);
+    const std::span<Hit> hits(hits_.data(), filled);
+    scene.trace(rays, hits, config_.trace);
+    for (std::size_t i = 0; i < filled; ++i) {
+      const Hit& h = hits[i];
+      if (!h.hit) continue;
+      if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body (beyond the mask)
+      if (drops && rng_.bernoulli(config_.dropout)) continue;
+      float r = h.t;
+      if (noisy) r += static_cast<float>(config_.range_noise_m * rng_.ziggurat_normal());
+      if (r < min_r || r > max_r) continue;
+      pc.points_world.push_back(o + rays[i].dir * r);
+      pc.tags.push_back(h.tag);
+    }
+    filled = 0;
+  };
   for (int c = 0; c < columns_; ++c) {
     const float cx = ch * cos_az_[c] - sh * sin_az_[c], cy = sh * cos_az_[c] + ch * sin_az_[c];
     const std::size_t base = static_cast<std::size_t>(c) * nb;
     for (std::size_t b = 0; b < nb; ++b) {
       if (self_mask_[base + b]) continue;
-      rays_.push_back(Ray{o, Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]), 0.0f, tfar});
+      rays_[filled++] = Ray{o, Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]), 0.0f, tfar};
+      if (filled == kChunk) flush();
     }
   }
-  hits_.resize(rays_.size());
-  scene.trace(rays_, hits_, config_.trace);
-  const float min_r = static_cast<float>(config_.min_range_m), max_r = static_cast<float>(max_range_m_);
-  const bool noisy = config_.range_noise_m > 0, drops = config_.dropout > 0;
-  for (std::size_t i = 0; i < rays_.size(); ++i) {
-    const Hit& h = hits_[i];
-    if (!h.hit) continue;
-    if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body (beyond the mask)
-    if (drops && rng_.bernoulli(config_.dropout)) continue;
-    float r = h.t;
-    if (noisy) r += static_cast<float>(config_.range_noise_m * rng_.ziggurat_normal());
-    if (r < min_r || r > max_r) continue;
-    pc.points_world.push_back(o + rays_[i].dir * r);
-    pc.tags.push_back(h.tag);
-  }
+  if (filled > 0) flush();
 }
 
 std::vector<PointCloud> scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world,

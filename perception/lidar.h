@@ -85,7 +85,8 @@ class Lidar {
   std::vector<float> cos_az_, sin_az_;  // per column, sensor frame
   int columns_ = 0;
   double max_range_m_ = 0.0;
-  std::vector<Ray> rays_;   // scratch, reused across frames
+  static constexpr std::size_t kChunk = 1024;  // rays traced at once (a multiple of 16)
+  std::vector<Ray> rays_;   // scratch of kChunk rays, reused across frames
   std::vector<Hit> hits_;
   std::vector<std::uint8_t> self_mask_;   // rays blocked by the own body, for self_key_'s body
   std::array<double, 4> self_key_{};      // class, length, width, height
