@@ -184,6 +184,8 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
   const float tfar = static_cast<float>(max_range_m_);
   const float min_r = static_cast<float>(config_.min_range_m), max_r = static_cast<float>(max_range_m_);
   const bool noisy = config_.range_noise_m > 0, drops = config_.dropout > 0;
+  const double sigma = config_.range_noise_m, dropout = config_.dropout;
+  const VehicleId own = self.id;
   // Rays go to the scene a chunk at a time (a multiple of the 16-ray packet, so the packets are those
   // of the whole frame), and their returns are taken in ray order: the chunk stays in cache, and a
   // sensor keeps kChunk rays of scratch instead of a frame's (57,600 for an HDL-64E at 0.4 degrees:
@@ -195,17 +197,31 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
     const std::span<const Ray> rays(rays_.data(), filled);
     const std::span<Hit> hits(hits_.data(), filled);
     scene.trace(rays, hits, config_.trace);
+    // The returns go straight into room made for the whole chunk, and the noise stream is a local
+    // copy for the loop (same draws, in the same order): push_back and a member stream kept the
+    // vectors' ends and the generator's state in memory across every return.
+    RngStream rng = rng_;
+    const std::size_t at = pc.points_world.size();
+    pc.points_world.resize(at + filled);
+    pc.tags.resize(at + filled);
+    Eigen::Vector3f* points = pc.points_world.data() + at;
+    HitTag* tags = pc.tags.data() + at;
+    std::size_t kept = 0;
     for (std::size_t i = 0; i < filled; ++i) {
       const Hit& h = hits[i];
       if (!h.hit) continue;
-      if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body (beyond the mask)
-      if (drops && rng_.bernoulli(config_.dropout)) continue;
+      if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == own) continue;  // own body (beyond the mask)
+      if (drops && rng.bernoulli(dropout)) continue;
       float r = h.t;
-      if (noisy) r += static_cast<float>(config_.range_noise_m * rng_.ziggurat_normal());
+      if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
       if (r < min_r || r > max_r) continue;
-      pc.points_world.push_back(o + rays[i].dir * r);
-      pc.tags.push_back(h.tag);
+      points[kept] = o + rays[i].dir * r;
+      tags[kept] = h.tag;
+      ++kept;
     }
+    pc.points_world.resize(at + kept);
+    pc.tags.resize(at + kept);
+    rng_ = rng;
     filled = 0;
   };
   for (int c = 0; c < columns_; ++c) {

@@ -3,6 +3,10 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -139,21 +143,61 @@ namespace {
 double closeness(std::span<const Eigen::Vector2d> xy, double ux, double uy) {
   constexpr double kD0 = 0.01;  // the paper's d0, metres
   constexpr std::size_t kMax = 64;  // fit_box passes at most this many points
-  double c1[kMax], c2[kMax];  // each point's projections, kept for the second pass
+  alignas(16) double c1[kMax], c2[kMax], term[kMax];  // each point's projections and score, kept for the next pass
   AC_CHECK_LE(xy.size(), kMax);
   const std::size_t n = xy.size();
   double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = hi1;
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  // Two points at a time. Every lane does the scalar loop's very operations (products, sums,
+  // comparisons, the division), so each projection and term is the same number; the extremes do not
+  // depend on the order they are taken in, and the score is summed in point order below.
+  {
+    const __m128d vux = _mm_set1_pd(ux), vuy = _mm_set1_pd(uy), vnuy = _mm_set1_pd(-uy);
+    __m128d vlo1 = _mm_set1_pd(lo1), vhi1 = _mm_set1_pd(hi1), vlo2 = vlo1, vhi2 = vhi1;
+    const double* p = xy.data()->data();  // x0 y0 x1 y1 ...
+    for (; i + 2 <= n; i += 2) {
+      const __m128d a = _mm_loadu_pd(p + 2 * i), b = _mm_loadu_pd(p + 2 * i + 2);
+      const __m128d x = _mm_unpacklo_pd(a, b), y = _mm_unpackhi_pd(a, b);
+      const __m128d p1 = _mm_add_pd(_mm_mul_pd(x, vux), _mm_mul_pd(y, vuy));
+      const __m128d p2 = _mm_add_pd(_mm_mul_pd(x, vnuy), _mm_mul_pd(y, vux));
+      _mm_store_pd(c1 + i, p1);
+      _mm_store_pd(c2 + i, p2);
+      vlo1 = _mm_min_pd(p1, vlo1); vhi1 = _mm_max_pd(p1, vhi1);
+      vlo2 = _mm_min_pd(p2, vlo2); vhi2 = _mm_max_pd(p2, vhi2);
+    }
+    alignas(16) double l1[2], h1[2], l2[2], h2[2];
+    _mm_store_pd(l1, vlo1); _mm_store_pd(h1, vhi1); _mm_store_pd(l2, vlo2); _mm_store_pd(h2, vhi2);
+    lo1 = std::min(l1[0], l1[1]); hi1 = std::max(h1[0], h1[1]);
+    lo2 = std::min(l2[0], l2[1]); hi2 = std::max(h2[0], h2[1]);
+  }
+#endif
+  for (; i < n; ++i) {
     c1[i] = xy[i].x() * ux + xy[i].y() * uy;
     c2[i] = xy[i].x() * -uy + xy[i].y() * ux;
     lo1 = std::min(lo1, c1[i]); hi1 = std::max(hi1, c1[i]);
     lo2 = std::min(lo2, c2[i]); hi2 = std::max(hi2, c2[i]);
   }
-  double score = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d1 = std::min(hi1 - c1[i], c1[i] - lo1), d2 = std::min(hi2 - c2[i], c2[i] - lo2);
-    score += 1.0 / std::max(std::min(d1, d2), kD0);
+  i = 0;
+#if defined(__SSE2__)
+  {
+    const __m128d vlo1 = _mm_set1_pd(lo1), vhi1 = _mm_set1_pd(hi1), vlo2 = _mm_set1_pd(lo2), vhi2 = _mm_set1_pd(hi2);
+    const __m128d d0 = _mm_set1_pd(kD0), one = _mm_set1_pd(1.0);
+    for (; i + 2 <= n; i += 2) {
+      const __m128d p1 = _mm_load_pd(c1 + i), p2 = _mm_load_pd(c2 + i);
+      // std::min(a, b) is b < a ? b : a, i.e. _mm_min_pd(b, a); std::max(d, d0) is _mm_max_pd(d0, d).
+      const __m128d d1 = _mm_min_pd(_mm_sub_pd(p1, vlo1), _mm_sub_pd(vhi1, p1));
+      const __m128d d2 = _mm_min_pd(_mm_sub_pd(p2, vlo2), _mm_sub_pd(vhi2, p2));
+      _mm_store_pd(term + i, _mm_div_pd(one, _mm_max_pd(d0, _mm_min_pd(d2, d1))));
+    }
   }
+#endif
+  for (; i < n; ++i) {
+    const double d1 = std::min(hi1 - c1[i], c1[i] - lo1), d2 = std::min(hi2 - c2[i], c2[i] - lo2);
+    term[i] = 1.0 / std::max(std::min(d1, d2), kD0);
+  }
+  double score = 0;
+  for (std::size_t k = 0; k < n; ++k) score += term[k];
   return score;
 }
 

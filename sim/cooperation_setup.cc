@@ -264,4 +264,6 @@ std::vector<std::string> Cooperation::equipped_vehicles() const {
   return std::vector<std::string>(impl_->equipped.begin(), impl_->equipped.end());
 }
 
+double Cooperation::lidar_cpu_s() const { return impl_->fleet.lidar_cpu_s(); }
+
 }  // namespace autocast::sim

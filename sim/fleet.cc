@@ -13,7 +13,7 @@ Fleet::Fleet(perception::LidarConfig lidar, std::uint64_t seed, Time frame_perio
 // (seed, "lidar.phase", its vehicle id), whichever slot it takes.
 Expected<FleetVehicle> Fleet::equip(VehicleId id, const std::string& name, std::optional<std::size_t> actor) const {
   AC_ASSIGN_OR_RETURN(perception::Lidar lidar, perception::Lidar::create(lidar_, seed_, id));
-  FleetVehicle v{id, name, actor, false, std::move(lidar), {}, {}, {}, {}, Eigen::Isometry3d::Identity(), Time{-1}, Time{}, {}, false, {}, {}};
+  FleetVehicle v{id, name, actor, false, std::move(lidar), {}, {}, {}, {}, Eigen::Isometry3d::Identity(), Time{-1}, Time{}, {}, false, {}, {}, 0};
   if (random_phase_) {
     RngStream phase(seed_, "lidar.phase", static_cast<std::uint64_t>(id.value));
     v.phase = Time::from_ns(phase.uniform_int(0, frame_period_.ns - 1));
@@ -63,11 +63,20 @@ std::optional<SensorSlot> Fleet::slot_of(RadioNode n) const {
 // A background vehicle left: its slot is free, and nobody keeps what it sent or heard.
 void Fleet::release(std::size_t slot) {
   FleetVehicle& gone = vehicles_[slot];
+  departed_lidar_cpu_ns_ += gone.lidar_cpu_ns;
+  gone.lidar_cpu_ns = 0;
   background_slot_.erase(gone.id.value);
   gone.present = false;
   gone.tracks.clear();
   gone.tracker = {};
-  gone.cloud = {};
+  // An empty cloud that keeps its buffers: the next vehicle in this slot fills them (a fresh frame's
+  // worth of points would be first-touched again).
+  perception::PointCloud empty;
+  empty.points_world.swap(gone.cloud.points_world);
+  empty.tags.swap(gone.cloud.tags);
+  empty.points_world.clear();
+  empty.tags.clear();
+  gone.cloud = std::move(empty);
   gone.inbox.clear();
   for (auto& h : gone.heard) h.reset();
   for (auto& v : vehicles_) {
@@ -75,6 +84,12 @@ void Fleet::release(std::size_t slot) {
     std::erase_if(v.inbox, [&](const auto& kv) { return kv.first.first == static_cast<int>(slot); });
   }
   free_slots_.insert(std::lower_bound(free_slots_.begin(), free_slots_.end(), slot), slot);
+}
+
+double Fleet::lidar_cpu_s() const {
+  std::int64_t ns = departed_lidar_cpu_ns_;
+  for (const auto& v : vehicles_) ns += v.lidar_cpu_ns;
+  return 1e-9 * static_cast<double>(ns);
 }
 
 Expected<FleetChanges> Fleet::update(const WorldSnapshot& world) {
@@ -101,6 +116,7 @@ Expected<FleetChanges> Fleet::update(const WorldSnapshot& world) {
       slot = free_slots_.front();
       free_slots_.erase(free_slots_.begin());
       fv.heard.resize(vehicles_.size());
+      fv.cloud = std::move(vehicles_[slot].cloud);  // empty since release, with its buffers
       vehicles_[slot] = std::move(fv);
       changes.reused.push_back(SensorSlot{static_cast<int>(slot)});
     } else {

@@ -7,6 +7,7 @@
 // other stages; no stage reaches into another's.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -54,6 +55,8 @@ struct FleetVehicle {
   std::vector<std::optional<Trajectory>> heard;
   // Data plane: received objects keyed by (sender slot, sender's track id).
   std::map<std::pair<int, int>, perception::SharedObject> inbox;
+  // Thread CPU spent in its LiDAR scans (rays, tracing, returns), for benchmarks: nothing reads it.
+  std::int64_t lidar_cpu_ns = 0;
 
   bool background() const { return !actor.has_value(); }
 };
@@ -100,6 +103,8 @@ class Fleet {
   RadioNode node_of(SensorSlot s) const;
   std::optional<SensorSlot> slot_of(RadioNode n) const;  // empty for an RSU
   int node_count() const { return static_cast<int>(vehicles_.size()) + rsus_; }
+  // CPU seconds of every LiDAR scan so far, of present and departed vehicles (benchmarks).
+  double lidar_cpu_s() const;
 
  private:
   Expected<FleetVehicle> equip(VehicleId id, const std::string& name, std::optional<std::size_t> actor) const;
@@ -116,6 +121,7 @@ class Fleet {
   EquipPolicy equip_policy_;
   std::set<int> unequipped_;                    // vehicle ids drawn out (not redrawn each update)
   int rsus_ = 1;
+  std::int64_t departed_lidar_cpu_ns_ = 0;
 };
 
 }  // namespace autocast::sim

@@ -1,6 +1,6 @@
 // A worker pool for the per-vehicle stages (sensing, object maps): each index of a loop is one
 // vehicle's work and writes only that vehicle's outputs, so results do not depend on the number of
-// threads or on which thread ran what. oneTBB underneath (kept inside parallel.cc); one pool per run.
+// threads or on which thread ran what. Workers sleep between loops (no spinning); one pool per run.
 #pragma once
 
 #include <cstddef>

@@ -21,6 +21,8 @@ const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
 
 CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : CooperationFrame{}; }
 
+double ScenarioRun::lidar_cpu_s() const { return coop_ ? coop_->lidar_cpu_s() : 0.0; }
+
 void ScenarioRun::fail(Status st) {
   if (status_ && !st) status_ = std::move(st);
 }

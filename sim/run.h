@@ -98,6 +98,8 @@ class ScenarioRun {
     Time captured;
   };
   const std::vector<SensorFrame>& sensor_frames() const { return frames_; }
+  // CPU seconds of every LiDAR scan so far (0 without cooperation), for benchmarks.
+  double lidar_cpu_s() const;
   // Closest ego<->collider approach so far (distance and when), as the metrics see it.
   const results::Metrics& metrics() const { return *metrics_; }
   // --sumocfg with --set ego: an error when the ego never departed (call after the last step).

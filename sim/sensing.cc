@@ -1,5 +1,7 @@
 #include "sim/sensing.h"
 
+#include <time.h>
+
 #include <cmath>
 
 namespace autocast::sim {
@@ -21,8 +23,18 @@ void keep_steady_velocities(std::vector<perception::Track>& tracks, FirstSeen& f
   first_seen = std::move(live);
 }
 
+namespace {
+std::int64_t thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+}  // namespace
+
 void sense(FleetVehicle& v, const VehicleState& self, Time t, const SensingContext& ctx) {
+  const std::int64_t cpu0 = thread_cpu_ns();
   v.lidar.scan(ctx.scene, self, t, v.cloud);
+  v.lidar_cpu_ns += thread_cpu_ns() - cpu0;
   v.sensor_pose = v.cloud.sensor_pose;
   v.captured = t;
   const auto objects = ctx.extractor.extract(v.cloud);
