@@ -374,11 +374,17 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
   const bool flat_map = map_ && map_->flat();
   const double flat_z = !map_ ? 0.0 : map_->base_z();
   int col_lo = g.size, col_hi = -1, row_lo = g.size, row_hi = -1;  // object cells' bounding window
-  for (std::size_t i = 0; i < cloud.points_world.size(); ++i) {
-    const Eigen::Vector3f& p = cloud.points_world[i];
-    const std::ptrdiff_t map_cell = map_ && !flat_map ? map_->cell(p.x(), p.y()) : -1;
-    const double h = p.z() - (!map_ || flat_map ? flat_z : map_->ground_z_at(map_cell));
-    if (h < c.ground_clearance_m) {
+  // Locals, not members or the cloud's fields: the loop appends to `kept`, which the compiler could
+  // not otherwise tell from them, and reloaded every one at every point.
+  const Eigen::Vector3f* const cloud_points = cloud.points_world.data();
+  const std::size_t cloud_size = cloud.points_world.size();
+  const DrivableMap* const map = map_;
+  const double clearance = c.ground_clearance_m, max_height = c.max_height_m;
+  for (std::size_t i = 0; i < cloud_size; ++i) {
+    const Eigen::Vector3f& p = cloud_points[i];
+    const std::ptrdiff_t map_cell = map && !flat_map ? map->cell(p.x(), p.y()) : -1;
+    const double h = p.z() - (!map || flat_map ? flat_z : map->ground_z_at(map_cell));
+    if (h < clearance) {
       if (want_cells) {
         const int col = floor_int((p.x() - g.origin.x()) * inv_cell), row = floor_int((p.y() - g.origin.y()) * inv_cell);
         if (col >= 0 && row >= 0 && col < g.size && row < g.size) {
@@ -388,11 +394,11 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
       }
       continue;
     }
-    if (h > c.max_height_m) continue;
+    if (h > max_height) continue;
     const int col = floor_int((p.x() - g.origin.x()) * inv_cell);
     const int row = floor_int((p.y() - g.origin.y()) * inv_cell);
     if (col < 0 || row < 0 || col >= g.size || row >= g.size) continue;
-    if (c.drivable_only && map_ && !map_->drivable_at(flat_map ? map_->cell(p.x(), p.y()) : map_cell)) continue;
+    if (c.drivable_only && map && !map->drivable_at(flat_map ? map->cell(p.x(), p.y()) : map_cell)) continue;
     if (want_cells) g.cells[static_cast<std::size_t>(row) * g.size + col] = CellState::kObject;
     kept.push_back({static_cast<std::uint32_t>(i), col, row});
     col_lo = std::min(col_lo, col), col_hi = std::max(col_hi, col);
