@@ -44,7 +44,7 @@ autocast_test(autocast_sim_visibility_tests SOURCES test/visibility_agreement_te
 autocast_test(autocast_sim_ssm_tests SOURCES test/ssm_crosscheck_test.cc LIBS autocast_sim LABELS sumo)
 autocast_test(autocast_sim_stage_tests
   SOURCES test/clusters_test.cc test/cp_metrics_test.cc test/fleet_test.cc test/sensing_test.cc test/control_plane_test.cc test/rsu_test.cc test/data_plane_test.cc test/planning_test.cc test/attack_stage_test.cc
-          test/fault_injection_test.cc test/misbehaviour_test.cc test/distributed_stage_test.cc test/oracle_test.cc test/cp_figures_test.cc test/modes_test.cc
+          test/fault_injection_test.cc test/misbehaviour_test.cc test/distributed_stage_test.cc test/oracle_test.cc test/cp_figures_test.cc test/modes_test.cc test/parallel_test.cc
   LIBS autocast_sim LABELS unit)
 autocast_test(autocast_sim_penetration_tests SOURCES test/penetration_test.cc test/distributed_test.cc LIBS autocast_sim LABELS sumo)
 target_compile_definitions(autocast_sim_penetration_tests PRIVATE AUTOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

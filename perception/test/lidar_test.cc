@@ -278,5 +278,41 @@ TEST(Lidar, TagsMatchGeometryAndOwnBodyIsSkipped) {
   EXPECT_EQ(pc.rays_cast, lidar->rays_per_frame());
 }
 
+// scan() traces a frame a chunk of rays at a time; its returns must be those of the whole frame's
+// rays traced at once (make_rays, Scene::trace), in ray order: a hit on anything but the own body,
+// within range. Several frames, so the reused scratch and cloud cannot carry anything over.
+TEST(Lidar, ChunkedScanEqualsTheWholeFrameTracedAtOnce) {
+  WorldSnapshot w;
+  RngStream rng(8);
+  for (int i = 0; i < 10; ++i)
+    w.vehicles.push_back(vehicle(i, VehicleClass::kCar, rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(-3, 3), 4.5, 1.8, 1.5));
+  auto scene = make_scene(plaza(), w);
+  LidarConfig c = quiet();
+  auto lidar = Lidar::create(c, 2, VehicleId{0});
+  ASSERT_GT(lidar->rays_per_frame(), 10000u);
+  PointCloud pc;
+  for (int frame = 0; frame < 3; ++frame) {
+    const VehicleState& self = w.vehicles[static_cast<std::size_t>(frame)];
+    auto frame_lidar = Lidar::create(c, 2, self.id);
+    frame_lidar->scan(*scene, self, Time::from_ms(100 * frame), pc);
+    std::vector<Ray> rays;
+    frame_lidar->make_rays(self, rays);
+    std::vector<Hit> hits(rays.size());
+    scene->trace(rays, hits, c.trace);
+    std::vector<Eigen::Vector3f> points;
+    std::vector<HitTag> tags;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const Hit& h = hits[i];
+      if (!h.hit || (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id)) continue;
+      if (h.t < c.min_range_m || h.t > frame_lidar->max_range_m()) continue;
+      points.push_back(rays[i].origin + rays[i].dir * h.t);
+      tags.push_back(h.tag);
+    }
+    ASSERT_GT(points.size(), 10000u);
+    EXPECT_EQ(pc.points_world, points) << "frame " << frame;
+    EXPECT_EQ(pc.tags, tags) << "frame " << frame;
+  }
+}
+
 }  // namespace
 }  // namespace autocast::perception

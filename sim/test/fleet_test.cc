@@ -162,6 +162,39 @@ TEST(Fleet, LeaverFreesItsSlotAndEveryoneForgetsIt) {
   for (const auto& h : f[slot(3)].heard) EXPECT_FALSE(h.has_value());  // the newcomer heard nobody yet
 }
 
+// A leaver's cloud is emptied, and the vehicle that takes its slot starts from an empty cloud (the
+// slot keeps only the buffers' capacity); LiDAR CPU of vehicles that left still counts.
+TEST(Fleet, ReusedSlotStartsWithAnEmptyCloudAndLidarCpuOutlivesTheLeaver) {
+  Fleet f = actor_fleet(1);
+  const auto ego = vehicle(0, Role::kEgo, 0, 0);
+  update(f, world_of(Time{}, {ego, vehicle(2, Role::kBackground, 0, 5)}));
+  FleetVehicle& leaver = f[slot(1)];
+  leaver.cloud.points_world.assign(1000, Eigen::Vector3f(1, 2, 3));
+  leaver.cloud.tags.assign(1000, perception::HitTag{perception::HitKind::kVehicle, VehicleId{0}});
+  leaver.cloud.time = Time::from_ms(50);
+  leaver.cloud.sensor_vehicle = VehicleId{2};
+  leaver.cloud.rays_cast = 1234;
+  leaver.lidar_cpu_ns = 3'000'000;
+  f[slot(0)].lidar_cpu_ns = 1'000'000;
+  EXPECT_DOUBLE_EQ(f.lidar_cpu_s(), 0.004);
+
+  update(f, world_of(Time::from_ms(100), {ego}));
+  EXPECT_TRUE(f[slot(1)].cloud.points_world.empty());
+  EXPECT_TRUE(f[slot(1)].cloud.tags.empty());
+  EXPECT_DOUBLE_EQ(f.lidar_cpu_s(), 0.004);  // the leaver's 3 ms stay
+
+  const auto joined = update(f, world_of(Time::from_ms(200), {ego, vehicle(7, Role::kBackground, 0, 10)}));
+  ASSERT_EQ(joined.reused, std::vector<SensorSlot>{slot(1)});
+  const perception::PointCloud& cloud = f[slot(1)].cloud;
+  EXPECT_TRUE(cloud.points_world.empty());
+  EXPECT_TRUE(cloud.tags.empty());
+  EXPECT_EQ(cloud.time, Time{});
+  EXPECT_EQ(cloud.sensor_vehicle, VehicleId{});
+  EXPECT_EQ(cloud.rays_cast, 0u);
+  EXPECT_EQ(f[slot(1)].lidar_cpu_ns, 0);
+  EXPECT_DOUBLE_EQ(f.lidar_cpu_s(), 0.004);
+}
+
 TEST(Fleet, LowestFreeSlotIsReusedFirst) {
   Fleet f = actor_fleet(1);
   const auto ego = vehicle(0, Role::kEgo, 0, 0);
