@@ -192,6 +192,8 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
   // 2.7 MB per vehicle, first touched by every vehicle that joins).
   rays_.resize(kChunk);
   hits_.resize(kChunk);
+  returns_.resize(kChunk);
+  range_.resize(kChunk);
   std::size_t filled = 0;
   auto flush = [&] {
     const std::span<const Ray> rays(rays_.data(), filled);
@@ -207,17 +209,43 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
     Eigen::Vector3f* points = pc.points_world.data() + at;
     HitTag* tags = pc.tags.data() + at;
     std::size_t kept = 0;
-    for (std::size_t i = 0; i < filled; ++i) {
-      const Hit& h = hits[i];
-      if (!h.hit) continue;
-      if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == own) continue;  // own body (beyond the mask)
-      if (drops && rng.bernoulli(dropout)) continue;
-      float r = h.t;
-      if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
-      if (r < min_r || r > max_r) continue;
-      points[kept] = o + rays[i].dir * r;
-      tags[kept] = h.tag;
-      ++kept;
+    if (!drops) {
+      // Without dropout every return that is not the own body takes one noise draw: find them, draw
+      // in that order (a loop that is the generator alone), then keep those in range, each pass
+      // without the branches of the others (which the returns' pattern keeps mispredicting).
+      std::uint32_t* const returns = returns_.data();
+      float* const range = range_.data();
+      std::size_t m = 0;
+      for (std::size_t i = 0; i < filled; ++i) {
+        const Hit& h = hits[i];
+        returns[m] = static_cast<std::uint32_t>(i);
+        m += h.hit && !(h.tag.kind == HitKind::kVehicle && h.tag.vehicle == own);
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        float r = hits[returns[k]].t;
+        if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
+        range[k] = r;
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t i = returns[k];
+        const float r = range[k];
+        points[kept] = o + rays[i].dir * r;
+        tags[kept] = hits[i].tag;
+        kept += !(r < min_r || r > max_r);
+      }
+    } else {
+      for (std::size_t i = 0; i < filled; ++i) {
+        const Hit& h = hits[i];
+        if (!h.hit) continue;
+        if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == own) continue;  // own body (beyond the mask)
+        if (rng.bernoulli(dropout)) continue;
+        float r = h.t;
+        if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
+        if (r < min_r || r > max_r) continue;
+        points[kept] = o + rays[i].dir * r;
+        tags[kept] = h.tag;
+        ++kept;
+      }
     }
     pc.points_world.resize(at + kept);
     pc.tags.resize(at + kept);
