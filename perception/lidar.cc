@@ -135,6 +135,17 @@ PointCloud Lidar::scan(const Scene& scene, const VehicleState& self, Time t) {
   return pc;
 }
 
+void Lidar::reuse_scratch(Lidar&& previous) {
+  rays_ = std::move(previous.rays_);
+  hits_ = std::move(previous.hits_);
+  returns_ = std::move(previous.returns_);
+  range_ = std::move(previous.range_);
+  if (self_mask_.empty() && previous.config_ == config_) {
+    self_mask_ = std::move(previous.self_mask_);
+    self_key_ = previous.self_key_;
+  }
+}
+
 void Lidar::update_self_mask(const VehicleState& self) {
   const std::array<double, 4> key = {static_cast<double>(self.vclass), self.length_m, self.width_m, self.height_m};
   if (!self_mask_.empty() && key == self_key_) return;

@@ -63,6 +63,11 @@ class Lidar {
   // The same into `out`, reusing its capacity: fresh point buffers every frame cost page faults that
   // (on a VM) take longer than the tracing itself, so per-frame loops should keep their clouds.
   void scan(const Scene& scene, const VehicleState& self, Time t, PointCloud& out);
+  // Takes `previous`'s scratch buffers and, when the two share a config, its own-body mask (kept
+  // while the body's class and size match): a sensor that replaces another in a fleet slot then
+  // neither first-touches fresh buffers nor re-casts the mask for the same vehicle type. The noise
+  // stream and everything else stay this sensor's, so its scans are unchanged.
+  void reuse_scratch(Lidar&& previous);
   // The rays of one revolution (map frame, unit directions), columns outer, beams inner.
   void make_rays(const VehicleState& self, std::vector<Ray>& rays) const;
 

@@ -57,6 +57,7 @@ struct TraceOptions {
   // Intersect the flat ground analytically (z = ground_z) and trace only buildings and vehicles with
   // tfar clipped at the ground hit. Ignored (ground traced) when the ground is not flat.
   bool analytic_ground = true;
+  bool operator==(const TraceOptions&) const = default;
 };
 
 class Scene final : public LineOfSightQuery {

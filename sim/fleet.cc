@@ -117,6 +117,7 @@ Expected<FleetChanges> Fleet::update(const WorldSnapshot& world) {
       free_slots_.erase(free_slots_.begin());
       fv.heard.resize(vehicles_.size());
       fv.cloud = std::move(vehicles_[slot].cloud);  // empty since release, with its buffers
+      fv.lidar.reuse_scratch(std::move(vehicles_[slot].lidar));
       vehicles_[slot] = std::move(fv);
       changes.reused.push_back(SensorSlot{static_cast<int>(slot)});
     } else {

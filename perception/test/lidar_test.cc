@@ -314,5 +314,28 @@ TEST(Lidar, ChunkedScanEqualsTheWholeFrameTracedAtOnce) {
   }
 }
 
+// A sensor that takes over another's scratch (a fleet slot changing hands) scans exactly as a fresh
+// one, whether the new body matches the old one's (the own-body mask is kept) or not (it is re-cast).
+TEST(Lidar, ReusedScratchScansAsAFreshSensor) {
+  WorldSnapshot w;
+  w.vehicles = {vehicle(0, VehicleClass::kCar, 0, 0, 0.3, 4.5, 1.8, 1.5), vehicle(1, VehicleClass::kTruck, 15, 4, 1.0, 10, 2.5, 3.5),
+                vehicle(2, VehicleClass::kCar, -8, -3, 2.0, 4.5, 1.8, 1.5)};
+  auto scene = make_scene(plaza(), w);
+  for (std::size_t next : {2u, 1u}) {  // same body as vehicle 0's, then a truck's
+    auto previous = Lidar::create(LidarConfig{}, 4, VehicleId{0});
+    previous->scan(*scene, w.vehicles[0], Time{});
+    auto reused = Lidar::create(LidarConfig{}, 4, w.vehicles[next].id);
+    reused->reuse_scratch(std::move(*previous));
+    auto fresh = Lidar::create(LidarConfig{}, 4, w.vehicles[next].id);
+    for (int frame = 0; frame < 2; ++frame) {
+      const PointCloud a = reused->scan(*scene, w.vehicles[next], Time::from_ms(100 * frame));
+      const PointCloud b = fresh->scan(*scene, w.vehicles[next], Time::from_ms(100 * frame));
+      ASSERT_GT(a.points_world.size(), 10000u);
+      EXPECT_EQ(a.points_world, b.points_world) << "vehicle " << next << " frame " << frame;
+      EXPECT_EQ(a.tags, b.tags);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace autocast::perception
