@@ -111,7 +111,9 @@ std::vector<ControlMessage> control_plane(Fleet& fleet, const std::vector<Trajec
     const SensorSlot i = out[m].sender;
     out[m].objects = object_map(fleet, i, fleet[i].tracks, {}, now, config, shared, in_reach);
   };
-  if (pool) pool->for_each(out.size(), map_of);
+  // A handful of object maps take microseconds each: cheaper inline than waking a worker.
+  constexpr std::size_t kMinParallelMaps = 8;
+  if (pool) pool->for_each(out.size(), map_of, kMinParallelMaps);
   else for (std::size_t m = 0; m < out.size(); ++m) map_of(m);
   return out;
 }

@@ -92,8 +92,8 @@ WorkerPool::WorkerPool(int threads) : threads_(std::max(1, threads)) {
 
 WorkerPool::~WorkerPool() = default;
 
-void WorkerPool::for_each(std::size_t n, const std::function<void(std::size_t)>& f) {
-  if (!arena_ || n < 2) {
+void WorkerPool::for_each(std::size_t n, const std::function<void(std::size_t)>& f, std::size_t min_items) {
+  if (!arena_ || n < std::max<std::size_t>(2, min_items)) {
     for (std::size_t i = 0; i < n; ++i) f(i);
     return;
   }

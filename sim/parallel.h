@@ -18,8 +18,9 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return threads_; }
-  // f(i) for every i in [0, n), on up to threads() threads; returns when all are done.
-  void for_each(std::size_t n, const std::function<void(std::size_t)>& f);
+  // f(i) for every i in [0, n), on up to threads() threads; returns when all are done. Loops of
+  // fewer than min_items run inline: waking a worker costs more than a few small items.
+  void for_each(std::size_t n, const std::function<void(std::size_t)>& f, std::size_t min_items = 2);
 
  private:
   struct Arena;

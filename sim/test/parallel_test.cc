@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "sim/parallel.h"
@@ -23,6 +24,14 @@ TEST(WorkerPool, EveryIndexOnceLoopAfterLoop) {
       for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(hits[i].load(), 1) << "threads " << threads << " loop " << loop << " index " << i;
     }
   }
+}
+
+TEST(WorkerPool, LoopsBelowMinItemsRunInlineOnTheCaller) {
+  WorkerPool pool(2);
+  const auto caller = std::this_thread::get_id();
+  std::vector<std::thread::id> ran(7);
+  pool.for_each(ran.size(), [&](std::size_t i) { ran[i] = std::this_thread::get_id(); }, 8);
+  for (const auto& id : ran) EXPECT_EQ(id, caller);
 }
 
 TEST(WorkerPool, ExceptionReachesTheCallerAndThePoolGoesOn) {
