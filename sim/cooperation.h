@@ -124,7 +124,8 @@ class Cooperation {
   std::vector<RegionRecord> regions() const;
   // SUMO ids of the SUMO-driven vehicles that got a sensor slot during the run (the equipped ones), sorted.
   std::vector<std::string> equipped_vehicles() const;
-  // CPU seconds spent in LiDAR scans so far, every vehicle's (bench/scale's ray-tracing share).
+  // Count the CPU of LiDAR scans from now on; the seconds so far, every vehicle's (bench/scale).
+  void measure_lidar_cpu();
   double lidar_cpu_s() const;
 
   struct Impl;

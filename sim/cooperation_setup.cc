@@ -264,6 +264,7 @@ std::vector<std::string> Cooperation::equipped_vehicles() const {
   return std::vector<std::string>(impl_->equipped.begin(), impl_->equipped.end());
 }
 
+void Cooperation::measure_lidar_cpu() { impl_->fleet.measure_lidar_cpu(); }
 double Cooperation::lidar_cpu_s() const { return impl_->fleet.lidar_cpu_s(); }
 
 }  // namespace autocast::sim

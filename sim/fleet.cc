@@ -13,7 +13,7 @@ Fleet::Fleet(perception::LidarConfig lidar, std::uint64_t seed, Time frame_perio
 // (seed, "lidar.phase", its vehicle id), whichever slot it takes.
 Expected<FleetVehicle> Fleet::equip(VehicleId id, const std::string& name, std::optional<std::size_t> actor) const {
   AC_ASSIGN_OR_RETURN(perception::Lidar lidar, perception::Lidar::create(lidar_, seed_, id));
-  FleetVehicle v{id, name, actor, false, std::move(lidar), {}, {}, {}, {}, Eigen::Isometry3d::Identity(), Time{-1}, Time{}, {}, false, {}, {}, 0};
+  FleetVehicle v{id, name, actor, false, std::move(lidar), {}, {}, {}, {}, Eigen::Isometry3d::Identity(), Time{-1}, Time{}, {}, false, {}, {}, 0, measure_lidar_cpu_};
   if (random_phase_) {
     RngStream phase(seed_, "lidar.phase", static_cast<std::uint64_t>(id.value));
     v.phase = Time::from_ns(phase.uniform_int(0, frame_period_.ns - 1));
@@ -84,6 +84,11 @@ void Fleet::release(std::size_t slot) {
     std::erase_if(v.inbox, [&](const auto& kv) { return kv.first.first == static_cast<int>(slot); });
   }
   free_slots_.insert(std::lower_bound(free_slots_.begin(), free_slots_.end(), slot), slot);
+}
+
+void Fleet::measure_lidar_cpu() {
+  measure_lidar_cpu_ = true;
+  for (auto& v : vehicles_) v.measure_lidar_cpu = true;
 }
 
 double Fleet::lidar_cpu_s() const {

@@ -55,8 +55,10 @@ struct FleetVehicle {
   std::vector<std::optional<Trajectory>> heard;
   // Data plane: received objects keyed by (sender slot, sender's track id).
   std::map<std::pair<int, int>, perception::SharedObject> inbox;
-  // Thread CPU spent in its LiDAR scans (rays, tracing, returns), for benchmarks: nothing reads it.
+  // Thread CPU spent in its LiDAR scans (rays, tracing, returns), counted only when the fleet
+  // measures it (benchmarks: the clock is a system call per frame); nothing else reads it.
   std::int64_t lidar_cpu_ns = 0;
+  bool measure_lidar_cpu = false;
 
   bool background() const { return !actor.has_value(); }
 };
@@ -103,7 +105,9 @@ class Fleet {
   RadioNode node_of(SensorSlot s) const;
   std::optional<SensorSlot> slot_of(RadioNode n) const;  // empty for an RSU
   int node_count() const { return static_cast<int>(vehicles_.size()) + rsus_; }
-  // CPU seconds of every LiDAR scan so far, of present and departed vehicles (benchmarks).
+  // From now on count the CPU of every LiDAR scan (off by default); lidar_cpu_s() is the sum so far
+  // over present and departed vehicles (benchmarks).
+  void measure_lidar_cpu();
   double lidar_cpu_s() const;
 
  private:
@@ -122,6 +126,7 @@ class Fleet {
   std::set<int> unequipped_;                    // vehicle ids drawn out (not redrawn each update)
   int rsus_ = 1;
   std::int64_t departed_lidar_cpu_ns_ = 0;
+  bool measure_lidar_cpu_ = false;
 };
 
 }  // namespace autocast::sim

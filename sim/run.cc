@@ -21,6 +21,9 @@ const WorldSnapshot& ScenarioRun::world() const { return traffic_->world(); }
 
 CooperationFrame ScenarioRun::frame() const { return coop_ ? coop_->frame() : CooperationFrame{}; }
 
+void ScenarioRun::measure_lidar_cpu() {
+  if (coop_) coop_->measure_lidar_cpu();
+}
 double ScenarioRun::lidar_cpu_s() const { return coop_ ? coop_->lidar_cpu_s() : 0.0; }
 
 void ScenarioRun::fail(Status st) {

@@ -98,7 +98,9 @@ class ScenarioRun {
     Time captured;
   };
   const std::vector<SensorFrame>& sensor_frames() const { return frames_; }
-  // CPU seconds of every LiDAR scan so far (0 without cooperation), for benchmarks.
+  // Count the CPU of every LiDAR scan from now on (a clock system call per frame; off by default),
+  // and the seconds counted so far (0 without cooperation), for benchmarks.
+  void measure_lidar_cpu();
   double lidar_cpu_s() const;
   // Closest ego<->collider approach so far (distance and when), as the metrics see it.
   const results::Metrics& metrics() const { return *metrics_; }

@@ -32,9 +32,9 @@ std::int64_t thread_cpu_ns() {
 }  // namespace
 
 void sense(FleetVehicle& v, const VehicleState& self, Time t, const SensingContext& ctx) {
-  const std::int64_t cpu0 = thread_cpu_ns();
+  const std::int64_t cpu0 = v.measure_lidar_cpu ? thread_cpu_ns() : 0;
   v.lidar.scan(ctx.scene, self, t, v.cloud);
-  v.lidar_cpu_ns += thread_cpu_ns() - cpu0;
+  if (v.measure_lidar_cpu) v.lidar_cpu_ns += thread_cpu_ns() - cpu0;
   v.sensor_pose = v.cloud.sensor_pose;
   v.captured = t;
   const auto objects = ctx.extractor.extract(v.cloud);

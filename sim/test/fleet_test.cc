@@ -166,8 +166,12 @@ TEST(Fleet, LeaverFreesItsSlotAndEveryoneForgetsIt) {
 // slot keeps only the buffers' capacity); LiDAR CPU of vehicles that left still counts.
 TEST(Fleet, ReusedSlotStartsWithAnEmptyCloudAndLidarCpuOutlivesTheLeaver) {
   Fleet f = actor_fleet(1);
+  EXPECT_FALSE(f[slot(0)].measure_lidar_cpu);  // off unless asked for
+  f.measure_lidar_cpu();
+  EXPECT_TRUE(f[slot(0)].measure_lidar_cpu);
   const auto ego = vehicle(0, Role::kEgo, 0, 0);
   update(f, world_of(Time{}, {ego, vehicle(2, Role::kBackground, 0, 5)}));
+  EXPECT_TRUE(f[slot(1)].measure_lidar_cpu);  // and on for those who join later
   FleetVehicle& leaver = f[slot(1)];
   leaver.cloud.points_world.assign(1000, Eigen::Vector3f(1, 2, 3));
   leaver.cloud.tags.assign(1000, perception::HitTag{perception::HitKind::kVehicle, VehicleId{0}});

@@ -52,6 +52,7 @@ bool measure(int count, int threads, double seconds, double warmup_s, const std:
   if (!sc) return std::fprintf(stderr, "%s\n", sc.error().message.c_str()), false;
   auto run = sim::ScenarioRun::start(*sc);
   if (!run) return std::fprintf(stderr, "%s\n", run.error().message.c_str()), false;
+  (*run)->measure_lidar_cpu();
   const Time end = Time::from_seconds(seconds), warm = Time::from_seconds(warmup_s);
   const Time interval = sc->config.run.decision_interval;
   double w0 = 0, c0 = 0, l0 = 0, present = 0;
