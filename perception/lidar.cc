@@ -135,6 +135,17 @@ PointCloud Lidar::scan(const Scene& scene, const VehicleState& self, Time t) {
   return pc;
 }
 
+void Lidar::reuse_scratch(Lidar&& previous) {
+  rays_ = std::move(previous.rays_);
+  hits_ = std::move(previous.hits_);
+  returns_ = std::move(previous.returns_);
+  range_ = std::move(previous.range_);
+  if (self_mask_.empty() && previous.config_ == config_) {
+    self_mask_ = std::move(previous.self_mask_);
+    self_key_ = previous.self_key_;
+  }
+}
+
 void Lidar::update_self_mask(const VehicleState& self) {
   const std::array<double, 4> key = {static_cast<double>(self.vclass), self.length_m, self.width_m, self.height_m};
   if (!self_mask_.empty() && key == self_key_) return;
@@ -182,30 +193,86 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
   const float ch = static_cast<float>(std::cos(self.pose.heading_rad)), sh = static_cast<float>(std::sin(self.pose.heading_rad));
   const std::size_t nb = elevations_rad_.size();
   const float tfar = static_cast<float>(max_range_m_);
-  rays_.clear();
+  const float min_r = static_cast<float>(config_.min_range_m), max_r = static_cast<float>(max_range_m_);
+  const bool noisy = config_.range_noise_m > 0, drops = config_.dropout > 0;
+  const double sigma = config_.range_noise_m, dropout = config_.dropout;
+  const VehicleId own = self.id;
+  // Rays go to the scene a chunk at a time (a multiple of the 16-ray packet, so the packets are those
+  // of the whole frame), and their returns are taken in ray order: the chunk stays in cache, and a
+  // sensor keeps kChunk rays of scratch instead of a frame's (57,600 for an HDL-64E at 0.4 degrees:
+  // 2.7 MB per vehicle, first touched by every vehicle that joins).
+  rays_.resize(kChunk);
+  hits_.resize(kChunk);
+  returns_.resize(kChunk);
+  range_.resize(kChunk);
+  std::size_t filled = 0;
+  auto flush = [&] {
+    const std::span<const Ray> rays(rays_.data(), filled);
+    const std::span<Hit> hits(hits_.data(), filled);
+    scene.trace(rays, hits, config_.trace);
+    // The returns go straight into room made for the whole chunk, and the noise stream is a local
+    // copy for the loop (same draws, in the same order): push_back and a member stream kept the
+    // vectors' ends and the generator's state in memory across every return.
+    RngStream rng = rng_;
+    const std::size_t at = pc.points_world.size();
+    pc.points_world.resize(at + filled);
+    pc.tags.resize(at + filled);
+    Eigen::Vector3f* points = pc.points_world.data() + at;
+    HitTag* tags = pc.tags.data() + at;
+    std::size_t kept = 0;
+    if (!drops) {
+      // Without dropout every return that is not the own body takes one noise draw: find them, draw
+      // in that order (a loop that is the generator alone), then keep those in range, each pass
+      // without the branches of the others (which the returns' pattern keeps mispredicting).
+      std::uint32_t* const returns = returns_.data();
+      float* const range = range_.data();
+      std::size_t m = 0;
+      for (std::size_t i = 0; i < filled; ++i) {
+        const Hit& h = hits[i];
+        returns[m] = static_cast<std::uint32_t>(i);
+        m += h.hit && !(h.tag.kind == HitKind::kVehicle && h.tag.vehicle == own);
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        float r = hits[returns[k]].t;
+        if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
+        range[k] = r;
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t i = returns[k];
+        const float r = range[k];
+        points[kept] = o + rays[i].dir * r;
+        tags[kept] = hits[i].tag;
+        kept += !(r < min_r || r > max_r);
+      }
+    } else {
+      for (std::size_t i = 0; i < filled; ++i) {
+        const Hit& h = hits[i];
+        if (!h.hit) continue;
+        if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == own) continue;  // own body (beyond the mask)
+        if (rng.bernoulli(dropout)) continue;
+        float r = h.t;
+        if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
+        if (r < min_r || r > max_r) continue;
+        points[kept] = o + rays[i].dir * r;
+        tags[kept] = h.tag;
+        ++kept;
+      }
+    }
+    pc.points_world.resize(at + kept);
+    pc.tags.resize(at + kept);
+    rng_ = rng;
+    filled = 0;
+  };
   for (int c = 0; c < columns_; ++c) {
     const float cx = ch * cos_az_[c] - sh * sin_az_[c], cy = sh * cos_az_[c] + ch * sin_az_[c];
     const std::size_t base = static_cast<std::size_t>(c) * nb;
     for (std::size_t b = 0; b < nb; ++b) {
       if (self_mask_[base + b]) continue;
-      rays_.push_back(Ray{o, Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]), 0.0f, tfar});
+      rays_[filled++] = Ray{o, Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]), 0.0f, tfar};
+      if (filled == kChunk) flush();
     }
   }
-  hits_.resize(rays_.size());
-  scene.trace(rays_, hits_, config_.trace);
-  const float min_r = static_cast<float>(config_.min_range_m), max_r = static_cast<float>(max_range_m_);
-  const bool noisy = config_.range_noise_m > 0, drops = config_.dropout > 0;
-  for (std::size_t i = 0; i < rays_.size(); ++i) {
-    const Hit& h = hits_[i];
-    if (!h.hit) continue;
-    if (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id) continue;  // own body (beyond the mask)
-    if (drops && rng_.bernoulli(config_.dropout)) continue;
-    float r = h.t;
-    if (noisy) r += static_cast<float>(config_.range_noise_m * rng_.ziggurat_normal());
-    if (r < min_r || r > max_r) continue;
-    pc.points_world.push_back(o + rays_[i].dir * r);
-    pc.tags.push_back(h.tag);
-  }
+  if (filled > 0) flush();
 }
 
 std::vector<PointCloud> scan_all(const Scene& scene, std::span<Lidar* const> sensors, const WorldSnapshot& world,

@@ -63,6 +63,11 @@ class Lidar {
   // The same into `out`, reusing its capacity: fresh point buffers every frame cost page faults that
   // (on a VM) take longer than the tracing itself, so per-frame loops should keep their clouds.
   void scan(const Scene& scene, const VehicleState& self, Time t, PointCloud& out);
+  // Takes `previous`'s scratch buffers and, when the two share a config, its own-body mask (kept
+  // while the body's class and size match): a sensor that replaces another in a fleet slot then
+  // neither first-touches fresh buffers nor re-casts the mask for the same vehicle type. The noise
+  // stream and everything else stay this sensor's, so its scans are unchanged.
+  void reuse_scratch(Lidar&& previous);
   // The rays of one revolution (map frame, unit directions), columns outer, beams inner.
   void make_rays(const VehicleState& self, std::vector<Ray>& rays) const;
 
@@ -85,8 +90,11 @@ class Lidar {
   std::vector<float> cos_az_, sin_az_;  // per column, sensor frame
   int columns_ = 0;
   double max_range_m_ = 0.0;
-  std::vector<Ray> rays_;   // scratch, reused across frames
+  static constexpr std::size_t kChunk = 1024;  // rays traced at once (a multiple of 16)
+  std::vector<Ray> rays_;   // scratch of kChunk rays, reused across frames
   std::vector<Hit> hits_;
+  std::vector<std::uint32_t> returns_;  // of a chunk: rays whose hit is a return
+  std::vector<float> range_;            // their noisy ranges
   std::vector<std::uint8_t> self_mask_;   // rays blocked by the own body, for self_key_'s body
   std::array<double, 4> self_key_{};      // class, length, width, height
 };

@@ -3,11 +3,14 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <string>
 
 #include "perception/spatial.h"
@@ -140,21 +143,61 @@ namespace {
 double closeness(std::span<const Eigen::Vector2d> xy, double ux, double uy) {
   constexpr double kD0 = 0.01;  // the paper's d0, metres
   constexpr std::size_t kMax = 64;  // fit_box passes at most this many points
-  double c1[kMax], c2[kMax];  // each point's projections, kept for the second pass
+  alignas(16) double c1[kMax], c2[kMax], term[kMax];  // each point's projections and score, kept for the next pass
   AC_CHECK_LE(xy.size(), kMax);
   const std::size_t n = xy.size();
   double lo1 = std::numeric_limits<double>::infinity(), hi1 = -lo1, lo2 = lo1, hi2 = hi1;
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  // Two points at a time. Every lane does the scalar loop's very operations (products, sums,
+  // comparisons, the division), so each projection and term is the same number; the extremes do not
+  // depend on the order they are taken in, and the score is summed in point order below.
+  {
+    const __m128d vux = _mm_set1_pd(ux), vuy = _mm_set1_pd(uy), vnuy = _mm_set1_pd(-uy);
+    __m128d vlo1 = _mm_set1_pd(lo1), vhi1 = _mm_set1_pd(hi1), vlo2 = vlo1, vhi2 = vhi1;
+    const double* p = xy.data()->data();  // x0 y0 x1 y1 ...
+    for (; i + 2 <= n; i += 2) {
+      const __m128d a = _mm_loadu_pd(p + 2 * i), b = _mm_loadu_pd(p + 2 * i + 2);
+      const __m128d x = _mm_unpacklo_pd(a, b), y = _mm_unpackhi_pd(a, b);
+      const __m128d p1 = _mm_add_pd(_mm_mul_pd(x, vux), _mm_mul_pd(y, vuy));
+      const __m128d p2 = _mm_add_pd(_mm_mul_pd(x, vnuy), _mm_mul_pd(y, vux));
+      _mm_store_pd(c1 + i, p1);
+      _mm_store_pd(c2 + i, p2);
+      vlo1 = _mm_min_pd(p1, vlo1); vhi1 = _mm_max_pd(p1, vhi1);
+      vlo2 = _mm_min_pd(p2, vlo2); vhi2 = _mm_max_pd(p2, vhi2);
+    }
+    alignas(16) double l1[2], h1[2], l2[2], h2[2];
+    _mm_store_pd(l1, vlo1); _mm_store_pd(h1, vhi1); _mm_store_pd(l2, vlo2); _mm_store_pd(h2, vhi2);
+    lo1 = std::min(l1[0], l1[1]); hi1 = std::max(h1[0], h1[1]);
+    lo2 = std::min(l2[0], l2[1]); hi2 = std::max(h2[0], h2[1]);
+  }
+#endif
+  for (; i < n; ++i) {
     c1[i] = xy[i].x() * ux + xy[i].y() * uy;
     c2[i] = xy[i].x() * -uy + xy[i].y() * ux;
     lo1 = std::min(lo1, c1[i]); hi1 = std::max(hi1, c1[i]);
     lo2 = std::min(lo2, c2[i]); hi2 = std::max(hi2, c2[i]);
   }
-  double score = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d1 = std::min(hi1 - c1[i], c1[i] - lo1), d2 = std::min(hi2 - c2[i], c2[i] - lo2);
-    score += 1.0 / std::max(std::min(d1, d2), kD0);
+  i = 0;
+#if defined(__SSE2__)
+  {
+    const __m128d vlo1 = _mm_set1_pd(lo1), vhi1 = _mm_set1_pd(hi1), vlo2 = _mm_set1_pd(lo2), vhi2 = _mm_set1_pd(hi2);
+    const __m128d d0 = _mm_set1_pd(kD0), one = _mm_set1_pd(1.0);
+    for (; i + 2 <= n; i += 2) {
+      const __m128d p1 = _mm_load_pd(c1 + i), p2 = _mm_load_pd(c2 + i);
+      // std::min(a, b) is b < a ? b : a, i.e. _mm_min_pd(b, a); std::max(d, d0) is _mm_max_pd(d0, d).
+      const __m128d d1 = _mm_min_pd(_mm_sub_pd(p1, vlo1), _mm_sub_pd(vhi1, p1));
+      const __m128d d2 = _mm_min_pd(_mm_sub_pd(p2, vlo2), _mm_sub_pd(vhi2, p2));
+      _mm_store_pd(term + i, _mm_div_pd(one, _mm_max_pd(d0, _mm_min_pd(d2, d1))));
+    }
   }
+#endif
+  for (; i < n; ++i) {
+    const double d1 = std::min(hi1 - c1[i], c1[i] - lo1), d2 = std::min(hi2 - c2[i], c2[i] - lo2);
+    term[i] = 1.0 / std::max(std::min(d1, d2), kD0);
+  }
+  double score = 0;
+  for (std::size_t k = 0; k < n; ++k) score += term[k];
   return score;
 }
 
@@ -318,37 +361,55 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     g.drivable.clear();
   }
 
-  cv::Mat occ(g.size, g.size, CV_8U, cv::Scalar(0));
-  std::vector<std::int32_t> point_cell(cloud.points_world.size(), -1);
+  // One pass over the points keeps the above-ground ones that count (in cloud order, with their
+  // cell); the occupancy image is then made for their window only. Most points are ground and on a
+  // flat map need nothing but their height, so that test comes first.
+  struct ObjectPoint {
+    std::uint32_t index;
+    std::int32_t col, row;
+  };
+  std::vector<ObjectPoint> kept;
+  kept.reserve(cloud.points_world.size() / 8);
   const double inv_cell = 1.0 / c.cell_m;
   const bool flat_map = map_ && map_->flat();
+  const double flat_z = !map_ ? 0.0 : map_->base_z();
   int col_lo = g.size, col_hi = -1, row_lo = g.size, row_hi = -1;  // object cells' bounding window
-  for (std::size_t i = 0; i < cloud.points_world.size(); ++i) {
-    const Eigen::Vector3f& p = cloud.points_world[i];
+  // Locals, not members or the cloud's fields: the loop appends to `kept`, which the compiler could
+  // not otherwise tell from them, and reloaded every one at every point.
+  const Eigen::Vector3f* const cloud_points = cloud.points_world.data();
+  const std::size_t cloud_size = cloud.points_world.size();
+  const DrivableMap* const map = map_;
+  const double clearance = c.ground_clearance_m, max_height = c.max_height_m;
+  for (std::size_t i = 0; i < cloud_size; ++i) {
+    const Eigen::Vector3f& p = cloud_points[i];
+    const std::ptrdiff_t map_cell = map && !flat_map ? map->cell(p.x(), p.y()) : -1;
+    const double h = p.z() - (!map || flat_map ? flat_z : map->ground_z_at(map_cell));
+    if (h < clearance) {
+      if (want_cells) {
+        const int col = floor_int((p.x() - g.origin.x()) * inv_cell), row = floor_int((p.y() - g.origin.y()) * inv_cell);
+        if (col >= 0 && row >= 0 && col < g.size && row < g.size) {
+          CellState& cell = g.cells[static_cast<std::size_t>(row) * g.size + col];
+          if (cell == CellState::kUnknown) cell = CellState::kGround;
+        }
+      }
+      continue;
+    }
+    if (h > max_height) continue;
     const int col = floor_int((p.x() - g.origin.x()) * inv_cell);
     const int row = floor_int((p.y() - g.origin.y()) * inv_cell);
     if (col < 0 || row < 0 || col >= g.size || row >= g.size) continue;
-    const std::size_t k = static_cast<std::size_t>(row) * g.size + col;
-    // Most points are ground: on a flat map they need no look-up at all.
-    const std::ptrdiff_t map_cell = map_ && !flat_map ? map_->cell(p.x(), p.y()) : -1;
-    const double h = p.z() - (!map_ ? 0.0 : flat_map ? map_->base_z() : map_->ground_z_at(map_cell));
-    if (h < c.ground_clearance_m) {
-      if (want_cells && g.cells[k] == CellState::kUnknown) g.cells[k] = CellState::kGround;
-      continue;
-    }
-    if (h > c.max_height_m) continue;
-    if (c.drivable_only && map_ && !map_->drivable_at(flat_map ? map_->cell(p.x(), p.y()) : map_cell)) continue;
-    if (want_cells) g.cells[k] = CellState::kObject;
-    occ.at<std::uint8_t>(row, col) = 255;
-    point_cell[i] = static_cast<std::int32_t>(k);
+    if (c.drivable_only && map && !map->drivable_at(flat_map ? map->cell(p.x(), p.y()) : map_cell)) continue;
+    if (want_cells) g.cells[static_cast<std::size_t>(row) * g.size + col] = CellState::kObject;
+    kept.push_back({static_cast<std::uint32_t>(i), col, row});
     col_lo = std::min(col_lo, col), col_hi = std::max(col_hi, col);
     row_lo = std::min(row_lo, row), row_hi = std::max(row_hi, row);
   }
 
   // Closing and labelling run on the window around the object cells only (a frame's objects cover a
-  // few percent of the grid). Its margin of 2 x merge_gap_cells + 1 cells keeps the result that of the
-  // whole grid: the closing's dilation reaches merge_gap_cells beyond an object cell, its erosion as
-  // far again, and everything farther is empty in both; labels keep their order (below).
+  // few percent of the grid), an image of its own. Its margin of 2 x merge_gap_cells + 1 empty cells
+  // keeps the result that of the whole grid: the closing's dilation reaches merge_gap_cells beyond an
+  // object cell, and any cell whose erosion neighbourhood leaves the window is itself empty after the
+  // dilation, whatever lies beyond; labels keep their order (below).
   cv::Mat labels;
   int n = 1;  // the background label only
   std::vector<std::vector<std::size_t>> members;
@@ -357,8 +418,9 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     // The origin on even cells: OpenCV labels 2 x 2 blocks in raster order, so an odd origin would
     // shift the blocks and reorder labels of components that start in the same block row.
     const int c0 = std::max(0, col_lo - pad) & ~1, r0 = std::max(0, row_lo - pad) & ~1;
-    const cv::Rect window(c0, r0, std::min(g.size, col_hi + pad + 1) - c0, std::min(g.size, row_hi + pad + 1) - r0);
-    cv::Mat roi = occ(window);
+    const int w = std::min(g.size, col_hi + pad + 1) - c0, hgt = std::min(g.size, row_hi + pad + 1) - r0;
+    cv::Mat roi(hgt, w, CV_8U, cv::Scalar(0));
+    for (const ObjectPoint& q : kept) roi.at<std::uint8_t>(q.row - r0, q.col - c0) = 255;
     if (c.merge_gap_cells > 0) {
       const int k = 2 * c.merge_gap_cells + 1;
       cv::morphologyEx(roi, roi, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(k, k)));
@@ -366,10 +428,9 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     n = cv::connectedComponents(roi, labels, 8, CV_32S);
     // Label order from OpenCV is raster order of first pixel: deterministic ids.
     members.resize(static_cast<std::size_t>(std::max(0, n)));
-    for (std::size_t i = 0; i < point_cell.size(); ++i) {
-      if (point_cell[i] < 0) continue;
-      const int l = labels.at<std::int32_t>(point_cell[i] / g.size - r0, point_cell[i] % g.size - c0);
-      if (l > 0) members[l].push_back(i);
+    for (const ObjectPoint& q : kept) {
+      const int l = labels.at<std::int32_t>(q.row - r0, q.col - c0);
+      if (l > 0) members[l].push_back(q.index);
     }
   }
   members.resize(static_cast<std::size_t>(std::max(1, n)));
@@ -421,6 +482,7 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
       }
   }
   std::vector<DetectedObject> out;
+  std::vector<std::pair<std::int32_t, int>> votes;
   for (int l = 1; l < n; ++l) {
     const auto& idx = members[l];  // in cloud order, as refit saw them: boxes[l] is this object's box
     if (static_cast<int>(idx.size()) < c.min_points) continue;
@@ -429,17 +491,23 @@ std::vector<DetectedObject> ObjectExtractor::extract(const PointCloud& cloud, Oc
     o.points_world.reserve(idx.size());
     o.z_min_m = std::numeric_limits<double>::infinity();
     o.z_max_m = -o.z_min_m;
-    std::map<std::int32_t, int> votes;
+    votes.clear();  // (vehicle, points): an object's points hit one or a few vehicles
     for (std::size_t i : idx) {
       const auto& p = cloud.points_world[i];
       o.points_world.push_back(p);
       o.z_min_m = std::min<double>(o.z_min_m, p.z());
       o.z_max_m = std::max<double>(o.z_max_m, p.z());
-      if (i < cloud.tags.size() && cloud.tags[i].kind == HitKind::kVehicle) votes[cloud.tags[i].vehicle.value]++;
+      if (i < cloud.tags.size() && cloud.tags[i].kind == HitKind::kVehicle) {
+        const std::int32_t v = cloud.tags[i].vehicle.value;
+        auto it = std::find_if(votes.begin(), votes.end(), [v](const auto& e) { return e.first == v; });
+        if (it == votes.end()) votes.emplace_back(v, 1);
+        else ++it->second;
+      }
     }
+    // The vehicle with most points; on a tie the lowest id.
     int best = 0;
     for (const auto& [v, k] : votes)
-      if (k > best) { best = k; o.truth_vehicle = VehicleId{v}; }
+      if (k > best || (k == best && best > 0 && v < o.truth_vehicle.value)) { best = k; o.truth_vehicle = VehicleId{v}; }
     if (!spans_azimuth(o.points_world, s, c.min_azimuth_span_deg * kPi / 180.0)) continue;
     o.box = boxes[l];
     // Close up, the top beam passes a tall face just above the sensor: reaching over the sensor's

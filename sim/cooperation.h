@@ -124,6 +124,9 @@ class Cooperation {
   std::vector<RegionRecord> regions() const;
   // SUMO ids of the SUMO-driven vehicles that got a sensor slot during the run (the equipped ones), sorted.
   std::vector<std::string> equipped_vehicles() const;
+  // Count the CPU of LiDAR scans from now on; the seconds so far, every vehicle's (bench/scale).
+  void measure_lidar_cpu();
+  double lidar_cpu_s() const;
 
   struct Impl;
 

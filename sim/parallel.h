@@ -1,6 +1,6 @@
 // A worker pool for the per-vehicle stages (sensing, object maps): each index of a loop is one
 // vehicle's work and writes only that vehicle's outputs, so results do not depend on the number of
-// threads or on which thread ran what. oneTBB underneath (kept inside parallel.cc); one pool per run.
+// threads or on which thread ran what. Workers sleep between loops (no spinning); one pool per run.
 #pragma once
 
 #include <cstddef>
@@ -18,8 +18,9 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return threads_; }
-  // f(i) for every i in [0, n), on up to threads() threads; returns when all are done.
-  void for_each(std::size_t n, const std::function<void(std::size_t)>& f);
+  // f(i) for every i in [0, n), on up to threads() threads; returns when all are done. Loops of
+  // fewer than min_items run inline: waking a worker costs more than a few small items.
+  void for_each(std::size_t n, const std::function<void(std::size_t)>& f, std::size_t min_items = 2);
 
  private:
   struct Arena;
