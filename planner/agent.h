@@ -53,6 +53,11 @@ class Agent {
   const ControllerState& state() const { return state_; }
   EgoState ego() const;
   const AgentParams& params() const { return params_; }
+  // From the next plan on, drive at this speed (planner/arrival_sync.h sets it every interval).
+  void set_target_speed(double mps) {
+    planner_.set_target_speed(mps);
+    params_.planner.speed.target_speed_mps = mps;
+  }
 
  private:
   Planner planner_;

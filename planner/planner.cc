@@ -102,6 +102,36 @@ PathResult reference_remainder(const ReferencePath& ref, const Pose2& start, dou
   return r;
 }
 
+// Pose on the resampled path at arc length s (linear between stations).
+Pose2 pose_on(const Resampled& r, double s) {
+  if (s <= r.s_m.front()) return r.poses.front();
+  if (s >= r.s_m.back()) return r.poses.back();
+  const auto it = std::upper_bound(r.s_m.begin(), r.s_m.end(), s);
+  const std::size_t j = static_cast<std::size_t>(it - r.s_m.begin());
+  const double span = r.s_m[j] - r.s_m[j - 1];
+  const double u = span > 1e-9 ? (s - r.s_m[j - 1]) / span : 1.0;
+  const Pose2& a = r.poses[j - 1];
+  const Pose2& b = r.poses[j];
+  return Pose2{a.x_m + u * (b.x_m - a.x_m), a.y_m + u * (b.y_m - a.y_m), wrap_angle(a.heading_rad + u * wrap_angle(b.heading_rad - a.heading_rad))};
+}
+
+// The last point at or before `from_s` (10 cm steps back) where the ego's body keeps `clearance` from
+// every predicted box of `o` whose heading crosses the body's by more than `angle`; 0 if none.
+// Boxes running along the ego's way (the oncoming lane beside an overtaking car) are not a crossing.
+double clear_of_crossing(const Resampled& r, double from_s, const EgoState& ego, const PredictedObject& o, double clearance,
+                         double angle_rad) {
+  const double sin_min = std::sin(angle_rad);
+  for (double s = from_s; s > 0.0; s -= 0.1) {
+    const Pose2 q = pose_on(r, s);
+    const OrientedBox2 body{q.position(), ego.length_m, ego.width_m, q.heading_rad};
+    const bool near = std::any_of(o.boxes.begin(), o.boxes.end(), [&](const OrientedBox2& b) {
+      return std::abs(std::sin(b.heading_rad - q.heading_rad)) > sin_min && boxes_within(body, b, clearance - 1e-9);
+    });
+    if (!near) return s;
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 Trajectory continue_along_route(const Trajectory& t, const ReferencePath& route, Time until, double step_m) {
@@ -228,15 +258,19 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   // same place along the route for conflict_hold_s; otherwise the ego sets off toward it and, when
   // it reappears, is too close to stop short of the other's path.
   if (out.conflict) {
-    held_ = HeldConflict{*out.conflict, pr.s_m + out.conflict->s_m, now + Time::from_seconds(P.conflict_hold_s)};
+    double stop = out.conflict->s_m - P.stop_margin_m;
+    if (P.yield_clearance_m > 0 && stop > 0)
+      stop = clear_of_crossing(rs, stop, ego, out.predicted[out.conflict->object], P.yield_clearance_m, P.crossing_angle_deg * kPi / 180.0);
+    out.stop_s_m = std::max(0.0, stop);
+    held_ = HeldConflict{*out.conflict, pr.s_m + out.conflict->s_m, pr.s_m + *out.stop_s_m, now + Time::from_seconds(P.conflict_hold_s)};
   } else if (held_ && now <= held_->until && held_->route_s_m > pr.s_m) {
     out.conflict = held_->conflict;
     out.conflict->s_m = held_->route_s_m - pr.s_m;
+    out.stop_s_m = std::max(0.0, held_->stop_route_s_m - pr.s_m);
   } else {
     held_.reset();
   }
   if (out.conflict) {
-    out.stop_s_m = std::max(0.0, out.conflict->s_m - P.stop_margin_m);
     insert_waypoint_at(rs, *out.stop_s_m);  // the trajectory ends exactly at the stop, not at the next station
     // Too close to stop there: the profile brakes at the limit; end it where that brake ends.
     insert_waypoint_at(rs, brake_m);

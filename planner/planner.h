@@ -30,6 +30,12 @@ struct PlannerParams {
   SpeedParams speed;
   ConflictParams conflict;
   double stop_margin_m = 2.0;          // stop this far (centre, along the path) before the first conflicting waypoint
+  // ... and, yielding to a path that crosses its own (headings more than crossing_angle_deg apart),
+  // far enough back that the whole body keeps this distance from it (the run: near_miss_m). Measured
+  // along its own path only, the stop of a car waiting inside a turn left its front corner ~1 m from
+  // the passing car. 0 = off.
+  double yield_clearance_m = 0.0;
+  double crossing_angle_deg = 30.0;
   double plan_min_m = 30.0;            // planning distance: max(plan_min_m, plan_time_s * speed)
   double plan_time_s = 6.0;
   double self_filter_margin_m = 1.0;   // objects whose centre is inside the own box grown by this are the ego itself
@@ -100,6 +106,8 @@ class Planner {
   const ReferencePath& route() const { return route_; }
   const DrivableGrid& grid() const { return grid_; }
   const PlannerParams& params() const { return params_; }
+  // The speed to drive at from the next plan on (an arrival-synchronised actor, planner/arrival_sync.h).
+  void set_target_speed(double mps) { params_.speed.target_speed_mps = mps; }
 
  private:
   PlannerParams params_;
@@ -111,6 +119,7 @@ class Planner {
   struct HeldConflict {
     Conflict conflict;
     double route_s_m = 0.0;  // its onset along the route
+    double stop_route_s_m = 0.0;  // its stop along the route
     Time until;
     bool operator==(const HeldConflict&) const = default;
   };

@@ -158,6 +158,11 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("overtake.clearance_m", 2.0, 0.0, 20.0, "overtaking: gap to the parked vehicle at both ends of the pass"),
       dbl("overtake.ramp_s", 1.2, 0.0, 10.0, "overtaking: duration of each lane change (at the ego's speed)"),
       dbl("overtake.min_ramp_m", 12.0, 0.0, 200.0, "overtaking: shortest lane-change length"),
+      // An actor with sync = "ego" (the red-light runner, planner/arrival_sync.h), in the modes that drive actors.
+      dbl("sync.gain", 2.0, 0.0, 100.0, "sync = \"ego\": acceleration (m/s^2) per second by which the actor's time to its conflict point differs from the ego's + delta_s (late: speeds up, early: brakes)"),
+      dbl("sync.hold_m", 25.0, 0.0, 1000.0, "sync = \"ego\": within this distance of its conflict point the actor drives at its base speed and never brakes"),
+      dbl("sync.ego_floor_mps", 1.0, 0.0, 50.0, "sync = \"ego\": the ego's time to the point is its distance / max(its speed, this): a standing ego slows the actor, which still reaches sync.hold_m", true),
+      dbl("sync.max_speed_ratio", 1.5, 1.0, 10.0, "sync = \"ego\": the synchronised speed stays at most this times the actor's base speed"),
       dbl("outcome.ttc_s", 1.5, 0.0, 60.0, "min time-to-collision at or below which a run without contact is a near miss (FHWA SSAM's 1.5 s)"),
       dbl("outcome.pet_s", 1.5, 0.0, 60.0, "post-encroachment time at or below which a run without contact is a near miss"),
       dbl("outcome.block_ahead_m", 10.0, 0.0, 200.0, "deadlock: a stopped vehicle this close ahead of the other blocks it"),

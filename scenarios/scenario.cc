@@ -190,7 +190,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     const toml::table* t = node.as_table();
     if (!t) return Error{where_of(file, node) + ": actors: expected tables"};
     const std::string tname = "actors";
-    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "keep_lane", "count", "gap_m", "lateral_m"}); !st)
+    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "keep_lane", "count", "gap_m", "lateral_m", "sync", "heading_deg"}); !st)
       return st.error();
     const std::string where = where_of(file, node);
     ActorSpec a;
@@ -217,6 +217,12 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     AC_ASSIGN_OR_RETURN(a.lateral_m, optional_value<double>(file, *t, "lateral_m", tname, 0.0));
     if (!std::isfinite(a.lateral_m) || std::abs(a.lateral_m) > 5.0 || (a.lateral_m != 0.0 && a.placement != Placement::kStatic))
       return Error{where + ": actor " + a.id + ": lateral_m = " + std::to_string(a.lateral_m) + ": expected -5..5 m, on a static actor"};
+    AC_ASSIGN_OR_RETURN(a.sync, optional_value<std::string>(file, *t, "sync", tname, ""));
+    if (!a.sync.empty() && (a.sync != "ego" || a.placement != Placement::kCollider))
+      return Error{where + ": actor " + a.id + ": sync = '" + a.sync + "': expected \"ego\", on the actor with place = \"collider\""};
+    AC_ASSIGN_OR_RETURN(a.heading_deg, optional_value<double>(file, *t, "heading_deg", tname, 0.0));
+    if (!std::isfinite(a.heading_deg) || std::abs(a.heading_deg) > 90.0 || (a.heading_deg != 0.0 && a.placement != Placement::kStatic))
+      return Error{where + ": actor " + a.id + ": heading_deg = " + std::to_string(a.heading_deg) + ": expected -90..90 degrees, on a static actor"};
     auto count = optional_value<std::int64_t>(file, *t, "count", tname, 1);
     if (!count) return count.error();
     auto gap = optional_value<double>(file, *t, "gap_m", tname, 6.0);
@@ -237,6 +243,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
       if (n > 0) copy.id = a.id + "_" + std::to_string(n + 1);
       if (a.placement == Placement::kStatic) copy.position_m = a.position_m - static_cast<double>(n) * pitch;
       if (a.placement == Placement::kCollider) copy.follower = static_cast<int>(n);
+      if (n > 0) copy.sync.clear();  // followers keep their gap, not the ego's timing
       sc.actors.push_back(copy);
     }
   }

@@ -48,6 +48,10 @@ struct ActorSpec {
   double lateral_m = 0.0;       // static: moved this far to the left of its lane centre
   double gap_m = 0.0;           // behind: the start gap; a stream follower: bumper gap to the car ahead
   int follower = 0;             // 0: the actor itself; k > 0: the k-th car of its stream (count > 1)
+  // "ego": the collider's speed follows the ego's predicted arrival (planner/arrival_sync.h), in the
+  // modes that drive actors; "": it drives at its base speed. Never on its stream's followers.
+  std::string sync;
+  double heading_deg = 0.0;     // static: turned this far to the left about its rear bumper's centre
   bool operator==(const ActorSpec&) const = default;
 };
 

@@ -49,6 +49,7 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     a.role = spec.role;
     a.vtype = spec.vtype;
     a.avoid = spec.avoid;
+    a.sync_ego = spec.sync == "ego";
     a.edges = edges_of(net, spec.lanes);
     auto path = lane_chain_path(net, spec.lanes);
     if (!path) return Error{file + ": actor " + spec.id + ": " + path.error().message};
@@ -68,6 +69,16 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
       if (a.start_s_m < 0 || front > a.path.length_m())
         return Error{file + ": actor " + spec.id + ": position_m = " + std::to_string(spec.position_m) +
                      " puts it off its lane (length " + std::to_string(a.path.length_m()) + " m)"};
+      if (spec.heading_deg != 0.0) {
+        // Begun to turn: the body swung about its rear bumper's centre; its path is then a straight
+        // line along the turned body, so the pose at start_s_m is the turned one.
+        const Pose2 q = a.path.pose_at(a.start_s_m);
+        const Eigen::Vector2d rear = q.position() - length / 2 * q.forward();
+        const double h = q.heading_rad + spec.heading_deg * kPi / 180.0;
+        const Eigen::Vector2d dir(std::cos(h), std::sin(h));
+        a.path = Path({rear, rear + length * dir});
+        a.start_s_m = length / 2;
+      }
     } else {
       a.speed_mps = spec.speed_kmh * kKmh;
     }
@@ -180,16 +191,22 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     plan.ego_entry_time_s = (entry - ego->start_s_m) / ego->speed_mps;
   }
   // The collider's stream: each car one length + gap_m behind the one ahead, at its speed, with no
-  // conflict point of its own (the run ends on the ego and the first collider).
+  // conflict point of its own (the run ends on the ego and the first collider). Those that would
+  // start before the collider's first lane begins are left out: `count` is the most the stream has.
+  std::vector<bool> keep(plan.actors.size(), true);
   for (std::size_t k = 0; k < sc.actors.size(); ++k) {
     const auto& spec = sc.actors[k];
     if (spec.follower == 0) continue;
     ActorPlan& a = plan.actors[k];
     a.path = collider->path;
     a.start_s_m = collider->start_s_m - spec.follower * (sc.find_vtype(a.vtype)->length_m + spec.gap_m);
-    if (a.start_s_m < 0)
-      return Error{file + ": " + a.id + " would start " + std::to_string(-a.start_s_m) +
-                   " m before the start of its first lane (fewer cars in the stream, a smaller gap_m, or a longer road)"};
+    keep[k] = a.start_s_m >= 0;
+  }
+  if (std::find(keep.begin(), keep.end(), false) != keep.end()) {
+    std::vector<ActorPlan> kept;
+    for (std::size_t k = 0; k < plan.actors.size(); ++k)
+      if (keep[k]) kept.push_back(std::move(plan.actors[k]));
+    plan.actors = std::move(kept);
   }
   return plan;
 }

@@ -1,6 +1,8 @@
 // Where each scenario actor starts, the path it follows and how fast, derived from the scenario's
 // timing parameters and the network (no hand-placed start positions): the unreacting ego reaches
-// the conflict point ego_lead_s after the start, the collider delta_s after the ego.
+// the conflict point ego_lead_s after the start, the collider delta_s after the ego. A collider
+// stream holds as many of its `count` cars as fit on the collider's first lane behind it (the road
+// starts where the network does); the plan leaves out the rest.
 #pragma once
 
 #include <string>
@@ -23,6 +25,7 @@ struct ActorPlan {
   double speed_mps = 0.0;          // scripted speed (0 for parked actors)
   double conflict_s_m = -1.0;      // arc length of the conflict point (ego and collider), else -1
   bool avoid = true;
+  bool sync_ego = false;           // its speed follows the ego's predicted arrival (ActorSpec::sync)
 };
 
 struct ScenarioPlan {

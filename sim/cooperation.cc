@@ -183,8 +183,29 @@ void Cooperation::Impl::plan_agents(Time now) {
       for (std::size_t j = 0; j < fleet.size(); ++j)
         if (self.heard[j] && fleet.vehicles()[j].present)
           heard.push_back({fleet.vehicles()[j].id, *self.heard[j], fleet.vehicles()[j].state.length_m, fleet.vehicles()[j].state.width_m});
+    if (a.sync) sync_to_ego(a);
     a.agent.plan(now, in.tracks, heard);
   }
+}
+
+// The reference's red-light runner: closed-loop on the ego's actual state each interval.
+void Cooperation::Impl::sync_to_ego(AgentSlot& a) {
+  if (!ego_agent) return;
+  const AgentSlot& ego_slot = agents[*ego_agent];
+  const ActorPlan& self = plan->actors[a.actor];
+  const ActorPlan& ego = plan->actors[ego_slot.actor];
+  if (self.conflict_s_m < 0 || ego.conflict_s_m < 0) return;
+  const planner::ControllerState& ego_now = ego_slot.agent.state();
+  const planner::ControllerState& own = a.agent.state();
+  planner::ArrivalSyncInput in;
+  in.own_distance_m = self.conflict_s_m - self.path.project(own.pose.position());
+  in.own_speed_mps = own.speed_mps;
+  in.reference_distance_m = ego.conflict_s_m - ego.path.project(ego_now.pose.position());
+  in.reference_speed_mps = ego_now.speed_mps;
+  in.delta_s = config.actors.delta_s;
+  in.base_speed_mps = self.speed_mps;
+  in.dt_s = config.run.decision_interval.seconds();
+  a.agent.set_target_speed(planner::synced_speed(sync, *a.sync, in));
 }
 
 void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>& schedules,

@@ -18,6 +18,7 @@
 #include "perception/scene.h"
 #include "perception/tracking.h"
 #include "planner/agent.h"
+#include "planner/arrival_sync.h"
 #include "radio_models/link_budget.h"
 #include "radio_models/medium.h"
 #include "radio_models/per.h"
@@ -45,6 +46,7 @@ struct AgentSlot {
   std::size_t actor = 0;
   SensorSlot sensor;  // its own sensor
   planner::Agent agent;
+  std::optional<planner::ArrivalSyncState> sync;  // sync = "ego": its speed follows the ego's arrival
 };
 
 // Sensing's shared parts: the scene every LiDAR traces (committed once per traffic time), the
@@ -87,6 +89,7 @@ struct Cooperation::Impl final : DomainScheduler {
   std::optional<std::size_t> ego_agent;
   SensorSlot ego_sensor{0}, collider_sensor{0};
   ControlPlaneConfig control;
+  planner::ArrivalSyncParams sync;  // for the agents with sync = "ego"
   // Radio.
   std::unique_ptr<radio::Medium> medium;
   std::unique_ptr<DataPlane> data_plane;
@@ -137,6 +140,7 @@ struct Cooperation::Impl final : DomainScheduler {
   std::vector<bool> scheduler_reach() const;
   RsuConfig rsu_config() const;  // the domain radius and guard band (no other RSUs yet)
   void plan_agents(Time now);
+  void sync_to_ego(AgentSlot& a);
   Trajectory broadcast_of(SensorSlot s, Time now) const;
 };
 

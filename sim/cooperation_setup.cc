@@ -39,6 +39,8 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   ap.planner.conflict.horizon_s = c.planner.horizon_s;
   ap.planner.conflict_hold_s = c.planner.conflict_hold_s;
   ap.planner.stop_margin_m = c.planner.stop_margin_m;
+  // A yielding car keeps the near-miss distance from the crossing path, its whole body (planner.h).
+  ap.planner.yield_clearance_m = c.outcome.near_miss_m;
   ap.planner.speed.stop_decel_mps2 = c.planner.stop_decel_mps2;
   ap.controller.max_brake_mps2 = c.planner.max_brake_mps2;
   return ap;
@@ -170,7 +172,14 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
       m.ego_agent = m.agents.size();
     }
     m.agents.push_back(AgentSlot{k, SensorSlot{static_cast<int>(k)}, std::move(*agent)});
+    if (a.sync_ego) m.agents.back().sync = planner::ArrivalSyncState{};
   }
+  m.sync.gain_mps2_per_s = c.actors.sync_gain;
+  m.sync.hold_m = c.actors.sync_hold_m;
+  m.sync.reference_floor_mps = c.actors.sync_ego_floor_mps;
+  m.sync.max_speed_ratio = c.actors.sync_max_speed_ratio;
+  m.sync.brake_mps2 = c.planner.max_brake_mps2;
+  m.sync.accel_mps2 = planner::SpeedParams{}.accel_mps2;  // the planner's (the A* agent's 2 m/s^2)
 
   // RSUs before the radio: each is a node.
   if (!sc.sumocfg.empty()) {
