@@ -13,7 +13,8 @@ struct ArrivalSyncParams {
   double gain_mps2_per_s = 2.0;    // acceleration per second of timing error (late: speed up; early: brake)
   double hold_m = 25.0;            // within this distance of its point: base speed, no more braking
   // The reference's time-to-point uses max(its speed, this): a standing reference (infinite time)
-  // slows the actor down, yet the actor still closes in on the point and reaches hold_m in finite time.
+  // slows the actor down, yet the actor still closes in on the point and reaches hold_m in finite time
+  // (the run: sync.ego_floor_ratio x the ego's route speed).
   double reference_floor_mps = 1.0;
   double accel_mps2 = 2.0;         // the actor's limits for the synchronised speed
   double brake_mps2 = 6.0;

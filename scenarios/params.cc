@@ -161,7 +161,7 @@ const std::vector<ParamSpec>& param_schema() {
       // An actor with sync = "ego" (the red-light runner, planner/arrival_sync.h), in the modes that drive actors.
       dbl("sync.gain", 2.0, 0.0, 100.0, "sync = \"ego\": acceleration (m/s^2) per second by which the actor's time to its conflict point differs from the ego's + delta_s (late: speeds up, early: brakes)"),
       dbl("sync.hold_m", 25.0, 0.0, 1000.0, "sync = \"ego\": within this distance of its conflict point the actor drives at its base speed and never brakes"),
-      dbl("sync.ego_floor_mps", 1.0, 0.0, 50.0, "sync = \"ego\": the ego's time to the point is its distance / max(its speed, this): a standing ego slows the actor, which still reaches sync.hold_m", true),
+      dbl("sync.ego_floor_ratio", 0.5, 0.0, 1.0, "sync = \"ego\": the ego's time to the point is its distance / max(its speed, this x its route speed): an ego that slows to this share is met all the same; a standing one slows the actor, which still reaches sync.hold_m", true),
       dbl("sync.max_speed_ratio", 1.5, 1.0, 10.0, "sync = \"ego\": the synchronised speed stays at most this times the actor's base speed"),
       dbl("outcome.ttc_s", 1.5, 0.0, 60.0, "min time-to-collision at or below which a run without contact is a near miss (FHWA SSAM's 1.5 s)"),
       dbl("outcome.pet_s", 1.5, 0.0, 60.0, "post-encroachment time at or below which a run without contact is a near miss"),

@@ -93,7 +93,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   c.actors.overtake_min_ramp_m = p.get_double("overtake.min_ramp_m");
   c.actors.sync_gain = p.get_double("sync.gain");
   c.actors.sync_hold_m = p.get_double("sync.hold_m");
-  c.actors.sync_ego_floor_mps = p.get_double("sync.ego_floor_mps");
+  c.actors.sync_ego_floor_ratio = p.get_double("sync.ego_floor_ratio");
   c.actors.sync_max_speed_ratio = p.get_double("sync.max_speed_ratio");
 
   c.outcome.near_miss_m = p.get_double("near_miss_m");

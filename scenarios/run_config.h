@@ -68,10 +68,11 @@ struct ActorTiming {
   double overtake_ramp_s = 1.2;        // duration of each lane change of the pass
   double overtake_min_ramp_m = 12.0;
   // sync = "ego" (planner/arrival_sync.h): gain in m/s^2 per s of timing error, the hold distance,
-  // the floor of the ego's speed in its time-to-point, the cap on the synchronised speed.
+  // the floor of the ego's speed in its time-to-point (a share of its route speed), the cap on the
+  // synchronised speed.
   double sync_gain = 2.0;
   double sync_hold_m = 25.0;
-  double sync_ego_floor_mps = 1.0;
+  double sync_ego_floor_ratio = 0.5;
   double sync_max_speed_ratio = 1.5;
   bool operator==(const ActorTiming&) const = default;
 };

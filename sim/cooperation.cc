@@ -203,9 +203,13 @@ void Cooperation::Impl::sync_to_ego(AgentSlot& a) {
   in.reference_distance_m = ego.conflict_s_m - ego.path.project(ego_now.pose.position());
   in.reference_speed_mps = ego_now.speed_mps;
   in.delta_s = config.actors.delta_s;
+  // A standing ego's time-to-point is infinite (the reference's runner then stops as well, for good):
+  // taken at a share of its route speed, an ego 90 m back that waits still sees the runner pass.
+  planner::ArrivalSyncParams p = sync;
+  p.reference_floor_mps = config.actors.sync_ego_floor_ratio * ego.speed_mps;
   in.base_speed_mps = self.speed_mps;
   in.dt_s = config.run.decision_interval.seconds();
-  a.agent.set_target_speed(planner::synced_speed(sync, *a.sync, in));
+  a.agent.set_target_speed(planner::synced_speed(p, *a.sync, in));
 }
 
 void Cooperation::fill(results::RunResult& r, std::vector<results::ScheduleRow>& schedules,

@@ -176,7 +176,6 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
   }
   m.sync.gain_mps2_per_s = c.actors.sync_gain;
   m.sync.hold_m = c.actors.sync_hold_m;
-  m.sync.reference_floor_mps = c.actors.sync_ego_floor_mps;
   m.sync.max_speed_ratio = c.actors.sync_max_speed_ratio;
   m.sync.brake_mps2 = c.planner.max_brake_mps2;
   m.sync.accel_mps2 = planner::SpeedParams{}.accel_mps2;  // the planner's (the A* agent's 2 m/s^2)
