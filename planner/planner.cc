@@ -115,19 +115,34 @@ Pose2 pose_on(const Resampled& r, double s) {
   return Pose2{a.x_m + u * (b.x_m - a.x_m), a.y_m + u * (b.y_m - a.y_m), wrap_angle(a.heading_rad + u * wrap_angle(b.heading_rad - a.heading_rad))};
 }
 
-// The last point at or before `from_s` (10 cm steps back) where the ego's body keeps `clearance` from
-// every predicted box of `o` whose heading crosses the body's by more than `angle`; 0 if none.
-// Boxes running along the ego's way (the oncoming lane beside an overtaking car) are not a crossing.
-double clear_of_crossing(const Resampled& r, double from_s, const EgoState& ego, const PredictedObject& o, double clearance,
-                         double angle_rad) {
+// Whether the object's predicted centre line crosses the ego's path at more than `angle` (a junction
+// crossing or a left turn across the opposite lane), rather than running along it (the oncoming lane
+// an overtaking car pulls into: there the body beside the lane is no near miss to avoid).
+bool path_crosses(const Resampled& r, const PredictedObject& o, double angle_rad) {
   const double sin_min = std::sin(angle_rad);
+  for (std::size_t i = 0; i + 1 < r.poses.size(); ++i) {
+    const Eigen::Vector2d a = r.poses[i].position(), da = r.poses[i + 1].position() - a;
+    for (std::size_t k = 0; k + 1 < o.boxes.size(); ++k) {
+      const Eigen::Vector2d b = o.boxes[k].center, db = o.boxes[k + 1].center - b;
+      const double den = da.x() * db.y() - da.y() * db.x();
+      if (std::abs(den) < 1e-12) continue;
+      const Eigen::Vector2d ab = b - a;
+      const double u = (ab.x() * db.y() - ab.y() * db.x()) / den, v = (ab.x() * da.y() - ab.y() * da.x()) / den;
+      if (u < 0 || u > 1 || v < 0 || v > 1) continue;
+      return std::abs(den) / (da.norm() * db.norm()) > sin_min;
+    }
+  }
+  return false;
+}
+
+// The last point at or before `from_s` (10 cm steps back) where the ego's body keeps `clearance` from
+// every predicted box of `o`; 0 if none.
+double clear_of(const Resampled& r, double from_s, const EgoState& ego, const PredictedObject& o, double clearance) {
   for (double s = from_s; s > 0.0; s -= 0.1) {
     const Pose2 q = pose_on(r, s);
     const OrientedBox2 body{q.position(), ego.length_m, ego.width_m, q.heading_rad};
-    const bool near = std::any_of(o.boxes.begin(), o.boxes.end(), [&](const OrientedBox2& b) {
-      return std::abs(std::sin(b.heading_rad - q.heading_rad)) > sin_min && boxes_within(body, b, clearance - 1e-9);
-    });
-    if (!near) return s;
+    if (std::none_of(o.boxes.begin(), o.boxes.end(), [&](const OrientedBox2& b) { return boxes_within(body, b, clearance - 1e-9); }))
+      return s;
   }
   return 0.0;
 }
@@ -259,8 +274,9 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   // it reappears, is too close to stop short of the other's path.
   if (out.conflict) {
     double stop = out.conflict->s_m - P.stop_margin_m;
-    if (P.yield_clearance_m > 0 && stop > 0)
-      stop = clear_of_crossing(rs, stop, ego, out.predicted[out.conflict->object], P.yield_clearance_m, P.crossing_angle_deg * kPi / 180.0);
+    const PredictedObject& other = out.predicted[out.conflict->object];
+    if (P.yield_clearance_m > 0 && stop > 0 && path_crosses(rs, other, P.crossing_angle_deg * kPi / 180.0))
+      stop = clear_of(rs, stop, ego, other, P.yield_clearance_m);
     out.stop_s_m = std::max(0.0, stop);
     held_ = HeldConflict{*out.conflict, pr.s_m + out.conflict->s_m, pr.s_m + *out.stop_s_m, now + Time::from_seconds(P.conflict_hold_s)};
   } else if (held_ && now <= held_->until && held_->route_s_m > pr.s_m) {

@@ -183,3 +183,39 @@ TEST(Interaction, PredictionAlongLanesKeepsACarInItsLane) {
 
 }  // namespace
 }  // namespace autocast::planner
+
+namespace autocast::planner {
+namespace {
+
+// An ego at the stop line about to turn left, a car coming straight from the opposite arm at 8 m/s
+// one lane further out (as in the scenarios' two-lane arms: its path crosses the ego's deep in the turn):
+// the ego yields, and where it stops its whole body keeps yield_clearance_m from the car's predicted
+// path (the near misses of the left-turn scenario: the stop was 2 m back along the turning path only,
+// which left the front corner ~1 m from the passing car).
+double stop_clearance(double yield_clearance_m) {
+  const RoadNetwork net = testing::four_way();
+  PlannerParams pp;
+  pp.speed.target_speed_mps = 5.0;
+  pp.yield_clearance_m = yield_clearance_m;
+  Planner planner = *Planner::create(net, *ReferencePath::from_lanes(net, {"S_in_0", "W_out_0"}), pp);
+  const Time now = Time::from_seconds(1);
+  const EgoState ego{VehicleId{0}, Pose2{1.6, -8.0, kPi / 2}, 3.0, 4.6, 1.9};
+  const std::vector<perception::Track> car{make_track(7, {-4.2, 20.0}, 4.6, 1.9, -kPi / 2, {0, -8.0}, now, 7)};
+  const Plan plan = planner.plan(now, ego, car, {});
+  EXPECT_TRUE(plan.conflict && plan.stop_s_m);
+  if (!plan.conflict || plan.trajectory.empty()) return -1.0;
+  const Pose2 stop = plan.trajectory.waypoints.back().pose;  // held at the stop
+  const OrientedBox2 body{stop.position(), ego.length_m, ego.width_m, stop.heading_rad};
+  double closest = 1e9;
+  for (const auto& b : plan.predicted[plan.conflict->object].boxes) closest = std::min(closest, box_distance(body, b));
+  return closest;
+}
+
+TEST(Interaction, AYieldingTurnKeepsItsWholeBodyClearOfTheCrossingPath) {
+  EXPECT_GE(stop_clearance(2.0), 2.0 - 0.05);
+  // Without it (the old stop) the body came closer than the 2 m near-miss distance.
+  EXPECT_LT(stop_clearance(0.0), 2.0);
+}
+
+}  // namespace
+}  // namespace autocast::planner

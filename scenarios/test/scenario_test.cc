@@ -148,6 +148,58 @@ TEST(Scenario, TheOncomingStreamKeepsItsLane) {
   EXPECT_NE(bad.error().message.find("keep_lane"), std::string::npos) << bad.error().message;
 }
 
+// A built-in scenario's text with `from` replaced by `to`, loaded from beside its network.
+Expected<Scenario> load_edited(const std::string& scenario, const std::string& from, const std::string& to) {
+  const fs::path src = scenario_dir() / scenario / "scenario.toml";
+  std::ifstream in(src);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const fs::path p = scenario_dir() / scenario / "edited_test.toml";
+  std::ofstream(p) << text;
+  auto sc = load_scenario(p.string());
+  fs::remove(p);
+  return sc;
+}
+
+// The reference's adaptive actors (issue 30): the red-light runner tracks the ego, the left-turn
+// collider leads a stream of up to 7 more and the opposite truck has begun its turn.
+TEST(Scenario, TheReferenceActorsAreDeclared) {
+  auto rl = load_scenario("red_light");
+  ASSERT_TRUE(rl.ok()) << rl.error().message;
+  EXPECT_EQ(rl->find_actor("collider")->sync, "ego");
+  EXPECT_EQ(rl->find_actor("ego")->sync, "");
+  auto lt = load_scenario("left_turn");
+  ASSERT_TRUE(lt.ok()) << lt.error().message;
+  EXPECT_EQ(lt->config.run.timeout, Time::from_seconds(50.0));  // the stream fills the approach (scenario.toml)
+  EXPECT_EQ(lt->find_actor("occluder")->heading_deg, 30.0);
+  for (int k = 2; k <= 8; ++k) {
+    const ActorSpec* f = lt->find_actor("collider_" + std::to_string(k));
+    ASSERT_TRUE(f) << k;
+    EXPECT_EQ(f->follower, k - 1);
+    EXPECT_EQ(f->gap_m, 20.0);
+    EXPECT_FALSE(f->avoid);
+  }
+  EXPECT_FALSE(lt->find_actor("collider_9"));
+}
+
+TEST(Scenario, SyncAndHeadingAreChecked) {
+  auto bad_sync = load_edited("red_light", "sync = \"ego\"", "sync = \"collider\"");
+  ASSERT_FALSE(bad_sync.ok());
+  EXPECT_NE(bad_sync.error().message.find("sync = 'collider': expected \"ego\""), std::string::npos) << bad_sync.error().message;
+  auto ego_sync = load_edited("red_light", "speed = \"ego_speed_kmh\"", "speed = \"ego_speed_kmh\"\nsync = \"ego\"");
+  ASSERT_FALSE(ego_sync.ok());
+  EXPECT_NE(ego_sync.error().message.find("actor ego: sync"), std::string::npos) << ego_sync.error().message;
+  auto moving = load_edited("left_turn", "speed = \"ego_speed_kmh\"", "speed = \"ego_speed_kmh\"\nheading_deg = 10.0");
+  ASSERT_FALSE(moving.ok());
+  EXPECT_NE(moving.error().message.find("heading_deg = 10.000000: expected -90..90 degrees, on a static actor"), std::string::npos)
+      << moving.error().message;
+  auto too_far = load_edited("left_turn", "heading_deg = 30.0", "heading_deg = 120.0");
+  ASSERT_FALSE(too_far.ok());
+  EXPECT_NE(too_far.error().message.find("heading_deg"), std::string::npos);
+}
+
 TEST(Network, NetconvertBuildsAndCaches) {
   auto sc = load_scenario("overtaking");
   ASSERT_TRUE(sc.ok());

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 namespace autocast::sim {
@@ -34,11 +35,36 @@ INSTANTIATE_TEST_SUITE_P(AllScenarios, Calibration,
 TEST(Calibration, IntersectionScenariosClearAtPlusMinusTwoSeconds) {
   for (const char* scenario : {"left_turn", "red_light"}) {
     for (const char* delta : {"delta_s=-2", "delta_s=2"}) {
+      if (std::string(scenario) == "left_turn" && std::string(delta) == "delta_s=-2") continue;  // the stream: below
       const auto r = run(scenario, {kmh(40), delta});
       EXPECT_NE(r.outcome, results::Outcome::kCrash) << scenario << " " << delta;
       EXPECT_GT(r.closest_distance_m, 0.0) << scenario << " " << delta;
     }
   }
+}
+
+// Left turn at delta -2 s, 40 km/h: the collider crosses 2 s ahead of the unreacting ego, but the
+// stream behind it (24.6 m pitch, 2.2 s at 40 km/h) brings its second car 0.2 s after the ego: that
+// one hits it, the collider does not.
+TEST(Calibration, LeftTurnStreamMeetsAnEgoTheColliderMissed) {
+  auto sc = scenarios::load_scenario("left_turn", {kmh(40), "delta_s=-2"});
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  auto out = run_scenario(*sc);
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  ASSERT_FALSE(out->contacts.empty());
+  for (const auto& c : out->contacts) {
+    EXPECT_TRUE(c.a == "ego" || c.b == "ego") << c.a << " " << c.b;
+    EXPECT_NE(c.a == "ego" ? c.b : c.a, "collider");
+  }
+  EXPECT_EQ(out->contacts.front().a == "ego" ? out->contacts.front().b : out->contacts.front().a, "collider_2");
+}
+
+// mode none scripts every actor: the runner's sync (modes that drive actors only) changes nothing.
+TEST(Calibration, ModeNoneRunnerIsOnSchedule) {
+  const auto a = run("red_light", {kmh(30), "delta_s=0"});
+  const auto b = run("red_light", {kmh(30), "delta_s=0", "sync.gain=0.5", "sync.hold_m=60"});
+  EXPECT_EQ(a.outcome, results::Outcome::kCrash);
+  EXPECT_EQ(a, b);
 }
 
 // (Overtaking has no clear end in mode none any more: the unreacting ego spends ~4 s in the oncoming
@@ -88,6 +114,70 @@ TEST(Plan, RedLightEntryIsHalfALengthAndHalfAWidthBeforeTheCrossing) {
   const ScenarioPlan& plan = (*run)->plan();
   const double v = plan.find("ego")->speed_mps;
   EXPECT_NEAR((plan.ego_conflict_time_s - plan.ego_entry_time_s) * v, 4.6 / 2 + 1.9 / 2, 0.15);
+}
+
+// Left turn (issue 30): the collider leads a stream at 20 m gaps, as many of its 7 followers as fit
+// on the 190 m approach; the opposite truck stands turned 30 degrees to the left about its rear.
+TEST(Plan, LeftTurnStreamAndTurnedTruck) {
+  auto sc = scenarios::load_scenario("left_turn", {kmh(30), "delta_s=0"});
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  auto run = ScenarioRun::start(*sc);
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  const ScenarioPlan& plan = (*run)->plan();
+  const ActorPlan* c1 = plan.find("collider");
+  ASSERT_TRUE(c1);
+  const double pitch = 4.6 + 20.0;
+  const int fit = std::min(7, static_cast<int>(c1->start_s_m / pitch));
+  EXPECT_GE(fit, 3);  // 30 km/h, 12 s lead: the collider starts ~114 m along its lane
+  for (int k = 2; k <= 8; ++k) {
+    const ActorPlan* f = plan.find("collider_" + std::to_string(k));
+    if (k - 1 > fit) {
+      EXPECT_FALSE(f) << k;
+      continue;
+    }
+    ASSERT_TRUE(f) << k;
+    EXPECT_NEAR(f->start_s_m, c1->start_s_m - (k - 1) * pitch, 1e-9);
+    EXPECT_EQ(f->speed_mps, c1->speed_mps);
+    EXPECT_FALSE(f->avoid);
+    EXPECT_FALSE(f->sync_ego);
+  }
+  // The truck: in N_in_1 (southbound, heading -90 degrees), turned 30 degrees to the left (east).
+  const ActorPlan* truck = plan.find("occluder");
+  ASSERT_TRUE(truck);
+  EXPECT_NEAR(truck->path.pose_at(truck->start_s_m).heading_rad, -kPi / 2 + kPi / 6, 1e-6);
+}
+
+// The red-light runner follows the ego's actual arrival (issue 30): an ego that stops ~95 m before the
+// crossing (a phantom shared by the first truck, mode autocast) slows the runner far below its base
+// speed while it is more than sync.hold_m out; it still passes the crossing before the timeout, and
+// from sync.hold_m on it never brakes. (Before, the runner drove its schedule at base speed.)
+TEST(Sync, RedLightRunnerFollowsAnEgoThatStopsEarlyAndStillPasses) {
+  auto sc = scenarios::load_scenario("red_light", {"mode=autocast", "delta_s=0", "attack.kind=phantom", "attack.sender=occluder"});
+  ASSERT_TRUE(sc.ok()) << sc.error().message;
+  auto r = ScenarioRun::start(*sc);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const ActorPlan* c = (*r)->plan().find("collider");
+  ASSERT_TRUE(c);
+  double min_far = 1e9, min_ego = 1e9, last_near_speed = -1, worst_near_drop = 0;
+  bool passed = false;
+  while (!(*r)->finished() && !passed) {
+    ASSERT_TRUE((*r)->step().ok());
+    const VehicleState* v = (*r)->world().find("collider");
+    const VehicleState* e = (*r)->world().find("ego");
+    if (!v || !e) continue;
+    min_ego = std::min(min_ego, e->speed_mps);
+    const double d = c->conflict_s_m - c->path.project(v->pose.position());
+    if (d > sc->config.actors.sync_hold_m + 1.0) min_far = std::min(min_far, v->speed_mps);
+    if (d < sc->config.actors.sync_hold_m - 1.0) {
+      if (last_near_speed >= 0) worst_near_drop = std::max(worst_near_drop, last_near_speed - v->speed_mps);
+      last_near_speed = v->speed_mps;
+    }
+    passed = d < 0;
+  }
+  EXPECT_LT(min_ego, 0.1);  // the ego did stop
+  EXPECT_LT(min_far, 0.5 * c->speed_mps);
+  EXPECT_TRUE(passed);
+  EXPECT_LT(worst_near_drop, 0.01);
 }
 
 TEST(Determinism, SameConfigSameRows) {
