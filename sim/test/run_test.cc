@@ -128,7 +128,7 @@ TEST(Plan, LeftTurnStreamAndTurnedTruck) {
   ASSERT_TRUE(c1);
   const double pitch = 4.6 + 20.0;
   const int fit = std::min(7, static_cast<int>(c1->start_s_m / pitch));
-  EXPECT_GE(fit, 3);  // 30 km/h, 12 s lead: the collider starts ~114 m along its lane
+  EXPECT_EQ(fit, 4);  // 30 km/h, 12 s lead: the collider starts ~99 m along its lane
   for (int k = 2; k <= 8; ++k) {
     const ActorPlan* f = plan.find("collider_" + std::to_string(k));
     if (k - 1 > fit) {
