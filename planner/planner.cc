@@ -115,10 +115,11 @@ Pose2 pose_on(const Resampled& r, double s) {
   return Pose2{a.x_m + u * (b.x_m - a.x_m), a.y_m + u * (b.y_m - a.y_m), wrap_angle(a.heading_rad + u * wrap_angle(b.heading_rad - a.heading_rad))};
 }
 
-// Whether the object's predicted centre line crosses the ego's path at more than `angle` (a junction
-// crossing or a left turn across the opposite lane), rather than running along it (the oncoming lane
-// an overtaking car pulls into: there the body beside the lane is no near miss to avoid).
-bool path_crosses(const Resampled& r, const PredictedObject& o, double angle_rad) {
+// Whether the object's predicted centre line crosses the ego's path at more than `angle` to the ego's
+// route there (a junction crossing or a left turn across the opposite lane), rather than running
+// along it (the oncoming lane an overtaking car pulls into, which its A* path may enter steeply round
+// the truck: there the body beside the lane is no near miss to avoid).
+bool path_crosses(const Resampled& r, const ReferencePath& route, const PredictedObject& o, double angle_rad) {
   const double sin_min = std::sin(angle_rad);
   for (std::size_t i = 0; i + 1 < r.poses.size(); ++i) {
     const Eigen::Vector2d a = r.poses[i].position(), da = r.poses[i + 1].position() - a;
@@ -129,7 +130,8 @@ bool path_crosses(const Resampled& r, const PredictedObject& o, double angle_rad
       const Eigen::Vector2d ab = b - a;
       const double u = (ab.x() * db.y() - ab.y() * db.x()) / den, v = (ab.x() * da.y() - ab.y() * da.x()) / den;
       if (u < 0 || u > 1 || v < 0 || v > 1) continue;
-      return std::abs(den) / (da.norm() * db.norm()) > sin_min;
+      const double h = route.heading_at(route.project(a + u * da).s_m);
+      return std::abs(std::sin(std::atan2(db.y(), db.x()) - h)) > sin_min;
     }
   }
   return false;
@@ -275,7 +277,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   if (out.conflict) {
     double stop = out.conflict->s_m - P.stop_margin_m;
     const PredictedObject& other = out.predicted[out.conflict->object];
-    if (P.yield_clearance_m > 0 && stop > 0 && path_crosses(rs, other, P.crossing_angle_deg * kPi / 180.0))
+    if (P.yield_clearance_m > 0 && stop > 0 && path_crosses(rs, route_, other, P.crossing_angle_deg * kPi / 180.0))
       stop = clear_of(rs, stop, ego, other, P.yield_clearance_m);
     out.stop_s_m = std::max(0.0, stop);
     held_ = HeldConflict{*out.conflict, pr.s_m + out.conflict->s_m, pr.s_m + *out.stop_s_m, now + Time::from_seconds(P.conflict_hold_s)};
