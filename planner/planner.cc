@@ -201,6 +201,53 @@ PathResult reference_remainder(const ReferencePath& ref, const Pose2& start, dou
   return r;
 }
 
+// Pose on the resampled path at arc length s (linear between stations).
+Pose2 pose_on(const Resampled& r, double s) {
+  if (s <= r.s_m.front()) return r.poses.front();
+  if (s >= r.s_m.back()) return r.poses.back();
+  const auto it = std::upper_bound(r.s_m.begin(), r.s_m.end(), s);
+  const std::size_t j = static_cast<std::size_t>(it - r.s_m.begin());
+  const double span = r.s_m[j] - r.s_m[j - 1];
+  const double u = span > 1e-9 ? (s - r.s_m[j - 1]) / span : 1.0;
+  const Pose2& a = r.poses[j - 1];
+  const Pose2& b = r.poses[j];
+  return Pose2{a.x_m + u * (b.x_m - a.x_m), a.y_m + u * (b.y_m - a.y_m), wrap_angle(a.heading_rad + u * wrap_angle(b.heading_rad - a.heading_rad))};
+}
+
+// Whether the object's predicted centre line crosses the ego's path at more than `angle` to the ego's
+// route there (a junction crossing or a left turn across the opposite lane), rather than running
+// along it (the oncoming lane an overtaking car pulls into, which its A* path may enter steeply round
+// the truck: there the body beside the lane is no near miss to avoid).
+bool path_crosses(const Resampled& r, const ReferencePath& route, const PredictedObject& o, double angle_rad) {
+  const double sin_min = std::sin(angle_rad);
+  for (std::size_t i = 0; i + 1 < r.poses.size(); ++i) {
+    const Eigen::Vector2d a = r.poses[i].position(), da = r.poses[i + 1].position() - a;
+    for (std::size_t k = 0; k + 1 < o.boxes.size(); ++k) {
+      const Eigen::Vector2d b = o.boxes[k].center, db = o.boxes[k + 1].center - b;
+      const double den = da.x() * db.y() - da.y() * db.x();
+      if (std::abs(den) < 1e-12) continue;
+      const Eigen::Vector2d ab = b - a;
+      const double u = (ab.x() * db.y() - ab.y() * db.x()) / den, v = (ab.x() * da.y() - ab.y() * da.x()) / den;
+      if (u < 0 || u > 1 || v < 0 || v > 1) continue;
+      const double h = route.heading_at(route.project(a + u * da).s_m);
+      return std::abs(std::sin(std::atan2(db.y(), db.x()) - h)) > sin_min;
+    }
+  }
+  return false;
+}
+
+// The last point at or before `from_s` (10 cm steps back) where the ego's body keeps `clearance` from
+// every predicted box of `o`; 0 if none.
+double clear_of(const Resampled& r, double from_s, const EgoState& ego, const PredictedObject& o, double clearance) {
+  for (double s = from_s; s > 0.0; s -= 0.1) {
+    const Pose2 q = pose_on(r, s);
+    const OrientedBox2 body{q.position(), ego.length_m, ego.width_m, q.heading_rad};
+    if (std::none_of(o.boxes.begin(), o.boxes.end(), [&](const OrientedBox2& b) { return boxes_within(body, b, clearance - 1e-9); }))
+      return s;
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 Trajectory continue_along_route(const Trajectory& t, const ReferencePath& route, Time until, double step_m) {
@@ -328,15 +375,20 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   // same place along the route for conflict_hold_s; otherwise the ego sets off toward it and, when
   // it reappears, is too close to stop short of the other's path.
   if (out.conflict) {
-    held_ = HeldConflict{*out.conflict, pr.s_m + out.conflict->s_m, now + Time::from_seconds(P.conflict_hold_s)};
+    double stop = out.conflict->s_m - P.stop_margin_m;
+    const PredictedObject& other = out.predicted[out.conflict->object];
+    if (P.yield_clearance_m > 0 && stop > 0 && path_crosses(rs, route_, other, P.crossing_angle_deg * kPi / 180.0))
+      stop = clear_of(rs, stop, ego, other, P.yield_clearance_m);
+    out.stop_s_m = std::max(0.0, stop);
+    held_ = HeldConflict{*out.conflict, pr.s_m + out.conflict->s_m, pr.s_m + *out.stop_s_m, now + Time::from_seconds(P.conflict_hold_s)};
   } else if (held_ && now <= held_->until && held_->route_s_m > pr.s_m) {
     out.conflict = held_->conflict;
     out.conflict->s_m = held_->route_s_m - pr.s_m;
+    out.stop_s_m = std::max(0.0, held_->stop_route_s_m - pr.s_m);
   } else {
     held_.reset();
   }
   if (out.conflict) {
-    out.stop_s_m = std::max(0.0, out.conflict->s_m - P.stop_margin_m);
     insert_waypoint_at(rs, *out.stop_s_m);  // the trajectory ends exactly at the stop, not at the next station
     // Too close to stop there: the profile brakes at the limit; end it where that brake ends.
     insert_waypoint_at(rs, brake_m);
