@@ -5,12 +5,17 @@
 
 namespace autocast::planner {
 
+// GCC 12 at -O3 reports the moved Planner's std::optional member as maybe uninitialised (a false
+// positive, GCC bug 80635); it is engaged only through its assignment in Planner::plan.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 Expected<Agent> Agent::create(const RoadNetwork& net, const std::vector<std::string>& route_lanes,
                               const VehicleState& initial, const AgentParams& params) {
   AC_ASSIGN_OR_RETURN(ReferencePath ref, ReferencePath::from_lanes(net, route_lanes));
   AC_ASSIGN_OR_RETURN(Planner planner, Planner::create(net, std::move(ref), params.planner));
   return Agent(std::move(planner), initial, params);
 }
+#pragma GCC diagnostic pop
 
 Agent::Agent(Planner planner, const VehicleState& initial, const AgentParams& params)
     : planner_(std::move(planner)),
