@@ -339,7 +339,12 @@ std::string format_channel_need_text(const std::vector<ChannelNeed>& needs, doub
     for (const auto& r : n.rates)
       if (r.rate_mbps == n.min_rate_mbps) at_min = &r;
     const KneeRate& ref = n.rates.back();
-    const std::string knee = (n.below_rate_mbps ? "(" + num(*n.below_rate_mbps) : std::string("(0")) + "," + num(n.min_rate_mbps) + "]";
+    // Appended piecewise: GCC 12 reports "(" + std::string as an overlapping memcpy (-Wrestrict, bug 105329).
+    std::string knee = "(";
+    knee += n.below_rate_mbps ? num(*n.below_rate_mbps) : std::string("0");
+    knee += ",";
+    knee += num(n.min_rate_mbps);
+    knee += "]";
     os << pad(n.scenario, 12) << pad(n.mac, 6) << pad(load_name(n.load_veh_per_h), 6) << pad(num(n.reference_rate_mbps), 10, false)
        << pad(knee, 16, false) << pad(share_ci(at_min->crash), 14, false) << pad(share_ci(at_min->safe), 14, false)
        << pad(share_ci(ref.crash), 14, false) << pad(share_ci(ref.safe), 14, false)
@@ -377,7 +382,12 @@ std::string format_channel_need_text(const std::vector<ChannelNeed>& needs, doub
   for (const auto& n : needs) {
     if (!n.reason) continue;
     const KneeReason& r = *n.reason;
-    const std::string knee = (n.below_rate_mbps ? "(" + num(*n.below_rate_mbps) : std::string("(0")) + "," + num(n.min_rate_mbps) + "]";
+    // Appended piecewise: GCC 12 reports "(" + std::string as an overlapping memcpy (-Wrestrict, bug 105329).
+    std::string knee = "(";
+    knee += n.below_rate_mbps ? num(*n.below_rate_mbps) : std::string("0");
+    knee += ",";
+    knee += num(n.min_rate_mbps);
+    knee += "]";
     const std::string runs = std::to_string(r.runs) + "/" + std::to_string(r.runs_total);
     os << pad(n.scenario, 12) << pad(n.mac, 6) << pad(load_name(n.load_veh_per_h), 6) << pad(runs, 7, false);
     if (r.runs == 0) {

@@ -178,7 +178,7 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
       m.awareness.set_last_brake_time(Time::from_seconds(plan.ego_entry_time_s - brake_lead_s));
       m.ego_agent = m.agents.size();
     }
-    m.agents.push_back(AgentSlot{k, SensorSlot{static_cast<int>(k)}, std::move(*agent)});
+    m.agents.push_back(AgentSlot{k, SensorSlot{static_cast<int>(k)}, std::move(*agent), std::nullopt});
     if (a.sync_ego) m.agents.back().sync = planner::ArrivalSyncState{};
   }
   m.sync.gain_mps2_per_s = c.actors.sync_gain;
@@ -236,7 +236,7 @@ Status Cooperation::add_ego(const RoadNetwork& net, const std::vector<std::strin
   auto agent = planner::Agent::create(net, route_lanes, now, agent_params(m.config, spec, vt, target_speed_mps));
   if (!agent) return Error{"ego = " + now.name + ": planner: " + agent.error().message};
   m.ego_agent = m.agents.size();
-  m.agents.push_back(AgentSlot{0, m.ego_sensor, std::move(*agent)});
+  m.agents.push_back(AgentSlot{0, m.ego_sensor, std::move(*agent), std::nullopt});
   m.equipped.insert(now.name);  // whatever penetration and equipped_types say
   return ok_status();
 }

@@ -34,7 +34,9 @@ StoreContents contents_of(const std::vector<Cell>& cells, const std::string& sce
     const std::pair<Outcome, int> classes[] = {{Outcome::kCrash, cell.crash}, {Outcome::kNearMiss, cell.near_miss}, {Outcome::kSafe, cell.safe}};
     for (const auto& [o, k] : classes)
       for (int i = 0; i < k; ++i) {
-        OutcomeRow row{sample_run("r" + std::to_string(id++), scenario, cell.mode, params), sample_result(o)};
+        std::string run_id = "r";  // appended: GCC 12 reports "r" + std::string as overlapping (-Wrestrict)
+        run_id += std::to_string(id++);
+        OutcomeRow row{sample_run(run_id, scenario, cell.mode, params), sample_result(o)};
         c.runs.push_back(row.run);
         c.outcomes.push_back(row);
       }
