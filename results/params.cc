@@ -61,4 +61,10 @@ Expected<std::string> canonical_params(std::string_view params_json, const std::
   return flat.dump();  // nlohmann::json objects keep keys sorted
 }
 
+Expected<std::string> configuration_key(std::string_view scenario, std::string_view mode, std::string_view params_json,
+                                        const std::map<std::string, std::string>& defaults) {
+  AC_ASSIGN_OR_RETURN(std::string params, canonical_params(params_json, {"program_version", "seed"}, defaults));
+  return std::string(scenario) + " " + std::string(mode) + " " + params;
+}
+
 }  // namespace autocast::results

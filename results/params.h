@@ -28,4 +28,9 @@ Expected<std::map<std::string, ParamValue>> flatten_params(std::string_view para
 Expected<std::string> canonical_params(std::string_view params_json, const std::set<std::string>& drop = {},
                                        const std::map<std::string, std::string>& defaults = {});
 
+// What tells configurations apart: "scenario mode {canonical params}", the seed (a repetition) and the
+// program version dropped, `defaults` as canonical_params. Shared by report, regress and `runs`.
+Expected<std::string> configuration_key(std::string_view scenario, std::string_view mode, std::string_view params_json,
+                                        const std::map<std::string, std::string>& defaults = {});
+
 }  // namespace autocast::results

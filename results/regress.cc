@@ -83,9 +83,9 @@ Expected<std::vector<Entry>> index(const StoreContents& c, const char* which, co
     }
     if (opt.match_keys.empty()) {
       // The seed is a repetition of the configuration, not part of it.
-      auto params = canonical_params(r.params_json, {"program_version", "seed"}, opt.param_defaults);
-      if (!params.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + params.error().message};
-      e.key = r.scenario + " " + r.mode + " " + *params;
+      auto key = configuration_key(r.scenario, r.mode, r.params_json, opt.param_defaults);
+      if (!key.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + key.error().message};
+      e.key = std::move(*key);
     } else {
       auto flat = flatten_params(r.params_json);
       if (!flat.ok()) return Error{std::string(which) + " run '" + r.run_id + "': " + flat.error().message};

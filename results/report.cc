@@ -327,8 +327,8 @@ void build_shares(const StoreContents& contents, const std::vector<std::map<std:
   std::map<std::string, std::map<std::string, std::set<std::string>>> values;  // scenario -> key -> values
   for (std::size_t i = 0; i < contents.outcomes.size(); ++i) {
     const auto& run = contents.outcomes[i].run;
-    auto canon = canonical_params(run.params_json, {"program_version", "seed"});
-    config_of[i] = run.scenario + " " + run.mode + " " + (canon ? *canon : run.params_json);
+    auto key = configuration_key(run.scenario, run.mode, run.params_json);
+    config_of[i] = key ? *key : run.scenario + " " + run.mode + " " + run.params_json;
     for (const auto& [k, v] : params[i]) values[run.scenario][k].insert(v.text);
   }
   std::set<std::string> label_keys;

@@ -81,8 +81,8 @@ std::vector<Configuration> group_repetitions(const std::vector<results::RunRecor
   std::vector<Configuration> out;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& r = runs[k];
-    const auto params = results::canonical_params(r.params_json, {"program_version", "seed"}, defaults);
-    const std::string key = r.scenario + '\x1f' + r.mode + '\x1f' + (params ? *params : r.params_json);
+    const auto canonical = results::configuration_key(r.scenario, r.mode, r.params_json, defaults);
+    const std::string key = canonical ? *canonical : r.scenario + " " + r.mode + " " + r.params_json;
     const auto [it, fresh] = index.emplace(key, out.size());
     if (fresh) out.emplace_back();
     out[it->second].runs.push_back(k);
