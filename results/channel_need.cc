@@ -37,7 +37,7 @@ std::string pad(const std::string& s, std::size_t w, bool left = true) {
   return left ? s + std::string(w - s.size(), ' ') : std::string(w - s.size(), ' ') + s;
 }
 std::string share_ci(const CountShare& c) {
-  return fixed(100.0 * c.share, 0) + " [" + fixed(100.0 * c.ci95.low, 0) + "," + fixed(100.0 * c.ci95.high, 0) + "]";
+  return percent_with_interval(c.share, c.ci95, 0);
 }
 std::string load_name(double veh_per_h) { return veh_per_h > 0 ? num(veh_per_h) : std::string("none"); }
 
@@ -332,8 +332,8 @@ std::string format_channel_need_text(const std::vector<ChannelNeed>& needs, doub
         "AutoCast's crash rate is not above the reference rate's (one-sided Fisher, alpha "
      << num(alpha) << ", uncorrected) and its safe share is not below the reference's 95% Wilson interval\n";
   os << pad("scenario", 12) << pad("mac", 6) << pad("load", 6) << pad("ref_mbps", 10, false) << pad("knee_in_mbps", 16, false)
-     << pad("crash%@min", 14, false) << pad("safe%@min", 14, false) << pad("crash%@ref", 14, false)
-     << pad("safe%@ref", 14, false) << pad("single_crash%", 15, false) << pad("benefit_from", 14, false) << "\n";
+     << pad("crash%@min", 16, false) << pad("safe%@min", 16, false) << pad("crash%@ref", 16, false)
+     << pad("safe%@ref", 16, false) << pad("single_crash%", 16, false) << pad("benefit_from", 14, false) << "\n";
   for (const auto& n : needs) {
     const KneeRate* at_min = nullptr;
     for (const auto& r : n.rates)
@@ -346,9 +346,9 @@ std::string format_channel_need_text(const std::vector<ChannelNeed>& needs, doub
     knee += num(n.min_rate_mbps);
     knee += "]";
     os << pad(n.scenario, 12) << pad(n.mac, 6) << pad(load_name(n.load_veh_per_h), 6) << pad(num(n.reference_rate_mbps), 10, false)
-       << pad(knee, 16, false) << pad(share_ci(at_min->crash), 14, false) << pad(share_ci(at_min->safe), 14, false)
-       << pad(share_ci(ref.crash), 14, false) << pad(share_ci(ref.safe), 14, false)
-       << pad(n.single_crash ? share_ci(*n.single_crash) : std::string("-"), 15, false)
+       << pad(knee, 16, false) << pad(share_ci(at_min->crash), 16, false) << pad(share_ci(at_min->safe), 16, false)
+       << pad(share_ci(ref.crash), 16, false) << pad(share_ci(ref.safe), 16, false)
+       << pad(n.single_crash ? share_ci(*n.single_crash) : std::string("-"), 16, false)
        << pad(n.benefit_min_rate_mbps ? num(*n.benefit_min_rate_mbps) : std::string("-"), 14, false) << "\n";
   }
   os << "(knee_in: (the failing rate below, the knee]; (0,x] = the lowest rate studied already passes. benefit_from: "

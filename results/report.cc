@@ -581,7 +581,7 @@ std::string format_report_text(const Report& rep) {
       for (std::size_t i = 0; i < g.keys.size(); ++i) os << pad(g.keys[i].second, widths[i]);
       os << pad(std::to_string(g.runs), 6, false) << pad(std::to_string(g.configurations), 6, false);
       for (const auto& c : g.classes)
-        os << pad(fmt(100.0 * c.share, 1) + " [" + fmt(100.0 * c.ci95.low, 1) + "," + fmt(100.0 * c.ci95.high, 1) + "]", 21, false);
+        os << pad(percent_with_interval(c.share, c.ci95), 21, false);
       os << "\n";
     }
     if (const auto& need = rep.repetition_need) {

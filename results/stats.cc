@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 namespace autocast::results {
@@ -12,6 +13,13 @@ Interval wilson_interval(int k, int n, double z) {
   const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::string percent_with_interval(double share, const Interval& ci, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f%% [%.*f, %.*f]", decimals, 100.0 * share, decimals, 100.0 * ci.low, decimals,
+                100.0 * ci.high);
+  return buf;
 }
 
 double t975(int df) {

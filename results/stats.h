@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace autocast::results {
@@ -21,6 +22,10 @@ struct Interval {
 // quantile z; {0, 1} when n == 0. Keeps inside [0, 1] and is not degenerate at k = 0 or k = n,
 // unlike the Wald interval, which matters for 5-repetition shares.
 Interval wilson_interval(int k, int n, double z = kZ95);
+
+// A share and its interval as the tables print them, in percent with `decimals` places:
+// "53.6% [45.7, 61.3]".
+std::string percent_with_interval(double share, const Interval& ci, int decimals = 1);
 
 // Student-t 97.5% quantile for df degrees of freedom (df >= 1).
 double t975(int df);

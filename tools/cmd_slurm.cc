@@ -446,6 +446,23 @@ void slurm_sweep(const SlurmOptions& o) {
     for (int k : submit)
       shown.push_back(std::to_string(k) + " (" + std::to_string(missing_runs[static_cast<std::size_t>(k)]) + " runs)");
     std::printf("shards to submit: %s\n", shown.empty() ? "none" : join(shown, ", ").c_str());
+    if (!o.estimate_from.empty()) {
+      // The runs the shards still miss, priced as `sweep --dry-run` prices them; tasks run at once.
+      std::set<std::string> stored_ok;
+      for (int k = 0; k < tasks; ++k) {
+        const fs::path sdb = shard_db(work, k);
+        if (!fs::exists(sdb, ec) || fs::file_size(sdb, ec) == 0) continue;
+        const auto store = take(results::Store::open(sdb.string(), results::Store::Mode::kReadOnly));
+        for (const auto& r : take(store.list_runs()))
+          if (r.status == results::RunStatus::kOk) stored_ok.insert(r.run_id);
+      }
+      std::vector<std::size_t> missing;
+      for (std::size_t k = 0; k < plan.ids.size(); ++k)
+        if (!stored_ok.count(plan.ids[k])) missing.push_back(k);
+      const std::string what = "workers (" + std::to_string(tasks) + " tasks x " + std::to_string(o.jobs) + ")";
+      std::printf("%s\n", cost_line(take(estimate_cost(plan.runs, missing, o.estimate_from)), tasks * o.jobs, what,
+                                    o.estimate_from).c_str());
+    }
     std::vector<std::string> quoted;
     if (!submit.empty()) {
       for (const auto& a : array_cmd) quoted.push_back(shell_quote(a));

@@ -241,20 +241,10 @@ void sweep_command(const SweepArgs& a) {
                runs.size(), skipped, todo.size(), banner_workers, banner_workers == 1 ? "" : "s", a.db.c_str());
   if (a.dry_run) {
     if (a.estimate_from.empty()) return;
-    auto sample = results::Store::open(a.estimate_from, results::Store::Mode::kReadOnly);
-    if (!sample) fail(sample.error());
-    std::vector<std::string> scenario_of_run;
-    for (std::size_t k : todo) {
-      auto sc = scenarios::load_scenario(runs[k].scenario, runs[k].assignments);
-      if (!sc) fail(sc.error());
-      scenario_of_run.push_back(sc->name);
-    }
-    auto est = estimate_cost(scenario_of_run, *sample, a.estimate_from);
+    const auto est = estimate_cost(runs, todo, a.estimate_from);
     if (!est) fail(est.error());
-    std::fprintf(stderr, "estimate: %.1f worker-hours for the %zu runs to run (%.1f h with %d workers), from %zu runs in %s%s\n",
-                 est->worker_hours, todo.size(), est->worker_hours / std::max(1, banner_workers), std::max(1, banner_workers), est->sample_runs,
-                 a.estimate_from.c_str(),
-                 est->unsampled_runs ? (", " + std::to_string(est->unsampled_runs) + " runs of scenarios it lacks at its mean").c_str() : "");
+    std::fprintf(stderr, "%s\n",
+                 cost_line(*est, banner_workers, banner_workers == 1 ? "worker" : "workers", a.estimate_from).c_str());
     return;
   }
 
@@ -415,6 +405,7 @@ void add_sweep_command(CLI::App& app) {
     o.jobs = args.jobs;
     o.dry_run = args.dry_run;
     o.allow_mixed_builds = args.allow_mixed_builds;
+    o.estimate_from = args.estimate_from;
     slurm_sweep(o);
   });
 }

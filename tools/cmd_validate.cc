@@ -430,7 +430,7 @@ Section nhtsa_section(const Options& o, int jobs, const fs::path& files, const f
     const std::string scenario = kv["scenario"], mode = kv["mode"];
     std::map<std::string, std::string> cell;
     for (const auto& c : g.classes)
-      cell[c.outcome] = pct(c.share) + " [" + fmt("%.1f", 100.0 * c.ci95.low) + ", " + fmt("%.1f", 100.0 * c.ci95.high) + "]";
+      cell[c.outcome] = results::percent_with_interval(c.share, c.ci95);
     const auto ch = kChapterFig49.find(scenario);
     const std::string chapter = ch != kChapterFig49.end() && ch->second.count(mode) ? ch->second.at(mode) : "-";
     b << "| " << scenario << " | " << mode << " | " << g.runs << " | " << cell["crash"] << " | " << cell["near_miss"] << " | "

@@ -22,6 +22,7 @@ struct SlurmOptions {
   std::string time;                // sbatch --time per task ("" = the partition's default)
   bool dry_run = false;            // print the plan and the scripts; write and submit nothing
   bool allow_mixed_builds = false;  // passed on to the shard sweeps
+  std::string estimate_from;        // --dry-run: price the missing runs by this database's wall times
 };
 
 // Fails (exit 2, one line) on bad options, a work folder of another sweep, or no reachable Slurm.

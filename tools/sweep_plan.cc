@@ -1,5 +1,7 @@
 #include "tools/sweep_plan.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include "scenarios/scenario.h"
@@ -55,13 +57,14 @@ Expected<RunCounts> count_runs(const results::Store& store, const std::vector<st
   return c;
 }
 
-Expected<CostEstimate> estimate_cost(const std::vector<std::string>& scenario_of_run, const results::Store& sample,
+Expected<CostEstimate> estimate_cost(const std::vector<scenarios::SweepRun>& runs, const std::vector<std::size_t>& which,
                                      const std::string& sample_db) {
-  AC_ASSIGN_OR_RETURN(const auto runs, sample.list_runs());
+  AC_ASSIGN_OR_RETURN(const auto sample, results::Store::open(sample_db, results::Store::Mode::kReadOnly));
+  AC_ASSIGN_OR_RETURN(const auto stored, sample.list_runs());
   std::map<std::string, std::pair<double, std::size_t>> by_scenario;  // sum of wall s, runs
   double total_s = 0.0;
   CostEstimate e;
-  for (const auto& r : runs) {
+  for (const auto& r : stored) {
     if (r.status != results::RunStatus::kOk) continue;
     auto& [sum, n] = by_scenario[r.scenario];
     sum += r.wall_s;
@@ -72,8 +75,10 @@ Expected<CostEstimate> estimate_cost(const std::vector<std::string>& scenario_of
   if (e.sample_runs == 0) return Error{sample_db + ": no ok run to estimate the cost from"};
   const double overall_s = total_s / static_cast<double>(e.sample_runs);
   double s = 0.0;
-  for (const auto& name : scenario_of_run) {
-    const auto it = by_scenario.find(name);
+  for (const std::size_t k : which) {
+    // The stored scenario name, which for a .sumocfg is not the path the sweep file gives.
+    AC_ASSIGN_OR_RETURN(const auto sc, scenarios::load_scenario(runs[k].scenario, runs[k].assignments));
+    const auto it = by_scenario.find(sc.name);
     if (it == by_scenario.end()) {
       ++e.unsampled_runs;
       s += overall_s;
@@ -81,8 +86,19 @@ Expected<CostEstimate> estimate_cost(const std::vector<std::string>& scenario_of
       s += it->second.first / static_cast<double>(it->second.second);
     }
   }
+  e.runs = which.size();
   e.worker_hours = s / 3600.0;
   return e;
+}
+
+std::string cost_line(const CostEstimate& e, int parallel, const std::string& what_parallel, const std::string& sample_db) {
+  parallel = std::max(1, parallel);
+  char head[256];
+  std::snprintf(head, sizeof head, "estimate: %.1f worker-hours for the %zu runs to run (%.1f h with %d %s), from %zu runs in ",
+                e.worker_hours, e.runs, e.worker_hours / parallel, parallel, what_parallel.c_str(), e.sample_runs);
+  std::string line = head + sample_db;
+  if (e.unsampled_runs) line += ", " + std::to_string(e.unsampled_runs) + " runs of scenarios it lacks at its mean";
+  return line;
 }
 
 Status check_builds(const results::Store& store, const std::string& db) {

@@ -39,17 +39,22 @@ struct RunCounts {
 };
 Expected<RunCounts> count_runs(const results::Store& store, const std::vector<std::string>& ids);
 
-// What runs of the given scenarios (one name per run) will cost, from the wall time of the ok runs in
-// `sample` (e.g. the database of the sweep's quick version, run on the machine that will run it):
+// What runs[k] for k in `which` will cost, from the wall time of the ok runs in the database
+// `sample_db` (e.g. the database of the sweep's quick version, run on the machine that will run it):
 // each run counts its scenario's mean there, or the mean over all sampled runs when its scenario
-// has none. Error when the sample holds no ok run.
+// has none. Error when the sample cannot be read or holds no ok run.
 struct CostEstimate {
   double worker_hours = 0.0;        // one worker = one process running runs one after the other
+  std::size_t runs = 0;             // runs priced
   std::size_t sample_runs = 0;      // ok runs the estimate rests on
   std::size_t unsampled_runs = 0;   // runs whose scenario the sample lacks (priced at the overall mean)
 };
-Expected<CostEstimate> estimate_cost(const std::vector<std::string>& scenario_of_run, const results::Store& sample,
+Expected<CostEstimate> estimate_cost(const std::vector<scenarios::SweepRun>& runs, const std::vector<std::size_t>& which,
                                      const std::string& sample_db);
+
+// The estimate as the one line `sweep --dry-run` prints: worker-hours, and the wall hours with
+// `parallel` workers running at once (sweep --jobs, or Slurm's tasks x --jobs).
+std::string cost_line(const CostEstimate& e, int parallel, const std::string& what_parallel, const std::string& sample_db);
 
 // A resumed sweep must not mix results of different code: Error naming the database, the other
 // builds it holds (with their run counts) and this build. Runs stored before builds were recorded

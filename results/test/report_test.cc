@@ -74,7 +74,7 @@ TEST(Report, OutcomeFractionsPerScenarioAndMode) {
   EXPECT_TRUE(rep->radio_params.empty());
 
   const std::string text = format_report_text(*rep);
-  EXPECT_NE(text.find("75.0 ["), std::string::npos) << text;
+  EXPECT_NE(text.find("75.0% ["), std::string::npos) << text;
   EXPECT_NE(text.find("red_light"), std::string::npos);
   EXPECT_NE(text.find(" from build 3f73eb4a1b2c ("), std::string::npos) << text;  // the build it summarises
 }
@@ -125,7 +125,7 @@ TEST(Report, SharesWithWilsonIntervalsPerGroup) {
   EXPECT_EQ(single.classes[0].k, 3);
   EXPECT_EQ(single.classes[0].ci95, wilson_interval(3, 4));
   const std::string text = format_report_text(*rep);
-  EXPECT_NE(text.find("75.0 [30.1,95.4]"), std::string::npos) << text;
+  EXPECT_NE(text.find("75.0% [30.1, 95.4]"), std::string::npos) << text;
   EXPECT_NE(text.find("Widest interval +-"), std::string::npos) << text;
   EXPECT_NE(text.find("repetitions per configuration at the observed shares"), std::string::npos) << text;
 

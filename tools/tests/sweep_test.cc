@@ -190,6 +190,12 @@ TEST(Sweep, DryRunEstimatesWorkerHoursFromASample) {
             std::string::npos) << text;
   EXPECT_NE(text.find("6 runs of scenarios it lacks"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(db));
+  // With --slurm the same runs, run by 3 tasks of 2 workers at once.
+  ASSERT_EQ(sh("sweep " + kSweep + " --slurm --tasks 3 --jobs 2 --dry-run --estimate-from " + sample + " --db " + db, &text),
+            0) << text;
+  EXPECT_NE(text.find("estimate: 25.0 worker-hours for the 12 runs to run (4.2 h with 6 workers (3 tasks x 2)), from 3 runs"),
+            std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(db));
   EXPECT_EQ(sh("sweep " + kSweep + " --dry-run --estimate-from " + fresh("none.sqlite") + " --db " + db, &text), 2) << text;
 }
 
