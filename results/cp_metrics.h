@@ -35,7 +35,7 @@ struct CpIntervalRow {
 };
 
 struct CollectivePerception {
-  std::int64_t objects_sent = 0;     // object point clouds put on air by vehicles
+  std::int64_t objects_sent = 0;     // objects put on air by vehicles (AutoCast: point clouds; CPM: object entries)
   double vehicle_seconds = 0.0;      // equipped vehicles present x time (the rate's denominator)
   // Age of information of shared objects at delivery: arrival - the sender's LiDAR capture time.
   std::int64_t aoi_samples = 0;

@@ -100,7 +100,7 @@ Expected<std::optional<PlannedDomain>> Cooperation::Impl::plan_domain(Time now, 
 long long Cooperation::Impl::deliver(Time now, const PlannedDomain& p, const std::vector<Reception>& receptions, std::uint64_t interval) {
   const DomainProblem& dp = p.dp;
   long long delivered = 0;
-  figures.observe_channel(fleet, *medium, data_plane->last_on_air(), dp, p.packets, receptions);
+  figures.observe_channel(fleet, *medium, data_plane->last_on_air(), dp, static_cast<long long>(p.packets.size()), receptions);
   for (const Reception& r : receptions) {
     const std::optional<SensorSlot> receiver = fleet.slot_of(RadioNode{r.receiver_node});
     if (!receiver) continue;

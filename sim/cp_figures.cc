@@ -23,8 +23,8 @@ CpMetricsConfig CpFigures::metrics_config(const scenarios::RunConfig& c) {
 }
 
 void CpFigures::observe_channel(const Fleet& fleet, const radio::Medium& medium, const std::vector<radio::TxRecord>& on_air,
-                                const DomainProblem& dp, const std::vector<Packet>& packets, const std::vector<Reception>& receptions) {
-  cp_.add_sent(static_cast<long long>(packets.size()));
+                                const DomainProblem& dp, long long objects_sent, const std::vector<Reception>& receptions) {
+  cp_.add_sent(objects_sent);
   // The domain's vehicles are on its channel; others (another RSU's domain) hear none of it.
   std::set<int> members;
   for (SensorSlot s : dp.domain) members.insert(fleet.node_of(s).value);

@@ -25,9 +25,10 @@ class CpFigures {
   // The bookkeeping's thresholds from the run's outcome and radio configuration.
   static CpMetricsConfig metrics_config(const scenarios::RunConfig& c);
 
-  // One domain's data-plane interval: `on_air` is what the MAC put on air (DataPlane::last_on_air).
+  // One domain's data-plane interval: `on_air` is what the MAC put on air (DataPlane::last_on_air);
+  // `objects_sent` the objects its packets carry (AutoCast: one per packet; a CPM segment: several).
   void observe_channel(const Fleet& fleet, const radio::Medium& medium, const std::vector<radio::TxRecord>& on_air,
-                       const DomainProblem& dp, const std::vector<Packet>& packets, const std::vector<Reception>& receptions);
+                       const DomainProblem& dp, long long objects_sent, const std::vector<Reception>& receptions);
   // A shared object reached its receiver `age_ms` after its sender captured it.
   void add_age(double age_ms) { cp_.add_age(age_ms); }
   // At the decision interval `world.time`, after planning: every present vehicle's awareness (its own

@@ -273,7 +273,9 @@ class CpmMode final : public CooperationMode {
     if (packets.empty()) return ok_status();
     AC_ASSIGN_OR_RETURN(const std::vector<Reception> receptions, m.data_plane->transmit(*m.medium, packets, problem));
     channel.problem = std::move(problem);
-    m.figures.observe_channel(fleet, *m.medium, m.data_plane->last_on_air(), channel, packets, receptions);
+    long long objects_sent = 0;
+    for (const Segment& seg : segments) objects_sent += static_cast<long long>(seg.tracks.size());
+    m.figures.observe_channel(fleet, *m.medium, m.data_plane->last_on_air(), channel, objects_sent, receptions);
     for (const Reception& r : receptions) {
       const std::optional<SensorSlot> receiver = fleet.slot_of(RadioNode{r.receiver_node});
       if (!receiver) continue;

@@ -46,6 +46,8 @@ TEST(CpmMode, RedLightRunnerReachesTheEgoAsAnObject) {
   EXPECT_TRUE(out.schedules.empty());  // no AutoCast schedule ran
   ASSERT_TRUE(out.result.collective_perception.has_value());
   EXPECT_GT(out.result.collective_perception->aoi_samples, 0);
+  // The objects put on air are the CPMs' objects, not their segments.
+  EXPECT_EQ(out.result.collective_perception->objects_sent, f.objects);
 }
 
 TEST(CpmMode, SameSeedSameRows) {
