@@ -136,7 +136,10 @@ PointCloud Lidar::scan(const Scene& scene, const VehicleState& self, Time t) {
 }
 
 void Lidar::reuse_scratch(Lidar&& previous) {
-  rays_ = std::move(previous.rays_);
+  dir_x_ = std::move(previous.dir_x_);
+  dir_y_ = std::move(previous.dir_y_);
+  dir_z_ = std::move(previous.dir_z_);
+  noise_ = std::move(previous.noise_);
   hits_ = std::move(previous.hits_);
   returns_ = std::move(previous.returns_);
   range_ = std::move(previous.range_);
@@ -201,19 +204,22 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
   // of the whole frame), and their returns are taken in ray order: the chunk stays in cache, and a
   // sensor keeps kChunk rays of scratch instead of a frame's (57,600 for an HDL-64E at 0.4 degrees:
   // 2.7 MB per vehicle, first touched by every vehicle that joins).
-  rays_.resize(kChunk);
+  dir_x_.resize(kChunk);
+  dir_y_.resize(kChunk);
+  dir_z_.resize(kChunk);
   hits_.resize(kChunk);
   returns_.resize(kChunk);
   range_.resize(kChunk);
+  noise_.resize(kChunk);
   std::size_t filled = 0;
   auto flush = [&] {
-    const std::span<const Ray> rays(rays_.data(), filled);
-    const std::span<Hit> hits(hits_.data(), filled);
-    scene.trace(rays, hits, config_.trace);
-    // The returns go straight into room made for the whole chunk, and the noise stream is a local
-    // copy for the loop (same draws, in the same order): push_back and a member stream kept the
-    // vectors' ends and the generator's state in memory across every return.
-    RngStream rng = rng_;
+    const float* const dx = dir_x_.data();
+    const float* const dy = dir_y_.data();
+    const float* const dz = dir_z_.data();
+    Hit* const hits = hits_.data();
+    // The rays go in as arrays of one origin (no Ray per ray); the hits are trace()'s.
+    scene.trace_fan(o, dx, dy, dz, filled, tfar, hits, config_.trace);
+    // The returns go straight into room made for the whole chunk.
     const std::size_t at = pc.points_world.size();
     pc.points_world.resize(at + filled);
     pc.tags.resize(at + filled);
@@ -222,8 +228,9 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
     std::size_t kept = 0;
     if (!drops) {
       // Without dropout every return that is not the own body takes one noise draw: find them, draw
-      // in that order (a loop that is the generator alone), then keep those in range, each pass
-      // without the branches of the others (which the returns' pattern keeps mispredicting).
+      // in that order (a loop that is the generator alone, its state in registers), then keep those in
+      // range, each pass without the branches of the others (which the returns' pattern keeps
+      // mispredicting).
       std::uint32_t* const returns = returns_.data();
       float* const range = range_.data();
       std::size_t m = 0;
@@ -232,19 +239,22 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
         returns[m] = static_cast<std::uint32_t>(i);
         m += h.hit && !(h.tag.kind == HitKind::kVehicle && h.tag.vehicle == own);
       }
-      for (std::size_t k = 0; k < m; ++k) {
-        float r = hits[returns[k]].t;
-        if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
-        range[k] = r;
+      if (noisy) {
+        double* const z = noise_.data();
+        rng_.ziggurat_normals(std::span<double>(z, m));
+        for (std::size_t k = 0; k < m; ++k) range[k] = hits[returns[k]].t + static_cast<float>(sigma * z[k]);
+      } else {
+        for (std::size_t k = 0; k < m; ++k) range[k] = hits[returns[k]].t;
       }
       for (std::size_t k = 0; k < m; ++k) {
         const std::size_t i = returns[k];
         const float r = range[k];
-        points[kept] = o + rays[i].dir * r;
+        points[kept] = o + Eigen::Vector3f(dx[i], dy[i], dz[i]) * r;
         tags[kept] = hits[i].tag;
         kept += !(r < min_r || r > max_r);
       }
     } else {
+      RngStream rng = rng_;  // a local copy for the loop (same draws, in the same order)
       for (std::size_t i = 0; i < filled; ++i) {
         const Hit& h = hits[i];
         if (!h.hit) continue;
@@ -253,14 +263,14 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
         float r = h.t;
         if (noisy) r += static_cast<float>(sigma * rng.ziggurat_normal());
         if (r < min_r || r > max_r) continue;
-        points[kept] = o + rays[i].dir * r;
+        points[kept] = o + Eigen::Vector3f(dx[i], dy[i], dz[i]) * r;
         tags[kept] = h.tag;
         ++kept;
       }
+      rng_ = rng;
     }
     pc.points_world.resize(at + kept);
     pc.tags.resize(at + kept);
-    rng_ = rng;
     filled = 0;
   };
   for (int c = 0; c < columns_; ++c) {
@@ -268,8 +278,10 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
     const std::size_t base = static_cast<std::size_t>(c) * nb;
     for (std::size_t b = 0; b < nb; ++b) {
       if (self_mask_[base + b]) continue;
-      rays_[filled++] = Ray{o, Eigen::Vector3f(cx * cos_el_[b], cy * cos_el_[b], sin_el_[b]), 0.0f, tfar};
-      if (filled == kChunk) flush();
+      dir_x_[filled] = cx * cos_el_[b];
+      dir_y_[filled] = cy * cos_el_[b];
+      dir_z_[filled] = sin_el_[b];
+      if (++filled == kChunk) flush();
     }
   }
   if (filled > 0) flush();

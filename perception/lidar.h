@@ -91,10 +91,11 @@ class Lidar {
   int columns_ = 0;
   double max_range_m_ = 0.0;
   static constexpr std::size_t kChunk = 1024;  // rays traced at once (a multiple of 16)
-  std::vector<Ray> rays_;   // scratch of kChunk rays, reused across frames
+  std::vector<float> dir_x_, dir_y_, dir_z_;  // scratch of kChunk ray directions, reused across frames
   std::vector<Hit> hits_;
   std::vector<std::uint32_t> returns_;  // of a chunk: rays whose hit is a return
   std::vector<float> range_;            // their noisy ranges
+  std::vector<double> noise_;           // their standard normal draws
   std::vector<std::uint8_t> self_mask_;   // rays blocked by the own body, for self_key_'s body
   std::array<double, 4> self_key_{};      // class, length, width, height
 };

@@ -466,6 +466,83 @@ void Scene::trace(std::span<const Ray> rays, std::span<Hit> hits, const TraceOpt
   }
 }
 
+void Scene::trace_fan(const Eigen::Vector3f& origin, const float* dx, const float* dy, const float* dz, std::size_t n,
+                      float tfar, Hit* hits, const TraceOptions& options) const {
+  if (options.mode != TraceMode::kPacket16) {
+    std::vector<Ray> rays(n);
+    for (std::size_t i = 0; i < n; ++i) rays[i] = Ray{origin, Eigen::Vector3f(dx[i], dy[i], dz[i]), 0.0f, tfar};
+    trace(rays, std::span<Hit>(hits, n), options);
+    return;
+  }
+  const Impl& m = *impl_;
+  const bool analytic = options.analytic_ground && m.flat;
+  RTCScene scene = analytic ? m.obstacles : m.full;
+  const float gz = static_cast<float>(m.ground_z);
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  // Embree reads the ray and writes only tfar and the hit, so the fields below stay as set here.
+  alignas(64) RTCRayHit16 p;
+  alignas(64) int valid[16];
+  for (int k = 0; k < 16; ++k) {
+    p.ray.org_x[k] = origin.x(); p.ray.org_y[k] = origin.y(); p.ray.org_z[k] = origin.z();
+    p.ray.tnear[k] = 0.0f;
+    p.ray.time[k] = 0.0f;
+    p.ray.mask[k] = 0xFFFFFFFFu;
+    p.ray.id[k] = static_cast<unsigned>(k);
+    p.ray.flags[k] = 0;
+  }
+  // As trace()'s ground_t: the ground's t where the ray reaches z = gz within [0, tfar], else +inf.
+  const float oz = origin.z();
+  alignas(64) float tg[16];
+  for (std::size_t base = 0; base < n; base += 16) {
+    const std::size_t c = std::min<std::size_t>(16, n - base);
+    if (c == 16) {
+      std::copy_n(dx + base, 16, p.ray.dir_x);
+      std::copy_n(dy + base, 16, p.ray.dir_y);
+      std::copy_n(dz + base, 16, p.ray.dir_z);
+      for (int k = 0; k < 16; ++k) {
+        const float d = p.ray.dir_z[k];
+        const float t = (gz - oz) / d;
+        tg[k] = (analytic && d < 0 && t >= 0.0f && t <= tfar) ? t : kInf;
+        p.ray.tfar[k] = std::min(tfar, tg[k]);
+        valid[k] = -1;
+        p.hit.geomID[k] = kInvalid;
+        p.hit.instID[0][k] = kInvalid;
+      }
+    } else {
+      for (std::size_t k = 0; k < 16; ++k) {
+        if (k < c) {
+          p.ray.dir_x[k] = dx[base + k]; p.ray.dir_y[k] = dy[base + k]; p.ray.dir_z[k] = dz[base + k];
+          const float d = p.ray.dir_z[k];
+          const float t = (gz - oz) / d;
+          tg[k] = (analytic && d < 0 && t >= 0.0f && t <= tfar) ? t : kInf;
+          p.ray.tfar[k] = std::min(tfar, tg[k]);
+          valid[k] = -1;
+        } else {
+          valid[k] = 0;
+          p.ray.tfar[k] = -1.0f;
+          tg[k] = kInf;
+        }
+        p.hit.geomID[k] = kInvalid;
+        p.hit.instID[0][k] = kInvalid;
+      }
+    }
+    rtcIntersect16(valid, scene, &ctx, &p);
+    for (std::size_t k = 0; k < c; ++k) {
+      Hit& h = hits[base + k];
+      if (p.hit.geomID[k] != kInvalid) {
+        h.hit = true; h.t = p.ray.tfar[k]; h.tag = m.tag_of(p.hit.geomID[k], p.hit.instID[0][k], !analytic);
+      } else if (tg[k] < kInf) {
+        h.hit = true; h.t = tg[k]; h.tag = HitTag{};
+      } else {
+        h = Hit{};
+      }
+    }
+  }
+}
+
 void Scene::trace_raw(std::span<const Ray> rays, std::span<Hit> hits, TraceMode mode) const {
   AC_CHECK_EQ(rays.size(), hits.size());
   const Impl& m = *impl_;

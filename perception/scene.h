@@ -80,6 +80,12 @@ class Scene final : public LineOfSightQuery {
   // Traces rays; hits[i] receives the closest hit of rays[i]. Thread-safe on a committed scene.
   void trace(std::span<const Ray> rays, std::span<Hit> hits, const TraceOptions& options = {}) const;
   Hit intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, double max_range_m) const;
+  // n rays from one origin with directions (dx[i], dy[i], dz[i]), tnear 0 and one tfar: a LiDAR
+  // chunk. The hits trace() gives for those rays (the same packets of 16 in order, the same
+  // arithmetic), without a Ray per ray: the packets are filled from the arrays, and what does not
+  // change between packets (origin, masks, ids) is written once.
+  void trace_fan(const Eigen::Vector3f& origin, const float* dx, const float* dy, const float* dz, std::size_t n, float tfar,
+                 Hit* hits, const TraceOptions& options = {}) const;
 
   // Benchmark baselines: raw Embree loops over the full scene (ground traced), no bookkeeping beyond
   // copying t and ids back. mode picks rtcIntersect1 or coherent rtcIntersect16.

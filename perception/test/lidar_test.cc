@@ -314,6 +314,43 @@ TEST(Lidar, ChunkedScanEqualsTheWholeFrameTracedAtOnce) {
   }
 }
 
+// With range noise: the cloud is trace() of the frame's rays, each return (in ray order) moved along
+// its ray by sigma times the next ziggurat_normal() of the sensor's stream (run seed, "lidar", vehicle),
+// then kept when within [min_range, max_range]; two frames, so the stream carries over.
+TEST(Lidar, NoisyScanIsTheStreamsDrawsInRayOrder) {
+  WorldSnapshot w;
+  RngStream place(9);
+  for (int i = 0; i < 10; ++i)
+    w.vehicles.push_back(vehicle(i, VehicleClass::kCar, place.uniform(-30, 30), place.uniform(-30, 30), place.uniform(-3, 3), 4.5, 1.8, 1.5));
+  auto scene = make_scene(plaza(), w);
+  LidarConfig c;
+  c.range_noise_m = 0.3;  // large enough that some returns leave [min_range, max_range]
+  c.min_range_m = 3.0;
+  const VehicleState& self = w.vehicles[4];
+  auto lidar = Lidar::create(c, 5, self.id);
+  RngStream noise(5, "lidar", static_cast<std::uint64_t>(self.id.value));
+  for (int frame = 0; frame < 2; ++frame) {
+    const PointCloud pc = lidar->scan(*scene, self, Time::from_ms(100 * frame));
+    std::vector<Ray> rays;
+    lidar->make_rays(self, rays);
+    std::vector<Hit> hits(rays.size());
+    scene->trace(rays, hits, c.trace);
+    std::vector<Eigen::Vector3f> points;
+    std::vector<HitTag> tags;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const Hit& h = hits[i];
+      if (!h.hit || (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id)) continue;
+      const float r = h.t + static_cast<float>(c.range_noise_m * noise.ziggurat_normal());
+      if (r < c.min_range_m || r > lidar->max_range_m()) continue;
+      points.push_back(rays[i].origin + rays[i].dir * r);
+      tags.push_back(h.tag);
+    }
+    ASSERT_GT(points.size(), 10000u);
+    EXPECT_EQ(pc.points_world, points) << "frame " << frame;
+    EXPECT_EQ(pc.tags, tags) << "frame " << frame;
+  }
+}
+
 // A sensor that takes over another's scratch (a fleet slot changing hands) scans exactly as a fresh
 // one, whether the new body matches the old one's (the own-body mask is kept) or not (it is re-cast).
 TEST(Lidar, ReusedScratchScansAsAFreshSensor) {

@@ -81,6 +81,35 @@ double RngStream::ziggurat_edge(int i, double x, double sign) {
   return ziggurat_normal();
 }
 
+void RngStream::ziggurat_normals(std::span<double> out) {
+  const ZigguratLayers& z = kZigguratNormal;
+  std::uint64_t s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
+  auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
+  for (double& v : out) {
+    // next_u64() and ziggurat_normal()'s fast path on the local state.
+    const std::uint64_t bits = rotl(s1 * 5, 7) * 9;
+    const std::uint64_t t = s1 << 17;
+    s2 ^= s0;
+    s3 ^= s1;
+    s1 ^= s2;
+    s0 ^= s3;
+    s2 ^= t;
+    s3 = rotl(s3, 45);
+    const int i = static_cast<int>(bits & 127u);
+    const double sign = (bits & 128u) ? -1.0 : 1.0;
+    const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * z.x[i];
+    if (x < z.x[i + 1]) {
+      v = sign * x;
+      continue;
+    }
+    // The edge (1.2% of draws) takes further draws from the member stream: hand the state over and back.
+    s_[0] = s0; s_[1] = s1; s_[2] = s2; s_[3] = s3;
+    v = ziggurat_edge(i, x, sign);
+    s0 = s_[0]; s1 = s_[1]; s2 = s_[2]; s3 = s_[3];
+  }
+  s_[0] = s0; s_[1] = s1; s_[2] = s2; s_[3] = s3;
+}
+
 double RngStream::exponential(double rate) {
   AC_CHECK(rate > 0.0);
   return -std::log1p(-uniform01()) / rate;

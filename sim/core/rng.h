@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 namespace autocast {
@@ -41,6 +42,9 @@ class RngStream {
   // 64-bit draw and no logarithm in 98.8% of calls, several times cheaper than normal(). For hot
   // loops (LiDAR range noise); a different sequence from normal(), so streams keep one or the other.
   inline double ziggurat_normal();
+  // out.size() draws of ziggurat_normal(), the same numbers in the same order, with the generator's
+  // state held in registers across the loop (a member stream's state goes back to memory every draw).
+  void ziggurat_normals(std::span<double> out);
   double exponential(double rate);
   double rayleigh_power();  // |h|^2 of a unit-mean Rayleigh channel, i.e. Exp(1)
 

@@ -81,6 +81,25 @@ TEST(RngStream, ZigguratNormalFollowsTheNormalCdf) {
   EXPECT_GT(tail, 0);
 }
 
+// The bulk sampler is ziggurat_normal() called in a loop: the same numbers (the wedge and tail draws
+// included, which take extra draws from the stream), and the stream left where the loop leaves it.
+TEST(RngStream, ZigguratNormalsInBulkAreTheSingleDraws) {
+  RngStream one(77, "lidar", 3), bulk(77, "lidar", 3);
+  std::vector<double> want, got;
+  int edges = 0;
+  for (std::size_t size : {0u, 1u, 15u, 1024u, 50000u, 7u}) {
+    std::vector<double> chunk(size);
+    bulk.ziggurat_normals(chunk);
+    got.insert(got.end(), chunk.begin(), chunk.end());
+    for (std::size_t k = 0; k < size; ++k) want.push_back(one.ziggurat_normal());
+  }
+  for (double v : want) edges += std::abs(v) > ZigguratLayers::kR;  // the tail: drawn past the base strip
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) ASSERT_EQ(got[k], want[k]) << "draw " << k;
+  EXPECT_GT(edges, 5);
+  EXPECT_EQ(bulk.next_u64(), one.next_u64());
+}
+
 TEST(RngStream, UniformIntCoversRangeEvenly) {
   RngStream s(5, "int");
   std::vector<int> counts(11, 0);
