@@ -226,6 +226,9 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
     Eigen::Vector3f* points = pc.points_world.data() + at;
     HitTag* tags = pc.tags.data() + at;
     std::size_t kept = 0;
+    // Locals, not the lambda's references: the stores to points and tags could alias those, so each
+    // would be reloaded for every point.
+    const float ox = o.x(), oy = o.y(), oz = o.z(), lo = min_r, hi = max_r;
     if (!drops) {
       // Without dropout every return that is not the own body takes one noise draw: find them, draw
       // in that order (a loop that is the generator alone, its state in registers), then keep those in
@@ -242,16 +245,17 @@ void Lidar::scan(const Scene& scene, const VehicleState& self, Time t, PointClou
       if (noisy) {
         double* const z = noise_.data();
         rng_.ziggurat_normals(std::span<double>(z, m));
-        for (std::size_t k = 0; k < m; ++k) range[k] = hits[returns[k]].t + static_cast<float>(sigma * z[k]);
+        const double sd = sigma;
+        for (std::size_t k = 0; k < m; ++k) range[k] = hits[returns[k]].t + static_cast<float>(sd * z[k]);
       } else {
         for (std::size_t k = 0; k < m; ++k) range[k] = hits[returns[k]].t;
       }
       for (std::size_t k = 0; k < m; ++k) {
         const std::size_t i = returns[k];
         const float r = range[k];
-        points[kept] = o + Eigen::Vector3f(dx[i], dy[i], dz[i]) * r;
+        points[kept] = Eigen::Vector3f(ox + dx[i] * r, oy + dy[i] * r, oz + dz[i] * r);  // o + dir * r
         tags[kept] = hits[i].tag;
-        kept += !(r < min_r || r > max_r);
+        kept += !(r < lo || r > hi);
       }
     } else {
       RngStream rng = rng_;  // a local copy for the loop (same draws, in the same order)

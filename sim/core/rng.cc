@@ -96,15 +96,14 @@ void RngStream::ziggurat_normals(std::span<double> out) {
     s2 ^= t;
     s3 = rotl(s3, 45);
     const int i = static_cast<int>(bits & 127u);
-    const double sign = (bits & 128u) ? -1.0 : 1.0;
     const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * z.x[i];
     if (x < z.x[i + 1]) {
-      v = sign * x;
+      v = ziggurat_signed(x, bits);
       continue;
     }
     // The edge (1.2% of draws) takes further draws from the member stream: hand the state over and back.
     s_[0] = s0; s_[1] = s1; s_[2] = s2; s_[3] = s3;
-    v = ziggurat_edge(i, x, sign);
+    v = ziggurat_edge(i, x, (bits & 128u) ? -1.0 : 1.0);
     s0 = s_[0]; s1 = s_[1]; s2 = s_[2]; s3 = s_[3];
   }
   s_[0] = s0; s_[1] = s1; s_[2] = s2; s_[3] = s3;

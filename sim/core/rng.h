@@ -4,6 +4,7 @@
 // differ between standard libraries and would break cross-machine reproducibility.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -79,14 +80,19 @@ struct ZigguratLayers {
 };
 extern const ZigguratLayers kZigguratNormal;
 
+// x (>= 0) with bit 7 of bits as its sign: (bit 7 ? -1 : 1) * x, the same double, as a sign-bit flip
+// instead of a branch that a random bit mispredicts half the time.
+inline double ziggurat_signed(double x, std::uint64_t bits) {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) ^ ((bits & 128u) << 56));
+}
+
 // Inline: the LiDAR draws one per return, and the common case is a multiply and a compare.
 double RngStream::ziggurat_normal() {
   const std::uint64_t bits = next_u64();
   const int i = static_cast<int>(bits & 127u);                  // layer: bits 0-6
-  const double sign = (bits & 128u) ? -1.0 : 1.0;                // bit 7
   const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * kZigguratNormal.x[i];  // bits 11-63
-  if (x < kZigguratNormal.x[i + 1]) return sign * x;            // inside the rectangle under the next layer
-  return ziggurat_edge(i, x, sign);
+  if (x < kZigguratNormal.x[i + 1]) return ziggurat_signed(x, bits);  // inside the rectangle under the next layer
+  return ziggurat_edge(i, x, (bits & 128u) ? -1.0 : 1.0);
 }
 
 }  // namespace autocast
