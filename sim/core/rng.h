@@ -4,7 +4,9 @@
 // differ between standard libraries and would break cross-machine reproducibility.
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 namespace autocast {
@@ -41,6 +43,9 @@ class RngStream {
   // 64-bit draw and no logarithm in 98.8% of calls, several times cheaper than normal(). For hot
   // loops (LiDAR range noise); a different sequence from normal(), so streams keep one or the other.
   inline double ziggurat_normal();
+  // out.size() draws of ziggurat_normal(), the same numbers in the same order, with the generator's
+  // state held in registers across the loop (a member stream's state goes back to memory every draw).
+  void ziggurat_normals(std::span<double> out);
   double exponential(double rate);
   double rayleigh_power();  // |h|^2 of a unit-mean Rayleigh channel, i.e. Exp(1)
 
@@ -75,14 +80,19 @@ struct ZigguratLayers {
 };
 extern const ZigguratLayers kZigguratNormal;
 
+// x (>= 0) with bit 7 of bits as its sign: (bit 7 ? -1 : 1) * x, the same double, as a sign-bit flip
+// instead of a branch that a random bit mispredicts half the time.
+inline double ziggurat_signed(double x, std::uint64_t bits) {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) ^ ((bits & 128u) << 56));
+}
+
 // Inline: the LiDAR draws one per return, and the common case is a multiply and a compare.
 double RngStream::ziggurat_normal() {
   const std::uint64_t bits = next_u64();
   const int i = static_cast<int>(bits & 127u);                  // layer: bits 0-6
-  const double sign = (bits & 128u) ? -1.0 : 1.0;                // bit 7
   const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * kZigguratNormal.x[i];  // bits 11-63
-  if (x < kZigguratNormal.x[i + 1]) return sign * x;            // inside the rectangle under the next layer
-  return ziggurat_edge(i, x, sign);
+  if (x < kZigguratNormal.x[i + 1]) return ziggurat_signed(x, bits);  // inside the rectangle under the next layer
+  return ziggurat_edge(i, x, (bits & 128u) ? -1.0 : 1.0);
 }
 
 }  // namespace autocast
