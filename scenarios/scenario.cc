@@ -190,7 +190,7 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     const toml::table* t = node.as_table();
     if (!t) return Error{where_of(file, node) + ": actors: expected tables"};
     const std::string tname = "actors";
-    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "keep_lane", "count", "gap_m", "lateral_m", "sync", "heading_deg"}); !st)
+    if (auto st = check_keys(file, *t, tname, {"id", "role", "vtype", "lanes", "place", "speed", "position_m", "overtake", "avoid", "keep_lane", "count", "gap_m", "lateral_m", "sync", "heading_deg", "past_end_m", "stream"}); !st)
       return st.error();
     const std::string where = where_of(file, node);
     ActorSpec a;
@@ -223,14 +223,25 @@ Expected<Scenario> parse_scenario(const fs::path& file) {
     AC_ASSIGN_OR_RETURN(a.heading_deg, optional_value<double>(file, *t, "heading_deg", tname, 0.0));
     if (!std::isfinite(a.heading_deg) || std::abs(a.heading_deg) > 90.0 || (a.heading_deg != 0.0 && a.placement != Placement::kStatic))
       return Error{where + ": actor " + a.id + ": heading_deg = " + std::to_string(a.heading_deg) + ": expected -90..90 degrees, on a static actor"};
+    AC_ASSIGN_OR_RETURN(a.past_end_m, optional_value<double>(file, *t, "past_end_m", tname, -1.0));
+    if (t->contains("past_end_m") && (!std::isfinite(a.past_end_m) || a.past_end_m < 0.0 || a.past_end_m > 50.0 ||
+                                      a.placement != Placement::kStatic || t->contains("position_m")))
+      return Error{where + ": actor " + a.id + ": past_end_m = " + std::to_string(a.past_end_m) +
+                   ": expected 0..50 m, on a static actor without position_m"};
     auto count = optional_value<std::int64_t>(file, *t, "count", tname, 1);
     if (!count) return count.error();
+    AC_ASSIGN_OR_RETURN(const std::string stream, optional_value<std::string>(file, *t, "stream", tname, "behind"));
+    if ((stream != "behind" && stream != "source") || (t->contains("stream") && (a.placement != Placement::kCollider || *count < 2)))
+      return Error{where + ": actor " + a.id + ": stream = '" + stream + "': expected \"behind\" or \"source\", on the collider with count > 1"};
+    a.source = stream == "source";
     auto gap = optional_value<double>(file, *t, "gap_m", tname, 6.0);
     if (!gap) return gap.error();
     if (!std::isfinite(*gap) || *gap < 0.0 || *gap > 1000.0)
       return Error{where + ": actor " + a.id + ": gap_m = " + std::to_string(*gap) + ": expected 0..1000 m"};
     a.gap_m = *gap;
     if (*count < 1 || *count > 50) return Error{where + ": actor " + a.id + ": count = " + std::to_string(*count) + ": expected 1..50"};
+    if (*count > 1 && a.past_end_m >= 0.0)
+      return Error{where + ": actor " + a.id + ": past_end_m places one actor: expected count = 1"};
     if (*count > 1 && a.placement != Placement::kStatic && a.placement != Placement::kCollider)
       return Error{where + ": actor " + a.id + ": count > 1 needs place = \"static\" (a row) or \"collider\" (a stream)"};
     if (a.placement == Placement::kBehind && a.overtake.empty())

@@ -52,6 +52,13 @@ struct ActorSpec {
   // modes that drive actors; "": it drives at its base speed. Never on its stream's followers.
   std::string sync;
   double heading_deg = 0.0;     // static: turned this far to the left about its rear bumper's centre
+  // static, instead of position_m: its rear bumper this far past the end of its lane, straight on
+  // (into the junction); < 0: not used.
+  double past_end_m = -1.0;
+  // A stream (count > 1 on the collider): false, its followers start behind it, each one length +
+  // gap_m behind the one ahead; true, the reference's source: they enter at the collider's start
+  // point, one every gap_m / speed (gap_m from centre to centre), however long the road before it.
+  bool source = false;
   bool operator==(const ActorSpec&) const = default;
 };
 

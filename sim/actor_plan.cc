@@ -64,7 +64,16 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
         side.offset_m = spec.lateral_m;
         a.path = shifted_path(a.path, side);
       }
-      const double front = spec.position_m >= 0 ? spec.position_m : a.path.length_m() + spec.position_m;
+      if (spec.past_end_m >= 0.0) {
+        // Inside the junction: the path goes straight on from the end of its lane, the rear bumper
+        // past_end_m beyond it.
+        const Pose2 end = a.path.pose_at(a.path.length_m());
+        const Eigen::Vector2d rear = end.position() + spec.past_end_m * end.forward();
+        a.path = Path({rear - 1.0 * end.forward(), rear + (length + 1.0) * end.forward()});
+      }
+      const double front = spec.past_end_m >= 0.0 ? 1.0 + length
+                           : spec.position_m >= 0 ? spec.position_m
+                                                  : a.path.length_m() + spec.position_m;
       a.start_s_m = front - length / 2;
       if (a.start_s_m < 0 || front > a.path.length_m())
         return Error{file + ": actor " + spec.id + ": position_m = " + std::to_string(spec.position_m) +
@@ -190,16 +199,27 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
     while (entry - 0.1 >= ego->start_s_m && inside(entry - 0.1)) entry -= 0.1;
     plan.ego_entry_time_s = (entry - ego->start_s_m) / ego->speed_mps;
   }
-  // The collider's stream: each car one length + gap_m behind the one ahead, at its speed, with no
-  // conflict point of its own (the run ends on the ego and the first collider). Those that would
-  // start before the collider's first lane begins are left out: `count` is the most the stream has.
+  // The collider's stream, at its speed, with no conflict point of its own (the run ends on the ego
+  // and the first collider). Behind it: each car one length + gap_m behind the one ahead; those that
+  // would start before the collider's first lane begins are left out (`count` is the most the stream
+  // has). From a source (the reference's ActorSource, which sends the next car once the last is
+  // gap_m from it): every car enters at the collider's start, one each gap_m / speed, at the first
+  // decision interval from then (its planner starts there); none is left out.
   std::vector<bool> keep(plan.actors.size(), true);
+  const Time interval = sc.config.run.decision_interval;
   for (std::size_t k = 0; k < sc.actors.size(); ++k) {
     const auto& spec = sc.actors[k];
     if (spec.follower == 0) continue;
     ActorPlan& a = plan.actors[k];
     a.path = collider->path;
-    a.start_s_m = collider->start_s_m - spec.follower * (sc.find_vtype(a.vtype)->length_m + spec.gap_m);
+    if (spec.source) {
+      a.start_s_m = collider->start_s_m;
+      // To the nanosecond first, so 20 m at 30 km/h is 2.4 s, not the next interval after 2.4000000000000004.
+      const Time due = Time::from_seconds(spec.follower * spec.gap_m / a.speed_mps);
+      a.enter = Time::from_ns((due.ns + interval.ns - 1) / interval.ns * interval.ns);
+    } else {
+      a.start_s_m = collider->start_s_m - spec.follower * (sc.find_vtype(a.vtype)->length_m + spec.gap_m);
+    }
     keep[k] = a.start_s_m >= 0;
   }
   if (std::find(keep.begin(), keep.end(), false) != keep.end()) {

@@ -26,6 +26,9 @@ struct ActorPlan {
   double conflict_s_m = -1.0;      // arc length of the conflict point (ego and collider), else -1
   bool avoid = true;
   bool sync_ego = false;           // its speed follows the ego's predicted arrival (ActorSpec::sync)
+  // When it enters the world at start_s_m (a source's stream car), on the decision-interval grid;
+  // before that it is nowhere. 0: there from the start.
+  Time enter{};
 };
 
 struct ScenarioPlan {

@@ -25,6 +25,7 @@ bool Cooperation::drives(std::size_t actor) const {
 void Cooperation::commands(Time dt, std::vector<ActorCommand>& out) {
   if (impl_->last_decision.ns < 0) return;  // nothing planned yet: the first step follows the script
   for (auto& a : impl_->agents) {
+    if (!a.planned) continue;
     const planner::ControlCommand c = a.agent.step(dt);
     out.push_back({a.actor, c.pose, c.speed_mps});
   }
@@ -163,6 +164,7 @@ Status Cooperation::decide(const WorldSnapshot& world) {
 void Cooperation::Impl::plan_agents(Time now) {
   for (std::size_t k = 0; k < agents.size(); ++k) {
     AgentSlot& a = agents[k];
+    if (now < a.enter) continue;  // not in the world yet
     FleetVehicle& self = fleet[a.sensor];
     const bool is_ego = ego_agent && k == *ego_agent;
     PlannerInput in = is_ego && mode->fuses() ? fused_input(self, fleet, now, config.cooperation.inbox_lifetime,
@@ -185,6 +187,7 @@ void Cooperation::Impl::plan_agents(Time now) {
           heard.push_back({fleet.vehicles()[j].id, *self.heard[j], fleet.vehicles()[j].state.length_m, fleet.vehicles()[j].state.width_m});
     if (a.sync) sync_to_ego(a);
     a.agent.plan(now, in.tracks, heard);
+    a.planned = true;
   }
 }
 

@@ -47,6 +47,8 @@ struct AgentSlot {
   SensorSlot sensor;  // its own sensor
   planner::Agent agent;
   std::optional<planner::ArrivalSyncState> sync;  // sync = "ego": its speed follows the ego's arrival
+  Time enter{};          // it plans from then on (a source's stream car enters later: ActorPlan::enter)
+  bool planned = false;  // it drives once it has a plan; until then the script places it
 };
 
 // Sensing's shared parts: the scene every LiDAR traces (committed once per traffic time), the

@@ -180,6 +180,7 @@ Expected<std::unique_ptr<Cooperation>> Cooperation::create(const scenarios::Scen
     }
     m.agents.push_back(AgentSlot{k, SensorSlot{static_cast<int>(k)}, std::move(*agent), std::nullopt});
     if (a.sync_ego) m.agents.back().sync = planner::ArrivalSyncState{};
+    m.agents.back().enter = a.enter;
   }
   m.sync.gain_mps2_per_s = c.actors.sync_gain;
   m.sync.hold_m = c.actors.sync_hold_m;

@@ -80,6 +80,13 @@ void ScenarioRun::traffic_step() {
   for (std::size_t k = 0; k < plan_.actors.size(); ++k) {
     const ActorPlan& a = plan_.actors[k];
     if (done_[k] || (sumo_ego_ && !ego_driving_)) continue;  // SUMO drives a --set ego until it is taken over
+    if (now < a.enter) {  // a source's stream car still to come
+      moving_left = true;
+      continue;
+    }
+    if (coop_ && a.enter.ns > 0 && now == a.enter) entered_.push_back(k);
+    // Scripted, along its path from where and when it entered.
+    const double t_s = (now - a.enter).seconds();
     const ActorCommand* cmd = nullptr;
     for (const auto& c : commands_)
       if (c.actor == k) cmd = &c;
@@ -95,10 +102,10 @@ void ScenarioRun::traffic_step() {
     if (coop_ && coop_->drives(k)) {  // before its first plan: where the script puts it
       moving_left = true;
       both_clear = false;
-      traffic.place_actor(a.id, a.path.pose_at(a.start_s_m + a.speed_mps * next_s), a.speed_mps);
+      traffic.place_actor(a.id, a.path.pose_at(a.start_s_m + a.speed_mps * t_s), a.speed_mps);
       continue;
     }
-    const double s = a.start_s_m + a.speed_mps * next_s;
+    const double s = a.start_s_m + a.speed_mps * t_s;
     note_ego(a, s);
     if (s >= a.path.length_m()) {
       done_[k] = true;
@@ -159,6 +166,10 @@ void ScenarioRun::join_fleet() {
     ego_frames_ = true;
     if (!first_decision_) joined->push_back(SensorSlot{0});
   }
+  // A source's stream car that entered now: its frames start with it (an actor's slot is its index).
+  for (std::size_t k : entered_)
+    if (!first_decision_) joined->push_back(SensorSlot{static_cast<int>(k)});
+  entered_.clear();
   for (SensorSlot s : *joined) {
     const Time at = first_decision_ ? now : coop_->next_frame(s, now);
     const std::uint64_t tenure = coop_->tenure(s);

@@ -140,6 +140,7 @@ class ScenarioRun {
   Time step_{};
   Time end_{};
   std::vector<bool> done_;
+  std::vector<std::size_t> entered_;   // actors (a source's stream cars) that entered this step
   std::vector<ActorCommand> commands_;
   std::optional<Time> stop_at_;
   bool finished_ = false;

@@ -110,8 +110,9 @@ Expected<std::unique_ptr<ScenarioRun>> ScenarioRun::start(const scenarios::Scena
   for (const auto& vt : sc.vtypes)
     AC_TRY(traffic.add_vtype(vt.id, {vt.sumo_vclass, vt.length_m, vt.width_m, vt.height_m, c.background.min_gap_m}));
   for (const auto& a : r->plan_.actors) {
-    AC_TRY(traffic.add_actor(a.id, a.role, a.vtype, a.edges));
-    traffic.place_actor(a.id, a.path.pose_at(a.start_s_m), a.speed_mps);
+    const bool later = a.enter.ns > 0;  // a source's stream car: placed when it enters
+    AC_TRY(traffic.add_actor(a.id, a.role, a.vtype, a.edges, later));
+    if (!later) traffic.place_actor(a.id, a.path.pose_at(a.start_s_m), a.speed_mps);
   }
   // --set ego: a vehicle of the user's routes, actor 0 from the start (VehicleId 0, the fleet's slot
   // 0, always equipped); its route and planner come when it departs (take_over_ego).

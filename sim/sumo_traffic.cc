@@ -196,18 +196,22 @@ VehicleId SumoTraffic::id_for(const std::string& name) {
   return it->second;
 }
 
-Status SumoTraffic::add_actor(const std::string& name, Role role, const std::string& vtype,
-                              const std::vector<std::string>& edges) {
-  if (!vtypes_.contains(vtype)) return Error{"actor " + name + ": unknown vType " + vtype};
+Status SumoTraffic::add_sumo_actor(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges) {
   const std::string route = "route_" + std::to_string(route_counter_++);
-  Status st = guarded("adding actor " + name, [&] {
+  return guarded("adding actor " + name, [&] {
     libsumo::Route::add(route, edges);
     libsumo::Vehicle::add(name, route, vtype, "now", "best", "base", "0");
     libsumo::Vehicle::setSpeedMode(name, 0);        // no safety checks: we decide its motion
     libsumo::Vehicle::setLaneChangeMode(name, 0);
   });
-  if (!st) return st;
+}
+
+Status SumoTraffic::add_actor(const std::string& name, Role role, const std::string& vtype,
+                              const std::vector<std::string>& edges, bool later) {
+  if (!vtypes_.contains(vtype)) return Error{"actor " + name + ": unknown vType " + vtype};
+  if (!later) AC_TRY(add_sumo_actor(name, vtype, edges));
   actors_[name] = Actor{id_for(name), role, vtype, {}, 0.0, false, false};
+  if (later) actors_[name].later_edges = edges;
   return ok_status();
 }
 
@@ -270,6 +274,10 @@ Status SumoTraffic::step() {
   // Actors first: SUMO's position is the front bumper, ours the body centre.
   for (auto& [name, a] : actors_) {
     if (a.removed || !a.placed) continue;
+    if (!a.later_edges.empty()) {  // entering now
+      AC_TRY(add_sumo_actor(name, a.vtype, a.later_edges));
+      a.later_edges.clear();
+    }
     const double half = vtypes_[a.vtype].length_m / 2.0;
     const Eigen::Vector2d front = a.pose.position() + half * a.pose.forward();
     Status st = guarded("moving " + name + " at t=" + std::to_string(world_.time.seconds()), [&] {

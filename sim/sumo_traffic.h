@@ -65,8 +65,10 @@ class SumoTraffic {
 
   Status add_vtype(const std::string& id, const VTypeDims& dims);
   // Registers an actor: a SUMO vehicle on `edges` that we place every step (safety checks off).
-  // Actors get the lowest VehicleIds, in the order they are added.
-  Status add_actor(const std::string& name, Role role, const std::string& vtype, const std::vector<std::string>& edges);
+  // Actors get the lowest VehicleIds, in the order they are added. `later`: it enters only when first
+  // placed (a source's stream car): SUMO gets the vehicle then, our id is reserved now.
+  Status add_actor(const std::string& name, Role role, const std::string& vtype, const std::vector<std::string>& edges,
+                   bool later = false);
   // Adds a background vehicle that SUMO drives (departs now on the best lane of its route's first edge,
   // at SUMO's departPos: "base" = its start, "random_free" = anywhere free along it).
   Status add_background(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges,
@@ -108,7 +110,9 @@ class SumoTraffic {
     bool placed = false;
     bool removed = false;
     int keep_route = 2;  // moveToXY: 2 = map anywhere (scenario actors), 1 = onto its route (a taken-over vehicle)
+    std::vector<std::string> later_edges = {};  // add_actor(later): its route, until SUMO has the vehicle
   };
+  Status add_sumo_actor(const std::string& name, const std::string& vtype, const std::vector<std::string>& edges);
   VehicleId id_for(const std::string& name);
   Status read_world();
 

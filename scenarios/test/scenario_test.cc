@@ -174,13 +174,20 @@ TEST(Scenario, TheReferenceActorsAreDeclared) {
   ASSERT_TRUE(lt.ok()) << lt.error().message;
   EXPECT_EQ(lt->config.run.timeout, Time::from_seconds(50.0));  // the stream fills the approach (scenario.toml)
   EXPECT_EQ(lt->find_actor("occluder")->heading_deg, 30.0);
+  EXPECT_EQ(lt->find_actor("occluder")->past_end_m, 3.0);  // just inside the junction
+  EXPECT_TRUE(lt->find_actor("collider")->source);
   for (int k = 2; k <= 8; ++k) {
     const ActorSpec* f = lt->find_actor("collider_" + std::to_string(k));
     ASSERT_TRUE(f) << k;
     EXPECT_EQ(f->follower, k - 1);
     EXPECT_EQ(f->gap_m, 20.0);
+    EXPECT_TRUE(f->source);
     EXPECT_FALSE(f->avoid);
   }
+  // Overtaking's stream keeps its cars behind the collider.
+  auto ot = load_scenario("overtaking");
+  ASSERT_TRUE(ot.ok()) << ot.error().message;
+  EXPECT_FALSE(ot->find_actor("collider_2")->source);
   EXPECT_FALSE(lt->find_actor("collider_9"));
 }
 
@@ -198,6 +205,22 @@ TEST(Scenario, SyncAndHeadingAreChecked) {
   auto too_far = load_edited("left_turn", "heading_deg = 30.0", "heading_deg = 120.0");
   ASSERT_FALSE(too_far.ok());
   EXPECT_NE(too_far.error().message.find("heading_deg"), std::string::npos);
+}
+
+TEST(Scenario, StreamAndPastEndAreChecked) {
+  auto bad = load_edited("left_turn", "stream = \"source\"", "stream = \"spring\"");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("stream = 'spring': expected \"behind\" or \"source\""), std::string::npos) << bad.error().message;
+  auto alone = load_edited("left_turn", "count = 8", "count = 1");
+  ASSERT_FALSE(alone.ok());
+  EXPECT_NE(alone.error().message.find("on the collider with count > 1"), std::string::npos) << alone.error().message;
+  auto both = load_edited("left_turn", "past_end_m = 3.0", "past_end_m = 3.0\nposition_m = -1.0");
+  ASSERT_FALSE(both.ok());
+  EXPECT_NE(both.error().message.find("past_end_m = 3.000000: expected 0..50 m, on a static actor without position_m"), std::string::npos)
+      << both.error().message;
+  auto negative = load_edited("left_turn", "past_end_m = 3.0", "past_end_m = -2.0");
+  ASSERT_FALSE(negative.ok());
+  EXPECT_NE(negative.error().message.find("past_end_m = -2.000000"), std::string::npos) << negative.error().message;
 }
 
 TEST(Network, NetconvertBuildsAndCaches) {

@@ -44,8 +44,8 @@ TEST(Calibration, IntersectionScenariosClearAtPlusMinusTwoSeconds) {
 }
 
 // Left turn at delta -2 s, 40 km/h: the collider crosses 2 s ahead of the unreacting ego, but the
-// stream behind it (24.6 m pitch, 2.2 s at 40 km/h) brings its second car 0.2 s after the ego: that
-// one hits it, the collider does not.
+// stream's second car, which enters at the collider's start 1.8 s after it (20 m at 40 km/h), comes
+// 0.2 s before the ego: that one hits it, the collider does not.
 TEST(Calibration, LeftTurnStreamMeetsAnEgoTheColliderMissed) {
   auto sc = scenarios::load_scenario("left_turn", {kmh(40), "delta_s=-2"});
   ASSERT_TRUE(sc.ok()) << sc.error().message;
@@ -116,35 +116,75 @@ TEST(Plan, RedLightEntryIsHalfALengthAndHalfAWidthBeforeTheCrossing) {
   EXPECT_NEAR((plan.ego_conflict_time_s - plan.ego_entry_time_s) * v, 4.6 / 2 + 1.9 / 2, 0.15);
 }
 
-// Left turn (issue 30): the collider leads a stream at 20 m gaps, as many of its 7 followers as fit
-// on the 190 m approach; the opposite truck stands turned 30 degrees to the left about its rear.
-TEST(Plan, LeftTurnStreamAndTurnedTruck) {
-  auto sc = scenarios::load_scenario("left_turn", {kmh(30), "delta_s=0"});
+// Left turn (issue 30): the collider leads a stream from a source at its start, as the reference's:
+// all 7 followers at every speed (before, the 190 m approach held only 1-3 at 40 km/h), each entering
+// there 20 m (centre to centre) after the one before: every 1.8 s at 40 km/h. The opposite truck
+// stands in its lane just inside the junction, its rear bumper 3 m past the stop line, turned 30
+// degrees to the left about its rear.
+TEST(Plan, LeftTurnStreamFromASourceAndTurnedTruck) {
+  auto sc = scenarios::load_scenario("left_turn", {kmh(40), "delta_s=1"});
   ASSERT_TRUE(sc.ok()) << sc.error().message;
   auto run = ScenarioRun::start(*sc);
   ASSERT_TRUE(run.ok()) << run.error().message;
   const ScenarioPlan& plan = (*run)->plan();
   const ActorPlan* c1 = plan.find("collider");
   ASSERT_TRUE(c1);
-  const double pitch = 4.6 + 20.0;
-  const int fit = std::min(7, static_cast<int>(c1->start_s_m / pitch));
-  EXPECT_EQ(fit, 4);  // 30 km/h, 12 s lead: the collider starts ~99 m along its lane
+  EXPECT_EQ(c1->enter, Time{});
   for (int k = 2; k <= 8; ++k) {
     const ActorPlan* f = plan.find("collider_" + std::to_string(k));
-    if (k - 1 > fit) {
-      EXPECT_FALSE(f) << k;
-      continue;
-    }
     ASSERT_TRUE(f) << k;
-    EXPECT_NEAR(f->start_s_m, c1->start_s_m - (k - 1) * pitch, 1e-9);
+    EXPECT_EQ(f->start_s_m, c1->start_s_m) << k;
+    EXPECT_EQ(f->enter, Time::from_ms(1800 * (k - 1))) << k;  // 20 m / (40 / 3.6 m/s)
     EXPECT_EQ(f->speed_mps, c1->speed_mps);
     EXPECT_FALSE(f->avoid);
     EXPECT_FALSE(f->sync_ego);
+    EXPECT_LT(f->conflict_s_m, 0.0);
   }
-  // The truck: in N_in_1 (southbound, heading -90 degrees), turned 30 degrees to the left (east).
+  EXPECT_FALSE(plan.find("collider_9"));
+  // The truck: N_in_1 (southbound, heading -90 degrees) ends at the stop line y = 11 at x = -1.75;
+  // its rear bumper 3 m on, the body turned 30 degrees to the left (east).
   const ActorPlan* truck = plan.find("occluder");
   ASSERT_TRUE(truck);
-  EXPECT_NEAR(truck->path.pose_at(truck->start_s_m).heading_rad, -kPi / 2 + kPi / 6, 1e-6);
+  const Pose2 q = truck->path.pose_at(truck->start_s_m);
+  EXPECT_NEAR(q.heading_rad, -kPi / 2 + kPi / 6, 1e-6);
+  const Eigen::Vector2d rear = q.position() - 5.0 * q.forward();
+  EXPECT_NEAR(rear.x(), -1.75, 1e-6);
+  EXPECT_NEAR(rear.y(), 11.0 - 3.0, 1e-6);
+}
+
+// The source's cars are nowhere until they enter, then drive from the collider's start at its speed:
+// in mode none (scripted) and in mode single (each one's planner, not avoiding), all 8 at 40 km/h.
+TEST(Run, LeftTurnStreamCarsEnterAtTheSourceOnTime) {
+  for (const char* mode : {"mode=none", "mode=single"}) {
+    auto sc = scenarios::load_scenario("left_turn", {kmh(40), "delta_s=2", mode});
+    ASSERT_TRUE(sc.ok()) << sc.error().message;
+    auto r = ScenarioRun::start(*sc);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const ScenarioPlan& plan = (*r)->plan();
+    const ActorPlan* c1 = plan.find("collider");
+    const Eigen::Vector2d source = c1->path.point_at(c1->start_s_m);
+    std::vector<bool> seen(9, false);
+    while (!(*r)->finished() && (*r)->world().time < Time::from_seconds(14.0)) {
+      ASSERT_TRUE((*r)->step().ok());
+      const Time t = (*r)->world().time;
+      for (int k = 2; k <= 8; ++k) {
+        const std::string id = "collider_" + std::to_string(k);
+        const Time enter = plan.find(id)->enter;
+        const VehicleState* v = (*r)->world().find(id);
+        if (t < enter) {
+          EXPECT_FALSE(v) << mode << " " << id << " at " << t.seconds();
+          continue;
+        }
+        ASSERT_TRUE(v) << mode << " " << id << " at " << t.seconds();
+        if (!seen[k]) EXPECT_NEAR((v->pose.position() - source).norm(), 0.0, 0.05) << mode << " " << id;
+        seen[k] = true;
+        // 1 s on it is one second's drive further (the planner's tracking within 0.3 m).
+        if (t == enter + Time::from_seconds(1.0))
+          EXPECT_NEAR(c1->path.project(v->pose.position()) - c1->start_s_m, c1->speed_mps, 0.3) << mode << " " << id;
+      }
+    }
+    for (int k = 2; k <= 8; ++k) EXPECT_TRUE(seen[k]) << mode << " collider_" << k;
+  }
 }
 
 // The red-light runner follows the ego's actual arrival (issue 30): an ego that stops ~95 m before the
