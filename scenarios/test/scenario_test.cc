@@ -172,7 +172,7 @@ TEST(Scenario, TheReferenceActorsAreDeclared) {
   EXPECT_EQ(rl->find_actor("ego")->sync, "");
   auto lt = load_scenario("left_turn");
   ASSERT_TRUE(lt.ok()) << lt.error().message;
-  EXPECT_EQ(lt->config.run.timeout, Time::from_seconds(50.0));  // the stream fills the approach (scenario.toml)
+  EXPECT_EQ(lt->config.run.timeout, Time::from_seconds(60.0));  // the source runs late (scenario.toml)
   EXPECT_EQ(lt->find_actor("occluder")->heading_deg, 30.0);
   EXPECT_EQ(lt->find_actor("occluder")->past_end_m, 3.0);  // just inside the junction
   EXPECT_TRUE(lt->find_actor("collider")->source);
