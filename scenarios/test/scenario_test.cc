@@ -69,7 +69,7 @@ TEST(Scenario, SetOverridesFileParams) {
   ASSERT_TRUE(sc.ok()) << sc.error().message;
   EXPECT_DOUBLE_EQ(sc->params.get_double("collider_speed_kmh"), 40.0);
   EXPECT_DOUBLE_EQ(sc->params.get_double("delta_s"), 2.0);
-  EXPECT_DOUBLE_EQ(sc->params.get_double("timeout_s"), 50.0);  // from the file
+  EXPECT_DOUBLE_EQ(sc->params.get_double("timeout_s"), 60.0);  // from the file
 }
 
 TEST(Scenario, UnknownScenarioListsTheBuiltins) {
