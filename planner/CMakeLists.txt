@@ -15,6 +15,6 @@ target_link_libraries(autocast_planner PUBLIC autocast_core)
 autocast_test(autocast_planner_tests
   SOURCES test/grid_test.cc test/path_search_test.cc test/speed_profile_test.cc test/controller_test.cc
           test/conflict_test.cc test/agent_test.cc test/interaction_test.cc test/moving_grid_test.cc
-          test/arrival_sync_test.cc
+          test/arrival_sync_test.cc test/lane_change_test.cc
   LIBS autocast_planner
   LABELS unit)

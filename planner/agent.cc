@@ -11,7 +11,7 @@ namespace autocast::planner {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 Expected<Agent> Agent::create(const RoadNetwork& net, const std::vector<std::string>& route_lanes,
                               const VehicleState& initial, const AgentParams& params) {
-  AC_ASSIGN_OR_RETURN(ReferencePath ref, ReferencePath::from_lanes(net, route_lanes));
+  AC_ASSIGN_OR_RETURN(ReferencePath ref, ReferencePath::from_lanes(net, route_lanes, lane_change_length_m(params.planner)));
   AC_ASSIGN_OR_RETURN(Planner planner, Planner::create(net, std::move(ref), params.planner));
   return Agent(std::move(planner), initial, params);
 }

@@ -183,6 +183,15 @@ bool is_following(const Eigen::Vector2d& c, const Eigen::Vector2d& vel, const Eg
   return std::abs(wrap_angle(std::atan2(vel.y(), vel.x()) - ego.pose.heading_rad)) < kPi / 3;
 }
 
+// Lateral offset (from the reference, + left) of the lane a lane change moves into, at route position
+// s_m: beside the reference before the change, on it after.
+double target_lane_d(const LaneChange& c, double s_m) {
+  if (s_m <= c.start_s_m) return c.offset_m;
+  if (s_m >= c.end_s_m) return 0.0;
+  const double t = (s_m - c.start_s_m) / (c.end_s_m - c.start_s_m);
+  return c.offset_m * (1 - t * t * (3 - 2 * t));
+}
+
 // Fallback path along the reference from the ego's pose (route end, or a start outside the grid).
 PathResult reference_remainder(const ReferencePath& ref, const Pose2& start, double s0, double s1, double step) {
   PathResult r;
@@ -250,6 +259,10 @@ double clear_of(const Resampled& r, double from_s, const EgoState& ego, const Pr
 
 }  // namespace
 
+double lane_change_length_m(const PlannerParams& P) {
+  return P.lane_change_s * std::max(P.speed.target_speed_mps, P.search.min_speed_for_curvature_mps);
+}
+
 Trajectory continue_along_route(const Trajectory& t, const ReferencePath& route, Time until, double step_m) {
   if (t.empty() || route.empty() || step_m <= 0) return t;
   const Waypoint last = t.waypoints.back();
@@ -273,6 +286,30 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   out.time = now;
   if (road_) out.grid_moved = follow_ego(ego);
 
+  // Progress along the route, continuous from the previous tick.
+  const PathProjection pr = last_s_ ? route_.project(ego.pose.position(), *last_s_ - 10.0, *last_s_ + 60.0)
+                                    : route_.project(ego.pose.position());
+  last_s_ = pr.s_m;
+  out.route_s_m = pr.s_m;
+  const double dist = std::max(P.plan_min_m, P.plan_time_s * std::max(P.speed.target_speed_mps, ego.speed_mps));
+
+  // A lane change of the route within the plan's reach, the ego on its edge and not yet in its
+  // target lane (a quarter of a lane from its centre): the traffic coming up behind in the target
+  // lane is the ego's to give way to, not the follower's job like a car behind in its own lane.
+  const LaneChange* change = nullptr;
+  for (const LaneChange& c : route_.lane_changes())
+    if (c.edge_end_s_m >= pr.s_m && c.start_s_m <= pr.s_m + dist &&
+        std::abs(pr.d_m - target_lane_d(c, pr.s_m)) > route_.width_at(pr.s_m) / 4) {
+      change = &c;
+      break;
+    }
+  const auto ignored_follower = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& vel) {
+    if (!P.ignore_following || !is_following(c, vel, ego)) return false;
+    if (!change) return true;
+    const PathProjection o = route_.project(c, pr.s_m - 2 * dist, pr.s_m);
+    return std::abs(o.d_m - target_lane_d(*change, o.s_m)) > route_.width_at(o.s_m) / 2;
+  };
+
   // Objects: static ones into the grid, moving ones to conflict prediction.
   std::vector<perception::Track> statics;
   for (const auto& t : tracks) {
@@ -281,7 +318,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
       statics.push_back(t);
       continue;
     }
-    if (P.ignore_following && is_following(t.box.center, t.velocity_mps, ego)) continue;
+    if (ignored_follower(t.box.center, t.velocity_mps)) continue;
     out.predicted.push_back(predict_track(P.predict_along_lanes ? along_lane(t, grid_) : t, now, P.conflict));
   }
   for (auto& o : out.predicted) stop_behind_statics(o, statics);
@@ -291,7 +328,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     const double v = r.trajectory.waypoints.front().speed_mps;
     const Eigen::Vector2d vel = v * q.forward();
     if (is_self(q.position(), ego, 0.0)) continue;
-    if (P.ignore_following && is_following(q.position(), vel, ego)) continue;
+    if (ignored_follower(q.position(), vel)) continue;
     out.predicted.push_back(predict_trajectory(r.trajectory, r.sender, r.length_m, r.width_m, now, P.conflict));
   }
   grid_.clear_obstacles();
@@ -302,13 +339,7 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   grid_.block_tracks(statics, now, op);
   out.blocked_cells = grid_.blocked_count();
 
-  // Progress along the route, continuous from the previous tick.
-  const PathProjection pr = last_s_ ? route_.project(ego.pose.position(), *last_s_ - 10.0, *last_s_ + 60.0)
-                                    : route_.project(ego.pose.position());
-  last_s_ = pr.s_m;
-  out.route_s_m = pr.s_m;
   const double L = route_.length_m();
-  const double dist = std::max(P.plan_min_m, P.plan_time_s * std::max(P.speed.target_speed_mps, ego.speed_mps));
   const double goal_cap = L - P.search.max_step_m - 1.0;  // the last primitive must still end on the lane
   out.goal_s_m = std::min(goal_cap, pr.s_m + dist);
   const bool to_route_end = pr.s_m + dist >= goal_cap;
@@ -354,22 +385,62 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   if (out.crawl) speed.target_speed_mps = std::min(speed.target_speed_mps, P.crawl_speed_mps);
   // How far the vehicle runs at the physical braking limit from its speed now.
   const double brake_m = ego.speed_mps * ego.speed_mps / (2 * P.speed.brake_mps2);
-  Resampled rs = resample_path(out.path.points, P.speed.waypoint_spacing_m);
-  if (end_speed) {
+  const auto resample = [&](const PathResult& path, bool stops) {
+    Resampled r = resample_path(path.points, P.speed.waypoint_spacing_m);
     // The path may be shorter than the braking distance (blocked right ahead): the vehicle cannot
     // stop at its end, so the plan shows the overshoot straight ahead at the braking limit.
-    const double extra = brake_m - rs.s_m.back();
-    if (extra > 1e-3) {
-      const Pose2 e = rs.poses.back();
-      rs.poses.push_back(Pose2{e.x_m + extra * std::cos(e.heading_rad), e.y_m + extra * std::sin(e.heading_rad), e.heading_rad});
-      rs.s_m.push_back(brake_m);
-      rs.curvature_1pm.push_back(0.0);
+    if (const double extra = brake_m - r.s_m.back(); stops && extra > 1e-3) {
+      const Pose2 e = r.poses.back();
+      r.poses.push_back(Pose2{e.x_m + extra * std::cos(e.heading_rad), e.y_m + extra * std::sin(e.heading_rad), e.heading_rad});
+      r.s_m.push_back(brake_m);
+      r.curvature_1pm.push_back(0.0);
     }
-  }
+    return r;
+  };
+  Resampled rs = resample(out.path, end_speed.has_value());
   const auto v_nom = speed_profile(rs.s_m, rs.curvature_1pm, ego.speed_mps, std::nullopt, end_speed, speed);
   out.nominal = make_trajectory(rs, v_nom, now, speed);
   out.conflict = first_conflict(out.nominal, trajectory_s(out.nominal), ego.length_m, ego.width_m, out.predicted,
                                 P.conflict);
+  // Giving way during a lane change: braking while it steers across into the lane of the car it
+  // gives way to put it beside that car. Instead it drives on in its old lane (to that lane's end)
+  // while that plan meets its first conflict later or none; the change is tried again every tick.
+  if (change && out.conflict && !out.crawl && grid_.cell_of(ego.pose.position()) >= 0) {
+    const auto k = change - route_.lane_changes().data();
+    if (keep_change_ != k || keep_grid_ != rebuilds_) {
+      if (keep_change_ != k) keep_route_ = route_.keeping_lane(static_cast<std::size_t>(k));
+      keep_field_.build(grid_, keep_route_);
+      keep_change_ = k, keep_grid_ = rebuilds_;
+    }
+    const PathProjection kp = keep_route_.project(ego.pose.position(), pr.s_m - 10.0, pr.s_m + 60.0);
+    const double k_cap = keep_route_.length_m() - P.search.max_step_m - 1.0;
+    const double k_goal = std::min(k_cap, kp.s_m + dist);
+    PathResult kpath;
+    if (k_goal - kp.s_m < 2 * P.search.max_step_m) {
+      kpath = reference_remainder(keep_route_, ego.pose, kp.s_m, keep_route_.length_m(), P.speed.waypoint_spacing_m);
+      kpath.found = true;
+    } else {
+      SearchParams sp = P.search;
+      sp.body_offset_m = discs.offset_m;
+      kpath = search_path(grid_, keep_field_, keep_route_, ego.pose, ego.speed_mps, k_goal, sp);
+    }
+    if (kpath.found && kpath.points.size() >= 2) {
+      const std::optional<double> k_end = kp.s_m + dist >= k_cap ? std::optional<double>(0.0) : std::nullopt;
+      Resampled krs = resample(kpath, k_end.has_value());
+      const auto kv = speed_profile(krs.s_m, krs.curvature_1pm, ego.speed_mps, std::nullopt, k_end, speed);
+      Trajectory knom = make_trajectory(krs, kv, now, speed);
+      auto kc = first_conflict(knom, trajectory_s(knom), ego.length_m, ego.width_m, out.predicted, P.conflict);
+      if (!kc || kc->s_m > out.conflict->s_m) {
+        out.path = std::move(kpath);
+        last_path_ = out.path;
+        rs = std::move(krs);
+        out.nominal = std::move(knom);
+        out.conflict = kc;
+        end_speed = k_end;
+        out.kept_lane = true;
+      }
+    }
+  }
   // A predicted conflict that vanishes for a moment (a shared object not refreshed for a few
   // intervals, a track re-created under a new id whose velocity is not yet trusted) is held at the
   // same place along the route for conflict_hold_s; otherwise the ego sets off toward it and, when

@@ -45,9 +45,14 @@ struct PlannerParams {
   double yield_clearance_m = 0.0;
   double crossing_angle_deg = 30.0;
   double plan_min_m = 30.0;            // planning distance: max(plan_min_m, plan_time_s * speed)
+  // A route's lane change (ReferencePath::lane_changes) moves the reference across over this time at
+  // the target speed (at least search.min_speed_for_curvature_mps) (planner.lane_change_s).
+  double lane_change_s = 4.0;
   double plan_time_s = 6.0;
   double self_filter_margin_m = 1.0;   // objects whose centre is inside the own box grown by this are the ego itself
   bool ignore_following = true;        // ignore same-direction objects behind the ego in conflict prediction
+                                       // (except, while a lane change of the route is within the plan's reach,
+                                       // those not in the ego's lane: the target lane's traffic)
   // Others predicted along the lane they drive in (the along-lane part of their velocity) rather than
   // straight on: a lane-keeping car (the reference's stream, CARLA's lane-following agents) brakes
   // for a car that enters its lane, not for one drifting toward the lane line in its own.
@@ -91,6 +96,8 @@ struct Plan {
   int blocked_cells = 0;
   bool grid_moved = false;            // the moving grid window was rebuilt round the ego this tick
   bool crawl = false;                 // creeping on at crawl clearance and speed (PlannerParams::crawl_speed_mps)
+  // Giving way during a lane change of the route: the plan stays in the old lane (ReferencePath::keeping_lane).
+  bool kept_lane = false;
   std::vector<PredictedObject> predicted;  // the moving objects considered
   bool operator==(const Plan&) const = default;
 };
@@ -100,6 +107,9 @@ struct Plan {
 // announces as its intent is extrapolated further so that relevance (§4.3.1: "by extrapolating these
 // trajectories ...") can see a conflict as far ahead as its horizon. Unchanged when it ends at rest.
 Trajectory continue_along_route(const Trajectory& t, const ReferencePath& route, Time until, double step_m);
+
+// The length of the route's lane changes for these parameters (lane_change_s at the target speed).
+double lane_change_length_m(const PlannerParams& params);
 
 class Planner {
  public:
@@ -140,6 +150,12 @@ class Planner {
     bool operator==(const HeldConflict&) const = default;
   };
   std::optional<HeldConflict> held_;
+  // The route keeping its old lane at a lane change, and its field on the current grid (built when
+  // first needed: for the change keep_change_, at grid build keep_grid_).
+  ReferencePath keep_route_;
+  RouteField keep_field_;
+  std::ptrdiff_t keep_change_ = -1;
+  int keep_grid_ = -1;
   std::shared_ptr<const RoadRaster> road_;  // the network to rebuild the window from (moving grid only)
   Eigen::Vector2d lattice_{0, 0};           // the full route grid's origin
   int rebuilds_ = 0;

@@ -22,6 +22,18 @@ struct PathProjection {
   bool operator==(const PathProjection&) const = default;
 };
 
+// Where the route moves from one lane of an edge to another of the same edge (a SUMO route that
+// needs a lane change: an on-ramp's lane that ends, an exit lane, a turn lane before a junction).
+struct LaneChange {
+  double start_s_m = 0.0;  // the reference leaves the old lane's centre here...
+  double end_s_m = 0.0;    // ...and is on the new lane's centre from here
+  double offset_m = 0.0;   // signed lateral distance, + = to the left
+  double edge_end_s_m = 0.0;  // where the edge (and the old lane) ends
+  std::vector<Eigen::Vector2d> old_lane;  // the old lane's centre line from start_s_m to its end
+  double old_width_m = 3.2;
+  bool operator==(const LaneChange&) const = default;
+};
+
 class ReferencePath {
  public:
   ReferencePath() = default;
@@ -30,13 +42,24 @@ class ReferencePath {
 
   // Concatenates the lanes' centre lines. When lane i does not end where lane i+1 starts, the internal
   // (junction) lane of the network that joins them is inserted; failing that, a straight connector.
-  static Expected<ReferencePath> from_lanes(const RoadNetwork& net, const std::vector<std::string>& lane_ids);
+  // Two lanes of the same edge in a row are a lane change on that edge: the reference blends from
+  // the first lane's centre to the second's (smoothstep) over lane_change_m from the edge's start
+  // (at most the edge's length), so the planner's search moves over there as it pulls out to
+  // overtake, toward the reference; more than two lanes of one edge in a row is an error.
+  static Expected<ReferencePath> from_lanes(const RoadNetwork& net, const std::vector<std::string>& lane_ids,
+                                            double lane_change_m = 60.0);
 
   bool empty() const { return points_.size() < 2; }
   double length_m() const { return s_.empty() ? 0.0 : s_.back(); }
   const std::vector<Eigen::Vector2d>& points() const { return points_; }
   const std::vector<double>& s() const { return s_; }         // arc length at each point
   const std::vector<double>& widths_m() const { return widths_; }  // per segment
+  const std::vector<LaneChange>& lane_changes() const { return changes_; }  // in driving order
+  // The lane changes that overlap [s0_m, s1_m] (a plan's stretch of the route).
+  bool changes_lane_within(double s0_m, double s1_m) const;
+  // The route up to change k's start, then on along the old lane to its end (where the ego drives
+  // while it gives way to the target lane's traffic).
+  ReferencePath keeping_lane(std::size_t k) const;
 
   Eigen::Vector2d point_at(double s_m) const;   // clamps to the ends
   double heading_at(double s_m) const;
@@ -53,6 +76,7 @@ class ReferencePath {
   std::vector<Eigen::Vector2d> points_;
   std::vector<double> s_;
   std::vector<double> widths_;
+  std::vector<LaneChange> changes_;
 };
 
 }  // namespace autocast::planner

@@ -197,6 +197,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   pl.max_brake_mps2 = p.get_double("planner.max_brake_mps2");
   pl.road_overhang_m = p.get_double("planner.road_overhang_m");
   pl.crawl_speed_mps = p.get_double("planner.crawl_speed_mps");
+  pl.lane_change_s = p.get_double("planner.lane_change_s");
   pl.use_trajectories = p.get_bool("planner.use_trajectories");
 
   FaultConfig& f = c.fault;

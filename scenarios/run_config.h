@@ -178,6 +178,7 @@ struct PlannerConfig {
   double max_brake_mps2 = 6.0;          // braking limit (controller and reaction time)
   double road_overhang_m = 0.45;        // how far the body may overhang the road's edge
   double crawl_speed_mps = 1.5;         // creep on without the clearance at up to this speed when no way is left (0 = never)
+  double lane_change_s = 4.0;           // a route's lane change takes this long at the target speed
   bool use_trajectories = false;        // also yield to heard trajectories (cooperative awareness)
   bool operator==(const PlannerConfig&) const = default;
 };

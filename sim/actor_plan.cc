@@ -245,10 +245,27 @@ Expected<RouteLanes> route_lanes(const RoadNetwork& net, const std::string& lane
   r.normal.push_back(cur->id);
   r.with_internal.push_back(cur->id);
   for (std::size_t i = 1; i < edges.size(); ++i) {
+    if (links_into(*cur, edges[i]).empty()) {
+      // A lane change on cur's edge: to the nearest of its lanes with a connection (SUMO's lane index
+      // order is right to left), preferring one from which the edge after that is reachable too.
+      const Lane* to = nullptr;
+      int best = 0;
+      for (const Lane* l : on_edge(cur->edge)) {
+        const auto into = links_into(*l, edges[i]);
+        if (into.empty() || l == cur) continue;
+        bool onward = i + 1 >= edges.size();
+        for (const LaneLink* k : into) onward = onward || !links_into(*net.find_lane(k->to_lane), edges[i + 1]).empty();
+        const int score = std::abs(l->index - cur->index) + (onward ? 0 : 100);
+        if (!to || score < best) to = l, best = score;
+      }
+      if (!to)
+        return Error{"route: no lane of edge " + cur->edge + " has a connection to edge " + edges[i] +
+                     " (the SUMO route is not drivable)"};
+      cur = to;
+      r.normal.push_back(cur->id);
+      r.with_internal.push_back(cur->id);
+    }
     const auto links = links_into(*cur, edges[i]);
-    if (links.empty())
-      return Error{"route: lane " + cur->id + " has no connection to edge " + edges[i] +
-                   " (the route needs a lane change, which the planner does not make)"};
     const LaneLink* pick = links.front();
     if (i + 1 < edges.size())
       for (const LaneLink* k : links)

@@ -45,9 +45,11 @@ Expected<ScenarioPlan> plan_scenario(const scenarios::Scenario& sc, const RoadNe
 // `edges` (its route from its current edge on), each reached by a connection of the previous one
 // (the first in SUMO's link order, preferring one from which the edge after is reachable). A start
 // lane without a connection to the next edge is swapped for one of its edge's lanes that has one (a
-// vehicle that just departed); later, a route that needs a lane change is refused (the planner keeps
-// one lane per edge). `normal` has the edges' lanes (sim::lane_chain_path's input), `with_internal`
-// also the junction lanes between them, in driving order (planner::Agent's route).
+// vehicle that just departed). Later, where the lane reached has no connection to the next edge, the
+// route changes lane on that edge, to the nearest lane that has one: both lanes are listed, one after
+// the other (planner::ReferencePath::from_lanes plans the change over the edge's first metres).
+// `normal` has the edges' lanes (sim::lane_chain_path's input), `with_internal` also the junction
+// lanes between them, in driving order (planner::Agent's route).
 struct RouteLanes {
   std::vector<std::string> normal;
   std::vector<std::string> with_internal;

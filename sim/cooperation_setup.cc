@@ -34,6 +34,7 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   ap.planner.obstacles.ego_half_width_m = vt.width_m / 2;
   ap.planner.road_overhang_m = c.planner.road_overhang_m;
   ap.planner.crawl_speed_mps = c.planner.crawl_speed_mps;
+  ap.planner.lane_change_s = c.planner.lane_change_s;
   ap.planner.conflict.time_margin_s = c.planner.time_margin_s;
   // Predict others as far ahead as relevance looks (the chapter's 8 s horizon), so a fast collider
   // is a conflict before the ego reaches the junction, not once it is in it.

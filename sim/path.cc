@@ -75,8 +75,14 @@ Expected<Path> lane_chain_path(const RoadNetwork& net, const std::vector<std::st
   for (std::size_t k = 0; k < lanes.size(); ++k) {
     const Lane* lane = net.find_lane(lanes[k]);
     if (!lane) return Error{"lane '" + lanes[k] + "' is not in the network"};
+    if (k + 1 == lanes.size()) {
+      append(*lane);
+      break;
+    }
+    // Two lanes of one edge in a row: a lane change on it. The path runs along the second (progress
+    // along the edge is the same on either).
+    if (const Lane* next = net.find_lane(lanes[k + 1]); next && !lane->internal && next->edge == lane->edge) continue;
     append(*lane);
-    if (k + 1 == lanes.size()) break;
     const LaneLink* link = nullptr;
     for (const auto& l : lane->links)
       if (l.to_lane == lanes[k + 1]) link = &l;

@@ -35,6 +35,7 @@ class Path {
 };
 
 // Concatenates the lanes' centre lines, inserting the junction lanes that connect consecutive lanes.
+// Two lanes of one edge in a row (a lane change, sim::route_lanes) give the second lane's line there.
 Expected<Path> lane_chain_path(const RoadNetwork& net, const std::vector<std::string>& lanes);
 
 // Lateral shift profile for passing an obstacle on the left: 0 before s_start, a smooth (cosine)
