@@ -303,11 +303,18 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
       change = &c;
       break;
     }
-  const auto ignored_follower = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& vel) {
-    if (!P.ignore_following || !is_following(c, vel, ego)) return false;
-    if (!change) return true;
+  // Those are predicted over the change's duration only: merging in front of a car that would reach
+  // the ego later than that is its follower's to brake for (over the whole horizon at constant speed,
+  // every car of a stream behind a slower ego closed every gap).
+  ConflictParams behind = P.conflict;
+  behind.horizon_s = std::min(behind.horizon_s, P.lane_change_s);
+  enum class Follower { kNo, kIgnored, kTargetLane };
+  const auto follower = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& vel) {
+    if (!P.ignore_following || !is_following(c, vel, ego)) return Follower::kNo;
+    if (!change) return Follower::kIgnored;
     const PathProjection o = route_.project(c, pr.s_m - 2 * dist, pr.s_m);
-    return std::abs(o.d_m - target_lane_d(*change, o.s_m)) > route_.width_at(o.s_m) / 2;
+    return std::abs(o.d_m - target_lane_d(*change, o.s_m)) > route_.width_at(o.s_m) / 2 ? Follower::kIgnored
+                                                                                           : Follower::kTargetLane;
   };
 
   // Objects: static ones into the grid, moving ones to conflict prediction.
@@ -318,8 +325,10 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
       statics.push_back(t);
       continue;
     }
-    if (ignored_follower(t.box.center, t.velocity_mps)) continue;
-    out.predicted.push_back(predict_track(P.predict_along_lanes ? along_lane(t, grid_) : t, now, P.conflict));
+    const Follower f = follower(t.box.center, t.velocity_mps);
+    if (f == Follower::kIgnored) continue;
+    out.predicted.push_back(predict_track(P.predict_along_lanes ? along_lane(t, grid_) : t, now,
+                                          f == Follower::kTargetLane ? behind : P.conflict));
   }
   for (auto& o : out.predicted) stop_behind_statics(o, statics);
   for (const auto& r : received) {
@@ -328,8 +337,10 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     const double v = r.trajectory.waypoints.front().speed_mps;
     const Eigen::Vector2d vel = v * q.forward();
     if (is_self(q.position(), ego, 0.0)) continue;
-    if (ignored_follower(q.position(), vel)) continue;
-    out.predicted.push_back(predict_trajectory(r.trajectory, r.sender, r.length_m, r.width_m, now, P.conflict));
+    const Follower f = follower(q.position(), vel);
+    if (f == Follower::kIgnored) continue;
+    out.predicted.push_back(predict_trajectory(r.trajectory, r.sender, r.length_m, r.width_m, now,
+                                               f == Follower::kTargetLane ? behind : P.conflict));
   }
   grid_.clear_obstacles();
   ObstacleParams op = P.obstacles;
@@ -339,6 +350,19 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   grid_.block_tracks(statics, now, op);
   out.blocked_cells = grid_.blocked_count();
 
+  // A lane change at speed, searched as the pull-out is: the curvature limit at the ego's speed let
+  // the search take the sharpest arc it allows, the speed profile (a lower lateral limit) slowed for
+  // it, and the next search allowed a sharper arc still (20 m/s down to 10 in one change). During a
+  // change it plans arcs the profile allows at the target speed, and with heading bins fine enough
+  // that such an arc's primitive leaves its straight sibling's bin (at 6 m primitives and 5 degree
+  // bins, the search could hardly turn above ~15 m/s).
+  double search_speed = ego.speed_mps;
+  const auto change_search = [&](SearchParams& sp, double& v) {
+    v = std::max(ego.speed_mps, P.speed.target_speed_mps) *
+        std::sqrt(P.search.max_lateral_accel_mps2 / std::min(P.search.max_lateral_accel_mps2, P.speed.max_lateral_accel_mps2));
+    const double turn_rad = max_curvature(v, sp) * sp.max_step_m;
+    sp.heading_bins = std::max(sp.heading_bins, static_cast<int>(std::ceil(2 * kPi / (0.8 * turn_rad))));
+  };
   const double L = route_.length_m();
   const double goal_cap = L - P.search.max_step_m - 1.0;  // the last primitive must still end on the lane
   out.goal_s_m = std::min(goal_cap, pr.s_m + dist);
@@ -350,7 +374,8 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
   } else {
     SearchParams sp = P.search;
     sp.body_offset_m = discs.offset_m;
-    out.path = search_path(grid_, field_, route_, ego.pose, ego.speed_mps, out.goal_s_m, sp);
+    if (change) change_search(sp, search_speed);
+    out.path = search_path(grid_, field_, route_, ego.pose, search_speed, out.goal_s_m, sp);
     if (!out.path.found)
       if (PathResult kept = continue_path(grid_, last_path_, ego.pose, sp); kept.found) out.path = std::move(kept);
     // Dead end at full clearance (a truck's box grew or turned a little while the car pulled out
@@ -422,13 +447,20 @@ Plan Planner::plan(Time now, const EgoState& ego, const std::vector<perception::
     } else {
       SearchParams sp = P.search;
       sp.body_offset_m = discs.offset_m;
-      kpath = search_path(grid_, keep_field_, keep_route_, ego.pose, ego.speed_mps, k_goal, sp);
+      change_search(sp, search_speed);
+      kpath = search_path(grid_, keep_field_, keep_route_, ego.pose, search_speed, k_goal, sp);
     }
     if (kpath.found && kpath.points.size() >= 2) {
       const std::optional<double> k_end = kp.s_m + dist >= k_cap ? std::optional<double>(0.0) : std::nullopt;
       Resampled krs = resample(kpath, k_end.has_value());
-      const auto kv = speed_profile(krs.s_m, krs.curvature_1pm, ego.speed_mps, std::nullopt, k_end, speed);
-      Trajectory knom = make_trajectory(krs, kv, now, speed);
+      // Waiting for a gap, it drifts back against the car it gives way to (at the same speed as a
+      // stream, the gap beside it would never change).
+      SpeedParams kspeed = speed;
+      const PredictedObject& other = out.predicted[out.conflict->object];
+      const double v_other = other.speeds_mps.empty() ? 0.0 : other.speeds_mps.front();
+      kspeed.target_speed_mps = std::clamp(v_other - P.lane_change_drift_mps, 0.0, speed.target_speed_mps);
+      const auto kv = speed_profile(krs.s_m, krs.curvature_1pm, ego.speed_mps, std::nullopt, k_end, kspeed);
+      Trajectory knom = make_trajectory(krs, kv, now, kspeed);
       auto kc = first_conflict(knom, trajectory_s(knom), ego.length_m, ego.width_m, out.predicted, P.conflict);
       if (!kc || kc->s_m > out.conflict->s_m) {
         out.path = std::move(kpath);

@@ -48,6 +48,9 @@ struct PlannerParams {
   // A route's lane change (ReferencePath::lane_changes) moves the reference across over this time at
   // the target speed (at least search.min_speed_for_curvature_mps) (planner.lane_change_s).
   double lane_change_s = 4.0;
+  // Giving way to the target lane's traffic, it drives this much slower than the car it gives way to
+  // (planner.lane_change_drift_mps).
+  double lane_change_drift_mps = 3.0;
   double plan_time_s = 6.0;
   double self_filter_margin_m = 1.0;   // objects whose centre is inside the own box grown by this are the ego itself
   bool ignore_following = true;        // ignore same-direction objects behind the ego in conflict prediction

@@ -200,6 +200,7 @@ const std::vector<ParamSpec>& param_schema() {
       dbl("planner.road_overhang_m", 0.45, 0.0, 5.0, "how far a planned body may overhang the road's edge (kerb side): the path's centre keeps half the width minus this from the edge"),
       dbl("planner.crawl_speed_mps", 1.5, 0.0, 10.0, "with no way on at full clearance, creep on without planner.clearance_m at up to this speed (0 = never)"),
       dbl("planner.lane_change_s", 4.0, 0.1, 60.0, "a lane change the route needs (--set ego on a SUMO route: on-ramp, exit or turn lane) moves across over this time at the target speed, from the start of the edge"),
+      dbl("planner.lane_change_drift_mps", 3.0, 0.0, 50.0, "while such a lane change waits for a gap, the ego drives this much slower than the target lane's car it gives way to"),
       dbl("planner.stop_margin_m", 2.0, 0.0, 50.0, "a planner yielding at a conflict stops this far (along its path) before the conflict's onset"),
       dbl("planner.stop_decel_mps2", 2.0, 0.1, 20.0, "deceleration of planned stops (conflicts, route end): comfortable, as the A* agent's 2 m/s^2 acceleration; a stop closer than that allows brakes harder, up to planner.max_brake_mps2"),
       // Fault injection (mode autocast); every one a sweep axis. Defaults: no fault.

@@ -198,6 +198,7 @@ Expected<RunConfig> resolve_config(const Params& p, const std::string& where) {
   pl.road_overhang_m = p.get_double("planner.road_overhang_m");
   pl.crawl_speed_mps = p.get_double("planner.crawl_speed_mps");
   pl.lane_change_s = p.get_double("planner.lane_change_s");
+  pl.lane_change_drift_mps = p.get_double("planner.lane_change_drift_mps");
   pl.use_trajectories = p.get_bool("planner.use_trajectories");
 
   FaultConfig& f = c.fault;

@@ -179,6 +179,7 @@ struct PlannerConfig {
   double road_overhang_m = 0.45;        // how far the body may overhang the road's edge
   double crawl_speed_mps = 1.5;         // creep on without the clearance at up to this speed when no way is left (0 = never)
   double lane_change_s = 4.0;           // a route's lane change takes this long at the target speed
+  double lane_change_drift_mps = 3.0;   // waiting for a gap: this much slower than the car given way to
   bool use_trajectories = false;        // also yield to heard trajectories (cooperative awareness)
   bool operator==(const PlannerConfig&) const = default;
 };

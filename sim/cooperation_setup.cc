@@ -35,6 +35,7 @@ planner::AgentParams agent_params(const scenarios::RunConfig& c, const scenarios
   ap.planner.road_overhang_m = c.planner.road_overhang_m;
   ap.planner.crawl_speed_mps = c.planner.crawl_speed_mps;
   ap.planner.lane_change_s = c.planner.lane_change_s;
+  ap.planner.lane_change_drift_mps = c.planner.lane_change_drift_mps;
   ap.planner.conflict.time_margin_s = c.planner.time_margin_s;
   // Predict others as far ahead as relevance looks (the chapter's 8 s horizon), so a fast collider
   // is a conflict before the ego reaches the junction, not once it is in it.

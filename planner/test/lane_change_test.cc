@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "planner/agent.h"
 #include "planner/test/fixtures.h"
@@ -86,7 +84,6 @@ ChangeRun run_change(const std::vector<std::string>& lanes, double behind_m) {
       const auto& plan = agent->plan(now, {make_track(1, car, 4.5, 1.8, 0, {22, 0}, now, 1)}, {});
       run.conflict_seen |= plan.conflict.has_value();
       run.kept_lane |= plan.kept_lane;
-      if (std::getenv("LC_DEBUG")) std::printf("t %.1f ego %.1f %.2f v %.1f car %.1f conflict %d stop %.1f path %d pts %zu\n", now.seconds(), agent->state().pose.x_m, agent->state().pose.y_m, agent->state().speed_mps, car.x(), plan.conflict.has_value(), plan.stop_s_m.value_or(-1), plan.path.found, plan.path.points.size());
     }
     agent->step(Time::from_ms(20));
     const auto& st = agent->state();
