@@ -176,11 +176,14 @@ TEST(Run, LeftTurnStreamCarsEnterAtTheSourceOnTime) {
           continue;
         }
         ASSERT_TRUE(v) << mode << " " << id << " at " << t.seconds();
-        if (!seen[k]) EXPECT_NEAR((v->pose.position() - source).norm(), 0.0, 0.05) << mode << " " << id;
+        if (!seen[k]) {
+          EXPECT_NEAR((v->pose.position() - source).norm(), 0.0, 0.05) << mode << " " << id;
+        }
         seen[k] = true;
         // 1 s on it is one second's drive further (the planner's tracking within 0.3 m).
-        if (t == enter + Time::from_seconds(1.0))
+        if (t == enter + Time::from_seconds(1.0)) {
           EXPECT_NEAR(c1->path.project(v->pose.position()) - c1->start_s_m, c1->speed_mps, 0.3) << mode << " " << id;
+        }
       }
     }
     for (int k = 2; k <= 8; ++k) EXPECT_TRUE(seen[k]) << mode << " collider_" << k;
