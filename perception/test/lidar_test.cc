@@ -278,36 +278,54 @@ TEST(Lidar, TagsMatchGeometryAndOwnBodyIsSkipped) {
   EXPECT_EQ(pc.rays_cast, lidar->rays_per_frame());
 }
 
+// Ten cars at seeded random places on the plaza.
+WorldSnapshot ten_random_cars(std::uint64_t seed) {
+  WorldSnapshot w;
+  RngStream place(seed);
+  for (int i = 0; i < 10; ++i)
+    w.vehicles.push_back(vehicle(i, VehicleClass::kCar, place.uniform(-30, 30), place.uniform(-30, 30), place.uniform(-3, 3), 4.5, 1.8, 1.5));
+  return w;
+}
+
+// The frame's returns as the whole frame's rays traced at once give them (make_rays, Scene::trace),
+// in ray order: each hit on anything but the own body, at the range `range_of(t)` makes of its hit
+// distance, kept when that range is within [min_range, max_range].
+template <class RangeOf>
+void reference_returns(const Lidar& lidar, const Scene& scene, const VehicleState& self, const LidarConfig& c, RangeOf range_of,
+                       std::vector<Eigen::Vector3f>& points, std::vector<HitTag>& tags) {
+  std::vector<Ray> rays;
+  lidar.make_rays(self, rays);
+  std::vector<Hit> hits(rays.size());
+  scene.trace(rays, hits, c.trace);
+  points.clear();
+  tags.clear();
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Hit& h = hits[i];
+    if (!h.hit || (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id)) continue;
+    const float r = range_of(h.t);
+    if (r < c.min_range_m || r > lidar.max_range_m()) continue;
+    points.push_back(rays[i].origin + rays[i].dir * r);
+    tags.push_back(h.tag);
+  }
+}
+
 // scan() traces a frame a chunk of rays at a time; its returns must be those of the whole frame's
 // rays traced at once (make_rays, Scene::trace), in ray order: a hit on anything but the own body,
 // within range. Several frames, so the reused scratch and cloud cannot carry anything over.
 TEST(Lidar, ChunkedScanEqualsTheWholeFrameTracedAtOnce) {
-  WorldSnapshot w;
-  RngStream rng(8);
-  for (int i = 0; i < 10; ++i)
-    w.vehicles.push_back(vehicle(i, VehicleClass::kCar, rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(-3, 3), 4.5, 1.8, 1.5));
+  const WorldSnapshot w = ten_random_cars(8);
   auto scene = make_scene(plaza(), w);
   LidarConfig c = quiet();
   auto lidar = Lidar::create(c, 2, VehicleId{0});
   ASSERT_GT(lidar->rays_per_frame(), 10000u);
   PointCloud pc;
+  std::vector<Eigen::Vector3f> points;
+  std::vector<HitTag> tags;
   for (int frame = 0; frame < 3; ++frame) {
     const VehicleState& self = w.vehicles[static_cast<std::size_t>(frame)];
     auto frame_lidar = Lidar::create(c, 2, self.id);
     frame_lidar->scan(*scene, self, Time::from_ms(100 * frame), pc);
-    std::vector<Ray> rays;
-    frame_lidar->make_rays(self, rays);
-    std::vector<Hit> hits(rays.size());
-    scene->trace(rays, hits, c.trace);
-    std::vector<Eigen::Vector3f> points;
-    std::vector<HitTag> tags;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-      const Hit& h = hits[i];
-      if (!h.hit || (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id)) continue;
-      if (h.t < c.min_range_m || h.t > frame_lidar->max_range_m()) continue;
-      points.push_back(rays[i].origin + rays[i].dir * h.t);
-      tags.push_back(h.tag);
-    }
+    reference_returns(*frame_lidar, *scene, self, c, [](float t) { return t; }, points, tags);
     ASSERT_GT(points.size(), 10000u);
     EXPECT_EQ(pc.points_world, points) << "frame " << frame;
     EXPECT_EQ(pc.tags, tags) << "frame " << frame;
@@ -318,10 +336,7 @@ TEST(Lidar, ChunkedScanEqualsTheWholeFrameTracedAtOnce) {
 // its ray by sigma times the next ziggurat_normal() of the sensor's stream (run seed, "lidar", vehicle),
 // then kept when within [min_range, max_range]; two frames, so the stream carries over.
 TEST(Lidar, NoisyScanIsTheStreamsDrawsInRayOrder) {
-  WorldSnapshot w;
-  RngStream place(9);
-  for (int i = 0; i < 10; ++i)
-    w.vehicles.push_back(vehicle(i, VehicleClass::kCar, place.uniform(-30, 30), place.uniform(-30, 30), place.uniform(-3, 3), 4.5, 1.8, 1.5));
+  const WorldSnapshot w = ten_random_cars(9);
   auto scene = make_scene(plaza(), w);
   LidarConfig c;
   c.range_noise_m = 0.3;  // large enough that some returns leave [min_range, max_range]
@@ -329,22 +344,12 @@ TEST(Lidar, NoisyScanIsTheStreamsDrawsInRayOrder) {
   const VehicleState& self = w.vehicles[4];
   auto lidar = Lidar::create(c, 5, self.id);
   RngStream noise(5, "lidar", static_cast<std::uint64_t>(self.id.value));
+  std::vector<Eigen::Vector3f> points;
+  std::vector<HitTag> tags;
   for (int frame = 0; frame < 2; ++frame) {
     const PointCloud pc = lidar->scan(*scene, self, Time::from_ms(100 * frame));
-    std::vector<Ray> rays;
-    lidar->make_rays(self, rays);
-    std::vector<Hit> hits(rays.size());
-    scene->trace(rays, hits, c.trace);
-    std::vector<Eigen::Vector3f> points;
-    std::vector<HitTag> tags;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-      const Hit& h = hits[i];
-      if (!h.hit || (h.tag.kind == HitKind::kVehicle && h.tag.vehicle == self.id)) continue;
-      const float r = h.t + static_cast<float>(c.range_noise_m * noise.ziggurat_normal());
-      if (r < c.min_range_m || r > lidar->max_range_m()) continue;
-      points.push_back(rays[i].origin + rays[i].dir * r);
-      tags.push_back(h.tag);
-    }
+    reference_returns(*lidar, *scene, self, c, [&](float t) { return t + static_cast<float>(c.range_noise_m * noise.ziggurat_normal()); },
+                      points, tags);
     ASSERT_GT(points.size(), 10000u);
     EXPECT_EQ(pc.points_world, points) << "frame " << frame;
     EXPECT_EQ(pc.tags, tags) << "frame " << frame;
