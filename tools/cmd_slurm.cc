@@ -246,12 +246,13 @@ std::optional<Manifest> read_manifest(const fs::path& p, const std::string& comm
 // sweep, which creates or refuses the file, is the judge.
 RunCounts shard_counts(const fs::path& db, const std::vector<std::string>& ids, const std::string& label,
                        const std::string& command, bool check_builds_too, std::string* unreadable = nullptr) {
+  const RunCounts none{0, 0, ids};  // nothing stored yet: every run is missing
   std::error_code ec;
-  if (!fs::exists(db, ec) || fs::file_size(db, ec) == 0) return {};
+  if (!fs::exists(db, ec) || fs::file_size(db, ec) == 0) return none;
   auto store = results::Store::open(db.string(), results::Store::Mode::kReadOnly);
   if (!store) {
     if (unreadable) *unreadable = store.error().message;
-    return {};
+    return none;
   }
   const std::set<std::string> mine(ids.begin(), ids.end());
   if (auto st = check_runs_belong(*store, db.string(), mine, label); !st) fail(command, st.error());
@@ -342,12 +343,14 @@ void slurm_sweep(const SlurmOptions& o) {
   // Which shards still miss runs (a failed run is missing too: its shard's sweep runs it again).
   std::vector<int> missing_runs(static_cast<std::size_t>(tasks), 0);
   int missing_total = 0;
+  std::set<std::string> missing_ids;
   for (int k = 0; k < tasks; ++k) {
     const auto& ids = now.shards[static_cast<std::size_t>(k)];
     const std::string label = "shard " + std::to_string(k) + "/" + std::to_string(tasks) + " of " + o.file;
     const RunCounts c = shard_counts(shard_db(work, k), ids, label, "sweep", !o.allow_mixed_builds);
-    missing_runs[static_cast<std::size_t>(k)] = static_cast<int>(ids.size() - c.ok);
+    missing_runs[static_cast<std::size_t>(k)] = static_cast<int>(c.missing.size());
     missing_total += missing_runs[static_cast<std::size_t>(k)];
+    missing_ids.insert(c.missing.begin(), c.missing.end());
   }
 
   if (!o.dry_run) check_slurm();
@@ -448,17 +451,9 @@ void slurm_sweep(const SlurmOptions& o) {
     std::printf("shards to submit: %s\n", shown.empty() ? "none" : join(shown, ", ").c_str());
     if (!o.estimate_from.empty()) {
       // The runs the shards still miss, priced as `sweep --dry-run` prices them; tasks run at once.
-      std::set<std::string> stored_ok;
-      for (int k = 0; k < tasks; ++k) {
-        const fs::path sdb = shard_db(work, k);
-        if (!fs::exists(sdb, ec) || fs::file_size(sdb, ec) == 0) continue;
-        const auto store = take(results::Store::open(sdb.string(), results::Store::Mode::kReadOnly));
-        for (const auto& r : take(store.list_runs()))
-          if (r.status == results::RunStatus::kOk) stored_ok.insert(r.run_id);
-      }
       std::vector<std::size_t> missing;
       for (std::size_t k = 0; k < plan.ids.size(); ++k)
-        if (!stored_ok.count(plan.ids[k])) missing.push_back(k);
+        if (missing_ids.count(plan.ids[k])) missing.push_back(k);
       const std::string what = "workers (" + std::to_string(tasks) + " tasks x " + std::to_string(o.jobs) + ")";
       std::printf("%s\n", cost_line(take(estimate_cost(plan.runs, missing, o.estimate_from)), tasks * o.jobs, what,
                                     o.estimate_from).c_str());

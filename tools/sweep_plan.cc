@@ -50,9 +50,12 @@ Expected<RunCounts> count_runs(const results::Store& store, const std::vector<st
   RunCounts c;
   for (const auto& id : ids) {
     const auto it = status.find(id);
-    if (it == status.end()) continue;
-    if (it->second == results::RunStatus::kOk) ++c.ok;
-    else ++c.failed;
+    if (it != status.end() && it->second == results::RunStatus::kOk) {
+      ++c.ok;
+      continue;
+    }
+    if (it != status.end()) ++c.failed;
+    c.missing.push_back(id);
   }
   return c;
 }

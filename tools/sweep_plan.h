@@ -32,10 +32,12 @@ std::vector<std::string> shard_ids(const SweepPlan& plan, int i, int n);
 Status check_runs_belong(const results::Store& store, const std::string& db, const std::set<std::string>& ids,
                          const std::string& expected_from);
 
-// How many of `ids` the store holds with status ok, and with status failed.
+// How many of `ids` the store holds with status ok, and with status failed; and which of them it
+// does not hold with status ok (failed or absent), in the order of `ids`.
 struct RunCounts {
   std::size_t ok = 0;
   std::size_t failed = 0;
+  std::vector<std::string> missing;
 };
 Expected<RunCounts> count_runs(const results::Store& store, const std::vector<std::string>& ids);
 
