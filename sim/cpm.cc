@@ -230,6 +230,7 @@ class CpmMode final : public CooperationMode {
       std::vector<std::size_t> tracks;  // indices into the sender's shared tracks
     };
     std::vector<Segment> segments;
+    long long objects_sent = 0;  // this interval's, over every CPM's segments
     DomainProblem channel;  // every present vehicle is on the one channel
     for (std::size_t k = 0; k < fleet.size(); ++k) {
       const SensorSlot slot{static_cast<int>(k)};
@@ -266,6 +267,7 @@ class CpmMode final : public CooperationMode {
       commit_cpm(tracks, sent, sel.sensor_info, now, st);
       ++figures_.messages;
       figures_.objects += static_cast<std::int64_t>(next);
+      objects_sent += static_cast<long long>(next);
       if (sel.sensor_info) ++figures_.with_sensor_info;
       if (figures_.objects_histogram.size() <= next) figures_.objects_histogram.resize(next + 1, 0);
       ++figures_.objects_histogram[next];
@@ -273,8 +275,6 @@ class CpmMode final : public CooperationMode {
     if (packets.empty()) return ok_status();
     AC_ASSIGN_OR_RETURN(const std::vector<Reception> receptions, m.data_plane->transmit(*m.medium, packets, problem));
     channel.problem = std::move(problem);
-    long long objects_sent = 0;
-    for (const Segment& seg : segments) objects_sent += static_cast<long long>(seg.tracks.size());
     m.figures.observe_channel(fleet, *m.medium, m.data_plane->last_on_air(), channel, objects_sent, receptions);
     for (const Reception& r : receptions) {
       const std::optional<SensorSlot> receiver = fleet.slot_of(RadioNode{r.receiver_node});
